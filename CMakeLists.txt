@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.20)
+project(rigmap VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RIGMAP_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(RIGMAP_BUILD_TESTS "Build the tests" ON)
+option(RIGMAP_BUILD_BENCH "Build the benchmarks" ON)
+option(RIGMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Real data beside the checkout (tests skip when it is missing).
+set(RIGMAP_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Path to shared/data")
+set(RIGMAP_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf" CACHE FILEPATH "TrueType font for captions")
+
+function(rigmap_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(RIGMAP_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(RIGMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(retarget)
+add_subdirectory(rig)
+add_subdirectory(render)
+add_subdirectory(cli)
+
+if(RIGMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

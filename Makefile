@@ -1,0 +1,54 @@
+# rigmap: the two commands (`make demo`, `make test`) and a few helpers.
+# Each target first installs the Debian packages that are missing (dpkg-query decides; apt-get
+# installs only what is missing, so a second run needs no network), then configures and builds.
+
+BUILD      ?= build
+BUILD_TYPE ?= Release
+WERROR     ?= OFF
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_ARGS ?=
+
+# Build and runtime dependencies, Debian 12 package names.
+PACKAGES := cmake g++ make pkg-config \
+  libeigen3-dev libopenmesh-dev libosmesa6-dev libegl-dev libegl-mesa0 \
+  libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libx264-dev \
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev fonts-dejavu-core \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  python3 python3-numpy python3-sklearn ffmpeg
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps configure build demo test bench format clean
+
+all: build
+
+deps:
+	@missing=""; for p in $(PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "rigmap: installing missing Debian packages:$$missing"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "rigmap: all Debian packages present"; fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) $(CMAKE_ARGS)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	./$(BUILD)/cli/rigmap demo -o $(BUILD)/demo
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	./$(BUILD)/tests/rigmap_bench
+
+format:
+	find retarget rig render cli tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,39 @@
+#pragma once
+// The subcommands of `rigmap`. Each group lives in its own cmd_<group>.cpp and adds its
+// subcommands to the app; main.cpp only dispatches and maps errors to exit codes.
+//
+// Exit codes: 0 done, 1 usage error from CLI11 parsing, 2 bad input (a file, an option value),
+// 3 a stage failed (a write failed, a render or encode failed).
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace cli {
+
+// Options every subcommand sees.
+struct GlobalOptions {
+  bool quiet = false;    // errors only
+  bool verbose = false;  // extra detail (renderer string, timings per stage)
+};
+
+// Bad input found by cli/ itself (an option that names nothing, a mismatch between files).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// A stage that failed for a reason other than bad input (exit 3).
+struct StageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void add_sequence_commands(CLI::App& app, const GlobalOptions& global);  // info, convert
+void add_retarget_commands(CLI::App& app, const GlobalOptions& global);  // retarget, apply, suggest
+void add_rig_commands(CLI::App& app, const GlobalOptions& global);       // pose, rig
+void add_render_commands(CLI::App& app, const GlobalOptions& global);    // render, compare, sheet
+void add_job_commands(CLI::App& app, const GlobalOptions& global);       // demo, run, encode
+
+// `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary.
+// Returns false when the file is not of a kind that rig/ reads.
+bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global);
+
+}  // namespace cli

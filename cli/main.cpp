@@ -1,0 +1,46 @@
+// rigmap: facial performance retargeting and headless rendering of review clips.
+#include <cstdio>
+#include <exception>
+
+#include "commands.h"
+#include "retarget/error.h"
+#include "rig/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rigmap: learn a mapping from an actor's tracked expression coefficients (ARKit / Live Link "
+      "Face, any CSV) to a character's rig parameters from a few posed example frames and all the "
+      "unlabelled frames, write the parameters (CSV, Maya .anim), and render review clips "
+      "offscreen.\n\nExit codes: 0 done, 1 bad command line, 2 bad input, 3 a stage failed.",
+      "rigmap"};
+  app.set_version_flag("--version", std::string("rigmap ") + RIGMAP_VERSION);
+  app.require_subcommand(1);
+  cli::GlobalOptions global;
+  app.add_flag("-q,--quiet", global.quiet, "Print errors only")->configurable(false);
+  app.add_flag("-v,--verbose", global.verbose, "Print more detail");
+
+  cli::add_sequence_commands(app, global);
+  cli::add_retarget_commands(app, global);
+  cli::add_rig_commands(app, global);
+  cli::add_render_commands(app, global);
+  cli::add_job_commands(app, global);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;
+  } catch (const retarget::InputError& e) {
+    std::fprintf(stderr, "rigmap: error: %s\n", e.what());
+    return 2;
+  } catch (const rig::InputError& e) {
+    std::fprintf(stderr, "rigmap: error: %s\n", e.what());
+    return 2;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "rigmap: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rigmap: failed: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,1 @@
+#include "rig/mesh.h"

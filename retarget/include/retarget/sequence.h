@@ -1,0 +1,29 @@
+#pragma once
+// A performance or a parameter track: N frames x C named channels.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace retarget {
+
+struct Sequence {
+  std::vector<std::string> channels;  // C channel names, in file order
+  Eigen::MatrixXd values;             // N x C; rows of invalid frames hold 0
+  double fps = 30.0;                  // frames per second (inferred or given)
+  std::vector<int64_t> frames;        // N 0-based frame indices, strictly increasing
+  std::vector<double> timecodes;      // empty, or N times in seconds (Live Link Face timecodes)
+  std::vector<uint8_t> valid;         // N; 0 where tracking was lost
+  std::string format;                 // "csv", "livelinkface", "anim": what it was read from
+
+  int num_frames() const { return static_cast<int>(values.rows()); }
+  int num_channels() const { return static_cast<int>(values.cols()); }
+  int num_valid() const;
+  // Index of a channel by exact name, or -1.
+  int channel_index(const std::string& name) const;
+  // Row of a frame index, or -1.
+  int row_of_frame(int64_t frame) const;
+};
+
+}  // namespace retarget

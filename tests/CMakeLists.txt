@@ -1,0 +1,47 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_package(Python3 COMPONENTS Interpreter)
+
+# One test executable per module area: tests/<area>_*.cpp -> rigmap_tests_<area>.
+set(_areas retarget rig render cli)
+set(_libs_retarget rigmap::retarget)
+set(_libs_rig rigmap::rig)
+set(_libs_render rigmap::render)
+set(_libs_cli rigmap_cli)
+foreach(area IN LISTS _areas)
+  file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}_*.cpp)
+  if(NOT _srcs)
+    continue()
+  endif()
+  add_executable(rigmap_tests_${area} ${_srcs})
+  target_link_libraries(rigmap_tests_${area} PRIVATE ${_libs_${area}} GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json)
+  target_include_directories(rigmap_tests_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(rigmap_tests_${area} PRIVATE
+    RIGMAP_SHARED_DATA="${RIGMAP_SHARED_DATA}"
+    RIGMAP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    RIGMAP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/golden"
+    RIGMAP_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output"
+    RIGMAP_PYTHON="${Python3_EXECUTABLE}"
+    RIGMAP_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    RIGMAP_EXE="$<TARGET_FILE:rigmap>")
+  add_dependencies(rigmap_tests_${area} rigmap)
+  rigmap_warnings(rigmap_tests_${area})
+  gtest_discover_tests(rigmap_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# Benchmarks: tests/bench/bench_<name>.cpp -> bench_<name>; they print their figures.
+if(RIGMAP_BUILD_BENCH)
+  find_package(benchmark)
+  file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)
+  foreach(src IN LISTS _benches)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE rigmap_cli)
+    if(benchmark_FOUND)
+      target_link_libraries(${name} PRIVATE benchmark::benchmark)
+    endif()
+    target_compile_definitions(${name} PRIVATE RIGMAP_SHARED_DATA="${RIGMAP_SHARED_DATA}")
+    rigmap_warnings(${name})
+  endforeach()
+endif()
