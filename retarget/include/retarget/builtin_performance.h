@@ -1,0 +1,34 @@
+#pragma once
+// The built-in performance and the built-in "artist": what `rigmap demo` runs with no files.
+//
+// builtin_performance() is a deterministic few-second take of ARKit coefficients (ARKit's camelCase
+// names, as the built-in actor's blendshapes are named) that exercises the jaw, smile and frown,
+// pucker and funnel, brows, blinks and eye looks, with a little seeded tracker noise.
+//
+// builtin_artist_pose() stands in for the artist who poses the built-in character on example
+// frames: a fixed, smooth, nonlinear mapping from those coefficients to the character's controls
+// (mouth_open, smile, brows, blink_L, blink_R, eyes_x, eyes_y). It is also a ground-truth track
+// for every frame, which `rigmap eval` can score methods against.
+
+#include <cstdint>
+
+#include "retarget/sequence.h"
+
+namespace retarget {
+
+struct BuiltinPerformanceOptions {
+  double seconds = 8.0;  // duration
+  double fps = 30.0;     // frame rate
+  double noise = 0.01;   // amplitude of the uniform tracker noise added to every channel
+  uint64_t seed = 1;     // seed of that noise (SplitMix64)
+};
+
+// N x C ARKit coefficients in [0, 1], N = round(seconds * fps), every frame valid.
+Sequence builtin_performance(const BuiltinPerformanceOptions& options = {});
+
+// The character's control values for the given rows of `performance` (which must hold the
+// channels of builtin_performance()): a sequence with a `frame` index per row, the
+// performance's frame indices of those rows. rows empty = every frame.
+Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>& rows = {});
+
+}  // namespace retarget

@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include "retarget/builtin_performance.h"
+#include "retarget/error.h"
+
+using retarget::builtin_artist_pose;
+using retarget::builtin_performance;
+
+TEST(BuiltinPerformance, IsDeterministicBoundedAndMovesEveryChannel) {
+  const auto a = builtin_performance();
+  const auto b = builtin_performance();
+  ASSERT_EQ(a.num_frames(), 240);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_GE(a.values.minCoeff(), 0.0);
+  EXPECT_LE(a.values.maxCoeff(), 1.0);
+  for (int j = 0; j < a.num_channels(); ++j) {
+    EXPECT_GT(a.values.col(j).maxCoeff(), 0.3) << a.channels[j] << " never moves";
+  }
+  retarget::BuiltinPerformanceOptions other;
+  other.seed = 2;
+  EXPECT_NE(builtin_performance(other).values, a.values) << "the seed must change the noise";
+  other.noise = 0.0;
+  other.seconds = 1.0;
+  const auto clean = builtin_performance(other);
+  EXPECT_EQ(clean.num_frames(), 30);
+  EXPECT_EQ(clean.values.row(0).sum(), 0.0) << "the take starts at rest";
+}
+
+TEST(BuiltinArtist, MapsCoefficientsToTheCharactersControls) {
+  retarget::BuiltinPerformanceOptions quiet;
+  quiet.noise = 0.0;
+  auto perf = builtin_performance(quiet);
+  const int row = 3;
+  perf.values.row(row).setZero();
+  perf.values(row, perf.channel_index("jawOpen")) = 0.5;
+  perf.values(row, perf.channel_index("mouthSmileLeft")) = 0.5;
+  perf.values(row, perf.channel_index("mouthSmileRight")) = 0.5;
+  perf.values(row, perf.channel_index("browDownLeft")) = 0.4;
+  perf.values(row, perf.channel_index("browDownRight")) = 0.2;
+  perf.values(row, perf.channel_index("eyeLookOutLeft")) = 0.6;
+  perf.values(row, perf.channel_index("eyeLookInRight")) = 0.6;
+  const auto pose = builtin_artist_pose(perf, {row});
+  ASSERT_EQ(pose.num_frames(), 1);
+  EXPECT_EQ(pose.frames[0], row);
+  EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("mouth_open")), 0.75);  // 1 - (1 - 0.5)^2
+  EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("smile")), 0.5);        // smoothstep(0.5)
+  EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("brows")), -0.3);
+  EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("eyes_x")), -0.6);  // to the actor's left
+  EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("blink_L")), 0.0);
+
+  const auto all = builtin_artist_pose(perf);
+  EXPECT_EQ(all.num_frames(), perf.num_frames());
+  EXPECT_GE(all.values.minCoeff(), -1.0);
+  EXPECT_LE(all.values.maxCoeff(), 1.0);
+}
+
+TEST(BuiltinArtist, RejectsATakeWithoutItsChannels) {
+  retarget::Sequence s;
+  s.channels = {"jawOpen"};
+  s.values = Eigen::MatrixXd::Zero(2, 1);
+  EXPECT_THROW(builtin_artist_pose(s), retarget::InputError);
+}
