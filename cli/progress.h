@@ -1,0 +1,45 @@
+#pragma once
+// Progress on long work: a bar with frames done, frames/s and time left on a terminal; plain
+// periodic lines when the stream is not a terminal (farm logs); nothing with --quiet.
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace cli {
+
+class Progress {
+ public:
+  // label: what is being done ("render"); total: frames to do; quiet: print nothing.
+  // interactive: draw a bar (default: whether `out` is a terminal).
+  Progress(std::string label, int64_t total, bool quiet, std::FILE* out = stderr);
+  Progress(std::string label, int64_t total, bool quiet, std::FILE* out, bool interactive);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  // Reports that `done` of the total frames are complete. Cheap: prints at most every 0.2 s on a
+  // terminal and every 5 s (or each 10 % of the total) in a log.
+  void update(int64_t done);
+  // Prints the closing summary once ("render: 240 frames in 4.1 s, 58.5 frames/s").
+  void finish();
+  double elapsed_seconds() const;
+
+ private:
+  void print(bool final_line);
+  std::string label_;
+  int64_t total_;
+  int64_t done_ = 0;
+  bool quiet_;
+  bool interactive_;
+  bool finished_ = false;
+  std::FILE* out_;
+  std::chrono::steady_clock::time_point start_, last_print_;
+  int64_t last_logged_done_ = 0;
+};
+
+// "1:05" / "12.3 s" style durations for humans.
+std::string format_duration(double seconds);
+
+}  // namespace cli
