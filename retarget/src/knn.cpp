@@ -1,0 +1,215 @@
+#include "retarget/knn.h"
+
+#include <algorithm>
+#include <cassert>
+#include <limits>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#include "retarget/parallel.h"
+
+namespace retarget {
+namespace {
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The k best (distance2, index) seen so far, as a max-heap on (distance2, index).
+class Best {
+ public:
+  explicit Best(int k) : k_(k) { heap_.reserve(k + 1); }
+  bool full() const { return static_cast<int>(heap_.size()) == k_; }
+  // Squared distance a candidate must not exceed to be considered.
+  double bound() const { return full() ? heap_.front().first : kInf; }
+  void offer(double d2, int index) {
+    const std::pair<double, int> c{d2, index};
+    if (!full()) {
+      heap_.push_back(c);
+      std::push_heap(heap_.begin(), heap_.end());
+    } else if (c < heap_.front()) {
+      std::pop_heap(heap_.begin(), heap_.end());
+      heap_.back() = c;
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+  }
+  std::vector<std::pair<double, int>> sorted() {
+    std::sort_heap(heap_.begin(), heap_.end());
+    return heap_;
+  }
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+ private:
+  int k_;
+  std::vector<std::pair<double, int>> heap_;
+};
+
+// Sum of squared differences in coordinate order, stopping once it exceeds `limit` (partial sums
+// never decrease, so a stopped sum is > limit and cannot win or tie).
+inline double distance2(const double* a, const double* b, int D, double limit) {
+  double s = 0.0;
+  for (int d = 0; d < D; ++d) {
+    const double t = a[d] - b[d];
+    s += t * t;
+    if (s > limit) return s;
+  }
+  return s;
+}
+
+struct Node {
+  int begin, end;          // range in the permutation
+  int left = -1, right = -1;  // children, -1 for a leaf
+};
+
+class KdTree {
+ public:
+  KdTree(const RowMajor& P, int leaf_size) : P_(P), D_(static_cast<int>(P.cols())) {
+    perm_.resize(P.rows());
+    std::iota(perm_.begin(), perm_.end(), 0);
+    nodes_.reserve(4 * P.rows() / leaf_size + 4);
+    if (P.rows() > 0) build(0, static_cast<int>(P.rows()), leaf_size);
+  }
+
+  void query(int q, Best& best) const {
+    if (!nodes_.empty()) search(0, q, P_.row(q).data(), best);
+  }
+
+ private:
+  int build(int begin, int end, int leaf_size) {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back(Node{begin, end});
+    lo_.resize(static_cast<size_t>(nodes_.size()) * D_);
+    hi_.resize(static_cast<size_t>(nodes_.size()) * D_);
+    double* lo = &lo_[static_cast<size_t>(id) * D_];
+    double* hi = &hi_[static_cast<size_t>(id) * D_];
+    std::fill(lo, lo + D_, std::numeric_limits<double>::infinity());
+    std::fill(hi, hi + D_, -std::numeric_limits<double>::infinity());
+    for (int i = begin; i < end; ++i) {
+      const double* p = P_.row(perm_[i]).data();
+      for (int d = 0; d < D_; ++d) {
+        lo[d] = std::min(lo[d], p[d]);
+        hi[d] = std::max(hi[d], p[d]);
+      }
+    }
+    int dim = 0;
+    double spread = -1.0;
+    for (int d = 0; d < D_; ++d) {
+      if (hi[d] - lo[d] > spread) {
+        spread = hi[d] - lo[d];
+        dim = d;
+      }
+    }
+    if (end - begin <= leaf_size || !(spread > 0.0)) return id;
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(perm_.begin() + begin, perm_.begin() + mid, perm_.begin() + end,
+                     [&](int a, int b) {
+                       const double va = P_(a, dim), vb = P_(b, dim);
+                       return va < vb || (va == vb && a < b);
+                     });
+    const int left = build(begin, mid, leaf_size);
+    const int right = build(mid, end, leaf_size);
+    nodes_[id].left = left;
+    nodes_[id].right = right;
+    return id;
+  }
+
+  // Lower bound on the squared distance from q to any point in the node's box, summed in
+  // coordinate order like distance2 so that it never exceeds a true distance in floating point.
+  double box_bound(int id, const double* q, double limit) const {
+    const double* lo = &lo_[static_cast<size_t>(id) * D_];
+    const double* hi = &hi_[static_cast<size_t>(id) * D_];
+    double s = 0.0;
+    for (int d = 0; d < D_; ++d) {
+      double t = 0.0;
+      if (q[d] < lo[d]) {
+        t = lo[d] - q[d];
+      } else if (q[d] > hi[d]) {
+        t = q[d] - hi[d];
+      }
+      s += t * t;
+      if (s > limit) return s;
+    }
+    return s;
+  }
+
+  void search(int id, int q, const double* x, Best& best) const {
+    const Node& node = nodes_[id];
+    if (node.left < 0) {
+      for (int i = node.begin; i < node.end; ++i) {
+        const int j = perm_[i];
+        if (j == q) continue;
+        const double limit = best.bound();
+        const double d2 = distance2(x, P_.row(j).data(), D_, limit);
+        if (d2 <= limit) best.offer(d2, j);
+      }
+      return;
+    }
+    const double bl = box_bound(node.left, x, best.bound());
+    const double br = box_bound(node.right, x, best.bound());
+    const int first = bl <= br ? node.left : node.right;
+    const int second = bl <= br ? node.right : node.left;
+    // A box at exactly the bound may still hold a tie with a lower index: visit it.
+    if (std::min(bl, br) <= best.bound()) search(first, q, x, best);
+    if (std::max(bl, br) <= best.bound()) search(second, q, x, best);
+  }
+
+  const RowMajor& P_;
+  int D_;
+  std::vector<int> perm_;
+  std::vector<Node> nodes_;
+  std::vector<double> lo_, hi_;
+};
+
+Neighbours allocate(long N, int k) {
+  Neighbours nb;
+  nb.index.resize(N, k);
+  nb.distance2.resize(N, k);
+  return nb;
+}
+
+void store(Neighbours& nb, long i, Best& best) {
+  const auto s = best.sorted();
+  for (size_t c = 0; c < s.size(); ++c) {
+    nb.distance2(i, c) = s[c].first;
+    nb.index(i, c) = s[c].second;
+  }
+}
+
+}  // namespace
+
+Neighbours nearest_neighbours(const Eigen::MatrixXd& X, int k) {
+  const long N = X.rows();
+  k = static_cast<int>(std::max<long>(0, std::min<long>(k, N - 1)));
+  Neighbours nb = allocate(N, k);
+  if (k == 0) return nb;
+  const RowMajor P = X;
+  const KdTree tree(P, 12);
+  parallel_for_chunks(N, 256, [&](long i0, long i1) {
+    for (long i = i0; i < i1; ++i) {
+      Best best(k);
+      tree.query(static_cast<int>(i), best);
+      store(nb, i, best);
+    }
+  });
+  return nb;
+}
+
+Neighbours nearest_neighbours_brute_force(const Eigen::MatrixXd& X, int k) {
+  const long N = X.rows();
+  k = static_cast<int>(std::max<long>(0, std::min<long>(k, N - 1)));
+  Neighbours nb = allocate(N, k);
+  if (k == 0) return nb;
+  const RowMajor P = X;
+  const int D = static_cast<int>(X.cols());
+  for (long i = 0; i < N; ++i) {
+    Best best(k);
+    for (long j = 0; j < N; ++j) {
+      if (j == i) continue;
+      best.offer(distance2(P.row(i).data(), P.row(j).data(), D, Best::kInf),
+                 static_cast<int>(j));
+    }
+    store(nb, i, best);
+  }
+  return nb;
+}
+
+}  // namespace retarget
