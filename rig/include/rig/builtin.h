@@ -1,0 +1,25 @@
+#pragma once
+// The two built-in faces, generated deterministically in code (no file needed).
+//
+// builtin_actor(): a human head (about 19k vertices, cm, +y up, +z forward, the actor's left at
+//   +x) with ARKit-named blendshapes (ARKit's own camelCase names: jawOpen, mouthSmileLeft,
+//   eyeBlinkLeft, eyeLookInLeft, ...) and no controls: its parameters are the shape weights, so a
+//   Live Link Face take binds to it by name.
+// builtin_character(): a stylised head with other proportions and its own topology (about 12k
+//   vertices) and a slider/handle rig whose controls are not ARKit-named: mouth_open (a jaw joint
+//   plus a corrective), smile (-1..1, frown below 0), brows (-1..1), blink_L, blink_R, eyes_x,
+//   eyes_y (the eyes are separate parts rotated by joints), pucker.
+// Both have materials skin, lips, brow, sclera, iris, pupil, teeth and mouth (the dark interior).
+
+#include <string>
+
+#include "rig/rig.h"
+
+namespace rig {
+
+Rig builtin_actor();
+Rig builtin_character();
+// name: "actor" or "character"; throws InputError otherwise.
+Rig builtin_rig(const std::string& name);
+
+}  // namespace rig
