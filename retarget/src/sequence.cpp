@@ -5,7 +5,9 @@
 namespace retarget {
 
 int Sequence::num_valid() const {
-  return static_cast<int>(std::count(valid.begin(), valid.end(), uint8_t{1}));
+  if (valid.empty()) return num_frames();
+  return static_cast<int>(values.rows()) -
+         static_cast<int>(std::count(valid.begin(), valid.end(), uint8_t{0}));
 }
 
 int Sequence::channel_index(const std::string& name) const {

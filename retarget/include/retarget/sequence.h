@@ -16,14 +16,17 @@ struct Sequence {
   std::vector<double> timecodes;      // empty, or N times in seconds (Live Link Face timecodes)
   std::vector<uint8_t> valid;         // N; 0 where tracking was lost
   std::string format;                 // "csv", "livelinkface", "anim": what it was read from
+  std::vector<std::string> notes;     // what the reader inferred or left out (fps, skipped curves)
 
   int num_frames() const { return static_cast<int>(values.rows()); }
   int num_channels() const { return static_cast<int>(values.cols()); }
-  int num_valid() const;
+  int num_valid() const;  // valid empty counts every frame as valid
   // Index of a channel by exact name, or -1.
   int channel_index(const std::string& name) const;
   // Row of a frame index, or -1.
   int row_of_frame(int64_t frame) const;
+  // valid[row] != 0, or true when valid is empty.
+  bool is_valid(int row) const { return valid.empty() || valid[row] != 0; }
 };
 
 }  // namespace retarget

@@ -1,0 +1,178 @@
+#include "retarget/sequence_io.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "retarget/anim.h"
+#include "retarget/atomic_file.h"
+#include "retarget/channel_names.h"
+#include "retarget/csv.h"
+#include "retarget/error.h"
+#include "retarget/livelinkface.h"
+#include "text_input.h"
+
+namespace retarget {
+
+namespace {
+
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+std::string first_line_of(const std::string& text) {
+  size_t start = 0;
+  // Skip a UTF-8 byte order mark and leading blank lines.
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    if (!detail::is_blank(line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      return line;
+    }
+    start = end + 1;
+  }
+  return "";
+}
+
+bool starts_like_anim(const std::string& first_line) {
+  size_t i = 0;
+  while (i < first_line.size() && (first_line[i] == ' ' || first_line[i] == '\t')) ++i;
+  return first_line.compare(i, 11, "animVersion") == 0;
+}
+
+SequenceFormat format_of(const std::string& path, const std::string& text) {
+  const std::string line = first_line_of(text);
+  if (is_livelinkface_header(line)) return SequenceFormat::kLiveLinkFace;
+  if (starts_like_anim(line)) return SequenceFormat::kAnim;
+  const std::string ext = extension_of(path);
+  if (ext == ".anim") return SequenceFormat::kAnim;
+  if (ext == ".csv") return SequenceFormat::kCsv;
+  return SequenceFormat::kUnknown;
+}
+
+}  // namespace
+
+SequenceFormat sniff_sequence_format(const std::string& path) {
+  const std::string ext = extension_of(path);
+  std::string text = detail::read_text_file(path);  // throws for missing files and directories
+  if (ext != ".csv" && ext != ".anim" && ext != ".txt" && ext != "") {
+    // Only the first line matters for other extensions.
+    text = first_line_of(text.substr(0, 4096));
+    if (!starts_like_anim(text) && !is_livelinkface_header(text)) return SequenceFormat::kUnknown;
+  }
+  return format_of(path, text);
+}
+
+Sequence read_sequence(const std::string& path, const ReadOptions& options) {
+  std::string text = detail::read_text_file(path);
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+  switch (format_of(path, text)) {
+    case SequenceFormat::kLiveLinkFace:
+      return parse_livelinkface(text, path, options);
+    case SequenceFormat::kAnim:
+      return anim_to_sequence(parse_anim(text, path), path, options);
+    case SequenceFormat::kCsv:
+      return parse_csv(text, path, options);
+    case SequenceFormat::kUnknown:
+      break;
+  }
+  throw InputError(path, 0, 0,
+                   "not a sequence file: expected a .csv (generic or Live Link Face) or a Maya "
+                   ".anim");
+}
+
+Sequence select_for_writing(const Sequence& in, const WriteOptions& options) {
+  std::vector<int> columns;
+  if (options.channels.empty()) {
+    for (int j = 0; j < in.num_channels(); ++j) columns.push_back(j);
+  } else {
+    for (const std::string& want : options.channels) {
+      int j = in.channel_index(want);
+      if (j < 0) {
+        const std::string canon = canonical_channel_name(want);
+        for (int k = 0; k < in.num_channels(); ++k) {
+          if (canonical_channel_name(in.channels[k]) != canon) continue;
+          if (j >= 0) {
+            throw InputError("--channels", 0, 0,
+                             "channel " + detail::quote(want) + " matches both " +
+                                 detail::quote(in.channels[j]) + " and " +
+                                 detail::quote(in.channels[k]) + "; give the exact name");
+          }
+          j = k;
+        }
+      }
+      if (j < 0) {
+        std::string list;
+        for (int k = 0; k < in.num_channels() && k < 12; ++k) list += (k ? ", " : "") + in.channels[k];
+        if (in.num_channels() > 12) list += ", ...";
+        throw InputError("--channels", 0, 0,
+                         "no channel named " + detail::quote(want) + "; the sequence has " +
+                             std::to_string(in.num_channels()) + ": " + list);
+      }
+      columns.push_back(j);
+    }
+  }
+  std::vector<int> rows;
+  for (int r = 0; r < in.num_frames(); ++r) {
+    if (!options.drop_invalid || in.is_valid(r)) rows.push_back(r);
+  }
+  Sequence out;
+  out.format = in.format;
+  out.fps = in.fps;
+  out.notes = in.notes;
+  for (int j : columns) out.channels.push_back(in.channels[j]);
+  out.values.resize(static_cast<int>(rows.size()), static_cast<int>(columns.size()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t j = 0; j < columns.size(); ++j) {
+      out.values(static_cast<int>(r), static_cast<int>(j)) = in.values(rows[r], columns[j]);
+    }
+    out.frames.push_back(in.frames.empty() ? rows[r] : in.frames[rows[r]]);
+    if (!in.timecodes.empty()) out.timecodes.push_back(in.timecodes[rows[r]]);
+    out.valid.push_back(in.is_valid(rows[r]) ? 1 : 0);
+  }
+  return out;
+}
+
+void write_sequence(const Sequence& sequence, const std::string& path,
+                    const WriteOptions& options) {
+  const std::string ext = extension_of(path);
+  if (ext != ".csv" && ext != ".anim") {
+    throw InputError(path, 0, 0,
+                     "unknown output format " + detail::quote(ext.empty() ? path : ext) +
+                         ", expected a .csv or .anim file name");
+  }
+  const Sequence seq = select_for_writing(sequence, options);
+  for (int r = 0; r < seq.num_frames(); ++r) {
+    for (int j = 0; j < seq.num_channels(); ++j) {
+      if (!std::isfinite(seq.values(r, j))) {
+        throw InputError(path, 0, 0,
+                         "refusing to write a non-finite value: channel " +
+                             detail::quote(seq.channels[j]) + ", frame " +
+                             std::to_string(seq.frames[r]));
+      }
+    }
+  }
+  // Format into memory first so that a refusal (bad name, unknown rate) creates no file at all.
+  std::ostringstream text;
+  if (ext == ".csv") {
+    write_csv(seq, text);
+  } else {
+    write_anim(seq, text, options, path);
+  }
+  const std::string content = text.str();
+  write_file_atomically(path, [&](std::ostream& out) { out.write(content.data(), content.size()); });
+}
+
+std::string describe_format(const std::string& format) {
+  if (format == "livelinkface") return "Live Link Face CSV";
+  if (format == "csv") return "generic CSV";
+  if (format == "anim") return "Maya .anim";
+  return format;
+}
+
+}  // namespace retarget
