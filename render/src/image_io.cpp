@@ -1,0 +1,136 @@
+#include "render/image_io.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "rig/error.h"
+
+namespace render {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+bool is_opaque(const Image& image) {
+  for (size_t i = 3; i < image.pixels.size(); i += 4) {
+    if (image.pixels[i] != 255) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string temporary_path(const std::string& path) {
+  const fs::path p(path);
+  const std::string name = "." + p.filename().string() + ".tmp" + p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+void commit_file(const std::string& from, const std::string& to) {
+  if (std::rename(from.c_str(), to.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(from.c_str());
+    throw std::runtime_error("could not rename " + from + " to " + to + ": " + why);
+  }
+}
+
+void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
+  if (image.empty()) throw std::invalid_argument("write_image: empty image for " + path);
+  const std::string ext = lower_extension(path);
+  const bool exr = ext == ".exr";
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  if (!exr && !jpeg && ext != ".png") {
+    throw std::invalid_argument("cannot write '" + path +
+                                "': unknown image extension (expected .png, .exr, .jpg)");
+  }
+  const std::string tmp = temporary_path(path);
+  auto out = OIIO::ImageOutput::create(tmp);
+  if (!out) {
+    throw std::runtime_error("cannot write '" + path + "': " + OIIO::geterror());
+  }
+  const int channels = (jpeg || is_opaque(image)) ? 3 : 4;
+  OIIO::ImageSpec spec(image.width, image.height, channels,
+                       exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
+  if (ext == ".png") {
+    spec.attribute("png:compressionLevel", std::clamp(options.png_compression, 0, 9));
+  }
+  if (jpeg) spec.attribute("CompressionQuality", std::clamp(options.jpeg_quality, 1, 100));
+  if (exr) spec.attribute("compression", "zip");
+  if (!out->open(tmp, spec)) {
+    throw std::runtime_error("cannot write '" + path + "': " + out->geterror());
+  }
+  bool ok = false;
+  const OIIO::stride_t xstride = 4;  // bytes per source pixel (RGBA); channels beyond are skipped
+  if (exr) {
+    float lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = std::pow(i / 255.0f, 2.2f);
+    std::vector<float> row(static_cast<size_t>(image.width) * channels);
+    ok = true;
+    for (int y = 0; y < image.height && ok; ++y) {
+      const uint8_t* p = image.pixel(0, y);
+      for (int x = 0; x < image.width; ++x) {
+        for (int c = 0; c < channels; ++c) {
+          row[static_cast<size_t>(x) * channels + c] =
+              c == 3 ? p[x * 4 + c] / 255.0f : lut[p[x * 4 + c]];
+        }
+      }
+      ok = out->write_scanline(y, 0, OIIO::TypeDesc::FLOAT, row.data());
+    }
+  } else {
+    ok = out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data(), xstride);
+  }
+  const std::string error = ok ? "" : out->geterror();
+  const bool closed = out->close();
+  if (!ok || !closed) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "': " + (ok ? out->geterror() : error));
+  }
+  commit_file(tmp, path);
+}
+
+Image read_image(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw rig::InputError(path, "", "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
+    throw rig::InputError(path, "", "image has no pixels");
+  }
+  std::vector<uint8_t> data(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, data.data())) {
+    throw rig::InputError(path, "", "cannot read image: " + in->geterror());
+  }
+  Image image;
+  image.resize(spec.width, spec.height);
+  const int nc = spec.nchannels;
+  for (size_t i = 0, n = static_cast<size_t>(spec.width) * spec.height; i < n; ++i) {
+    const uint8_t* s = data.data() + i * nc;
+    uint8_t* d = image.pixels.data() + i * 4;
+    if (nc >= 3) {
+      d[0] = s[0];
+      d[1] = s[1];
+      d[2] = s[2];
+    } else {
+      d[0] = d[1] = d[2] = s[0];
+    }
+    d[3] = nc == 4 ? s[3] : (nc == 2 ? s[1] : 255);
+  }
+  return image;
+}
+
+}  // namespace render
