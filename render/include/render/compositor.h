@@ -1,0 +1,90 @@
+#pragma once
+// Lays out one review frame: a grid of equally sized panels, each with a caption (the source,
+// the method names), a header with the frame number and timecode, and an optional strip that
+// plots chosen parameter curves over the whole clip with a cursor at the current frame.
+//
+// What stays the same for a clip (background, captions, the plotted curves) is drawn once into
+// a template; compose() copies it, places the panels, the frame label and the cursor.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+
+namespace render {
+
+// Curves to plot: K named curves of N values each (one per clip frame, in clip order).
+struct CurveSet {
+  std::vector<std::string> names;          // K
+  std::vector<std::vector<float>> values;  // K x N
+};
+
+struct CompositorOptions {
+  int panel_width = 512;
+  int panel_height = 512;
+  int columns = 0;                    // panels per row; 0 = all in one row
+  std::vector<std::string> captions;  // one per panel (the panel count)
+  std::string title;                  // optional, right of the frame label
+  std::string font;                   // empty = default_font_path()
+  int font_size = 16;
+  int strip_height = 110;             // height of the curve strip when curves are given
+  Color background{0.07f, 0.07f, 0.08f};
+  Color text_color{0.92f, 0.92f, 0.92f};
+};
+
+// What the header says about a frame.
+struct FrameLabel {
+  int64_t frame = 0;     // the real frame number (source numbering)
+  double seconds = 0.0;  // time of the frame, for the timecode
+  double fps = 30.0;
+};
+
+class Compositor {
+ public:
+  // Throws std::invalid_argument for no panels or a bad size, std::runtime_error for a missing
+  // font. `curves` (optional) are copied.
+  explicit Compositor(const CompositorOptions& options, const CurveSet* curves = nullptr);
+
+  int width() const { return width_; }    // even
+  int height() const { return height_; }  // even
+
+  // Composes a frame into `out` (resized to width() x height()). `panels` holds one image per
+  // caption, in order; a panel of another size is scaled to fit, keeping its aspect. A null
+  // panel is left blank. `curve_index` is the cursor's position along the curves (-1: none).
+  void compose(const std::vector<const Image*>& panels, const FrameLabel& label, int curve_index,
+               Image& out) const;
+
+  // Top-left corner of panel i in the composed frame.
+  int panel_x(int i) const;
+  int panel_y(int i) const;
+
+ private:
+  CompositorOptions options_;
+  CurveSet curves_;
+  std::string font_;
+  int columns_ = 1, rows_ = 1, header_ = 0, caption_ = 0, margin_ = 0;
+  int strip_x_ = 0, strip_y_ = 0, strip_w_ = 0, strip_h_ = 0;
+  int width_ = 0, height_ = 0;
+  Image template_;
+  mutable Image scratch_;  // a fitted panel
+};
+
+// Scales `src` to fit inside a w x h image (aspect kept, centred, the rest `background`).
+void fit_image(const Image& src, int w, int h, const Color& background, Image& out);
+
+struct ContactSheetOptions {
+  int columns = 4;
+  std::string title;  // optional line above the tiles
+  std::string font;   // empty = default_font_path()
+  int font_size = 14;
+  Color background{0.07f, 0.07f, 0.08f};
+  Color text_color{0.92f, 0.92f, 0.92f};
+};
+
+// Tiles `tiles` (all the size of the first; others are fitted) in rows of `columns`, each with
+// its caption below. Throws std::invalid_argument for no tiles or a caption count mismatch.
+Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
+                         const ContactSheetOptions& options = {});
+
+}  // namespace render

@@ -1,0 +1,223 @@
+#include "render/compositor.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "render/text.h"
+
+namespace render {
+
+namespace {
+
+// Curve colours (display sRGB), distinct on a dark background.
+const Color kPalette[] = {{0.98f, 0.62f, 0.20f}, {0.35f, 0.75f, 0.98f}, {0.55f, 0.90f, 0.45f},
+                          {0.95f, 0.45f, 0.70f}, {0.85f, 0.85f, 0.40f}, {0.70f, 0.55f, 0.98f}};
+
+int even_up(int v) { return v + (v & 1); }
+
+// A 1-pixel line from (x0, y0) to (x1, y1), clipped (DDA: deterministic, no library needed).
+void draw_line(Image& image, float x0, float y0, float x1, float y1, const Color& color) {
+  const float steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
+  const int n = std::max(1, static_cast<int>(std::ceil(steps)));
+  const uint8_t rgba[4] = {to_byte(color[0]), to_byte(color[1]), to_byte(color[2]), 255};
+  for (int i = 0; i <= n; ++i) {
+    const float t = static_cast<float>(i) / n;
+    const int x = static_cast<int>(std::lround(x0 + t * (x1 - x0)));
+    const int y = static_cast<int>(std::lround(y0 + t * (y1 - y0)));
+    if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
+    std::copy(rgba, rgba + 4, image.pixel(x, y));
+  }
+}
+
+}  // namespace
+
+void fit_image(const Image& src, int w, int h, const Color& background, Image& out) {
+  out.resize(w, h);
+  out.fill(background);
+  if (src.empty()) return;
+  if (src.width == w && src.height == h) {
+    out.pixels = src.pixels;
+    return;
+  }
+  const double scale = std::min(static_cast<double>(w) / src.width,
+                                static_cast<double>(h) / src.height);
+  const int fw = std::max(1, static_cast<int>(std::lround(src.width * scale)));
+  const int fh = std::max(1, static_cast<int>(std::lround(src.height * scale)));
+  OIIO::ImageSpec in_spec(src.width, src.height, 4, OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf in(in_spec, const_cast<uint8_t*>(src.pixels.data()));
+  Image fitted(fw, fh);
+  OIIO::ImageSpec out_spec(fw, fh, 4, OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf dst(out_spec, fitted.pixels.data());
+  if (!OIIO::ImageBufAlgo::resize(dst, in, "triangle", 0.0f, {}, 1)) {
+    throw std::runtime_error("fit_image: resize failed: " + dst.geterror());
+  }
+  blit(fitted, out, (w - fw) / 2, (h - fh) / 2);
+}
+
+Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
+    : options_(options) {
+  const int n = static_cast<int>(options.captions.size());
+  if (n < 1) throw std::invalid_argument("Compositor: no panels (give one caption per panel)");
+  if (options.panel_width < 2 || options.panel_height < 2) {
+    throw std::invalid_argument("Compositor: panel size must be at least 2x2");
+  }
+  if (curves) {
+    if (curves->names.size() != curves->values.size()) {
+      throw std::invalid_argument("Compositor: curve names and values differ in count");
+    }
+    curves_ = *curves;
+  }
+  font_ = options.font.empty() ? default_font_path() : options.font;
+  check_font(font_);
+  const int fs = options.font_size;
+  margin_ = std::max(4, fs / 2);
+  header_ = fs + 2 * margin_;
+  caption_ = fs + margin_;
+  columns_ = options.columns > 0 ? std::min(options.columns, n) : n;
+  rows_ = (n + columns_ - 1) / columns_;
+  const int grid_w = margin_ + columns_ * (options.panel_width + margin_);
+  const int grid_h = rows_ * (caption_ + options.panel_height + margin_);
+  const bool strip = !curves_.names.empty() && options.strip_height > 0;
+  width_ = even_up(grid_w);
+  strip_x_ = margin_;
+  strip_y_ = header_ + grid_h;
+  strip_w_ = width_ - 2 * margin_;
+  strip_h_ = strip ? options.strip_height : 0;
+  height_ = even_up(header_ + grid_h + (strip ? strip_h_ + margin_ : 0));
+
+  template_ = Image(width_, height_, options.background);
+  for (int i = 0; i < n; ++i) {
+    draw_text(template_, panel_x(i), panel_y(i) - margin_ / 2 - 2, options.captions[i], fs,
+              options.text_color, font_);
+  }
+  if (strip) {
+    // The strip: a slightly lighter box, value range from the data (at least [0, 1]), curves.
+    const Color box{options.background[0] + 0.05f, options.background[1] + 0.05f,
+                    options.background[2] + 0.05f};
+    fill_rect(template_, strip_x_, strip_y_, strip_w_, strip_h_, box);
+    float lo = 0.0f, hi = 1.0f;
+    size_t frames = 0;
+    for (const auto& c : curves_.values) {
+      frames = std::max(frames, c.size());
+      for (float v : c) {
+        if (std::isfinite(v)) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+      }
+    }
+    const float pad = 4.0f;
+    auto to_x = [&](size_t i) {
+      return strip_x_ + pad +
+             (frames > 1 ? static_cast<float>(i) / (frames - 1) : 0.0f) * (strip_w_ - 2 * pad);
+    };
+    auto to_y = [&](float v) {
+      return strip_y_ + pad + (hi - v) / (hi - lo) * (strip_h_ - 2 * pad);
+    };
+    const Color axis{0.35f, 0.35f, 0.38f};
+    draw_line(template_, strip_x_ + pad, to_y(0.0f), strip_x_ + strip_w_ - pad, to_y(0.0f), axis);
+    int legend_x = strip_x_ + margin_;
+    for (size_t k = 0; k < curves_.values.size(); ++k) {
+      const Color& color = kPalette[k % (sizeof kPalette / sizeof kPalette[0])];
+      const auto& c = curves_.values[k];
+      for (size_t i = 1; i < c.size(); ++i) {
+        if (!std::isfinite(c[i - 1]) || !std::isfinite(c[i])) continue;
+        draw_line(template_, to_x(i - 1), to_y(c[i - 1]), to_x(i), to_y(c[i]), color);
+      }
+      draw_text(template_, legend_x, strip_y_ + fs, curves_.names[k], fs - 2, color, font_);
+      legend_x += text_width(curves_.names[k], fs - 2, font_) + 2 * margin_;
+    }
+  }
+}
+
+int Compositor::panel_x(int i) const {
+  return margin_ + (i % columns_) * (options_.panel_width + margin_);
+}
+
+int Compositor::panel_y(int i) const {
+  return header_ + (i / columns_) * (caption_ + options_.panel_height + margin_) + caption_;
+}
+
+void Compositor::compose(const std::vector<const Image*>& panels, const FrameLabel& label,
+                         int curve_index, Image& out) const {
+  if (panels.size() != options_.captions.size()) {
+    throw std::invalid_argument("Compositor: " + std::to_string(panels.size()) +
+                                " panels for " + std::to_string(options_.captions.size()) +
+                                " captions");
+  }
+  out.resize(width_, height_);
+  out.pixels = template_.pixels;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const Image* p = panels[i];
+    if (!p || p->empty()) continue;
+    const int x = panel_x(static_cast<int>(i)), y = panel_y(static_cast<int>(i));
+    if (p->width == options_.panel_width && p->height == options_.panel_height) {
+      blit(*p, out, x, y);
+    } else {
+      fit_image(*p, options_.panel_width, options_.panel_height, options_.background, scratch_);
+      blit(scratch_, out, x, y);
+    }
+  }
+  const int fs = options_.font_size;
+  const std::string text = "frame " + std::to_string(label.frame) + "   " +
+                           format_timecode(label.seconds, label.fps);
+  draw_text(out, margin_, margin_ + fs, text, fs, options_.text_color, font_);
+  if (!options_.title.empty()) {
+    draw_text(out, width_ - margin_, margin_ + fs, options_.title, fs, options_.text_color, font_,
+              TextAlign::right);
+  }
+  if (strip_h_ > 0 && curve_index >= 0) {
+    size_t frames = 0;
+    for (const auto& c : curves_.values) frames = std::max(frames, c.size());
+    const float pad = 4.0f;
+    const float x = strip_x_ + pad +
+                    (frames > 1 ? static_cast<float>(std::min<size_t>(curve_index, frames - 1)) /
+                                      (frames - 1)
+                                : 0.0f) *
+                        (strip_w_ - 2 * pad);
+    draw_line(out, x, static_cast<float>(strip_y_), x, static_cast<float>(strip_y_ + strip_h_ - 1),
+              {1.0f, 1.0f, 1.0f});
+  }
+}
+
+Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
+                         const ContactSheetOptions& options) {
+  if (tiles.empty()) throw std::invalid_argument("contact sheet: no tiles");
+  if (captions.size() != tiles.size()) {
+    throw std::invalid_argument("contact sheet: " + std::to_string(captions.size()) +
+                                " captions for " + std::to_string(tiles.size()) + " tiles");
+  }
+  const std::string font = options.font.empty() ? default_font_path() : options.font;
+  check_font(font);
+  const int n = static_cast<int>(tiles.size());
+  const int cols = std::max(1, std::min(options.columns, n));
+  const int rows = (n + cols - 1) / cols;
+  const int tw = tiles[0].width, th = tiles[0].height;
+  const int fs = options.font_size;
+  const int m = std::max(4, fs / 2);
+  const int caption = fs + m;
+  const int title = options.title.empty() ? 0 : fs + 2 * m;
+  Image sheet(even_up(m + cols * (tw + m)), even_up(title + m + rows * (th + caption + m)),
+              options.background);
+  if (!options.title.empty()) draw_text(sheet, m, m + fs, options.title, fs, options.text_color, font);
+  Image fitted;
+  for (int i = 0; i < n; ++i) {
+    const int x = m + (i % cols) * (tw + m);
+    const int y = title + m + (i / cols) * (th + caption + m);
+    if (tiles[i].width == tw && tiles[i].height == th) {
+      blit(tiles[i], sheet, x, y);
+    } else {
+      fit_image(tiles[i], tw, th, options.background, fitted);
+      blit(fitted, sheet, x, y);
+    }
+    draw_text(sheet, x + tw / 2, y + th + fs, captions[i], fs, options.text_color, font,
+              TextAlign::center);
+  }
+  return sheet;
+}
+
+}  // namespace render

@@ -1,0 +1,67 @@
+#include "render/text.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#ifndef RIGMAP_DEFAULT_FONT
+#define RIGMAP_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
+#endif
+
+namespace render {
+
+std::string default_font_path() {
+  const char* env = std::getenv("RIGMAP_FONT");
+  return env && *env ? std::string(env) : std::string(RIGMAP_DEFAULT_FONT);
+}
+
+void check_font(const std::string& font_path) {
+  if (!std::filesystem::is_regular_file(font_path)) {
+    throw std::runtime_error("font '" + font_path +
+                             "' not found (apt-get install fonts-dejavu-core, or set RIGMAP_FONT "
+                             "to a .ttf file)");
+  }
+}
+
+void draw_text(Image& image, int x, int y, const std::string& text, int font_size,
+               const Color& color, const std::string& font_path, TextAlign align) {
+  if (text.empty() || image.empty()) return;
+  OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+  OIIO::ImageBuf buf(spec, image.pixels.data());
+  const float rgba[4] = {color[0], color[1], color[2], 1.0f};
+  const auto align_x = align == TextAlign::left     ? OIIO::ImageBufAlgo::TextAlignX::Left
+                       : align == TextAlign::center ? OIIO::ImageBufAlgo::TextAlignX::Center
+                                                    : OIIO::ImageBufAlgo::TextAlignX::Right;
+  if (!OIIO::ImageBufAlgo::render_text(buf, x, y, text, font_size, font_path, rgba, align_x,
+                                       OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, {}, 1)) {
+    check_font(font_path);
+    throw std::runtime_error("could not draw text with font '" + font_path + "': " +
+                             buf.geterror());
+  }
+}
+
+int text_width(const std::string& text, int font_size, const std::string& font_path) {
+  if (text.empty()) return 0;
+  const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, font_size, font_path);
+  return roi.defined() ? roi.width() : 0;
+}
+
+std::string format_timecode(double seconds, double fps) {
+  if (!(seconds >= 0.0) || !std::isfinite(seconds)) seconds = 0.0;
+  if (!(fps > 0.0)) fps = 30.0;
+  const auto whole = static_cast<long long>(std::floor(seconds + 1e-9));
+  int ff = static_cast<int>(std::floor((seconds - static_cast<double>(whole)) * fps + 1e-6));
+  const int max_ff = static_cast<int>(std::ceil(fps)) - 1;
+  if (ff > max_ff) ff = max_ff;
+  char s[48];
+  std::snprintf(s, sizeof s, "%02lld:%02lld:%02lld:%02d", whole / 3600, (whole / 60) % 60,
+                whole % 60, ff);
+  return s;
+}
+
+}  // namespace render

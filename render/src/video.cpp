@@ -1,0 +1,330 @@
+// H.264 MP4 writing and video decoding with FFmpeg's libraries.
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "render/frame_sink.h"
+#include "rig/error.h"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+namespace render {
+
+namespace {
+
+std::string av_error(int code) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(code, buf, sizeof buf);
+  return buf;
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int code = 0) {
+  throw std::runtime_error("video '" + path + "': " + what +
+                           (code ? " (" + av_error(code) + ")" : std::string()));
+}
+
+class VideoSink : public FrameSink {
+ public:
+  VideoSink(int width, int height, const VideoOptions& options)
+      : options_(options), tmp_(temporary_path(options.path)), width_(width), height_(height) {
+    if (width < 1 || height < 1) fail(options.path, "frame size must be positive");
+    if (options.fps.num < 1 || options.fps.den < 1) fail(options.path, "frame rate must be > 0");
+    enc_width_ = width + (width & 1);
+    enc_height_ = height + (height & 1);
+    try {
+      open();
+    } catch (...) {
+      close();
+      std::remove(tmp_.c_str());
+      throw;
+    }
+  }
+
+  ~VideoSink() override {
+    close();
+    if (!finished_) std::remove(tmp_.c_str());
+  }
+
+  void write(const Image& image, int64_t /*frame*/) override {
+    if (finished_) throw std::logic_error("video: write after finish");
+    if (image.width != width_ || image.height != height_) {
+      fail(options_.path, "frame of " + std::to_string(image.width) + "x" +
+                              std::to_string(image.height) + " in a video of " +
+                              std::to_string(width_) + "x" + std::to_string(height_));
+    }
+    int rc = av_frame_make_writable(frame_);
+    if (rc < 0) fail(options_.path, "av_frame_make_writable failed", rc);
+    const uint8_t* src = image.pixels.data();
+    int stride = image.width * 4;
+    if (enc_width_ != width_ || enc_height_ != height_) {
+      // Pad to even by repeating the last column and row.
+      for (int y = 0; y < enc_height_; ++y) {
+        const uint8_t* row = image.pixel(0, std::min(y, height_ - 1));
+        uint8_t* dst = padded_.data() + static_cast<size_t>(y) * enc_width_ * 4;
+        std::copy(row, row + width_ * 4, dst);
+        if (enc_width_ != width_) std::copy(row + (width_ - 1) * 4, row + width_ * 4, dst + width_ * 4);
+      }
+      src = padded_.data();
+      stride = enc_width_ * 4;
+    }
+    const uint8_t* planes[1] = {src};
+    const int strides[1] = {stride};
+    sws_scale(sws_, planes, strides, 0, enc_height_, frame_->data, frame_->linesize);
+    frame_->pts = next_pts_++;
+    rc = avcodec_send_frame(codec_, frame_);
+    if (rc < 0) fail(options_.path, "avcodec_send_frame failed", rc);
+    drain(false);
+  }
+
+  void finish() override {
+    if (finished_) return;
+    int rc = avcodec_send_frame(codec_, nullptr);
+    if (rc < 0) fail(options_.path, "flushing the encoder failed", rc);
+    drain(true);
+    rc = av_write_trailer(format_);
+    if (rc < 0) fail(options_.path, "av_write_trailer failed", rc);
+    close();
+    commit_file(tmp_, options_.path);
+    finished_ = true;
+  }
+
+ private:
+  void open() {
+    const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+    if (!codec) {
+      fail(options_.path, "FFmpeg has no libx264 encoder (apt-get install libavcodec59 libx264-164)");
+    }
+    int rc = avformat_alloc_output_context2(&format_, nullptr, "mp4", tmp_.c_str());
+    if (rc < 0 || !format_) fail(options_.path, "avformat_alloc_output_context2(mp4) failed", rc);
+    stream_ = avformat_new_stream(format_, nullptr);
+    if (!stream_) fail(options_.path, "avformat_new_stream failed");
+    codec_ = avcodec_alloc_context3(codec);
+    if (!codec_) fail(options_.path, "avcodec_alloc_context3 failed");
+    codec_->width = enc_width_;
+    codec_->height = enc_height_;
+    codec_->pix_fmt = AV_PIX_FMT_YUV420P;
+    codec_->time_base = AVRational{options_.fps.den, options_.fps.num};
+    codec_->framerate = AVRational{options_.fps.num, options_.fps.den};
+    codec_->gop_size = std::max(1, 2 * options_.fps.num / options_.fps.den);
+    codec_->color_range = AVCOL_RANGE_MPEG;
+    codec_->colorspace = AVCOL_SPC_BT709;
+    codec_->color_primaries = AVCOL_PRI_BT709;
+    codec_->color_trc = AVCOL_TRC_BT709;
+    codec_->thread_count = options_.threads;
+    if (format_->oformat->flags & AVFMT_GLOBALHEADER) codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    AVDictionary* opts = nullptr;
+    av_dict_set(&opts, "preset", options_.preset.c_str(), 0);
+    av_dict_set(&opts, "crf", std::to_string(options_.crf).c_str(), 0);
+    rc = avcodec_open2(codec_, codec, &opts);
+    av_dict_free(&opts);
+    if (rc < 0) {
+      fail(options_.path, "avcodec_open2(libx264, preset " + options_.preset + ", crf " +
+                              std::to_string(options_.crf) + ") failed",
+           rc);
+    }
+    rc = avcodec_parameters_from_context(stream_->codecpar, codec_);
+    if (rc < 0) fail(options_.path, "avcodec_parameters_from_context failed", rc);
+    stream_->time_base = codec_->time_base;
+    stream_->avg_frame_rate = codec_->framerate;
+    stream_->r_frame_rate = codec_->framerate;
+    rc = avio_open(&format_->pb, tmp_.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) fail(options_.path, "cannot open " + tmp_ + " for writing", rc);
+    rc = avformat_write_header(format_, nullptr);
+    if (rc < 0) fail(options_.path, "avformat_write_header failed", rc);
+
+    frame_ = av_frame_alloc();
+    packet_ = av_packet_alloc();
+    if (!frame_ || !packet_) fail(options_.path, "out of memory allocating frames");
+    frame_->format = AV_PIX_FMT_YUV420P;
+    frame_->width = enc_width_;
+    frame_->height = enc_height_;
+    rc = av_frame_get_buffer(frame_, 0);
+    if (rc < 0) fail(options_.path, "av_frame_get_buffer failed", rc);
+    sws_ = sws_getContext(enc_width_, enc_height_, AV_PIX_FMT_RGBA, enc_width_, enc_height_,
+                          AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr);
+    if (!sws_) fail(options_.path, "sws_getContext(RGBA -> yuv420p) failed");
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+    if (enc_width_ != width_ || enc_height_ != height_) {
+      padded_.resize(static_cast<size_t>(enc_width_) * enc_height_ * 4);
+    }
+  }
+
+  void drain(bool flushing) {
+    for (;;) {
+      int rc = avcodec_receive_packet(codec_, packet_);
+      if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return;
+      if (rc < 0) fail(options_.path, "avcodec_receive_packet failed", rc);
+      packet_->duration = 1;
+      av_packet_rescale_ts(packet_, codec_->time_base, stream_->time_base);
+      packet_->stream_index = stream_->index;
+      rc = av_interleaved_write_frame(format_, packet_);
+      if (rc < 0) fail(options_.path, "av_interleaved_write_frame failed", rc);
+    }
+    (void)flushing;
+  }
+
+  void close() {
+    if (sws_) sws_freeContext(sws_);
+    sws_ = nullptr;
+    if (frame_) av_frame_free(&frame_);
+    if (packet_) av_packet_free(&packet_);
+    if (codec_) avcodec_free_context(&codec_);
+    if (format_) {
+      if (format_->pb) avio_closep(&format_->pb);
+      avformat_free_context(format_);
+      format_ = nullptr;
+    }
+  }
+
+  VideoOptions options_;
+  std::string tmp_;
+  int width_, height_, enc_width_ = 0, enc_height_ = 0;
+  AVFormatContext* format_ = nullptr;
+  AVStream* stream_ = nullptr;
+  AVCodecContext* codec_ = nullptr;
+  AVFrame* frame_ = nullptr;
+  AVPacket* packet_ = nullptr;
+  SwsContext* sws_ = nullptr;
+  std::vector<uint8_t> padded_;
+  int64_t next_pts_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSink> make_video_sink(int width, int height, const VideoOptions& options) {
+  return std::make_unique<VideoSink>(width, height, options);
+}
+
+struct VideoReader::Impl {
+  std::string path;
+  AVFormatContext* format = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* sws = nullptr;
+  int stream = -1;
+  int64_t next_index = 0;  // index of the frame the next read() returns
+  bool eof = false;
+
+  void open() {
+    int rc = avformat_open_input(&format, path.c_str(), nullptr, nullptr);
+    if (rc < 0) throw rig::InputError(path, "", "cannot open video: " + av_error(rc));
+    rc = avformat_find_stream_info(format, nullptr);
+    if (rc < 0) throw rig::InputError(path, "", "cannot read stream info: " + av_error(rc));
+    const AVCodec* decoder = nullptr;
+    stream = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
+    if (stream < 0 || !decoder) {
+      throw rig::InputError(path, "", "no decodable video stream (found none FFmpeg can decode)");
+    }
+    codec = avcodec_alloc_context3(decoder);
+    if (!codec) throw std::runtime_error("video '" + path + "': avcodec_alloc_context3 failed");
+    avcodec_parameters_to_context(codec, format->streams[stream]->codecpar);
+    rc = avcodec_open2(codec, decoder, nullptr);
+    if (rc < 0) throw rig::InputError(path, "", "cannot open the decoder: " + av_error(rc));
+    frame = av_frame_alloc();
+    packet = av_packet_alloc();
+    next_index = 0;
+    eof = false;
+  }
+
+  void close() {
+    if (sws) sws_freeContext(sws);
+    sws = nullptr;
+    if (frame) av_frame_free(&frame);
+    if (packet) av_packet_free(&packet);
+    if (codec) avcodec_free_context(&codec);
+    if (format) avformat_close_input(&format);
+  }
+
+  // Decodes the next frame into `frame`; false at the end.
+  bool decode_next() {
+    for (;;) {
+      int rc = avcodec_receive_frame(codec, frame);
+      if (rc == 0) return true;
+      if (rc == AVERROR_EOF) return false;
+      if (rc != AVERROR(EAGAIN)) throw rig::InputError(path, "", "decoding failed: " + av_error(rc));
+      if (eof) return false;
+      rc = av_read_frame(format, packet);
+      if (rc < 0) {
+        eof = true;
+        avcodec_send_packet(codec, nullptr);
+        continue;
+      }
+      if (packet->stream_index == stream) {
+        rc = avcodec_send_packet(codec, packet);
+        if (rc < 0 && rc != AVERROR(EAGAIN)) {
+          av_packet_unref(packet);
+          throw rig::InputError(path, "frame " + std::to_string(next_index),
+                                "decoding failed: " + av_error(rc));
+        }
+      }
+      av_packet_unref(packet);
+    }
+  }
+
+  void convert(Image& out) {
+    out.resize(frame->width, frame->height);
+    sws = sws_getCachedContext(sws, frame->width, frame->height,
+                               static_cast<AVPixelFormat>(frame->format), frame->width,
+                               frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr,
+                               nullptr);
+    if (!sws) throw std::runtime_error("video '" + path + "': sws_getCachedContext failed");
+    uint8_t* planes[1] = {out.pixels.data()};
+    const int strides[1] = {out.width * 4};
+    sws_scale(sws, frame->data, frame->linesize, 0, frame->height, planes, strides);
+  }
+};
+
+VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  try {
+    impl_->open();
+  } catch (...) {
+    impl_->close();
+    throw;
+  }
+}
+
+VideoReader::~VideoReader() { impl_->close(); }
+
+int VideoReader::width() const { return impl_->codec->width; }
+int VideoReader::height() const { return impl_->codec->height; }
+Rational VideoReader::fps() const {
+  const AVRational r = impl_->format->streams[impl_->stream]->avg_frame_rate;
+  if (r.num > 0 && r.den > 0) return {r.num, r.den};
+  return {30, 1};
+}
+int64_t VideoReader::frame_count() const {
+  return impl_->format->streams[impl_->stream]->nb_frames;
+}
+
+bool VideoReader::read(Image& out) {
+  if (!impl_->decode_next()) return false;
+  impl_->convert(out);
+  ++impl_->next_index;
+  return true;
+}
+
+bool VideoReader::read_frame(int64_t index, Image& out) {
+  if (index < 0) return false;
+  if (index < impl_->next_index) {
+    impl_->close();
+    impl_->open();
+  }
+  while (impl_->next_index < index) {
+    if (!impl_->decode_next()) return false;
+    ++impl_->next_index;
+  }
+  return read(out);
+}
+
+}  // namespace render
