@@ -1,0 +1,270 @@
+#include "job.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "commands.h"
+#include "retarget/error.h"
+#include "retarget/method.h"
+
+namespace cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const char* const kMethodOptionKeys[] = {"alpha",   "beta", "gamma",     "degree",    "coef0", "C",
+                                         "epsilon", "tol",  "landmarks", "neighbors", "select"};
+
+bool is_builtin(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
+
+// Reads `key` of `obj` into `out` when present; wrong types become a problem, not an exception.
+template <typename T>
+void get(const json& obj, const char* key, T& out, const std::string& where,
+         std::vector<std::string>& problems) {
+  if (!obj.contains(key)) return;
+  try {
+    out = obj.at(key).get<T>();
+  } catch (const json::exception&) {
+    problems.push_back(where + key + ": expected " +
+                       (std::is_same_v<T, std::string> ? "a string"
+                        : std::is_integral_v<T>        ? "an integer"
+                                                       : "a list of strings") +
+                       ", found " + obj.at(key).dump());
+  }
+}
+
+}  // namespace
+
+std::string resolve(const JobSpec& job, const std::string& path) {
+  if (path.empty() || is_builtin(path) || fs::path(path).is_absolute()) return path;
+  return (fs::path(job.base_dir.empty() ? "." : job.base_dir) / path).lexically_normal().string();
+}
+
+json JobSpec::to_json() const {
+  json j;
+  j["version"] = 1;
+  json source = {{"sequence", this->source}};
+  if (!source_rig.empty()) source["rig"] = source_rig;
+  if (!source_video.empty()) source["video"] = source_video;
+  j["source"] = source;
+  if (!data_root.empty()) j["data_root"] = data_root;
+  j["character"] = character;
+  if (suggest_examples > 0) {
+    j["examples"] = {{"suggest", suggest_examples}, {"artist", artist}};
+  } else {
+    j["examples"] = {{"file", examples}};
+  }
+  json methods_json = json::array();
+  for (const auto& m : methods) {
+    json mj = {{"name", m.name}, {"caption", m.caption}};
+    if (!m.options.is_null() && !m.options.empty()) mj["options"] = m.options;
+    methods_json.push_back(mj);
+  }
+  j["methods"] = methods_json;
+  j["outputs"] = {{"video", video},
+                  {"frames", frames_dir},
+                  {"sheet", sheet},
+                  {"tracks", tracks_dir},
+                  {"models", models_dir}};
+  j["render"] = {{"size", {width, height}},
+                 {"view", view},
+                 {"plot", plot},
+                 {"crf", crf},
+                 {"preset", preset},
+                 {"sheet_frames", sheet_frames},
+                 {"png_compression", png_compression},
+                 {"gl", gl}};
+  return j;
+}
+
+namespace {
+
+[[noreturn]] void throw_problems(const std::string& at, const std::vector<std::string>& problems) {
+  std::string msg = at + std::to_string(problems.size()) + " problem" +
+                    (problems.size() > 1 ? "s" : "") + " in the job:";
+  for (const auto& p : problems) msg += "\n  - " + p;
+  throw UsageError(msg);
+}
+
+void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
+  auto must_exist = [&](const char* what, const std::string& spec) {
+    if (spec.empty() || is_builtin(spec)) return;
+    const std::string p = resolve(job, spec);
+    std::error_code ec;
+    if (!fs::exists(p, ec)) problems.push_back(std::string(what) + " '" + p + "' does not exist");
+  };
+  if (job.source.empty()) {
+    problems.push_back("source.sequence: missing (a performance file or builtin:performance)");
+  } else if (is_builtin(job.source) && job.source != "builtin:performance") {
+    problems.push_back("source.sequence: unknown built-in '" + job.source +
+                       "' (expected builtin:performance)");
+  }
+  must_exist("source.sequence", job.source);
+  must_exist("source.rig", job.source_rig);
+  must_exist("source.video", job.source_video);
+  if (job.character.empty()) problems.push_back("character: missing (a rig)");
+  must_exist("character", job.character);
+  if (job.suggest_examples > 0) {
+    if (job.artist != "builtin:artist") {
+      problems.push_back("examples.artist: '" + job.artist +
+                         "' is not an artist rigmap has (expected builtin:artist; or give "
+                         "examples.file with posed frames)");
+    }
+    if (job.suggest_examples < 2) problems.push_back("examples.suggest: at least 2 frames");
+  } else if (job.examples.empty()) {
+    problems.push_back(
+        "examples: give examples.file (a frame,<param>,... CSV) or examples.suggest");
+  }
+  must_exist("examples.file", job.examples);
+  if (!job.data_root.empty()) must_exist("data_root", job.data_root);
+  if (job.methods.empty()) problems.push_back("methods: at least one method");
+  for (size_t i = 0; i < job.methods.size(); ++i) {
+    const auto& m = job.methods[i];
+    const std::string where = "methods[" + std::to_string(i) + "]";
+    try {
+      retarget::parse_method(m.name);
+    } catch (const retarget::InputError&) {
+      problems.push_back(where + ".name: '" + m.name +
+                         "' is not a method (expected <solver>-<regularizer>-<kernel>, e.g. "
+                         "svr-lle-rbf)");
+    }
+    if (m.options.is_object()) {
+      for (auto it = m.options.begin(); it != m.options.end(); ++it) {
+        bool known = false;
+        for (const char* k : kMethodOptionKeys) known = known || it.key() == k;
+        if (!known) problems.push_back(where + ".options." + it.key() + ": unknown option");
+      }
+    }
+  }
+  if (job.width < 16 || job.height < 16 || job.width > 16384 || job.height > 16384) {
+    problems.push_back("render.size: " + std::to_string(job.width) + "x" +
+                       std::to_string(job.height) + " (expected 16..16384 pixels a side)");
+  }
+  if (job.crf < 0 || job.crf > 51) problems.push_back("render.crf: expected 0..51");
+  if (job.png_compression < 0 || job.png_compression > 9) {
+    problems.push_back("render.png_compression: expected 0..9");
+  }
+  if (job.gl != "osmesa" && job.gl != "egl")
+    problems.push_back("render.gl: '" + job.gl + "' (expected osmesa or egl)");
+  if (job.sheet_frames < 1) problems.push_back("render.sheet_frames: at least 1");
+}
+
+}  // namespace
+
+void check_job(const JobSpec& job) {
+  std::vector<std::string> problems;
+  collect_problems(job, problems);
+  if (!problems.empty()) throw_problems(job.path.empty() ? "job: " : job.path + ": ", problems);
+}
+
+JobSpec read_job(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw UsageError(path + ": the job file does not exist");
+  if (fs::is_directory(path, ec)) throw UsageError(path + ": is a directory, not a job file");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    throw UsageError(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw UsageError(path + ": expected a JSON object at the top");
+
+  JobSpec job;
+  job.path = path;
+  job.base_dir = fs::path(path).parent_path().string();
+  std::vector<std::string> problems;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    static const char* const known[] = {"version",  "source",  "data_root", "character",
+                                        "examples", "methods", "outputs",   "render"};
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) problems.push_back(it.key() + ": unknown key");
+  }
+  get(j, "data_root", job.data_root, "", problems);
+  if (!job.data_root.empty()) job.data_root = resolve(job, job.data_root);
+  get(j, "character", job.character, "", problems);
+  if (j.contains("source")) {
+    const json& s = j["source"];
+    if (s.is_string()) {
+      job.source = s.get<std::string>();
+    } else if (s.is_object()) {
+      get(s, "sequence", job.source, "source.", problems);
+      get(s, "rig", job.source_rig, "source.", problems);
+      get(s, "video", job.source_video, "source.", problems);
+    } else {
+      problems.push_back("source: expected a path or {\"sequence\": ..., \"rig\": ...}");
+    }
+  }
+  if (j.contains("examples")) {
+    const json& e = j["examples"];
+    if (e.is_string()) {
+      job.examples = e.get<std::string>();
+    } else if (e.is_object()) {
+      get(e, "file", job.examples, "examples.", problems);
+      get(e, "suggest", job.suggest_examples, "examples.", problems);
+      get(e, "artist", job.artist, "examples.", problems);
+    } else {
+      problems.push_back("examples: expected a path or {\"suggest\": N, \"artist\": ...}");
+    }
+  }
+  if (j.contains("methods")) {
+    if (!j["methods"].is_array()) {
+      problems.push_back("methods: expected a list");
+    } else {
+      for (size_t i = 0; i < j["methods"].size(); ++i) {
+        const json& m = j["methods"][i];
+        JobMethod method;
+        const std::string where = "methods[" + std::to_string(i) + "].";
+        if (m.is_string()) {
+          method.name = m.get<std::string>();
+        } else if (m.is_object()) {
+          get(m, "name", method.name, where, problems);
+          get(m, "caption", method.caption, where, problems);
+          if (m.contains("options")) method.options = m["options"];
+        } else {
+          problems.push_back(where + ": expected a method name or an object");
+        }
+        if (method.caption.empty()) method.caption = method.name;
+        job.methods.push_back(method);
+      }
+    }
+  }
+  if (j.contains("outputs")) {
+    const json& o = j["outputs"];
+    get(o, "video", job.video, "outputs.", problems);
+    get(o, "frames", job.frames_dir, "outputs.", problems);
+    get(o, "sheet", job.sheet, "outputs.", problems);
+    get(o, "tracks", job.tracks_dir, "outputs.", problems);
+    get(o, "models", job.models_dir, "outputs.", problems);
+  }
+  if (j.contains("render")) {
+    const json& r = j["render"];
+    if (r.contains("size")) {
+      const json& size = r["size"];
+      if (size.is_array() && size.size() == 2 && size[0].is_number_integer() &&
+          size[1].is_number_integer()) {
+        job.width = size[0].get<int>();
+        job.height = size[1].get<int>();
+      } else {
+        problems.push_back("render.size: expected [width, height], found " + size.dump());
+      }
+    }
+    get(r, "view", job.view, "render.", problems);
+    get(r, "plot", job.plot, "render.", problems);
+    get(r, "crf", job.crf, "render.", problems);
+    get(r, "preset", job.preset, "render.", problems);
+    get(r, "sheet_frames", job.sheet_frames, "render.", problems);
+    get(r, "png_compression", job.png_compression, "render.", problems);
+    get(r, "gl", job.gl, "render.", problems);
+  }
+  collect_problems(job, problems);  // every problem, structural or not, listed at once
+  if (!problems.empty()) throw_problems(path + ": ", problems);
+  return job;
+}
+
+}  // namespace cli

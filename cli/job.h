@@ -1,0 +1,62 @@
+#pragma once
+// A job file: the whole pipeline (source -> examples -> fitted methods -> rig -> render -> sinks)
+// in one JSON description, what `rigmap run` executes and `rigmap demo` writes. Paths resolve
+// relative to the job file's folder. See README.md, "Job files", for the format.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+struct JobMethod {
+  std::string name;        // "<solver>-<regularizer>-<kernel>", e.g. "svr-lle-rbf"
+  std::string caption;     // panel caption; default: the name
+  nlohmann::json options;  // hyperparameters (alpha, beta, gamma, C, epsilon, neighbors, ...)
+};
+
+struct JobSpec {
+  std::string path;       // the job file itself ("" for a job made in memory)
+  std::string base_dir;   // where relative paths resolve
+  std::string data_root;  // resolves "data:" paths in rig JSONs
+
+  std::string source;        // a sequence file, or "builtin:performance"
+  std::string source_rig;    // rig that shows the source panel ("" = no source panel)
+  std::string source_video;  // a video file for the source panel instead of the rig ("" = none)
+
+  std::string character;     // rig spec of the retargeted character
+  std::string examples;      // an examples CSV, or "" when suggest_examples > 0
+  int suggest_examples = 0;  // pick this many frames with `suggest` ...
+  std::string artist;        // ... and pose them with this (only "builtin:artist")
+
+  std::vector<JobMethod> methods;
+
+  // Outputs, relative to the output folder.
+  std::string video = "comparison.mp4";  // "" = none
+  std::string frames_dir = "frames";     // "" = no PNG frames
+  std::string sheet = "sheet.png";       // "" = none
+  std::string tracks_dir = "tracks";
+  std::string models_dir = "models";
+
+  // Rendering.
+  int width = 320, height = 320;  // one panel
+  std::string view = "front";
+  std::vector<std::string> plot;  // parameter curves in the strip
+  int crf = 20;
+  std::string preset = "veryfast";
+  int sheet_frames = 8;
+  int png_compression = 1;
+  std::string gl = "osmesa";
+
+  nlohmann::json to_json() const;  // the job as a file would hold it (paths as given)
+};
+
+// Reads and checks a job file. Every problem (a missing file, an unknown method, a bad size) is
+// collected and reported at once in one UsageError, before any work starts.
+JobSpec read_job(const std::string& path);
+// Checks a job made in memory the same way; throws UsageError listing every problem.
+void check_job(const JobSpec& job);
+// Resolves a path of the job against its folder (absolute and "builtin:" specs stay as they are).
+std::string resolve(const JobSpec& job, const std::string& path);
+
+}  // namespace cli
