@@ -1,0 +1,26 @@
+#pragma once
+// Reading and writing meshes: OBJ / PLY / OFF in (through OpenMesh), OBJ out.
+
+#include <string>
+#include <vector>
+
+#include "rig/mesh.h"
+
+namespace rig {
+
+// Reads an OBJ, PLY or OFF file with OpenMesh (polygons are triangulated as fans, in file order).
+// For an OBJ the per-face materials come from its `usemtl` (or, without any, `g`) lines, read
+// from the text, and the colours from its `mtllib` file when it is there; other formats get one
+// material "default". Vertex normals are computed. Throws InputError (unreadable file, no faces,
+// a vertex count that OpenMesh changed because the mesh is not manifold).
+Mesh read_mesh(const std::string& path);
+
+// Writes `mesh` as OBJ (v, vn, one `usemtl` per run of faces with one material, f v//vn) under a
+// temporary name in the same folder, renamed when complete. Throws InputError for a non-finite
+// coordinate (nothing is written) and std::runtime_error when the write fails.
+void write_obj(const Mesh& mesh, const std::string& path);
+
+// Recomputes area-weighted vertex normals (and face normals) of mesh.trimesh.
+void compute_normals(TriMesh& mesh);
+
+}  // namespace rig

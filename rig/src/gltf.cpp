@@ -1,0 +1,354 @@
+// glTF 2.0 / GLB morph targets, through Debian's libtinygltf (linked, not compiled in).
+#include <tiny_gltf.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "rig/error.h"
+#include "rig/mesh_io.h"
+#include "rig/rig_io.h"
+
+namespace fs = std::filesystem;
+
+namespace rig {
+
+namespace {
+
+// Images are not needed for a rig: skip decoding them.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
+  return true;
+}
+
+const char* const kUndecodable[] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
+                                    "KHR_meshopt_compression"};
+
+class GltfReader {
+ public:
+  GltfReader(const std::string& file, const tinygltf::Model& m) : file_(file), m_(m) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& msg) const {
+    throw InputError(file_, where, msg);
+  }
+
+  // Bytes of element i of an accessor through its buffer view, bounds-checked.
+  const unsigned char* view_bytes(int view_index, size_t byte_offset, size_t stride,
+                                  size_t elem_size, size_t count, const std::string& where) const {
+    if (view_index < 0 || static_cast<size_t>(view_index) >= m_.bufferViews.size())
+      fail(where, "bufferView " + std::to_string(view_index) + " does not exist");
+    const tinygltf::BufferView& bv = m_.bufferViews[static_cast<size_t>(view_index)];
+    for (const char* ext : kUndecodable)
+      if (bv.extensions.count(ext))
+        fail(where, std::string("bufferView uses ") + ext + ", which rigmap cannot decode");
+    if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= m_.buffers.size())
+      fail(where, "bufferView " + std::to_string(view_index) + " names buffer " +
+                      std::to_string(bv.buffer) + " which does not exist");
+    const tinygltf::Buffer& buf = m_.buffers[static_cast<size_t>(bv.buffer)];
+    if (bv.byteOffset + bv.byteLength > buf.data.size())
+      fail(where, "bufferView " + std::to_string(view_index) + " runs past its buffer (" +
+                      std::to_string(bv.byteOffset + bv.byteLength) + " > " +
+                      std::to_string(buf.data.size()) + " bytes)");
+    if (count > 0 && byte_offset + stride * (count - 1) + elem_size > bv.byteLength)
+      fail(where, "accessor runs past its bufferView (" +
+                      std::to_string(byte_offset + stride * (count - 1) + elem_size) + " > " +
+                      std::to_string(bv.byteLength) + " bytes)");
+    return buf.data.data() + bv.byteOffset + byte_offset;
+  }
+
+  const tinygltf::Accessor& accessor(int index, const std::string& where) const {
+    if (index < 0 || static_cast<size_t>(index) >= m_.accessors.size())
+      fail(where, "accessor " + std::to_string(index) + " does not exist");
+    return m_.accessors[static_cast<size_t>(index)];
+  }
+
+  std::vector<Eigen::Vector3f> vec3(int index, const std::string& where) const {
+    const tinygltf::Accessor& a = accessor(index, where);
+    const std::string w = where + " (accessor " + std::to_string(index) + ")";
+    if (a.type != TINYGLTF_TYPE_VEC3) fail(w, "expected a VEC3 accessor");
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+      fail(w, "componentType " + std::to_string(a.componentType) +
+                  " is not FLOAT (quantized positions, KHR_mesh_quantization, are not read)");
+    std::vector<Eigen::Vector3f> out(a.count, Eigen::Vector3f::Zero());
+    if (a.bufferView >= 0) {
+      const size_t stride = a.bufferView >= 0 && static_cast<size_t>(a.bufferView) < m_.bufferViews.size() &&
+                                    m_.bufferViews[static_cast<size_t>(a.bufferView)].byteStride
+                                ? m_.bufferViews[static_cast<size_t>(a.bufferView)].byteStride
+                                : 12;
+      if (stride < 12) fail(w, "byteStride " + std::to_string(stride) + " is less than 12");
+      const unsigned char* p = view_bytes(a.bufferView, a.byteOffset, stride, 12, a.count, w);
+      for (size_t i = 0; i < a.count; ++i) std::memcpy(out[i].data(), p + i * stride, 12);
+    }
+    if (a.sparse.isSparse) {
+      const size_t n = static_cast<size_t>(std::max(a.sparse.count, 0));
+      const int ct = a.sparse.indices.componentType;
+      const size_t isz = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1
+                         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+      if (isz == 0) fail(w + ".sparse.indices", "bad componentType");
+      const unsigned char* ip = view_bytes(a.sparse.indices.bufferView,
+                                           static_cast<size_t>(a.sparse.indices.byteOffset), isz,
+                                           isz, n, w + ".sparse.indices");
+      const unsigned char* vp = view_bytes(a.sparse.values.bufferView,
+                                           static_cast<size_t>(a.sparse.values.byteOffset), 12, 12,
+                                           n, w + ".sparse.values");
+      for (size_t k = 0; k < n; ++k) {
+        uint32_t idx = 0;
+        if (isz == 1) idx = ip[k];
+        if (isz == 2) { uint16_t s; std::memcpy(&s, ip + 2 * k, 2); idx = s; }
+        if (isz == 4) std::memcpy(&idx, ip + 4 * k, 4);
+        if (idx >= a.count) fail(w + ".sparse.indices", "index " + std::to_string(idx) + " out of range");
+        std::memcpy(out[idx].data(), vp + 12 * k, 12);
+      }
+    }
+    for (size_t i = 0; i < out.size(); ++i)
+      if (!out[i].allFinite()) fail(w, "element " + std::to_string(i) + " is not finite");
+    return out;
+  }
+
+  std::vector<uint32_t> indices(int index, size_t vertex_count, const std::string& where) const {
+    const tinygltf::Accessor& a = accessor(index, where);
+    const std::string w = where + " (accessor " + std::to_string(index) + ")";
+    if (a.type != TINYGLTF_TYPE_SCALAR) fail(w, "indices must be SCALAR");
+    const int ct = a.componentType;
+    const size_t isz = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1
+                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+    if (isz == 0) fail(w, "indices must be unsigned byte, short or int");
+    if (a.bufferView < 0 || a.sparse.isSparse) fail(w, "indices must be a plain buffer view");
+    const tinygltf::BufferView& bv = m_.bufferViews.at(static_cast<size_t>(a.bufferView));
+    const size_t stride = bv.byteStride ? bv.byteStride : isz;
+    const unsigned char* p = view_bytes(a.bufferView, a.byteOffset, stride, isz, a.count, w);
+    std::vector<uint32_t> out(a.count);
+    for (size_t k = 0; k < a.count; ++k) {
+      uint32_t idx = 0;
+      if (isz == 1) idx = p[k * stride];
+      if (isz == 2) { uint16_t s; std::memcpy(&s, p + k * stride, 2); idx = s; }
+      if (isz == 4) std::memcpy(&idx, p + k * stride, 4);
+      if (idx >= vertex_count)
+        fail(w, "index " + std::to_string(idx) + " >= vertex count " + std::to_string(vertex_count));
+      out[k] = idx;
+    }
+    return out;
+  }
+
+ private:
+  std::string file_;
+  const tinygltf::Model& m_;
+};
+
+Eigen::Matrix4d node_matrix(const tinygltf::Node& n) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (n.matrix.size() == 16) {
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m(r, c) = n.matrix[static_cast<size_t>(4 * c + r)];
+    return m;
+  }
+  Eigen::Affine3d t = Eigen::Affine3d::Identity();
+  if (n.translation.size() == 3) t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4)
+    t.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
+  if (n.scale.size() == 3) t.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
+  return t.matrix();
+}
+
+}  // namespace
+
+Rig import_gltf(const std::string& path, const LoadOptions& options) {
+  if (!fs::is_regular_file(path)) throw InputError(path, "", "no such glTF file");
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(skip_image, nullptr);
+  std::string err, warn;
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                                : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  for (const std::string& e : model.extensionsRequired)
+    for (const char* u : kUndecodable)
+      if (e == u) throw InputError(path, "extensionsRequired", "uses " + e + ", which rigmap cannot decode (re-export without compression)");
+  if (!ok) throw InputError(path, "", "tinygltf: " + (err.empty() ? std::string("cannot read the file") : err));
+  GltfReader rd(path, model);
+
+  // Which meshes: those with morph targets, else all.
+  std::vector<char> has_targets(model.meshes.size(), 0);
+  bool any = false;
+  for (size_t i = 0; i < model.meshes.size(); ++i)
+    for (const auto& prim : model.meshes[i].primitives)
+      if (!prim.targets.empty()) has_targets[i] = 1, any = true;
+  // Instances: nodes reaching a mesh, with world transforms (identity for skinned meshes).
+  struct Instance { int mesh; Eigen::Matrix4d world; };
+  std::vector<Instance> instances;
+  std::vector<int> roots;
+  if (!model.scenes.empty()) {
+    const int s = model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
+    roots = model.scenes[static_cast<size_t>(s)].nodes;
+  } else {
+    std::vector<char> child(model.nodes.size(), 0);
+    for (const auto& n : model.nodes)
+      for (int c : n.children) if (c >= 0 && static_cast<size_t>(c) < child.size()) child[static_cast<size_t>(c)] = 1;
+    for (size_t i = 0; i < model.nodes.size(); ++i) if (!child[i]) roots.push_back(static_cast<int>(i));
+  }
+  std::vector<std::pair<int, Eigen::Matrix4d>> stack;
+  for (int r : roots) stack.emplace_back(r, Eigen::Matrix4d::Identity());
+  size_t guard = 0;
+  while (!stack.empty()) {
+    auto [ni, parent] = stack.back();
+    stack.pop_back();
+    if (ni < 0 || static_cast<size_t>(ni) >= model.nodes.size())
+      throw InputError(path, "nodes", "node " + std::to_string(ni) + " does not exist");
+    if (++guard > 100000) throw InputError(path, "nodes", "the node hierarchy has a cycle");
+    const tinygltf::Node& n = model.nodes[static_cast<size_t>(ni)];
+    const Eigen::Matrix4d world = parent * node_matrix(n);
+    if (n.mesh >= 0) {
+      if (static_cast<size_t>(n.mesh) >= model.meshes.size())
+        throw InputError(path, "nodes[" + std::to_string(ni) + "].mesh", "mesh does not exist");
+      if (!any || has_targets[static_cast<size_t>(n.mesh)])
+        instances.push_back({n.mesh, n.skin >= 0 ? Eigen::Matrix4d::Identity() : world});
+    }
+    for (int c : n.children) stack.emplace_back(c, world);
+  }
+  if (instances.empty()) throw InputError(path, "", "no mesh in the scene");
+
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<std::array<uint32_t, 3>> tris;
+  std::vector<uint16_t> tri_mat;
+  std::vector<Material> materials;
+  std::map<int, uint16_t> material_of;
+  std::map<std::string, size_t> shape_of;
+  std::vector<std::string> shape_names;
+  std::vector<double> shape_default;
+  std::vector<std::vector<std::pair<uint32_t, Eigen::Vector3f>>> shape_deltas;
+  for (const Instance& inst : instances) {
+    const tinygltf::Mesh& mesh = model.meshes[static_cast<size_t>(inst.mesh)];
+    const std::string mkey = "meshes[" + std::to_string(inst.mesh) + "]";
+    std::vector<std::string> names;
+    if (mesh.extras.Has("targetNames")) {
+      const tinygltf::Value& tn = mesh.extras.Get("targetNames");
+      for (size_t k = 0; tn.IsArray() && k < tn.ArrayLen(); ++k)
+        names.push_back(tn.Get(static_cast<int>(k)).IsString() ? tn.Get(static_cast<int>(k)).Get<std::string>() : "");
+    }
+    const Eigen::Matrix3d lin = inst.world.topLeftCorner<3, 3>();
+    const Eigen::Vector3d off = inst.world.topRightCorner<3, 1>();
+    for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      const tinygltf::Primitive& prim = mesh.primitives[pi];
+      const std::string pkey = mkey + ".primitives[" + std::to_string(pi) + "]";
+      for (const char* u : kUndecodable)
+        if (prim.extensions.count(u))
+          throw InputError(path, pkey + ".extensions", std::string("uses ") + u + ", which rigmap cannot decode");
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
+        throw InputError(path, pkey + ".mode", "only TRIANGLES (4) are read, found " + std::to_string(prim.mode));
+      auto pos_it = prim.attributes.find("POSITION");
+      if (pos_it == prim.attributes.end()) throw InputError(path, pkey + ".attributes", "no POSITION");
+      const std::vector<Eigen::Vector3f> p = rd.vec3(pos_it->second, pkey + ".attributes.POSITION");
+      const uint32_t base = static_cast<uint32_t>(positions.size());
+      for (const auto& q : p) positions.push_back((lin * q.cast<double>() + off).cast<float>());
+      std::vector<uint32_t> idx;
+      if (prim.indices >= 0) {
+        idx = rd.indices(prim.indices, p.size(), pkey + ".indices");
+      } else {
+        idx.resize(p.size());
+        for (size_t k = 0; k < p.size(); ++k) idx[k] = static_cast<uint32_t>(k);
+      }
+      if (idx.size() % 3) throw InputError(path, pkey + ".indices", "count is not a multiple of 3");
+      uint16_t mat = 0;
+      auto mit = material_of.find(prim.material);
+      if (mit == material_of.end()) {
+        Material m;
+        if (prim.material >= 0 && static_cast<size_t>(prim.material) < model.materials.size()) {
+          const tinygltf::Material& gm = model.materials[static_cast<size_t>(prim.material)];
+          m.name = gm.name.empty() ? "material" + std::to_string(prim.material) : gm.name;
+          const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
+          if (bc.size() >= 3) m.color = {float(bc[0]), float(bc[1]), float(bc[2])};
+          m.specular = float(0.5 * (1.0 - gm.pbrMetallicRoughness.roughnessFactor) + 0.05);
+        } else {
+          m.name = "default";
+        }
+        mat = static_cast<uint16_t>(materials.size());
+        materials.push_back(m);
+        material_of[prim.material] = mat;
+      } else {
+        mat = mit->second;
+      }
+      for (size_t k = 0; k + 2 < idx.size(); k += 3) {
+        tris.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
+        tri_mat.push_back(mat);
+      }
+      for (size_t t = 0; t < prim.targets.size(); ++t) {
+        const std::string tkey = pkey + ".targets[" + std::to_string(t) + "]";
+        std::string name = t < names.size() && !names[t].empty() ? names[t] : "target" + std::to_string(t);
+        auto sit = shape_of.find(name);
+        if (sit == shape_of.end()) {
+          sit = shape_of.emplace(name, shape_names.size()).first;
+          shape_names.push_back(name);
+          shape_default.push_back(t < mesh.weights.size() ? mesh.weights[t] : 0.0);
+          shape_deltas.emplace_back();
+        }
+        auto ait = prim.targets[t].find("POSITION");
+        if (ait == prim.targets[t].end()) continue;
+        const std::vector<Eigen::Vector3f> d = rd.vec3(ait->second, tkey + ".POSITION");
+        if (d.size() != p.size())
+          throw InputError(path, tkey + ".POSITION", "has " + std::to_string(d.size()) +
+                                                         " elements, the primitive " + std::to_string(p.size()));
+        for (size_t k = 0; k < d.size(); ++k) {
+          const Eigen::Vector3f w = (lin * d[k].cast<double>()).cast<float>();
+          if (w.cwiseAbs().maxCoeff() > options.delta_tolerance)
+            shape_deltas[sit->second].emplace_back(base + static_cast<uint32_t>(k), w);
+        }
+      }
+    }
+  }
+  if (tris.empty()) throw InputError(path, "", "no triangles");
+
+  // Build the TriMesh; a face OpenMesh refuses (non-manifold) gets its own copies of its vertices.
+  Rig rig;
+  rig.source = path;
+  rig.name = fs::path(path).stem().string();
+  TriMesh& tm = rig.neutral_mesh.trimesh;
+  std::vector<uint32_t> source;  // trimesh vertex -> glTF vertex
+  for (size_t v = 0; v < positions.size(); ++v) {
+    tm.add_vertex(TriMesh::Point(positions[v].x(), positions[v].y(), positions[v].z()));
+    source.push_back(static_cast<uint32_t>(v));
+  }
+  std::vector<std::vector<uint32_t>> copies(positions.size());
+  for (size_t f = 0; f < tris.size(); ++f) {
+    const auto& t = tris[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // degenerate index triple
+    std::array<OpenMesh::VertexHandle, 3> vh;
+    for (int k = 0; k < 3; ++k) vh[static_cast<size_t>(k)] = OpenMesh::VertexHandle(static_cast<int>(t[static_cast<size_t>(k)]));
+    OpenMesh::FaceHandle fh = tm.add_face(vh[0], vh[1], vh[2]);
+    if (!fh.is_valid()) {
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t s = t[static_cast<size_t>(k)];
+        vh[static_cast<size_t>(k)] = tm.add_vertex(tm.point(OpenMesh::VertexHandle(static_cast<int>(s))));
+        copies[s].push_back(static_cast<uint32_t>(vh[static_cast<size_t>(k)].idx()));
+        source.push_back(s);
+      }
+      fh = tm.add_face(vh[0], vh[1], vh[2]);
+      if (!fh.is_valid()) throw InputError(path, "triangle " + std::to_string(f), "cannot be added");
+    }
+    rig.neutral_mesh.face_material.push_back(tri_mat[f]);
+  }
+  rig.neutral_mesh.materials = materials;
+  compute_normals(tm);
+  for (size_t s = 0; s < shape_names.size(); ++s) {
+    Blendshape b;
+    b.name = shape_names[s];
+    b.default_weight = shape_default[s];
+    for (const auto& [v, d] : shape_deltas[s]) {
+      b.vertices.push_back(v);
+      b.deltas.push_back(d);
+      for (uint32_t c : copies[v]) {
+        b.vertices.push_back(c);
+        b.deltas.push_back(d);
+      }
+    }
+    rig.shapes.push_back(std::move(b));
+  }
+  rig.index();
+  return rig;
+}
+
+}  // namespace rig

@@ -1,0 +1,239 @@
+#include "rig/mesh_io.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "rig/error.h"
+
+namespace fs = std::filesystem;
+
+namespace rig {
+
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+struct ObjGroups {
+  size_t vertex_lines = 0;
+  std::vector<uint16_t> triangle_material;  // one per triangle (fan of each polygon)
+  std::vector<std::string> names;
+  std::string mtllib;
+};
+
+// Scans the OBJ text for what OpenMesh's reader does not keep usefully: the usemtl / g runs.
+ObjGroups scan_obj(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the file");
+  ObjGroups g;
+  std::map<std::string, uint16_t> index;
+  bool any_usemtl = false;
+  {
+    std::string line;
+    std::ifstream pre(path);
+    while (std::getline(pre, line))
+      if (line.rfind("usemtl", 0) == 0) {
+        any_usemtl = true;
+        break;
+      }
+  }
+  int current = -1;
+  auto use = [&](const std::string& name) {
+    auto it = index.find(name);
+    if (it == index.end()) {
+      if (g.names.size() >= 65535) throw InputError(path, "", "more than 65535 materials");
+      it = index.emplace(name, static_cast<uint16_t>(g.names.size())).first;
+      g.names.push_back(name);
+    }
+    current = it->second;
+  };
+  std::string line;
+  size_t lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.size() < 2) continue;
+    if (line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
+      ++g.vertex_lines;
+    } else if (line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
+      std::istringstream ss(line.substr(2));
+      std::string tok;
+      int n = 0;
+      while (ss >> tok) ++n;
+      if (n < 3)
+        throw InputError(path, "line " + std::to_string(lineno),
+                         "a face needs at least 3 vertices, found " + std::to_string(n));
+      if (current < 0) use("default");
+      for (int k = 0; k < n - 2; ++k) g.triangle_material.push_back(static_cast<uint16_t>(current));
+    } else if (line.rfind("usemtl", 0) == 0 || (!any_usemtl && line[0] == 'g' && line[1] == ' ')) {
+      std::istringstream ss(line.substr(line[0] == 'g' ? 1 : 6));
+      std::string name;
+      ss >> name;
+      use(name.empty() ? "default" : name);
+    } else if (line.rfind("mtllib", 0) == 0) {
+      std::istringstream ss(line.substr(6));
+      ss >> g.mtllib;
+    }
+  }
+  return g;
+}
+
+void read_mtl(const std::string& path, std::vector<Material>& materials) {
+  std::ifstream in(path);
+  if (!in) return;  // colours are optional
+  std::string line;
+  Material* cur = nullptr;
+  while (std::getline(in, line)) {
+    std::istringstream ss(line);
+    std::string key;
+    ss >> key;
+    if (key == "newmtl") {
+      std::string name;
+      ss >> name;
+      cur = nullptr;
+      for (Material& m : materials)
+        if (m.name == name) cur = &m;
+    } else if (cur && key == "Kd") {
+      float r, g, b;
+      if (ss >> r >> g >> b) cur->color = {r, g, b};
+    } else if (cur && key == "Ks") {
+      float r, g, b;
+      if (ss >> r >> g >> b) cur->specular = (r + g + b) / 3.0f;
+    } else if (cur && key == "Ns") {
+      float n;
+      if (ss >> n) cur->shininess = n;
+    }
+  }
+}
+
+}  // namespace
+
+void compute_normals(TriMesh& mesh) {
+  if (!mesh.has_vertex_normals()) mesh.request_vertex_normals();
+  if (!mesh.has_face_normals()) mesh.request_face_normals();
+  mesh.update_face_normals();
+  for (auto v : mesh.vertices()) mesh.set_normal(v, TriMesh::Normal(0, 0, 0));
+  for (auto f : mesh.faces()) {
+    auto it = mesh.cfv_iter(f);
+    const auto a = mesh.point(*it);
+    const auto b = mesh.point(*++it);
+    const auto c = mesh.point(*++it);
+    const TriMesh::Normal n = OpenMesh::cross(b - a, c - a);  // area weighted
+    for (auto v : mesh.fv_range(f)) mesh.set_normal(v, mesh.normal(v) + n);
+  }
+  for (auto v : mesh.vertices()) {
+    TriMesh::Normal n = mesh.normal(v);
+    const float len = n.norm();
+    mesh.set_normal(v, len > 0.0f ? n / len : TriMesh::Normal(0, 0, 1));
+  }
+}
+
+Mesh read_mesh(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw InputError(path, "", "no such mesh file");
+  const std::string ext = lower_ext(path);
+  if (ext != ".obj" && ext != ".ply" && ext != ".off")
+    throw InputError(path, "", "unknown mesh format '" + ext + "' (expected .obj, .ply or .off)");
+  Mesh mesh;
+  OpenMesh::IO::Options opt;
+  if (!OpenMesh::IO::read_mesh(mesh.trimesh, path, opt))
+    throw InputError(path, "", "OpenMesh could not read the mesh");
+  if (mesh.trimesh.n_faces() == 0) throw InputError(path, "", "the mesh has no faces");
+  if (ext == ".obj") {
+    ObjGroups g = scan_obj(path);
+    if (g.vertex_lines != mesh.trimesh.n_vertices())
+      throw InputError(path, "", "the file has " + std::to_string(g.vertex_lines) +
+                                     " vertices but OpenMesh made " +
+                                     std::to_string(mesh.trimesh.n_vertices()) +
+                                     " (a non-manifold mesh?)");
+    if (g.triangle_material.size() != mesh.trimesh.n_faces())
+      throw InputError(path, "", "the faces triangulate to " +
+                                     std::to_string(g.triangle_material.size()) +
+                                     " triangles but OpenMesh kept " +
+                                     std::to_string(mesh.trimesh.n_faces()) +
+                                     " (non-manifold or degenerate faces were dropped)");
+    mesh.face_material = std::move(g.triangle_material);
+    for (const std::string& n : g.names) mesh.materials.push_back(Material{n});
+    if (!g.mtllib.empty()) read_mtl((fs::path(path).parent_path() / g.mtllib).string(), mesh.materials);
+  } else {
+    mesh.face_material.assign(mesh.trimesh.n_faces(), 0);
+    mesh.materials.push_back(Material{"default"});
+  }
+  for (auto v : mesh.trimesh.vertices()) {
+    const auto& p = mesh.trimesh.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw InputError(path, "vertex " + std::to_string(v.idx() + 1), "coordinate is not finite");
+  }
+  compute_normals(mesh.trimesh);
+  return mesh;
+}
+
+void write_obj(const Mesh& mesh, const std::string& path) {
+  const TriMesh& tm = mesh.trimesh;
+  for (auto v : tm.vertices()) {
+    const auto& p = tm.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw InputError(path, "vertex " + std::to_string(v.idx()), "not finite; nothing written");
+  }
+  const fs::path target(path);
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp");
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << "# rigmap posed mesh: " << tm.n_vertices() << " vertices, " << tm.n_faces()
+        << " triangles\n";
+    char buf[128];
+    for (auto v : tm.vertices()) {
+      const auto& p = tm.point(v);
+      std::snprintf(buf, sizeof buf, "v %.7g %.7g %.7g\n", p[0], p[1], p[2]);
+      out << buf;
+    }
+    const bool normals = tm.has_vertex_normals();
+    if (normals)
+      for (auto v : tm.vertices()) {
+        const auto& n = tm.normal(v);
+        std::snprintf(buf, sizeof buf, "vn %.6g %.6g %.6g\n", n[0], n[1], n[2]);
+        out << buf;
+      }
+    int current = -1;
+    for (auto f : tm.faces()) {
+      const int m = f.idx() < static_cast<int>(mesh.face_material.size())
+                        ? mesh.face_material[static_cast<size_t>(f.idx())]
+                        : 0;
+      if (m != current && static_cast<size_t>(m) < mesh.materials.size()) {
+        out << "usemtl " << mesh.materials[static_cast<size_t>(m)].name << "\n";
+        current = m;
+      }
+      out << "f";
+      for (auto v : tm.fv_range(f)) {
+        if (normals)
+          out << ' ' << v.idx() + 1 << "//" << v.idx() + 1;
+        else
+          out << ' ' << v.idx() + 1;
+      }
+      out << "\n";
+    }
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("write failed: " + tmp.string());
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path);
+  }
+}
+
+}  // namespace rig
