@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cctype>
+
 #include "retarget/builtin_performance.h"
 #include "retarget/error.h"
 
@@ -39,6 +41,7 @@ TEST(BuiltinArtist, MapsCoefficientsToTheCharactersControls) {
   perf.values(row, perf.channel_index("browDownRight")) = 0.2;
   perf.values(row, perf.channel_index("eyeLookOutLeft")) = 0.6;
   perf.values(row, perf.channel_index("eyeLookInRight")) = 0.6;
+  perf.values(row, perf.channel_index("mouthPucker")) = 1.0;
   const auto pose = builtin_artist_pose(perf, {row});
   ASSERT_EQ(pose.num_frames(), 1);
   EXPECT_EQ(pose.frames[0], row);
@@ -47,11 +50,21 @@ TEST(BuiltinArtist, MapsCoefficientsToTheCharactersControls) {
   EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("brows")), -0.3);
   EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("eyes_x")), -0.6);  // to the actor's left
   EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("blink_L")), 0.0);
+  EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("pucker")), 1.0);
 
   const auto all = builtin_artist_pose(perf);
   EXPECT_EQ(all.num_frames(), perf.num_frames());
   EXPECT_GE(all.values.minCoeff(), -1.0);
   EXPECT_LE(all.values.maxCoeff(), 1.0);
+}
+
+TEST(BuiltinArtist, FindsChannelsByCanonicalName) {
+  auto perf = builtin_performance();
+  const auto expected = builtin_artist_pose(perf);
+  for (auto& name : perf.channels) {
+    name[0] = static_cast<char>(std::toupper(name[0]));  // ARKit PascalCase, as Live Link Face
+  }
+  EXPECT_EQ(builtin_artist_pose(perf).values, expected.values);
 }
 
 TEST(BuiltinArtist, RejectsATakeWithoutItsChannels) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "retarget/channel_names.h"
 #include "retarget/error.h"
 
 namespace retarget {
@@ -12,12 +13,11 @@ namespace {
 
 // The channels of the built-in take, in ARKit's camelCase spelling.
 const char* const kChannels[] = {
-    "jawOpen",          "mouthSmileLeft",   "mouthSmileRight",  "mouthFrownLeft",
-    "mouthFrownRight",  "mouthPucker",      "mouthFunnel",      "browInnerUp",
-    "browOuterUpLeft",  "browOuterUpRight", "browDownLeft",     "browDownRight",
-    "eyeBlinkLeft",     "eyeBlinkRight",    "eyeLookInLeft",    "eyeLookOutLeft",
-    "eyeLookUpLeft",    "eyeLookDownLeft",  "eyeLookInRight",   "eyeLookOutRight",
-    "eyeLookUpRight",   "eyeLookDownRight",
+    "jawOpen",        "mouthSmileLeft",   "mouthSmileRight", "mouthFrownLeft",  "mouthFrownRight",
+    "mouthPucker",    "mouthFunnel",      "browInnerUp",     "browOuterUpLeft", "browOuterUpRight",
+    "browDownLeft",   "browDownRight",    "eyeBlinkLeft",    "eyeBlinkRight",   "eyeLookInLeft",
+    "eyeLookOutLeft", "eyeLookUpLeft",    "eyeLookDownLeft", "eyeLookInRight",  "eyeLookOutRight",
+    "eyeLookUpRight", "eyeLookDownRight",
 };
 constexpr int kNumChannels = sizeof(kChannels) / sizeof(kChannels[0]);
 
@@ -113,8 +113,14 @@ Sequence builtin_performance(const BuiltinPerformanceOptions& options) {
 }
 
 Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>& rows_in) {
+  // Channels are found by canonical name, so a Live Link Face take (EyeBlinkLeft) works too.
+  std::vector<std::string> canonical(performance.channels.size());
+  for (size_t j = 0; j < canonical.size(); ++j) {
+    canonical[j] = canonical_channel_name(performance.channels[j]);
+  }
   auto col = [&](const char* name) {
-    const int j = performance.channel_index(name);
+    const auto it = std::find(canonical.begin(), canonical.end(), canonical_channel_name(name));
+    const int j = it == canonical.end() ? -1 : static_cast<int>(it - canonical.begin());
     if (j < 0) {
       throw InputError("builtin artist: the performance has no channel '" + std::string(name) +
                        "' (expected the channels of the built-in performance)");
@@ -123,6 +129,7 @@ Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>
   };
   const int jaw = col("jawOpen"), sl = col("mouthSmileLeft"), sr = col("mouthSmileRight");
   const int fl = col("mouthFrownLeft"), fr = col("mouthFrownRight"), fun = col("mouthFunnel");
+  const int puck = col("mouthPucker");
   const int biu = col("browInnerUp"), bol = col("browOuterUpLeft"), bor = col("browOuterUpRight");
   const int bdl = col("browDownLeft"), bdr = col("browDownRight");
   const int ebl = col("eyeBlinkLeft"), ebr = col("eyeBlinkRight");
@@ -137,8 +144,9 @@ Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>
     for (int i = 0; i < performance.num_frames(); ++i) rows[i] = i;
   }
   Sequence out;
-  out.channels = {"mouth_open", "smile", "brows", "blink_L", "blink_R", "eyes_x", "eyes_y"};
-  out.values.resize(static_cast<Eigen::Index>(rows.size()), 7);
+  out.channels = {"mouth_open", "smile",  "brows",  "blink_L",
+                  "blink_R",    "eyes_x", "eyes_y", "pucker"};
+  out.values.resize(static_cast<Eigen::Index>(rows.size()), 8);
   out.fps = performance.fps;
   out.format = "builtin";
   out.valid.assign(rows.size(), 1);
@@ -163,6 +171,7 @@ Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>
     out.values(static_cast<Eigen::Index>(k), 4) = smoothstep(x(ebr) * 1.15);
     out.values(static_cast<Eigen::Index>(k), 5) = std::clamp(eyes_x, -1.0, 1.0);
     out.values(static_cast<Eigen::Index>(k), 6) = std::clamp(eyes_y, -1.0, 1.0);
+    out.values(static_cast<Eigen::Index>(k), 7) = smoothstep(x(puck) * 1.1);
   }
   return out;
 }

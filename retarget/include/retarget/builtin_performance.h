@@ -7,8 +7,9 @@
 //
 // builtin_artist_pose() stands in for the artist who poses the built-in character on example
 // frames: a fixed, smooth, nonlinear mapping from those coefficients to the character's controls
-// (mouth_open, smile, brows, blink_L, blink_R, eyes_x, eyes_y). It is also a ground-truth track
-// for every frame, which `rigmap eval` can score methods against.
+// (mouth_open, smile, brows, blink_L, blink_R, eyes_x, eyes_y, pucker). Channels are looked up
+// by canonical name (retarget/channel_names.h), so a Live Link Face take works as well. It is also
+// a ground-truth track for every frame, which `rigmap eval` can score methods against.
 
 #include <cstdint>
 
