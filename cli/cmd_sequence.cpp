@@ -38,10 +38,10 @@ void print_sequence_info(const std::string& path, const retarget::Sequence& s) {
   if (n > 0) {
     const int64_t first = s.frames.front(), last = s.frames.back();
     const int64_t missing = (last - first + 1) - n;
-    std::printf("  frames:       %d (frame %lld to %lld%s)\n", n, static_cast<long long>(first),
-                static_cast<long long>(last),
-                missing > 0 ? (", " + std::to_string(missing) + " missing in between").c_str()
-                            : "");
+    std::printf(
+        "  frames:       %d (frame %lld to %lld%s)\n", n, static_cast<long long>(first),
+        static_cast<long long>(last),
+        missing > 0 ? (", " + std::to_string(missing) + " missing in between").c_str() : "");
   } else {
     std::printf("  frames:       0\n");
   }
@@ -124,12 +124,13 @@ void run_convert(const ConvertOptions& o, const GlobalOptions& global) {
     const int dropped = o.drop_invalid ? s.num_frames() - picked.num_frames() : 0;
     std::printf("%s -> %s: %d frames x %d channels at %g fps%s\n", o.input.c_str(),
                 o.output.c_str(), picked.num_frames(), picked.num_channels(), picked.fps,
-                dropped > 0 ? (" (" + std::to_string(dropped) + " invalid frames dropped)").c_str()
-                : (picked.num_valid() < picked.num_frames()
-                       ? (" (" + std::to_string(picked.num_frames() - picked.num_valid()) +
-                          " invalid frames kept with values 0)")
-                             .c_str()
-                       : ""));
+                dropped > 0
+                    ? (" (" + std::to_string(dropped) + " invalid frames dropped)").c_str()
+                    : (picked.num_valid() < picked.num_frames()
+                           ? (" (" + std::to_string(picked.num_frames() - picked.num_valid()) +
+                              " invalid frames kept with values 0)")
+                                 .c_str()
+                           : ""));
   }
 }
 
@@ -177,9 +178,10 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
                                    "Keep frames marked invalid, values 0 (the default); a CSV "
                                    "output marks them in its valid column");
     drop->excludes(keep);
-    convert->add_option("--channels", opt->channels,
-                        "Write only these channels, in this order (comma-separated; exact names, "
-                        "or names in another convention: eyeBlink_L finds EyeBlinkLeft)")
+    convert
+        ->add_option("--channels", opt->channels,
+                     "Write only these channels, in this order (comma-separated; exact names, "
+                     "or names in another convention: eyeBlink_L finds EyeBlinkLeft)")
         ->delimiter(',');
     convert->callback([opt, &global]() { run_convert(*opt, global); });
   }

@@ -69,7 +69,8 @@ TEST(CliSequence, InfoDescribesASequence) {
   RunResult r = rigmap("info " + q(data("llf_small.csv")));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("Live Link Face CSV"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("frames:       5 (frame 0 to 5, 1 missing in between)"), std::string::npos)
+  EXPECT_NE(r.output.find("frames:       5 (frame 0 to 5, 1 missing in between)"),
+            std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("valid frames: 4 (1 marked invalid"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("channels:     4"), std::string::npos) << r.output;
@@ -133,27 +134,29 @@ TEST_P(CliBadInput, ExitsTwoWithTheMessageAndLeavesNoFile) {
 
 INSTANTIATE_TEST_SUITE_P(
     Issue2, CliBadInput,
-    ::testing::Values(
-        BadCase{"empty.csv", ": ", "file is empty"},
-        BadCase{"missing_header.csv", ":1:1: ", "header row was expected"},
-        BadCase{"non_numeric.csv", ":3:3: ", "channel 'jawOpen': found 'abc', expected a finite number"},
-        BadCase{"wrong_columns.csv", ":3:6: ", "found 2 cells, expected 3"},
-        BadCase{"duplicate_frame.csv", ":4:1: ", "duplicate frame index 1"},
-        BadCase{"decreasing_frame.csv", ":4:1: ", "is not greater than 5"},
-        BadCase{"nan.csv", ":3:7: ", "channel 'mouthSmile_L': found 'NaN' (not finite)"},
-        BadCase{"inf.csv", ":3:3: ", "channel 'jawOpen': found 'inf' (not finite)"},
-        BadCase{"truncated.anim", ":13: ", "the file is truncated"},
-        BadCase{"unknown_timeunit.anim", ":2:10: ", "unknown timeUnit 'fortnight'"},
-        BadCase{"fixed_missing_fields.anim", ":11:", "has 7 fields, expected 11"},
-        BadCase{"llf_bad_value.csv", ":3:23: ", "channel 'JawOpen': found 'x'"},
-        BadCase{"does_not_exist.csv", ": ", "file does not exist"}));
+    ::testing::Values(BadCase{"empty.csv", ": ", "file is empty"},
+                      BadCase{"missing_header.csv", ":1:1: ", "header row was expected"},
+                      BadCase{"non_numeric.csv",
+                              ":3:3: ", "channel 'jawOpen': found 'abc', expected a finite number"},
+                      BadCase{"wrong_columns.csv", ":3:6: ", "found 2 cells, expected 3"},
+                      BadCase{"duplicate_frame.csv", ":4:1: ", "duplicate frame index 1"},
+                      BadCase{"decreasing_frame.csv", ":4:1: ", "is not greater than 5"},
+                      BadCase{"nan.csv",
+                              ":3:7: ", "channel 'mouthSmile_L': found 'NaN' (not finite)"},
+                      BadCase{"inf.csv", ":3:3: ", "channel 'jawOpen': found 'inf' (not finite)"},
+                      BadCase{"truncated.anim", ":13: ", "the file is truncated"},
+                      BadCase{"unknown_timeunit.anim", ":2:10: ", "unknown timeUnit 'fortnight'"},
+                      BadCase{"fixed_missing_fields.anim", ":11:", "has 7 fields, expected 11"},
+                      BadCase{"llf_bad_value.csv", ":3:23: ", "channel 'JawOpen': found 'x'"},
+                      BadCase{"does_not_exist.csv", ": ", "file does not exist"}));
 
 TEST(CliSequence, DirectoryGivenAsAFile) {
   const std::string dir = out_dir() + "/a_directory.csv";
   fs::create_directories(dir);
   RunResult r = rigmap("convert " + q(dir) + " " + q(out_dir() + "/x.csv"));
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find(dir + ": is a directory, expected a file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(dir + ": is a directory, expected a file"), std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(out_dir() + "/x.csv"));
   r = rigmap("convert " + q(data("frames.csv")) + " " + q(dir));
   EXPECT_EQ(r.status, 2) << r.output;
@@ -181,7 +184,7 @@ TEST(CliSequence, RefusesToOverwriteTheInput) {
 
 TEST(CliSequence, OptionErrors) {
   RunResult r = rigmap("convert --drop-invalid --keep-invalid " + q(data("frames.csv")) + " " +
-                 q(out_dir() + "/o.csv"));
+                       q(out_dir() + "/o.csv"));
   EXPECT_EQ(r.status, 1) << r.output;
   r = rigmap("convert " + q(data("frames.csv")) + " " + q(out_dir() + "/o.txt"));
   EXPECT_EQ(r.status, 2) << r.output;
@@ -202,7 +205,8 @@ TEST(CliSequence, ConvertRoundTrips) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   // csv -> anim -> csv, with --fps 24 choosing the timeUnit.
-  RunResult r = rigmap("convert --fps 24 --node face " + q(data("noframe.csv")) + " " + q(dir + "/a.anim"));
+  RunResult r =
+      rigmap("convert --fps 24 --node face " + q(data("noframe.csv")) + " " + q(dir + "/a.anim"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(slurp(dir + "/a.anim").find("timeUnit film;"), std::string::npos);
   EXPECT_NE(slurp(dir + "/a.anim").find("anim jawOpen jawOpen face"), std::string::npos);

@@ -26,10 +26,11 @@ std::vector<double> column(const retarget::Sequence& s, const std::string& name)
   return v;
 }
 
-void expect_near_all(const std::vector<double>& got, const std::vector<double>& want,
-                     double tol, const std::string& what) {
+void expect_near_all(const std::vector<double>& got, const std::vector<double>& want, double tol,
+                     const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
-  for (size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << what << " frame " << i;
+  for (size_t i = 0; i < got.size(); ++i)
+    EXPECT_NEAR(got[i], want[i], tol) << what << " frame " << i;
 }
 
 }  // namespace
@@ -119,6 +120,19 @@ TEST(Anim, InfinityModes) {
   EXPECT_TRUE(curve_named(f, "weighted").weighted);
 }
 
+TEST(Anim, CommentsAndLayoutDoNotMatter) {
+  // Both comment styles, statements split across lines and several on one line.
+  const std::string text =
+      "# exported by hand\nanimVersion 1.1; timeUnit pal; // PAL\n"
+      "anim a a n 0 1 0; animData { input time; # a comment\n output unitless;\n"
+      "  keys { 0 1 linear linear 1 0 0; 2 3 linear\n linear 1 0 0; } }\n";
+  const retarget::AnimFile f = retarget::parse_anim(text, "mem.anim");
+  ASSERT_EQ(f.curves.size(), 1u);
+  EXPECT_EQ(f.units_per_second, 25);
+  EXPECT_EQ(f.curves[0].keys.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.curves[0].evaluate(1), 2);
+}
+
 TEST(Anim, WeightsShapeWeightedCurves) {
   auto make = [](double out_weight) {
     std::string text =
@@ -133,7 +147,8 @@ TEST(Anim, WeightsShapeWeightedCurves) {
   EXPECT_LT(heavy.evaluate(1), even.evaluate(1) - 0.01);
   EXPECT_NEAR(heavy.evaluate(3), 1, 1e-12);
   // Monotone in time even so.
-  for (double t = 0; t < 3; t += 0.25) EXPECT_LE(heavy.evaluate(t), heavy.evaluate(t + 0.25) + 1e-12);
+  for (double t = 0; t < 3; t += 0.25)
+    EXPECT_LE(heavy.evaluate(t), heavy.evaluate(t + 0.25) + 1e-12);
 }
 
 TEST(Anim, ReadsMayasExample) {
@@ -145,7 +160,8 @@ TEST(Anim, ReadsMayasExample) {
   int spline_step = 0, autos = 0;
   for (const auto& c : f.curves) {
     for (const auto& k : c.keys) {
-      spline_step += k.in == retarget::AnimTangent::kSpline && k.out == retarget::AnimTangent::kStep;
+      spline_step +=
+          k.in == retarget::AnimTangent::kSpline && k.out == retarget::AnimTangent::kStep;
       autos += k.in == retarget::AnimTangent::kAuto;
     }
   }
@@ -192,8 +208,10 @@ TEST(Anim, ReadsFrontWith216CurvesAnd8640Keys) {
       const double fr = std::round(k.time);
       const int row = s.row_of_frame(static_cast<int64_t>(fr));
       if (row < 0) continue;
-      const double tolerance = 1e-3 * (1 + std::abs(k.value)) + 1e-3 * std::abs(c.evaluate(k.time + 1) - k.value);
-      ASSERT_NEAR(s.values(row, j), k.value, tolerance) << c.node << "." << c.attribute << " @" << k.time;
+      const double tolerance =
+          1e-3 * (1 + std::abs(k.value)) + 1e-3 * std::abs(c.evaluate(k.time + 1) - k.value);
+      ASSERT_NEAR(s.values(row, j), k.value, tolerance)
+          << c.node << "." << c.attribute << " @" << k.time;
     }
   }
 }
@@ -232,10 +250,9 @@ TEST_P(AnimBadInput, NamesFileLineAndWhat) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, AnimBadInput,
-    ::testing::Values(
-        BadAnim{"truncated.anim", 13, "file ends inside the keys of rig.jawOpen"},
-        BadAnim{"unknown_timeunit.anim", 2, "unknown timeUnit 'fortnight'"},
-        BadAnim{"fixed_missing_fields.anim", 11, "has 7 fields, expected 11"}));
+    ::testing::Values(BadAnim{"truncated.anim", 13, "file ends inside the keys of rig.jawOpen"},
+                      BadAnim{"unknown_timeunit.anim", 2, "unknown timeUnit 'fortnight'"},
+                      BadAnim{"fixed_missing_fields.anim", 11, "has 7 fields, expected 11"}));
 
 TEST(Anim, MoreBadInput) {
   auto err = [](const std::string& text) {
@@ -245,7 +262,8 @@ TEST(Anim, MoreBadInput) {
   EXPECT_TRUE(e.thrown);
   e = err("frame,a\n0,1\n");
   EXPECT_NE(e.message.find("not a Maya .anim"), std::string::npos) << e.message;
-  const std::string head = "animVersion 1.1;\ntimeUnit film;\nanim a a n 0 1 0;\nanimData {\n  keys {\n";
+  const std::string head =
+      "animVersion 1.1;\ntimeUnit film;\nanim a a n 0 1 0;\nanimData {\n  keys {\n";
   e = err(head + "    0 0 linear bogus 1 0 0;\n  }\n}\n");
   EXPECT_EQ(e.line, 6);
   EXPECT_NE(e.message.find("unknown out-tangent type 'bogus'"), std::string::npos) << e.message;

@@ -34,15 +34,16 @@ TEST(ChannelNames, DirectionalShapesAreNotSides) {
   EXPECT_EQ(canonical_channel_name("MouthLeft"), "mouthleft");
   EXPECT_EQ(canonical_channel_name("mouthRight"), "mouthright");
   EXPECT_EQ(canonical_channel_name("jaw_L"), "jaw_l");  // a sided jaw shape is something else
-  const auto b = bind_channels({"JawLeft", "MouthRight"}, {"jaw_L", "jawLeft", "mouthRight", "mouth_R"});
+  const auto b =
+      bind_channels({"JawLeft", "MouthRight"}, {"jaw_L", "jawLeft", "mouthRight", "mouth_R"});
   EXPECT_EQ(b.source_of_target, (std::vector<int>{-1, 0, 1, -1}));
   EXPECT_EQ(b.unmatched_target, (std::vector<std::string>{"jaw_L", "mouth_R"}));
 }
 
 TEST(ChannelNames, UnsidedSourceDrivesBothSides) {
-  const auto b = bind_channels({"CheekPuff", "BrowInnerUp", "TongueOut", "Mystery"},
-                               {"cheekPuff_L", "cheekPuff_R", "browInnerUp_L", "browInnerUp_R",
-                                "cheekRaiser_L"});
+  const auto b = bind_channels(
+      {"CheekPuff", "BrowInnerUp", "TongueOut", "Mystery"},
+      {"cheekPuff_L", "cheekPuff_R", "browInnerUp_L", "browInnerUp_R", "cheekRaiser_L"});
   EXPECT_EQ(b.source_of_target, (std::vector<int>{0, 0, 1, 1, -1}));
   EXPECT_EQ(b.shared_from_unsided.size(), 4u);
   EXPECT_EQ(b.unmatched_source, (std::vector<std::string>{"TongueOut", "Mystery"}));

@@ -39,7 +39,8 @@ TEST(LiveLinkFace, InfersTheFrameRate) {
 TEST(LiveLinkFace, SmallTakeKeepsLostRowsAndGaps) {
   const retarget::Sequence s = retarget::read_sequence(seq_data("llf_small.csv"));
   EXPECT_EQ(s.format, "livelinkface");
-  EXPECT_EQ(s.channels, (std::vector<std::string>{"EyeBlinkLeft", "JawOpen", "CheekPuff", "HeadYaw"}));
+  EXPECT_EQ(s.channels,
+            (std::vector<std::string>{"EyeBlinkLeft", "JawOpen", "CheekPuff", "HeadYaw"}));
   EXPECT_EQ(s.fps, 30);
   EXPECT_EQ(s.frames, (std::vector<int64_t>{0, 1, 2, 4, 5}));  // a dropped frame after row 3
   EXPECT_EQ(s.valid, (std::vector<uint8_t>{1, 1, 0, 1, 1}));
@@ -47,6 +48,15 @@ TEST(LiveLinkFace, SmallTakeKeepsLostRowsAndGaps) {
   EXPECT_EQ(s.values(3, 3), -0.2);
   ASSERT_EQ(s.timecodes.size(), 5u);
   EXPECT_NEAR(s.timecodes[3] - s.timecodes[0], 8.0 / 60.0, 1e-9);
+}
+
+TEST(LiveLinkFace, TimecodesPassMidnight) {
+  const retarget::Sequence s = retarget::parse_livelinkface(
+      "Timecode,BlendShapeCount,A\n23:59:59:58.000,1,0.5\n00:00:00:00.000,1,0.25\n"
+      "00:00:00:02.000,1,0.125\n",
+      "m.csv");
+  EXPECT_EQ(s.frames, (std::vector<int64_t>{0, 1, 2}));
+  EXPECT_NEAR(s.timecodes[1] - s.timecodes[0], 2.0 / 60.0, 1e-9);
 }
 
 TEST(LiveLinkFace, FpsOptionOverridesTheInferredRate) {
@@ -72,8 +82,7 @@ TEST(LiveLinkFace, BadInputNamesLineAndColumn) {
   EXPECT_EQ(e.column, 23);
   EXPECT_NE(e.message.find("channel 'JawOpen': found 'x'"), std::string::npos) << e.message;
   const std::string h = "Timecode,BlendShapeCount,A,B\n";
-  e = catch_input_error(
-      [&] { retarget::parse_livelinkface(h + "00:00:00:00.0,2,1\n", "m.csv"); });
+  e = catch_input_error([&] { retarget::parse_livelinkface(h + "00:00:00:00.0,2,1\n", "m.csv"); });
   ASSERT_TRUE(e.thrown);
   EXPECT_NE(e.message.find("found 1 values, expected 2"), std::string::npos) << e.message;
   e = catch_input_error([&] {

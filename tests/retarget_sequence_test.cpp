@@ -39,7 +39,8 @@ static retarget::Sequence small_sequence() {
 }
 
 TEST(SequenceIo, DispatchesByContentAndExtension) {
-  EXPECT_EQ(retarget::sniff_sequence_format(seq_data("frames.csv")), retarget::SequenceFormat::kCsv);
+  EXPECT_EQ(retarget::sniff_sequence_format(seq_data("frames.csv")),
+            retarget::SequenceFormat::kCsv);
   EXPECT_EQ(retarget::sniff_sequence_format(seq_data("llf_small.csv")),
             retarget::SequenceFormat::kLiveLinkFace);
   EXPECT_EQ(retarget::sniff_sequence_format(seq_data("tangents.anim")),
@@ -62,7 +63,8 @@ TEST(SequenceIo, MissingFileAndDirectoryAreReported) {
   ASSERT_TRUE(e.thrown);
   EXPECT_EQ(e.file, missing);
   EXPECT_NE(e.message.find("does not exist"), std::string::npos) << e.message;
-  e = catch_input_error([&] { retarget::read_sequence(std::string(RIGMAP_TEST_DATA) + "/sequence"); });
+  e = catch_input_error(
+      [&] { retarget::read_sequence(std::string(RIGMAP_TEST_DATA) + "/sequence"); });
   ASSERT_TRUE(e.thrown);
   EXPECT_NE(e.message.find("is a directory"), std::string::npos) << e.message;
 }

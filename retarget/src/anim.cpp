@@ -15,7 +15,7 @@ using detail::quote;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kMaxSlope = 1e7;          // a vertical fixed tangent
+constexpr double kMaxSlope = 1e7;           // a vertical fixed tangent
 constexpr double kClampedTolerance = 0.05;  // Maya's clamped tangents: "close in value"
 constexpr double kOnFrame = 1e-3;           // key times this close to an integer frame are on it
 constexpr int64_t kMaxFrames = 10000000;
@@ -45,7 +45,7 @@ std::vector<Token> tokenize(const std::string& text) {
       ++column;
       continue;
     }
-    if (c == '/' && i + 1 < n && text[i + 1] == '/') {
+    if ((c == '/' && i + 1 < n && text[i + 1] == '/') || c == '#') {  // both comment the line
       while (i < n && text[i] != '\n') ++i;
       continue;
     }
@@ -61,7 +61,7 @@ std::vector<Token> tokenize(const std::string& text) {
       const char d = text[i];
       if (d == ' ' || d == '\t' || d == '\r' || d == '\n' || d == ';' || d == '{' || d == '}')
         break;
-      if (d == '/' && i + 1 < n && text[i + 1] == '/') break;
+      if ((d == '/' && i + 1 < n && text[i + 1] == '/') || d == '#') break;
       ++i;
       ++column;
     }
@@ -73,8 +73,8 @@ std::vector<Token> tokenize(const std::string& text) {
 // A statement: words up to a terminator (';', '{' or '}'; '}' alone is a statement of no words).
 struct Statement {
   std::vector<Token> words;
-  Token end;        // the terminator; text empty at the end of the file
-  int line = 0;     // line of the first token
+  Token end;     // the terminator; text empty at the end of the file
+  int line = 0;  // line of the first token
 };
 
 class Parser {
@@ -119,10 +119,10 @@ class Parser {
 
 bool parse_tangent(const std::string& s, AnimTangent& t) {
   static const std::pair<const char*, AnimTangent> kNames[] = {
-      {"spline", AnimTangent::kSpline},   {"linear", AnimTangent::kLinear},
-      {"flat", AnimTangent::kFlat},       {"step", AnimTangent::kStep},
+      {"spline", AnimTangent::kSpline},     {"linear", AnimTangent::kLinear},
+      {"flat", AnimTangent::kFlat},         {"step", AnimTangent::kStep},
       {"stepnext", AnimTangent::kStepNext}, {"clamped", AnimTangent::kClamped},
-      {"fixed", AnimTangent::kFixed},     {"plateau", AnimTangent::kPlateau},
+      {"fixed", AnimTangent::kFixed},       {"plateau", AnimTangent::kPlateau},
       {"auto", AnimTangent::kAuto}};
   for (const auto& [name, value] : kNames) {
     if (s == name) {
@@ -201,18 +201,20 @@ AnimKey parse_key(const Parser& p, const Statement& s, const AnimCurve& curve) {
     if (expected == 7) {
       why = "with " + w[2].text + "/" + w[3].text + " tangents";
     } else {
-      why = "its fixed tangent(s) need an angle and a weight each (time value in out tanLock "
-            "weightLock breakdown" +
-            std::string(k.in == AnimTangent::kFixed ? " inAngle inWeight" : "") +
-            (k.out == AnimTangent::kFixed ? " outAngle outWeight" : "") + ")";
+      why =
+          "its fixed tangent(s) need an angle and a weight each (time value in out tanLock "
+          "weightLock breakdown" +
+          std::string(k.in == AnimTangent::kFixed ? " inAngle inWeight" : "") +
+          (k.out == AnimTangent::kFixed ? " outAngle outWeight" : "") + ")";
     }
     const Token& at = w.size() > expected ? w[expected] : w.back();
     p.fail(at.line, at.column,
            "key of " + curve.attribute_path + " on node " + curve.node + " has " +
                std::to_string(w.size()) + " fields, expected " + std::to_string(expected) + ": " +
-               why + (w.size() < expected ? "; the file looks truncated or written by a tool "
-                                            "that leaves these fields out"
-                                          : ""));
+               why +
+               (w.size() < expected ? "; the file looks truncated or written by a tool "
+                                      "that leaves these fields out"
+                                    : ""));
   }
   k.tangent_lock = flag(p, w[4], "tangent lock");
   k.weight_lock = flag(p, w[5], "weight lock");
@@ -317,8 +319,9 @@ void parse_anim_data(Parser& p, AnimCurve& curve, int open_line) {
   }
   if (!have_keys || curve.keys.empty()) {
     p.fail(open_line, 0,
-           "animData of " + curve.node + "." + curve.attribute + " has no keys, expected a "
-           "'keys { ... }' block with at least one key");
+           "animData of " + curve.node + "." + curve.attribute +
+               " has no keys, expected a "
+               "'keys { ... }' block with at least one key");
   }
 }
 
@@ -328,8 +331,8 @@ void parse_anim_data(Parser& p, AnimCurve& curve, int open_line) {
 
 double anim_time_unit_rate(const std::string& unit, bool* is_frame_rate) {
   static const std::pair<const char*, double> kFrames[] = {
-      {"game", 15}, {"film", 24}, {"pal", 25}, {"ntsc", 30}, {"show", 48}, {"palf", 50},
-      {"ntscf", 60}, {"29.97df", 30000.0 / 1001.0}};
+      {"game", 15}, {"film", 24}, {"pal", 25},   {"ntsc", 30},
+      {"show", 48}, {"palf", 50}, {"ntscf", 60}, {"29.97df", 30000.0 / 1001.0}};
   static const std::pair<const char*, double> kClock[] = {
       {"millisec", 1000}, {"sec", 1}, {"min", 1.0 / 60}, {"hour", 1.0 / 3600}};
   if (is_frame_rate) *is_frame_rate = true;
@@ -563,8 +566,8 @@ AnimFile parse_anim(const std::string& text, const std::string& file) {
     if (first.words.empty() || first.words[0].text != "animVersion") {
       const int line = first.words.empty() ? first.end.line : first.words[0].line;
       p.fail(line, 1,
-             "not a Maya .anim file: found " + quote(first.words.empty() ? first.end.text
-                                                                        : words_text(first)) +
+             "not a Maya .anim file: found " +
+                 quote(first.words.empty() ? first.end.text : words_text(first)) +
                  ", expected 'animVersion 1.1;' first");
     }
   }
@@ -662,7 +665,8 @@ Sequence anim_to_sequence(const AnimFile& anim, const std::string& file,
     }
     std::string list;
     for (const std::string& n : nodes) list += (list.empty() ? "" : ", ") + n;
-    throw InputError(file, 0, 0, "no curves on node " + quote(options.node) + "; nodes with curves: " + list);
+    throw InputError(file, 0, 0,
+                     "no curves on node " + quote(options.node) + "; nodes with curves: " + list);
   }
   bool one_node = true;
   for (const AnimCurve* c : curves) one_node = one_node && c->node == curves[0]->node;
@@ -703,7 +707,8 @@ Sequence anim_to_sequence(const AnimFile& anim, const std::string& file,
   for (int r = 0; r < n; ++r) {
     seq.frames[r] = first + r;
     const double t = static_cast<double>(first + r) * units_per_frame;
-    for (size_t j = 0; j < curves.size(); ++j) seq.values(r, static_cast<int>(j)) = curves[j]->evaluate(t);
+    for (size_t j = 0; j < curves.size(); ++j)
+      seq.values(r, static_cast<int>(j)) = curves[j]->evaluate(t);
   }
   seq.valid.assign(n, 1);
   seq.fps = rate;
@@ -749,9 +754,10 @@ void write_anim(const Sequence& seq, std::ostream& out, const WriteOptions& opti
                          "integer rate or an NTSC rate (23.976, 29.97, 59.94); use --fps");
   }
   if (!is_identifier(options.node, true)) {
-    throw InputError("--node", 0, 0,
-                     "node name " + quote(options.node) +
-                         " is not a Maya name (letters, digits, '_', ':'; not starting with a digit)");
+    throw InputError(
+        "--node", 0, 0,
+        "node name " + quote(options.node) +
+            " is not a Maya name (letters, digits, '_', ':'; not starting with a digit)");
   }
   struct Target {
     std::string node, attribute;

@@ -34,8 +34,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   fs::path dir = dest.parent_path();
   if (dir.empty()) dir = ".";
   if (!fs::is_directory(dir, ec)) {
-    throw InputError(path_, 0, 0,
-                     "cannot write: directory '" + dir.string() + "' does not exist");
+    throw InputError(path_, 0, 0, "cannot write: directory '" + dir.string() + "' does not exist");
   }
   for (int attempt = 0; attempt < 16; ++attempt) {
     const fs::path temp = dir / ("." + dest.filename().string() + ".tmp-" + random_suffix());
@@ -72,8 +71,8 @@ void AtomicFile::commit() {
     std::error_code ignored;
     fs::remove(temp_, ignored);
     temp_.clear();
-    throw std::runtime_error(path_ + ": cannot rename the finished file into place: " +
-                             ec.message());
+    throw std::runtime_error(path_ +
+                             ": cannot rename the finished file into place: " + ec.message());
   }
   committed_ = true;
 }

@@ -13,7 +13,8 @@ bool is_upper(char c) { return c >= 'A' && c <= 'Z'; }
 bool is_separator(char c) { return c == '_' || c == '-' || c == ' '; }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 bool starts_with(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
@@ -79,8 +80,8 @@ std::string canonical_channel_name(const std::string& full) {
 }
 
 int ChannelBinding::num_bound() const {
-  return static_cast<int>(
-      std::count_if(source_of_target.begin(), source_of_target.end(), [](int i) { return i >= 0; }));
+  return static_cast<int>(std::count_if(source_of_target.begin(), source_of_target.end(),
+                                        [](int i) { return i >= 0; }));
 }
 
 ChannelBinding bind_channels(const std::vector<std::string>& source,
@@ -88,7 +89,8 @@ ChannelBinding bind_channels(const std::vector<std::string>& source,
   ChannelBinding b;
   std::unordered_map<std::string, int> by_canonical;
   for (size_t i = 0; i < source.size(); ++i) {
-    const auto [it, inserted] = by_canonical.emplace(canonical_channel_name(source[i]), static_cast<int>(i));
+    const auto [it, inserted] =
+        by_canonical.emplace(canonical_channel_name(source[i]), static_cast<int>(i));
     if (!inserted) b.ambiguous_source.push_back(source[i]);
   }
   std::vector<uint8_t> used(source.size(), 0);
@@ -114,20 +116,58 @@ ChannelBinding bind_channels(const std::vector<std::string>& source,
 }
 
 const std::vector<std::string>& arkit_blendshape_names() {
-  static const std::vector<std::string> kNames = {
-      "EyeBlinkLeft",     "EyeLookDownLeft",   "EyeLookInLeft",      "EyeLookOutLeft",
-      "EyeLookUpLeft",    "EyeSquintLeft",     "EyeWideLeft",        "EyeBlinkRight",
-      "EyeLookDownRight", "EyeLookInRight",    "EyeLookOutRight",    "EyeLookUpRight",
-      "EyeSquintRight",   "EyeWideRight",      "JawForward",         "JawRight",
-      "JawLeft",          "JawOpen",           "MouthClose",         "MouthFunnel",
-      "MouthPucker",      "MouthRight",        "MouthLeft",          "MouthSmileLeft",
-      "MouthSmileRight",  "MouthFrownLeft",    "MouthFrownRight",    "MouthDimpleLeft",
-      "MouthDimpleRight", "MouthStretchLeft",  "MouthStretchRight",  "MouthRollLower",
-      "MouthRollUpper",   "MouthShrugLower",   "MouthShrugUpper",    "MouthPressLeft",
-      "MouthPressRight",  "MouthLowerDownLeft", "MouthLowerDownRight", "MouthUpperUpLeft",
-      "MouthUpperUpRight", "BrowDownLeft",     "BrowDownRight",      "BrowInnerUp",
-      "BrowOuterUpLeft",  "BrowOuterUpRight",  "CheekPuff",          "CheekSquintLeft",
-      "CheekSquintRight", "NoseSneerLeft",     "NoseSneerRight",     "TongueOut"};
+  static const std::vector<std::string> kNames = {"EyeBlinkLeft",
+                                                  "EyeLookDownLeft",
+                                                  "EyeLookInLeft",
+                                                  "EyeLookOutLeft",
+                                                  "EyeLookUpLeft",
+                                                  "EyeSquintLeft",
+                                                  "EyeWideLeft",
+                                                  "EyeBlinkRight",
+                                                  "EyeLookDownRight",
+                                                  "EyeLookInRight",
+                                                  "EyeLookOutRight",
+                                                  "EyeLookUpRight",
+                                                  "EyeSquintRight",
+                                                  "EyeWideRight",
+                                                  "JawForward",
+                                                  "JawRight",
+                                                  "JawLeft",
+                                                  "JawOpen",
+                                                  "MouthClose",
+                                                  "MouthFunnel",
+                                                  "MouthPucker",
+                                                  "MouthRight",
+                                                  "MouthLeft",
+                                                  "MouthSmileLeft",
+                                                  "MouthSmileRight",
+                                                  "MouthFrownLeft",
+                                                  "MouthFrownRight",
+                                                  "MouthDimpleLeft",
+                                                  "MouthDimpleRight",
+                                                  "MouthStretchLeft",
+                                                  "MouthStretchRight",
+                                                  "MouthRollLower",
+                                                  "MouthRollUpper",
+                                                  "MouthShrugLower",
+                                                  "MouthShrugUpper",
+                                                  "MouthPressLeft",
+                                                  "MouthPressRight",
+                                                  "MouthLowerDownLeft",
+                                                  "MouthLowerDownRight",
+                                                  "MouthUpperUpLeft",
+                                                  "MouthUpperUpRight",
+                                                  "BrowDownLeft",
+                                                  "BrowDownRight",
+                                                  "BrowInnerUp",
+                                                  "BrowOuterUpLeft",
+                                                  "BrowOuterUpRight",
+                                                  "CheekPuff",
+                                                  "CheekSquintLeft",
+                                                  "CheekSquintRight",
+                                                  "NoseSneerLeft",
+                                                  "NoseSneerRight",
+                                                  "TongueOut"};
   return kNames;
 }
 

@@ -48,14 +48,14 @@ Sequence parse_csv(const std::string& text, const std::string& file, const ReadO
     const Cell& c = header[i];
     const std::string name(c.text);
     if (name.empty()) {
-      throw InputError(file, header_line.number, c.column,
-                       "empty channel name in header column " + std::to_string(i + 1) +
-                           ", expected a name");
+      throw InputError(
+          file, header_line.number, c.column,
+          "empty channel name in header column " + std::to_string(i + 1) + ", expected a name");
     }
     if (name == "frame") {
-      throw InputError(file, header_line.number, c.column,
-                       "'frame' may only be the first column (found in column " +
-                           std::to_string(i + 1) + ")");
+      throw InputError(
+          file, header_line.number, c.column,
+          "'frame' may only be the first column (found in column " + std::to_string(i + 1) + ")");
     }
     if (name == "valid" && valid_col < 0) {
       valid_col = static_cast<int>(i);
@@ -153,11 +153,11 @@ Sequence parse_csv(const std::string& text, const std::string& file, const ReadO
       bool special;
       if (!detail::parse_double(cell.text, v, special)) {
         std::string what = cell.text.empty() ? std::string("an empty cell")
-                           : special          ? quote(cell.text) + " (not finite)"
-                                              : quote(cell.text);
-        throw InputError(file, line, cell.column,
-                         "channel " + quote(seq.channels[j]) + ": found " + what +
-                             ", expected a finite number");
+                           : special         ? quote(cell.text) + " (not finite)"
+                                             : quote(cell.text);
+        throw InputError(
+            file, line, cell.column,
+            "channel " + quote(seq.channels[j]) + ": found " + what + ", expected a finite number");
       }
       seq.values(r, j) = v;
     }
@@ -179,7 +179,8 @@ void write_csv(const Sequence& seq, std::ostream& out) {
   out << '\n';
   for (int r = 0; r < seq.num_frames(); ++r) {
     out << (seq.frames.empty() ? static_cast<int64_t>(r) : seq.frames[r]);
-    for (int j = 0; j < seq.num_channels(); ++j) out << ',' << detail::format_double(seq.values(r, j));
+    for (int j = 0; j < seq.num_channels(); ++j)
+      out << ',' << detail::format_double(seq.values(r, j));
     if (write_valid) out << ',' << (seq.is_valid(r) ? '1' : '0');
     out << '\n';
   }

@@ -165,9 +165,9 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
     while (cells.size() > 2 && cells.back().text.empty()) cells.pop_back();
     double t;
     if (!parse_livelinkface_timecode(std::string(cells[0].text), t)) {
-      throw InputError(file, line.number, cells[0].column,
-                       "timecode " + quote(cells[0].text) +
-                           " is not HH:MM:SS:FF.fff (FF.fff below 60)");
+      throw InputError(
+          file, line.number, cells[0].column,
+          "timecode " + quote(cells[0].text) + " is not HH:MM:SS:FF.fff (FF.fff below 60)");
     }
     t += day_offset;
     if (!times.empty() && t < times.back() - 43200.0) {
@@ -176,7 +176,8 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
     }
     if (!times.empty() && t <= times.back()) {
       throw InputError(file, line.number, cells[0].column,
-                       "timecode " + quote(cells[0].text) + " is not later than the previous row's " +
+                       "timecode " + quote(cells[0].text) +
+                           " is not later than the previous row's " +
                            quote(format_livelinkface_timecode(times.back())) +
                            ", expected increasing timecodes");
     }
@@ -186,9 +187,9 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
     }
     long long count;
     if (!detail::parse_int64(cells[1].text, count) || count < 0) {
-      throw InputError(file, line.number, cells[1].column,
-                       "BlendShapeCount " + quote(cells[1].text) +
-                           " is not a non-negative integer");
+      throw InputError(
+          file, line.number, cells[1].column,
+          "BlendShapeCount " + quote(cells[1].text) + " is not a non-negative integer");
     }
     const int values_here = static_cast<int>(cells.size()) - 2;
     if (count == 0 && values_here == 0) {
@@ -197,8 +198,8 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
       valid.push_back(0);
     } else {
       if (values_here != c) {
-        const int column = values_here > c ? cells[2 + c].column
-                                           : static_cast<int>(line.text.size()) + 1;
+        const int column =
+            values_here > c ? cells[2 + c].column : static_cast<int>(line.text.size()) + 1;
         throw InputError(file, line.number, column,
                          "found " + std::to_string(values_here) + " values, expected " +
                              std::to_string(c) + " (one per channel in the header)");
@@ -213,12 +214,12 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
         double v;
         bool special;
         if (!detail::parse_double(cell.text, v, special)) {
-          throw InputError(file, line.number, cell.column,
-                           "channel " + quote(seq.channels[j]) + ": found " +
-                               (cell.text.empty() ? std::string("an empty cell")
-                                                  : quote(cell.text) +
-                                                        (special ? " (not finite)" : "")) +
-                               ", expected a finite number");
+          throw InputError(
+              file, line.number, cell.column,
+              "channel " + quote(seq.channels[j]) + ": found " +
+                  (cell.text.empty() ? std::string("an empty cell")
+                                     : quote(cell.text) + (special ? " (not finite)" : "")) +
+                  ", expected a finite number");
         }
         row_values.push_back(v);
       }
@@ -232,8 +233,9 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
     throw InputError(file, header_line.number, 0,
                      "no data rows after the header, expected at least one frame");
   }
-  seq.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                              Eigen::RowMajor>>(row_values.data(), n, c);
+  seq.values =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          row_values.data(), n, c);
   seq.valid = std::move(valid);
   seq.timecodes = times;
   std::string note;

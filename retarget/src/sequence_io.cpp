@@ -108,7 +108,8 @@ Sequence select_for_writing(const Sequence& in, const WriteOptions& options) {
       }
       if (j < 0) {
         std::string list;
-        for (int k = 0; k < in.num_channels() && k < 12; ++k) list += (k ? ", " : "") + in.channels[k];
+        for (int k = 0; k < in.num_channels() && k < 12; ++k)
+          list += (k ? ", " : "") + in.channels[k];
         if (in.num_channels() > 12) list += ", ...";
         throw InputError("--channels", 0, 0,
                          "no channel named " + detail::quote(want) + "; the sequence has " +
@@ -165,7 +166,8 @@ void write_sequence(const Sequence& sequence, const std::string& path,
     write_anim(seq, text, options, path);
   }
   const std::string content = text.str();
-  write_file_atomically(path, [&](std::ostream& out) { out.write(content.data(), content.size()); });
+  write_file_atomically(path,
+                        [&](std::ostream& out) { out.write(content.data(), content.size()); });
 }
 
 std::string describe_format(const std::string& format) {

@@ -20,7 +20,8 @@
 // Key lines have 7, 9 or 11 fields: 7 plus two (angle in degrees, weight) for each `fixed` tangent;
 // a line whose count does not match its tangent types is rejected (a file written by a converter
 // that left those fields out is reported, never guessed at). Tangent types: spline, linear, flat,
-// step, stepnext, clamped, fixed, plateau, auto. Comments (`//`) and blank lines are skipped.
+// step, stepnext, clamped, fixed, plateau, auto. Comments (`//` or `#` to the end of the line) and
+// blank lines are skipped.
 //
 // Evaluation follows Maya's rules: the out tangent of a key shapes the segment after it and the in
 // tangent of the next key the end of it. step holds the key's value up to the next key, stepnext
@@ -56,10 +57,20 @@
 
 namespace retarget {
 
-enum class AnimTangent { kSpline, kLinear, kFlat, kStep, kStepNext, kClamped, kFixed, kPlateau, kAuto };
+enum class AnimTangent {
+  kSpline,
+  kLinear,
+  kFlat,
+  kStep,
+  kStepNext,
+  kClamped,
+  kFixed,
+  kPlateau,
+  kAuto
+};
 
 struct AnimKey {
-  double time = 0;   // in the file's time unit
+  double time = 0;  // in the file's time unit
   double value = 0;
   AnimTangent in = AnimTangent::kSpline, out = AnimTangent::kSpline;
   bool tangent_lock = true, weight_lock = false, breakdown = false;
@@ -78,13 +89,13 @@ struct AnimCurve {
 
   // Tangent vectors (x in time units > 0, y in value units) of each key, filled by prepare().
   std::vector<double> in_x, in_y, out_x, out_y;
-  void prepare();                        // computes tangents by Maya's rules
-  double evaluate(double time) const;    // requires prepare()
+  void prepare();                      // computes tangents by Maya's rules
+  double evaluate(double time) const;  // requires prepare()
 };
 
 struct AnimFile {
   std::string time_unit = "film";
-  double units_per_second = 24;  // time unit rate
+  double units_per_second = 24;    // time unit rate
   bool unit_is_frame_rate = true;  // false for sec, min, hour, millisec
   std::string linear_unit = "cm", angular_unit = "deg";
   std::vector<AnimCurve> curves;          // prepared

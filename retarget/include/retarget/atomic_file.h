@@ -38,6 +38,7 @@ class AtomicFile {
 
 // Convenience: runs `write` on the stream of an AtomicFile for `path` and commits. If `write`
 // throws, the exception propagates and no file (temporary or final) is left.
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
 
 }  // namespace retarget

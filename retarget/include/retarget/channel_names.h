@@ -7,8 +7,8 @@
 //  1. Anything up to the last ':', '|' or '.' is a namespace, DAG path or node and is dropped
 //     (`blendShape1.eyeBlink_L` -> `eyeBlink_L`).
 //  2. A side is read from the end of the name: `_L`/`_R` (either case, also after '-' or ' '),
-//     `_Left`/`_Right`/`_left`/`_right`, or a camel-case `Left`/`Right` after a lower-case letter or
-//     digit (`EyeBlinkLeft`); or from the start: `Left`/`Right` before an upper-case letter
+//     `_Left`/`_Right`/`_left`/`_right`, or a camel-case `Left`/`Right` after a lower-case letter
+//     or digit (`EyeBlinkLeft`); or from the start: `Left`/`Right` before an upper-case letter
 //     (`LeftEyeYaw`), or `L_`/`R_`/`left_`/`right_`.
 //  3. Directional shapes: ARKit's JawLeft, JawRight, MouthLeft, MouthRight move the jaw or the
 //     mouth to one side; they are not sided copies of a `jaw`/`mouth` shape. When the rest of the

@@ -26,9 +26,9 @@ struct ReadOptions {
 };
 
 struct WriteOptions {
-  std::string node = "rig";            // .anim: the node the curves belong to
-  bool drop_invalid = false;           // leave out frames marked invalid (else kept, values 0)
-  std::vector<std::string> channels;   // write only these channels, in this order (empty = all)
+  std::string node = "rig";           // .anim: the node the curves belong to
+  bool drop_invalid = false;          // leave out frames marked invalid (else kept, values 0)
+  std::vector<std::string> channels;  // write only these channels, in this order (empty = all)
 };
 
 enum class SequenceFormat { kUnknown, kCsv, kLiveLinkFace, kAnim };
