@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   cli::add_rig_commands(app, global);
   cli::add_render_commands(app, global);
   cli::add_job_commands(app, global);
+  cli::add_eval_commands(app, global);
 
   try {
     app.parse(argc, argv);
