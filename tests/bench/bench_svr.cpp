@@ -34,8 +34,11 @@ double seconds_per_call(F&& f, int* calls_out) {
 int main() {
   const int D = 52;
   std::printf("bench_svr: epsilon-SVR (SMO, second-order WSS), rbf kernel, D = %d, tol 1e-6\n", D);
-  std::printf("%5s %8s %8s %10s %12s %12s %10s\n", "l", "C", "epsilon", "iterations", "svr_s",
-              "ridge_s", "svr/ridge");
+  std::printf(
+      "(gamma_x: the kernel width as a multiple of the contract's default gamma; the LOO\n"
+      " grid goes down to 1/64, where K is ill-conditioned and SMO needs more iterations)\n");
+  std::printf("%5s %8s %8s %8s %10s %12s %12s %10s\n", "l", "gamma_x", "C", "epsilon", "iterations",
+              "svr_s", "ridge_s", "svr/ridge");
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(0, 1);
   for (int l : {12, 30, 100, 300}) {
@@ -43,26 +46,31 @@ int main() {
     for (Eigen::Index i = 0; i < X.size(); ++i) X.data()[i] = u(rng) * u(rng);
     const double mean = X.mean();
     const double var = (X.array() - mean).square().mean();
-    const double gamma = 1.0 / (D * var);
-    Eigen::MatrixXd K(l, l);
-    for (int i = 0; i < l; ++i)
-      for (int j = 0; j < l; ++j) K(i, j) = std::exp(-gamma * (X.row(i) - X.row(j)).squaredNorm());
+    const double gamma0 = 1.0 / (D * var);
     Eigen::VectorXd y(l);
     for (int i = 0; i < l; ++i)
       y[i] = 0.5 + 0.5 * std::tanh(X.row(i).head(8).sum() - 2.0) + 0.05 * (u(rng) - 0.5);
+    for (double gamma_x : {1.0, 1.0 / 16}) {
+      const double gamma = gamma0 * gamma_x;
+      Eigen::MatrixXd K(l, l);
+      for (int i = 0; i < l; ++i)
+        for (int j = 0; j < l; ++j)
+          K(i, j) = std::exp(-gamma * (X.row(i) - X.row(j)).squaredNorm());
 
-    int ridge_calls = 0;
-    Eigen::VectorXd a;
-    const double ridge_s = seconds_per_call(
-        [&] { a = (K + 1e-3 * Eigen::MatrixXd::Identity(l, l)).ldlt().solve(y); }, &ridge_calls);
-    for (double C : {1.0, 10.0, 100.0}) {
-      retarget::SvrOptions o;
-      o.C = C;
-      retarget::SvrSolution s;
-      int calls = 0;
-      const double svr_s = seconds_per_call([&] { s = retarget::fit_svr(K, y, o); }, &calls);
-      std::printf("%5d %8g %8g %10ld %12.3g %12.3g %10.1f%s\n", l, C, o.epsilon, s.iterations,
-                  svr_s, ridge_s, svr_s / ridge_s, s.converged ? "" : "  (not converged)");
+      int ridge_calls = 0;
+      Eigen::VectorXd a;
+      const double ridge_s = seconds_per_call(
+          [&] { a = (K + 1e-3 * Eigen::MatrixXd::Identity(l, l)).ldlt().solve(y); }, &ridge_calls);
+      for (double C : {1.0, 10.0, 100.0}) {
+        retarget::SvrOptions o;
+        o.C = C;
+        retarget::SvrSolution s;
+        int calls = 0;
+        const double svr_s = seconds_per_call([&] { s = retarget::fit_svr(K, y, o); }, &calls);
+        std::printf("%5d %8g %8g %8g %10ld %12.3g %12.3g %10.1f%s\n", l, gamma_x, C, o.epsilon,
+                    s.iterations, svr_s, ridge_s, svr_s / ridge_s,
+                    s.converged ? "" : "  (not converged)");
+      }
     }
   }
   return 0;
