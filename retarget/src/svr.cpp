@@ -1,5 +1,6 @@
 #include "retarget/svr.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -96,7 +97,7 @@ SvrSolution fit_svr(const Eigen::MatrixXd& K, const Eigen::VectorXd& y, const Sv
         j = t;
       }
     }
-    sol.gap = gmax + gmax2;
+    sol.gap = std::max(0.0, gmax + gmax2);  // 0 also when a side is empty (-inf)
     if (i < 0 || j < 0 || sol.gap < options.tol) {
       sol.converged = true;
       break;
