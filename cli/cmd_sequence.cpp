@@ -147,7 +147,8 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
     info->add_option("FILE", opt->path, "The file to describe")->required();
     info->add_option("--fps", opt->fps,
                      "Frame rate of the sequence: generic CSV carries none (default 30); for Live "
-                     "Link Face and .anim it overrides the inferred / declared rate");
+                     "Link Face and .anim it overrides the inferred / declared rate")
+        ->check(CLI::PositiveNumber);
     info->add_option("--from-node", opt->node, ".anim input: read only this node's curves");
     info->callback([opt, &global]() { run_info(*opt, global); });
   }
@@ -167,10 +168,12 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
     convert->add_option("--from-node", opt->from_node,
                         ".anim input: read only this node's curves (channel names are then the "
                         "attribute names)");
-    convert->add_option("--fps", opt->fps,
-                        "Frame rate: generic CSV input carries none (default 30); for Live Link "
-                        "Face and .anim input it overrides the inferred / declared rate. Sets the "
-                        "timeUnit of .anim output (24 film, 30 ntsc, 60 ntscf, N -> Nfps)");
+    convert
+        ->add_option("--fps", opt->fps,
+                     "Frame rate: generic CSV input carries none (default 30); for Live Link "
+                     "Face and .anim input it overrides the inferred / declared rate. Sets the "
+                     "timeUnit of .anim output (24 film, 30 ntsc, 60 ntscf, N -> Nfps)")
+        ->check(CLI::PositiveNumber);
     auto* drop = convert->add_flag("--drop-invalid", opt->drop_invalid,
                                    "Leave out frames marked invalid (Live Link Face rows where "
                                    "tracking was lost)");

@@ -186,6 +186,8 @@ TEST(CliSequence, OptionErrors) {
   RunResult r = rigmap("convert --drop-invalid --keep-invalid " + q(data("frames.csv")) + " " +
                        q(out_dir() + "/o.csv"));
   EXPECT_EQ(r.status, 1) << r.output;
+  r = rigmap("convert --fps -24 " + q(data("frames.csv")) + " " + q(out_dir() + "/o.csv"));
+  EXPECT_EQ(r.status, 1) << r.output;
   r = rigmap("convert " + q(data("frames.csv")) + " " + q(out_dir() + "/o.txt"));
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("expected a .csv or .anim"), std::string::npos) << r.output;
