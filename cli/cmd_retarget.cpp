@@ -1,11 +1,387 @@
 // rigmap subcommands: retarget, apply, suggest.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "commands.h"
+#include "model_json.h"
+#include "retarget/error.h"
+#include "retarget/extrapolation.h"
+#include "retarget/model.h"
+#include "retarget/select.h"
+#include "retarget/sequence_io.h"
+#include "retarget/suggest.h"
 
 namespace cli {
 
-void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
-  (void)app;
+namespace {
+
+struct RetargetOptions {
+  std::string source, examples, output, model_out, select;
+  std::string solver = "rls", regularizer = "lle", kernel = "rbf", gamma = "scale";
+  double fps = 0;
+  retarget::MethodOptions method;
+};
+
+struct ApplyOptions {
+  std::string model, source, output;
+  double fps = 0;
+};
+
+struct SuggestOptions {
+  std::string source, examples;
+  int k = 12;
+  double fps = 0;
+};
+
+std::string extension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+// Checked before any work so that a wrong name fails fast and nothing is written.
+void check_output(const std::string& path, const std::vector<std::string>& inputs,
+                  const char* option) {
+  const std::string e = extension(path);
+  if (e != ".csv" && e != ".anim") {
+    throw UsageError(std::string(option) + " " + path + ": found extension '" + e +
+                     "', expected .csv or .anim");
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const std::string& in : inputs) {
+    if (fs::exists(path, ec) && fs::equivalent(in, path, ec)) {
+      throw UsageError(path + ": the output is an input file; inputs are never overwritten");
+    }
+  }
+}
+
+// Rows of `source` that the examples label, validated: every frame exists in the source and is
+// valid there, no example row is marked invalid, frames are distinct, values finite, >= 2 rows.
+std::vector<int> labelled_rows(const retarget::Sequence& source, const retarget::Sequence& ex,
+                               const std::string& ex_path, const std::string& source_path,
+                               size_t min_labels) {
+  std::vector<int> rows;
+  std::set<int64_t> seen;
+  for (int i = 0; i < ex.num_frames(); ++i) {
+    const int64_t frame = ex.frames[static_cast<size_t>(i)];
+    const std::string where = "example " + std::to_string(i + 1) + " (frame " +
+                              std::to_string(frame) + ")";
+    if (!seen.insert(frame).second) {
+      throw retarget::InputError(ex_path, 0, 0, where + ": found the frame twice, expected each "
+                                                "labelled frame once");
+    }
+    if (!ex.is_valid(i)) {
+      throw retarget::InputError(ex_path, 0, 0, where + ": marked invalid, expected a posed frame");
+    }
+    if (!ex.values.row(i).allFinite()) {
+      throw retarget::InputError(ex_path, 0, 0, where + ": found NaN or infinity, expected numbers");
+    }
+    const int row = source.row_of_frame(frame);
+    if (row < 0) {
+      throw retarget::InputError(
+          ex_path, 0, 0,
+          where + ": not a frame of " + source_path + ", expected a frame in " +
+              (source.frames.empty() ? std::string("(none)")
+                                     : std::to_string(source.frames.front()) + ".." +
+                                           std::to_string(source.frames.back())));
+    }
+    if (!source.is_valid(row)) {
+      throw retarget::InputError(ex_path, 0, 0,
+                                 where + ": tracking is lost (invalid) on that frame of " +
+                                     source_path + ", expected a valid frame");
+    }
+    rows.push_back(row);
+  }
+  if (rows.size() < min_labels) {
+    throw retarget::InputError(ex_path, 0, 0,
+                               "found " + std::to_string(rows.size()) +
+                                   " labelled frame(s), expected at least " +
+                                   std::to_string(min_labels));
+  }
+  return rows;
+}
+
+std::vector<uint8_t> valid_flags(const retarget::Sequence& s) {
+  if (!s.valid.empty()) return s.valid;
+  return std::vector<uint8_t>(static_cast<size_t>(s.num_frames()), 1);
+}
+
+retarget::Sequence output_sequence(const retarget::Sequence& source, const Eigen::MatrixXd& F,
+                                   const std::vector<std::string>& channels) {
+  retarget::Sequence out;
+  out.channels = channels;
+  out.values = F;
+  out.fps = source.fps;
+  out.frames = source.frames;
+  out.timecodes = source.timecodes;
+  // Invalid source frames hold the nearest valid frame's result (fill_invalid_rows): a value for
+  // every frame, so the output marks none invalid.
+  out.valid.assign(static_cast<size_t>(F.rows()), 1);
+  out.format = "csv";
+  return out;
+}
+
+std::string format_options(const retarget::MethodOptions& o) {
+  char buf[512];
+  std::string s = retarget::method_name(o);
+  if (o.kernel != retarget::KernelType::kLinear) {
+    std::snprintf(buf, sizeof buf, " gamma=%.6g", o.gamma);
+    s += buf;
+    if (o.kernel == retarget::KernelType::kPoly) {
+      std::snprintf(buf, sizeof buf, " degree=%d coef0=%g", o.degree, o.coef0);
+      s += buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, " alpha=%.6g", o.alpha);
+  s += buf;
+  if (o.regularizer != retarget::Regularizer::kNone) {
+    std::snprintf(buf, sizeof buf, " beta=%.6g neighbors=%d", o.beta, o.neighbors);
+    s += buf;
+  }
+  if (o.solver == retarget::Solver::kSvr) {
+    std::snprintf(buf, sizeof buf, " C=%.6g epsilon=%.6g tol=%g", o.C, o.epsilon, o.tol);
+    s += buf;
+  }
+  return s;
+}
+
+void run_retarget(RetargetOptions o, const GlobalOptions& global) {
+  check_output(o.output, {o.source, o.examples}, "-o");
+  if (!o.model_out.empty()) {
+    if (extension(o.model_out) != ".json") {
+      throw UsageError("--model-out " + o.model_out + ": expected a .json file name");
+    }
+    if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
+  }
+  retarget::MethodOptions& m = o.method;
+  m.solver = retarget::parse_solver(o.solver);
+  m.regularizer = retarget::parse_regularizer(o.regularizer);
+  m.kernel = retarget::parse_kernel(o.kernel);
+  if (o.gamma == "scale") {
+    m.gamma = 0;
+  } else {
+    try {
+      size_t used = 0;
+      m.gamma = std::stod(o.gamma, &used);
+      if (used != o.gamma.size() || !(m.gamma > 0) || !std::isfinite(m.gamma)) throw 1;
+    } catch (...) {
+      throw retarget::InputError("--gamma", 0, 0,
+                                 "found '" + o.gamma + "', expected a number > 0 or \"scale\"");
+    }
+  }
+  retarget::check_method_options(m);
+
+  retarget::ReadOptions ro;
+  ro.fps = o.fps;
+  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  const retarget::Sequence examples = retarget::read_sequence(o.examples, {});
+  if (source.num_channels() < 1 || source.num_frames() < 1) {
+    throw retarget::InputError(o.source, 0, 0, "found no frames or no channels");
+  }
+  if (examples.num_channels() < 1) {
+    throw retarget::InputError(o.examples, 0, 0,
+                               "found no rig parameter columns, expected frame,<param>,...");
+  }
+  const std::vector<int> rows = labelled_rows(source, examples, o.examples, o.source, 2);
+  const std::vector<uint8_t> valid = valid_flags(source);
+
+  retarget::Model model;
+  double loo = -1;
+  int candidates = 0;
+  if (o.select == "loo") {
+    retarget::Selection sel = retarget::select_loo(source.values, rows, examples.values, m, valid);
+    model = std::move(sel.model);
+    loo = sel.loo_mse;
+    candidates = sel.candidates;
+  } else {
+    model = retarget::fit(source.values, rows, examples.values, m, valid);
+  }
+  model.input_channels = source.channels;
+  model.output_channels = examples.channels;
+
+  Eigen::MatrixXd F = model.apply(source.values);
+  retarget::fill_invalid_rows(F, valid);
+  if (!F.allFinite()) throw StageError("the fitted mapping produced non-finite values");
+  const Eigen::VectorXd e = retarget::extrapolation(source.values, rows, valid);
+  const long extrapolating = (e.array() > 1.0).count();
+
+  retarget::write_sequence(output_sequence(source, F, examples.channels), o.output);
+  if (!o.model_out.empty()) {
+    nlohmann::json extra;
+    if (o.select == "loo") {
+      extra["selection"] = {{"criterion", "loo"}, {"loo_mse", loo}, {"candidates", candidates}};
+    }
+    save_model(model, o.model_out, extra);
+  }
+  if (!global.quiet) {
+    const int invalid = source.num_frames() - source.num_valid();
+    std::printf("%s: %d frames (%d valid), %d labels, %d -> %d channels\n", o.source.c_str(),
+                source.num_frames(), source.num_valid(), model.num_labels,
+                source.num_channels(), examples.num_channels());
+    if (o.select == "loo") {
+      std::printf("selected by leave-one-out over %d grid points (LOO mse %.6g):\n", candidates,
+                  loo);
+    }
+    std::printf("method: %s\n", format_options(model.options).c_str());
+    if (model.options.kernel != retarget::KernelType::kLinear) {
+      std::printf("landmarks: %d (feature rank %d)\n", static_cast<int>(model.landmarks.rows()),
+                  model.feature_rank);
+    }
+    if (!model.svr_converged) {
+      std::printf("warning: SMO stopped before reaching --tol %g for some output\n",
+                  model.options.tol);
+    }
+    if (invalid > 0) {
+      std::printf("%d invalid frames written as the nearest valid frame's result\n", invalid);
+    }
+    std::printf("extrapolating (farther from every label than the labels' spread): %ld frames\n",
+                extrapolating);
+    std::printf("wrote %s%s%s\n", o.output.c_str(), o.model_out.empty() ? "" : " and ",
+                o.model_out.c_str());
+  }
+}
+
+void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
+  check_output(o.output, {o.source, o.model}, "-o");
+  const retarget::Model model = load_model(o.model);
+  retarget::ReadOptions ro;
+  ro.fps = o.fps;
+  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  // The model's input channels, by name, in the model's order.
+  Eigen::MatrixXd X(source.num_frames(), model.input_dim());
+  if (!model.input_channels.empty()) {
+    std::vector<std::string> missing;
+    for (int j = 0; j < model.input_dim(); ++j) {
+      const int c = source.channel_index(model.input_channels[static_cast<size_t>(j)]);
+      if (c < 0) {
+        missing.push_back(model.input_channels[static_cast<size_t>(j)]);
+      } else {
+        X.col(j) = source.values.col(c);
+      }
+    }
+    if (!missing.empty()) {
+      std::string list;
+      for (size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
+      if (missing.size() > 5) list += ", ...";
+      throw retarget::InputError(o.source, 0, 0,
+                                 "lacks " + std::to_string(missing.size()) +
+                                     " channel(s) the model was fitted on: " + list);
+    }
+  } else if (source.num_channels() != model.input_dim()) {
+    throw retarget::InputError(o.source, 0, 0,
+                               "found " + std::to_string(source.num_channels()) +
+                                   " channels, expected the model's " +
+                                   std::to_string(model.input_dim()));
+  } else {
+    X = source.values;
+  }
+  std::vector<std::string> channels = model.output_channels;
+  if (channels.empty()) {
+    for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
+  }
+  const std::vector<uint8_t> valid = valid_flags(source);
+  Eigen::MatrixXd F = model.apply(X);
+  retarget::fill_invalid_rows(F, valid);
+  if (!F.allFinite()) throw StageError("the model produced non-finite values");
+  retarget::write_sequence(output_sequence(source, F, channels), o.output);
+  if (!global.quiet) {
+    std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
+                retarget::method_name(model.options).c_str(), source.num_frames(),
+                o.output.c_str(), static_cast<int>(channels.size()));
+  }
+}
+
+void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
   (void)global;
+  retarget::ReadOptions ro;
+  ro.fps = o.fps;
+  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  std::vector<int> existing;
+  if (!o.examples.empty()) {
+    const retarget::Sequence ex = retarget::read_sequence(o.examples, {});
+    existing = labelled_rows(source, ex, o.examples, o.source, 0);
+  }
+  const std::vector<int> rows = retarget::suggest_frames(source.values, o.k, valid_flags(source),
+                                                         existing);
+  for (int r : rows) std::printf("%lld\n", static_cast<long long>(source.frames[static_cast<size_t>(r)]));
+}
+
+}  // namespace
+
+void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
+  {
+    auto opt = std::make_shared<RetargetOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "retarget",
+        "Learn the mapping from the source's channels to rig parameters from a few example "
+        "frames and all the unlabelled frames, and write the rig parameters of every frame");
+    cmd->add_option("--source", opt->source, "Performance (generic CSV, Live Link Face CSV, .anim)")
+        ->required();
+    cmd->add_option("--examples", opt->examples,
+                    "Examples CSV: frame,<param>,... (frame = a frame index of the source)")
+        ->required();
+    cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
+        ->required();
+    cmd->add_option("--solver", opt->solver, "rls or svr")
+        ->check(CLI::IsMember({"rls", "svr"}))
+        ->capture_default_str();
+    cmd->add_option("--regularizer", opt->regularizer, "none, laplacian or lle")
+        ->check(CLI::IsMember({"none", "laplacian", "lle"}))
+        ->capture_default_str();
+    cmd->add_option("--kernel", opt->kernel, "linear, rbf or poly")
+        ->check(CLI::IsMember({"linear", "rbf", "poly"}))
+        ->capture_default_str();
+    retarget::MethodOptions& m = opt->method;
+    cmd->add_option("--neighbors", m.neighbors, "k of the neighbour graph")->capture_default_str();
+    cmd->add_option("--alpha", m.alpha, "Weight of |w|^2 (> 0)")->capture_default_str();
+    cmd->add_option("--beta", m.beta, "Weight of the graph term (times labels / frames)")
+        ->capture_default_str();
+    cmd->add_option("--gamma", opt->gamma, "rbf/poly gamma, or \"scale\" = 1 / (D var(X))")
+        ->capture_default_str();
+    cmd->add_option("--degree", m.degree, "poly degree")->capture_default_str();
+    cmd->add_option("--coef0", m.coef0, "poly coef0")->capture_default_str();
+    cmd->add_option("--C", m.C, "svr box constraint")->capture_default_str();
+    cmd->add_option("--epsilon", m.epsilon, "svr tube width")->capture_default_str();
+    cmd->add_option("--tol", m.tol, "svr stopping tolerance on the KKT gap")
+        ->capture_default_str();
+    cmd->add_option("--landmarks", m.landmarks, "Nystroem landmarks for rbf/poly")
+        ->capture_default_str();
+    cmd->add_option("--select", opt->select,
+                    "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")
+        ->check(CLI::IsMember({"loo"}));
+    cmd->add_option("--model-out", opt->model_out, "Also save the fitted model (JSON)");
+    cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
+    cmd->callback([opt, &global]() { run_retarget(*opt, global); });
+  }
+  {
+    auto opt = std::make_shared<ApplyOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "apply", "Apply a saved model (from retarget --model-out) to a performance, no refit");
+    cmd->add_option("--model", opt->model, "Model JSON")->required();
+    cmd->add_option("--source", opt->source, "Performance")->required();
+    cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
+        ->required();
+    cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
+    cmd->callback([opt, &global]() { run_apply(*opt, global); });
+  }
+  {
+    auto opt = std::make_shared<SuggestOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "suggest",
+        "Print the k frames to pose next (farthest-point sampling), one frame index a line");
+    cmd->add_option("--source", opt->source, "Performance")->required();
+    cmd->add_option("-k", opt->k, "How many frames")->capture_default_str();
+    cmd->add_option("--examples", opt->examples, "Frames already posed: extend this set");
+    cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
+    cmd->callback([opt, &global]() { run_suggest(*opt, global); });
+  }
 }
 
 }  // namespace cli

@@ -1,0 +1,260 @@
+#include "model_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "retarget/atomic_file.h"
+#include "retarget/error.h"
+
+namespace cli {
+namespace {
+
+using nlohmann::json;
+
+json matrix_rows(const Eigen::MatrixXd& M) {
+  json rows = json::array();
+  for (long i = 0; i < M.rows(); ++i) {
+    json r = json::array();
+    for (long j = 0; j < M.cols(); ++j) r.push_back(M(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+json vector_json(const Eigen::RowVectorXd& v) {
+  json a = json::array();
+  for (long i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+class Reader {
+ public:
+  Reader(const json& j, std::string file) : j_(j), file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& found,
+                         const std::string& expected) const {
+    throw retarget::InputError(file_, 0, 0,
+                               "key '" + key + "': found " + found + ", expected " + expected);
+  }
+
+  const json& at(const json& parent, const std::string& key, const std::string& path) const {
+    if (!parent.is_object() || !parent.contains(key)) fail(path, "nothing", "a value");
+    return parent.at(key);
+  }
+
+  double number(const json& parent, const std::string& key, const std::string& path) const {
+    const json& v = at(parent, key, path);
+    if (!v.is_number()) fail(path, v.dump(), "a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, v.dump(), "a finite number");
+    return d;
+  }
+
+  int integer(const json& parent, const std::string& key, const std::string& path) const {
+    const json& v = at(parent, key, path);
+    if (!v.is_number_integer()) fail(path, v.dump(), "an integer");
+    return v.get<int>();
+  }
+
+  std::string string(const json& parent, const std::string& key, const std::string& path) const {
+    const json& v = at(parent, key, path);
+    if (!v.is_string()) fail(path, v.dump(), "a string");
+    return v.get<std::string>();
+  }
+
+  std::vector<std::string> strings(const std::string& key) const {
+    const json& v = at(j_, key, key);
+    if (!v.is_array()) fail(key, v.dump(), "an array of strings");
+    std::vector<std::string> out;
+    for (const json& s : v) {
+      if (!s.is_string()) fail(key, s.dump(), "a string");
+      out.push_back(s.get<std::string>());
+    }
+    return out;
+  }
+
+  Eigen::RowVectorXd vector(const std::string& key, long expected_size) const {
+    const json& v = at(j_, key, key);
+    if (!v.is_array()) fail(key, v.dump().substr(0, 40), "an array of numbers");
+    if (expected_size >= 0 && static_cast<long>(v.size()) != expected_size) {
+      fail(key, std::to_string(v.size()) + " numbers", std::to_string(expected_size));
+    }
+    Eigen::RowVectorXd out(v.size());
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) {
+        fail(key + "[" + std::to_string(i) + "]", v[i].dump(), "a finite number");
+      }
+      out(static_cast<long>(i)) = v[i].get<double>();
+    }
+    return out;
+  }
+
+  Eigen::MatrixXd matrix(const std::string& key, long cols) const {
+    const json& v = at(j_, key, key);
+    if (!v.is_array()) fail(key, v.dump().substr(0, 40), "an array of rows");
+    Eigen::MatrixXd out(static_cast<long>(v.size()), cols);
+    for (size_t i = 0; i < v.size(); ++i) {
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      if (!v[i].is_array() || static_cast<long>(v[i].size()) != cols) {
+        fail(k, v[i].dump().substr(0, 40), "an array of " + std::to_string(cols) + " numbers");
+      }
+      for (long c = 0; c < cols; ++c) {
+        const json& x = v[i][static_cast<size_t>(c)];
+        if (!x.is_number() || !std::isfinite(x.get<double>())) {
+          fail(k + "[" + std::to_string(c) + "]", x.dump(), "a finite number");
+        }
+        out(static_cast<long>(i), c) = x.get<double>();
+      }
+    }
+    return out;
+  }
+
+  const json& j_;
+  std::string file_;
+};
+
+}  // namespace
+
+json model_to_json(const retarget::Model& m) {
+  const retarget::MethodOptions& o = m.options;
+  json j;
+  j["format"] = "rigmap-model";
+  j["version"] = 1;
+  j["method"] = retarget::method_name(o);
+  j["options"] = {{"solver", retarget::solver_name(o.solver)},
+                  {"regularizer", retarget::regularizer_name(o.regularizer)},
+                  {"kernel", retarget::kernel_name(o.kernel)},
+                  {"neighbors", o.neighbors},
+                  {"alpha", o.alpha},
+                  {"beta", o.beta},
+                  {"gamma", o.gamma},
+                  {"degree", o.degree},
+                  {"coef0", o.coef0},
+                  {"C", o.C},
+                  {"epsilon", o.epsilon},
+                  {"tol", o.tol},
+                  {"landmarks", o.landmarks},
+                  {"lle_reg", o.lle_reg}};
+  j["input_channels"] = m.input_channels;
+  j["output_channels"] = m.output_channels;
+  j["input_mean"] = vector_json(m.input_mean);
+  j["input_std"] = vector_json(m.input_std);
+  j["landmarks"] = matrix_rows(m.landmarks);
+  j["weights"] = matrix_rows(m.weights);
+  j["bias"] = vector_json(m.bias);
+  j["fit_frames"] = m.fit_frames;
+  j["num_labels"] = m.num_labels;
+  j["feature_rank"] = m.feature_rank;
+  j["svr_converged"] = m.svr_converged;
+  return j;
+}
+
+retarget::Model model_from_json(const json& j, const std::string& file) {
+  Reader r(j, file);
+  if (!j.is_object()) r.fail("(top level)", j.type_name(), "a JSON object");
+  if (r.string(j, "format", "format") != "rigmap-model") {
+    r.fail("format", j.at("format").dump(), "\"rigmap-model\"");
+  }
+  if (r.integer(j, "version", "version") != 1) r.fail("version", j.at("version").dump(), "1");
+  retarget::Model m;
+  const json& o = r.at(j, "options", "options");
+  try {
+    m.options.solver = retarget::parse_solver(r.string(o, "solver", "options.solver"));
+    m.options.regularizer =
+        retarget::parse_regularizer(r.string(o, "regularizer", "options.regularizer"));
+    m.options.kernel = retarget::parse_kernel(r.string(o, "kernel", "options.kernel"));
+  } catch (const retarget::InputError& e) {
+    throw retarget::InputError(file, 0, 0, std::string("key 'options': ") + e.what());
+  }
+  m.options.neighbors = r.integer(o, "neighbors", "options.neighbors");
+  m.options.alpha = r.number(o, "alpha", "options.alpha");
+  m.options.beta = r.number(o, "beta", "options.beta");
+  m.options.gamma = r.number(o, "gamma", "options.gamma");
+  m.options.degree = r.integer(o, "degree", "options.degree");
+  m.options.coef0 = r.number(o, "coef0", "options.coef0");
+  m.options.C = r.number(o, "C", "options.C");
+  m.options.epsilon = r.number(o, "epsilon", "options.epsilon");
+  m.options.tol = r.number(o, "tol", "options.tol");
+  m.options.landmarks = r.integer(o, "landmarks", "options.landmarks");
+  m.options.lle_reg = r.number(o, "lle_reg", "options.lle_reg");
+  if (m.options.kernel != retarget::KernelType::kLinear && !(m.options.gamma > 0)) {
+    r.fail("options.gamma", o.at("gamma").dump(), "a number > 0 (resolved at fit time)");
+  }
+  m.input_channels = r.strings("input_channels");
+  m.output_channels = r.strings("output_channels");
+  m.input_mean = r.vector("input_mean", -1);
+  const long D = m.input_mean.size();
+  if (D < 1) r.fail("input_mean", "an empty array", "one number per input channel");
+  if (!m.input_channels.empty() && static_cast<long>(m.input_channels.size()) != D) {
+    r.fail("input_channels", std::to_string(m.input_channels.size()) + " names",
+           std::to_string(D) + " (the length of input_mean)");
+  }
+  m.input_std = r.vector("input_std", D);
+  m.bias = r.vector("bias", -1);
+  const long n = m.bias.size();
+  if (n < 1) r.fail("bias", "an empty array", "one number per output channel");
+  if (!m.output_channels.empty() && static_cast<long>(m.output_channels.size()) != n) {
+    r.fail("output_channels", std::to_string(m.output_channels.size()) + " names",
+           std::to_string(n) + " (the length of bias)");
+  }
+  m.landmarks = r.matrix("landmarks", D);
+  m.weights = r.matrix("weights", n);
+  const long expected_rows =
+      m.options.kernel == retarget::KernelType::kLinear ? D : m.landmarks.rows();
+  if (m.options.kernel != retarget::KernelType::kLinear && m.landmarks.rows() < 1) {
+    r.fail("landmarks", "no rows", "the landmarks of a kernel model");
+  }
+  if (m.weights.rows() != expected_rows) {
+    r.fail("weights", std::to_string(m.weights.rows()) + " rows",
+           std::to_string(expected_rows) +
+               (m.options.kernel == retarget::KernelType::kLinear ? " (one per input channel)"
+                                                                  : " (one per landmark)"));
+  }
+  m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
+  m.num_labels = r.integer(j, "num_labels", "num_labels");
+  m.feature_rank = r.integer(j, "feature_rank", "feature_rank");
+  const json& conv = r.at(j, "svr_converged", "svr_converged");
+  if (!conv.is_boolean()) r.fail("svr_converged", conv.dump(), "true or false");
+  m.svr_converged = conv.get<bool>();
+  return m;
+}
+
+void save_model(const retarget::Model& model, const std::string& path, const json& extra) {
+  json j = model_to_json(model);
+  if (extra.is_object()) j.update(extra);
+  // dump() writes doubles with the shortest text that reads back exactly.
+  const std::string text = j.dump(1) + "\n";
+  retarget::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
+retarget::Model load_model(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw retarget::InputError(path, 0, 0, "cannot open the model file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    // Turn the byte offset into a line and column.
+    const size_t at = std::min(static_cast<size_t>(e.byte), text.size());
+    int line = 1, column = 1;
+    for (size_t i = 0; i + 1 < at; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    throw retarget::InputError(path, line, column,
+                               "not valid JSON (a rigmap model file was expected): " +
+                                   std::string(e.what()));
+  }
+  return model_from_json(j, path);
+}
+
+}  // namespace cli
