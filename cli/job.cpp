@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "frame_selection.h"
 #include "retarget/error.h"
 #include "retarget/method.h"
 
@@ -76,6 +77,7 @@ json JobSpec::to_json() const {
                  {"sheet_frames", sheet_frames},
                  {"png_compression", png_compression},
                  {"gl", gl}};
+  if (!frames.empty()) j["render"]["frames"] = frames;
   return j;
 }
 
@@ -149,6 +151,14 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
   if (job.gl != "osmesa" && job.gl != "egl")
     problems.push_back("render.gl: '" + job.gl + "' (expected osmesa or egl)");
   if (job.sheet_frames < 1) problems.push_back("render.sheet_frames: at least 1");
+  if (!job.frames.empty()) {
+    try {
+      FrameSelection s;
+      parse_frame_range(job.frames, s);
+    } catch (const UsageError& e) {
+      problems.push_back(std::string("render.frames: ") + e.what());
+    }
+  }
 }
 
 }  // namespace
@@ -261,6 +271,7 @@ JobSpec read_job(const std::string& path) {
     get(r, "sheet_frames", job.sheet_frames, "render.", problems);
     get(r, "png_compression", job.png_compression, "render.", problems);
     get(r, "gl", job.gl, "render.", problems);
+    get(r, "frames", job.frames, "render.", problems);
   }
   collect_problems(job, problems);  // every problem, structural or not, listed at once
   if (!problems.empty()) throw_problems(path + ": ", problems);

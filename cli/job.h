@@ -47,6 +47,7 @@ struct JobSpec {
   int sheet_frames = 8;
   int png_compression = 1;
   std::string gl = "osmesa";
+  std::string frames;  // "A-B": the clip is these source frames only ("" = all)
 
   nlohmann::json to_json() const;  // the job as a file would hold it (paths as given)
 };
