@@ -1,6 +1,8 @@
 #include "retarget/atomic_file.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
@@ -36,16 +38,22 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   if (!fs::is_directory(dir, ec)) {
     throw InputError(path_, 0, 0, "cannot write: directory '" + dir.string() + "' does not exist");
   }
+  int open_errno = 0;
   for (int attempt = 0; attempt < 16; ++attempt) {
     const fs::path temp = dir / ("." + dest.filename().string() + ".tmp-" + random_suffix());
     if (fs::exists(temp, ec)) continue;
     temp_ = temp.string();
+    errno = 0;
     out_.open(temp_, std::ios::binary | std::ios::trunc);
+    open_errno = errno;
     break;
   }
   if (!out_.is_open()) {
     temp_.clear();
-    throw InputError(path_, 0, 0, "cannot write: cannot create a file in '" + dir.string() + "'");
+    // The folder exists but refuses the file (read-only, no permission, full): a failed write
+    // (exit 3), not bad input.
+    throw std::runtime_error(path_ + ": cannot write: cannot create a file in '" + dir.string() +
+                             "'" + (open_errno ? ": " + std::string(std::strerror(open_errno)) : ""));
   }
 }
 

@@ -14,8 +14,9 @@ namespace retarget {
 class AtomicFile {
  public:
   // Opens "<dir>/.<name>.tmp-<random>" for writing (binary). Throws InputError naming `path` when
-  // the destination cannot be written (its directory does not exist, or is not writable, or `path`
-  // names a directory).
+  // the destination is wrong (its directory does not exist, or `path` names a directory), and
+  // std::runtime_error (a failed write, exit 3) when the directory refuses the file (read-only,
+  // no permission, full), with the system's reason.
   explicit AtomicFile(std::string path);
   ~AtomicFile();  // removes the temporary file unless commit() succeeded
   AtomicFile(const AtomicFile&) = delete;
