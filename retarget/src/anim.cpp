@@ -19,6 +19,7 @@ constexpr double kMaxSlope = 1e7;           // a vertical fixed tangent
 constexpr double kClampedTolerance = 0.05;  // Maya's clamped tangents: "close in value"
 constexpr double kOnFrame = 1e-3;           // key times this close to an integer frame are on it
 constexpr int64_t kMaxFrames = 10000000;
+constexpr int64_t kMaxValues = 100000000;  // frames x curves sampled (800 MB of doubles)
 
 // ---- Tokens --------------------------------------------------------------------------------
 
@@ -668,6 +669,11 @@ Sequence anim_to_sequence(const AnimFile& anim, const std::string& file,
     throw InputError(file, 0, 0,
                      "no curves on node " + quote(options.node) + "; nodes with curves: " + list);
   }
+  if (curves.size() > detail::kMaxChannels) {
+    throw InputError(file, 0, 0,
+                     std::to_string(curves.size()) + " curves, more than the " +
+                         std::to_string(detail::kMaxChannels) + " channels a sequence may hold");
+  }
   bool one_node = true;
   for (const AnimCurve* c : curves) one_node = one_node && c->node == curves[0]->node;
 
@@ -693,6 +699,17 @@ Sequence anim_to_sequence(const AnimFile& anim, const std::string& file,
     t_max = std::max(t_max, c->keys.back().time);
   }
   const double f_lo = t_min / units_per_frame, f_hi = t_max / units_per_frame;
+  if (!(std::abs(f_lo) < 1e15 && std::abs(f_hi) < 1e15)) {
+    throw InputError(file, 0, 0,
+                     "key times reach beyond frame +-1e15 (at this time unit), expected "
+                     "keys within it");
+  }
+  if ((f_hi - f_lo + 1) * static_cast<double>(curves.size()) > static_cast<double>(kMaxValues)) {
+    throw InputError(file, 0, 0,
+                     "key times span " + detail::format_double(f_hi - f_lo) + " frames of " +
+                         std::to_string(curves.size()) + " curves, more than the " +
+                         std::to_string(kMaxValues) + " samples a sequence may hold");
+  }
   if (f_hi - f_lo > static_cast<double>(kMaxFrames)) {
     throw InputError(file, 0, 0,
                      "key times span " + detail::format_double(f_hi - f_lo) +

@@ -71,6 +71,12 @@ Sequence parse_csv(const std::string& text, const std::string& file, const ReadO
     seq.channels.push_back(name);
   }
 
+  if (seq.channels.size() > detail::kMaxChannels) {
+    throw InputError(file, header_line.number, 0,
+                     "the header names " + std::to_string(seq.channels.size()) +
+                         " channels, more than the " + std::to_string(detail::kMaxChannels) +
+                         " a sequence may hold");
+  }
   if (seq.channels.empty()) {
     throw InputError(file, header_line.number, 0,
                      "the header names no channels, expected at least one column of values");

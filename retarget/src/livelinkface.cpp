@@ -135,6 +135,12 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
   }
   Sequence seq;
   seq.format = "livelinkface";
+  if (header.size() - 2 > detail::kMaxChannels) {
+    throw InputError(file, header_line.number, 0,
+                     "the header names " + std::to_string(header.size() - 2) +
+                         " channels, more than the " + std::to_string(detail::kMaxChannels) +
+                         " a sequence may hold");
+  }
   for (size_t i = 2; i < header.size(); ++i) {
     if (header[i].text.empty()) {
       throw InputError(file, header_line.number, header[i].column,

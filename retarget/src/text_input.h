@@ -38,6 +38,10 @@ bool parse_int64(std::string_view s, long long& out);
 // Shortest decimal text that reads back to exactly `v` (std::to_chars); `v` must be finite.
 std::string format_double(double v);
 
+// The most channels a sequence may hold (a hostile header is refused before anything is sized by
+// it); 61 for a Live Link Face take, a few hundred for large rigs.
+constexpr size_t kMaxChannels = 4096;
+
 // "'abc'" with the text cut to 40 characters, for messages.
 std::string quote(std::string_view s);
 
