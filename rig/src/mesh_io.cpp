@@ -1,6 +1,10 @@
 #include "rig/mesh_io.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <string>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +25,10 @@ std::string lower_ext(const std::string& path) {
   for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return e;
 }
+
+// The most vertices a mesh may have (the ICT-FaceKit head has 26,719): a file declaring more is
+// refused before anything is sized by it.
+constexpr size_t kMaxVertices = 50000000;
 
 struct ObjGroups {
   size_t vertex_lines = 0;
@@ -57,16 +65,53 @@ ObjGroups scan_obj(const std::string& path) {
   };
   std::string line;
   size_t lineno = 0;
+  size_t texcoord_lines = 0, normal_lines = 0;
+  // Face corners `v`, `v/vt`, `v//vn`, `v/vt/vn`: each index must name an element defined so far
+  // (1-based, or negative counting back), checked here because OpenMesh's reader does not.
+  auto check_index = [&](const std::string& text, size_t defined, const char* what) {
+    if (text.empty()) return;
+    long long i = 0;
+    size_t used = 0;
+    try {
+      i = std::stoll(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != text.size())
+      throw InputError(path, "line " + std::to_string(lineno),
+                       std::string("face ") + what + " index '" + text + "' is not an integer");
+    const long long n = static_cast<long long>(defined);
+    if (i == 0 || i > n || i < -n)
+      throw InputError(path, "line " + std::to_string(lineno),
+                       std::string("face ") + what + " index " + text + " is out of range (" +
+                           std::to_string(defined) + " defined before this face)");
+  };
   while (std::getline(in, line)) {
     ++lineno;
     if (line.size() < 2) continue;
     if (line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
-      ++g.vertex_lines;
+      if (++g.vertex_lines > kMaxVertices)
+        throw InputError(path, "line " + std::to_string(lineno),
+                         "more than 50,000,000 vertices, more than rigmap reads");
+    } else if (line[0] == 'v' && line[1] == 't') {
+      ++texcoord_lines;
+    } else if (line[0] == 'v' && line[1] == 'n') {
+      ++normal_lines;
     } else if (line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
       std::istringstream ss(line.substr(2));
       std::string tok;
       int n = 0;
-      while (ss >> tok) ++n;
+      while (ss >> tok) {
+        ++n;
+        const size_t a = tok.find('/');
+        check_index(tok.substr(0, a), g.vertex_lines, "vertex");
+        if (a != std::string::npos) {
+          const size_t b = tok.find('/', a + 1);
+          check_index(tok.substr(a + 1, b == std::string::npos ? std::string::npos : b - a - 1),
+                      texcoord_lines, "texture coordinate");
+          if (b != std::string::npos) check_index(tok.substr(b + 1), normal_lines, "normal");
+        }
+      }
       if (n < 3)
         throw InputError(path, "line " + std::to_string(lineno),
                          "a face needs at least 3 vertices, found " + std::to_string(n));
@@ -83,6 +128,38 @@ ObjGroups scan_obj(const std::string& path) {
     }
   }
   return g;
+}
+
+// OFF and PLY headers declare their vertex count: refuse a hostile one before OpenMesh sizes its
+// arrays by it.
+void check_declared_vertices(const std::string& path, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  double declared = -1;
+  for (int k = 0; k < 64 && std::getline(in, line); ++k) {
+    std::istringstream ss(line);
+    std::string w;
+    if (ext == ".ply") {
+      std::string what;
+      if (ss >> w >> what && w == "element" && what == "vertex") ss >> declared;
+      if (line.rfind("end_header", 0) == 0) break;
+    } else {  // .off: the first line that starts with a number holds "vertices faces edges"
+      if (!(ss >> w) || w[0] == '#') continue;
+      if (std::isdigit(static_cast<unsigned char>(w[0])) || w[0] == '-' || w[0] == '+') {
+        declared = std::atof(w.c_str());
+        break;
+      }
+      if (w.size() > 3 && w.compare(w.size() - 3, 3, "OFF") == 0 && (ss >> w)) {
+        declared = std::atof(w.c_str());  // counts on the OFF line itself
+        break;
+      }
+    }
+  }
+  if (declared > static_cast<double>(kMaxVertices))
+    throw InputError(path, "header",
+                     "declares " + std::to_string(static_cast<long long>(
+                                       std::min(declared, 1e18))) +
+                         " vertices, expected 0..50,000,000");
 }
 
 void read_mtl(const std::string& path, std::vector<Material>& materials) {
@@ -140,13 +217,16 @@ Mesh read_mesh(const std::string& path) {
   const std::string ext = lower_ext(path);
   if (ext != ".obj" && ext != ".ply" && ext != ".off")
     throw InputError(path, "", "unknown mesh format '" + ext + "' (expected .obj, .ply or .off)");
+  // Rigmap's own checks first (declared sizes, face indices), then OpenMesh.
+  ObjGroups g;
+  if (ext == ".obj") g = scan_obj(path);
+  else check_declared_vertices(path, ext);
   Mesh mesh;
   OpenMesh::IO::Options opt;
   if (!OpenMesh::IO::read_mesh(mesh.trimesh, path, opt))
     throw InputError(path, "", "OpenMesh could not read the mesh");
   if (mesh.trimesh.n_faces() == 0) throw InputError(path, "", "the mesh has no faces");
   if (ext == ".obj") {
-    ObjGroups g = scan_obj(path);
     if (g.vertex_lines != mesh.trimesh.n_vertices())
       throw InputError(path, "", "the file has " + std::to_string(g.vertex_lines) +
                                      " vertices but OpenMesh made " +
