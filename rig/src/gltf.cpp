@@ -23,6 +23,10 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;
 }
 
+// The most vertices a mesh may have: an accessor declaring more is refused before anything is
+// sized by it.
+constexpr size_t kMaxVertices = 50000000;
+
 const char* const kUndecodable[] = {"KHR_draco_mesh_compression", "EXT_meshopt_compression",
                                     "KHR_meshopt_compression"};
 
@@ -47,14 +51,17 @@ class GltfReader {
       fail(where, "bufferView " + std::to_string(view_index) + " names buffer " +
                       std::to_string(bv.buffer) + " which does not exist");
     const tinygltf::Buffer& buf = m_.buffers[static_cast<size_t>(bv.buffer)];
-    if (bv.byteOffset + bv.byteLength > buf.data.size())
+    if (bv.byteOffset > buf.data.size() || bv.byteLength > buf.data.size() - bv.byteOffset)
       fail(where, "bufferView " + std::to_string(view_index) + " runs past its buffer (" +
                       std::to_string(bv.byteOffset + bv.byteLength) + " > " +
                       std::to_string(buf.data.size()) + " bytes)");
-    if (count > 0 && byte_offset + stride * (count - 1) + elem_size > bv.byteLength)
-      fail(where, "accessor runs past its bufferView (" +
-                      std::to_string(byte_offset + stride * (count - 1) + elem_size) + " > " +
-                      std::to_string(bv.byteLength) + " bytes)");
+    // In this order so that nothing overflows: offset, then the last element's end.
+    if (count > 0 && (byte_offset > bv.byteLength || elem_size > bv.byteLength - byte_offset ||
+                      (stride > 0 && count - 1 > (bv.byteLength - byte_offset - elem_size) / stride)))
+      fail(where, "accessor runs past its bufferView (" + std::to_string(count) + " elements of " +
+                      std::to_string(elem_size) + " bytes, stride " + std::to_string(stride) +
+                      ", from byte " + std::to_string(byte_offset) + " of " +
+                      std::to_string(bv.byteLength) + ")");
     return buf.data.data() + bv.byteOffset + byte_offset;
   }
 
@@ -71,6 +78,8 @@ class GltfReader {
     if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
       fail(w, "componentType " + std::to_string(a.componentType) +
                   " is not FLOAT (quantized positions, KHR_mesh_quantization, are not read)");
+    if (a.count > kMaxVertices)
+      fail(w, "count " + std::to_string(a.count) + " is more than the 50,000,000 vertices rigmap reads");
     std::vector<Eigen::Vector3f> out(a.count, Eigen::Vector3f::Zero());
     if (a.bufferView >= 0) {
       const size_t stride = a.bufferView >= 0 && static_cast<size_t>(a.bufferView) < m_.bufferViews.size() &&
@@ -118,7 +127,9 @@ class GltfReader {
                        : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
     if (isz == 0) fail(w, "indices must be unsigned byte, short or int");
     if (a.bufferView < 0 || a.sparse.isSparse) fail(w, "indices must be a plain buffer view");
-    const tinygltf::BufferView& bv = m_.bufferViews.at(static_cast<size_t>(a.bufferView));
+    if (static_cast<size_t>(a.bufferView) >= m_.bufferViews.size())
+      fail(w, "bufferView " + std::to_string(a.bufferView) + " does not exist");
+    const tinygltf::BufferView& bv = m_.bufferViews[static_cast<size_t>(a.bufferView)];
     const size_t stride = bv.byteStride ? bv.byteStride : isz;
     const unsigned char* p = view_bytes(a.bufferView, a.byteOffset, stride, isz, a.count, w);
     std::vector<uint32_t> out(a.count);
@@ -243,8 +254,16 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end()) throw InputError(path, pkey + ".attributes", "no POSITION");
       const std::vector<Eigen::Vector3f> p = rd.vec3(pos_it->second, pkey + ".attributes.POSITION");
+      if (p.size() > kMaxVertices - positions.size())
+        throw InputError(path, pkey + ".attributes.POSITION",
+                         "the scene's meshes add up to more than the 50,000,000 vertices rigmap reads");
       const uint32_t base = static_cast<uint32_t>(positions.size());
-      for (const auto& q : p) positions.push_back((lin * q.cast<double>() + off).cast<float>());
+      for (const auto& q : p) {
+        positions.push_back((lin * q.cast<double>() + off).cast<float>());
+        if (!positions.back().allFinite())
+          throw InputError(path, pkey + ".attributes.POSITION",
+                           "a vertex is not finite after its node's transform");
+      }
       std::vector<uint32_t> idx;
       if (prim.indices >= 0) {
         idx = rd.indices(prim.indices, p.size(), pkey + ".indices");
