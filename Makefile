@@ -18,7 +18,7 @@ PACKAGES := cmake g++ make pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench format clean
+.PHONY: all deps configure build demo test bench format clean fuzz test-asan
 
 all: build
 
@@ -46,6 +46,28 @@ test: build
 
 bench: build
 	./$(BUILD)/tests/rigmap_bench
+
+# Reliability: libFuzzer targets (clang) for every reader, FUZZ_SECONDS each (tests/fuzz/run_fuzz.sh),
+# and the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails).
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 60
+ASAN_BUILD   ?= build-asan
+
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DRIGMAP_FUZZ=ON -DRIGMAP_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+	tests/fuzz/run_fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+test-asan: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(CMAKE_ARGS)
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && \
+	  ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
 
 format:
 	find retarget rig render cli tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Runs every libFuzzer target of a fuzz build for a set time each.
+#   tests/fuzz/run_fuzz.sh BUILD_DIR [SECONDS] [TARGET...]     (default 60 s, all targets)
+# Seeds: tests/fuzz/corpus/<target>/ (small hand-made files), tests/data, and the real files in
+# ../shared/data (large ones cut to their first lines; GLBs whole). They are assembled under
+# BUILD_DIR/fuzz/seeds/<target>/ (never in the source tree); what the fuzzer learns accumulates in
+# BUILD_DIR/fuzz/corpus/<target>/ across runs, crashes land in BUILD_DIR/fuzz/artifacts/<target>/.
+# Exit status: 0 when no target found anything, 1 otherwise.
+set -u
+build=${1:?usage: run_fuzz.sh BUILD_DIR [SECONDS] [TARGET...]}
+seconds=${2:-60}
+shift $(( $# >= 2 ? 2 : 1 ))
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+shared=${RIGMAP_SHARED_DATA:-$repo/../shared/data}
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(csv livelinkface anim rig_json job model obj gltf)
+
+# seed TARGET FILE [LINES]: copy FILE (or its first LINES lines) into the target's seed folder.
+seed() {
+  local dir="$build/fuzz/seeds/$1" f=$2 lines=${3:-}
+  [ -f "$f" ] || return 0
+  [[ " ${targets[*]} " == *" $1 "* ]] || return 0
+  mkdir -p "$dir"
+  local name
+  name=$(echo "$f" | sed 's|.*/||')
+  if [ -n "$lines" ]; then head -n "$lines" "$f" > "$dir/$name"; else cp "$f" "$dir/$name"; fi
+}
+make_seeds() {
+  for t in "${targets[@]}"; do
+    rm -rf "$build/fuzz/seeds/$t"
+    mkdir -p "$build/fuzz/seeds/$t"
+    [ -d "$here/corpus/$t" ] && cp "$here/corpus/$t"/* "$build/fuzz/seeds/$t/" 2>/dev/null
+  done
+  for f in "$repo"/tests/data/sequence/*.csv; do seed csv "$f"; done
+  for f in "$repo"/tests/data/sequence/llf_*.csv; do seed livelinkface "$f"; done
+  for f in "$shared"/livelinkface/*.csv; do seed livelinkface "$f" 40; seed csv "$f" 20; done
+  for f in "$repo"/tests/data/sequence/*.anim; do seed anim "$f"; done
+  seed anim "$shared/maya-anim/example.anim"
+  seed anim "$shared/maya-anim/Front.anim" 400
+  seed anim "$shared/maya-anim/not-maya-malformed.anim" 200
+  seed rig_json "$repo/rig/data/ict-character.rig.json" 
+  for f in "$repo"/tests/data/rig/objset/*.obj "$repo"/tests/data/rig/bad/*.obj; do seed obj "$f"; done
+  for f in "$shared"/robotexpressive/*.glb; do seed gltf "$f"; done
+  for f in "$repo"/tests/data/regress/*; do
+    [ -f "$f" ] || continue
+    case "$f" in
+      *.gltf|*.glb) seed gltf "$f" ;; *.anim) seed anim "$f" ;; *.obj) seed obj "$f" ;;
+      *.rig.json) seed rig_json "$f" ;; *.job.json) seed job "$f" ;; *.model.json) seed model "$f" ;;
+      *llf*.csv) seed livelinkface "$f" ;; *.csv) seed csv "$f" ;;
+    esac
+  done
+}
+make_seeds
+
+status=0
+summary=()
+for t in "${targets[@]}"; do
+  exe="$build/tests/fuzz/fuzz_$t"
+  if [ ! -x "$exe" ]; then echo "run_fuzz: $exe is not built" >&2; status=1; continue; fi
+  corpus="$build/fuzz/corpus/$t" artifacts="$build/fuzz/artifacts/$t"
+  mkdir -p "$corpus" "$artifacts"
+  maxlen=65536
+  [ "$t" = gltf ] && maxlen=1048576
+  echo "== fuzz_$t: $seconds s"
+  start=$(date +%s)
+  ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:allocator_may_return_null=1} \
+  UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
+    "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+      -max_len=$maxlen -print_final_stats=1 -artifact_prefix="$artifacts/" \
+      "$corpus" "$build/fuzz/seeds/$t" > "$build/fuzz/fuzz_$t.log" 2>&1
+  rc=$?
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/fuzz/fuzz_$t.log" | grep -o '[0-9]*$' | tail -1)
+  took=$(( $(date +%s) - start ))
+  if [ $rc -ne 0 ]; then
+    status=1
+    summary+=("fuzz_$t: FOUND SOMETHING (exit $rc) after ${took} s, ${runs:-?} runs; see $build/fuzz/fuzz_$t.log and $artifacts/")
+    grep -m3 -E 'ERROR|runtime error|fuzz: ' "$build/fuzz/fuzz_$t.log"
+  else
+    summary+=("fuzz_$t: clean, ${took} s, ${runs:-?} runs, corpus $(ls "$corpus" | wc -l) inputs")
+  fi
+done
+printf '%s\n' "${summary[@]}"
+exit $status
