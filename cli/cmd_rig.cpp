@@ -1,19 +1,220 @@
-// rigmap subcommands: pose, rig.
+// rigmap subcommands: pose, rig (from-obj); and the mesh / rig part of `rigmap info`.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+
 #include "commands.h"
+#include "retarget/channel_names.h"
+#include "retarget/sequence_io.h"
+#include "rig/error.h"
+#include "rig/evaluator.h"
+#include "rig/mesh_io.h"
+#include "rig/rig.h"
+#include "rig/rig_io.h"
+
+namespace fs = std::filesystem;
 
 namespace cli {
+
+namespace {
+
+// The data root for "data:" paths in rig descriptions: --data-root, else $RIGMAP_DATA_ROOT, else
+// ../shared/data when it exists.
+std::string data_root_or_default(const std::string& given) {
+  if (!given.empty()) return given;
+  if (const char* env = std::getenv("RIGMAP_DATA_ROOT")) return env;
+  std::error_code ec;
+  if (fs::is_directory("../shared/data", ec)) return "../shared/data";
+  return "";
+}
+
+struct PoseOptions {
+  std::string rig;
+  std::string params;
+  int64_t frame = 0;
+  std::vector<std::string> set;
+  std::string output;
+  std::string data_root;
+};
+
+void run_pose(const PoseOptions& o, const GlobalOptions& global) {
+  rig::LoadOptions lo;
+  lo.data_root = data_root_or_default(o.data_root);
+  const rig::Rig r = rig::load_rig(o.rig, lo);
+  const auto& names = r.parameter_names();
+  Eigen::VectorXd p = r.default_parameters();
+  if (!o.params.empty()) {
+    const retarget::Sequence s = retarget::read_sequence(o.params);
+    const int row = s.row_of_frame(o.frame);
+    if (row < 0)
+      throw UsageError("--frame " + std::to_string(o.frame) + ": " + o.params + " has no such frame (" +
+                       std::to_string(s.num_frames()) + " frames" +
+                       (s.frames.empty() ? "" : ", " + std::to_string(s.frames.front()) + ".." +
+                                                    std::to_string(s.frames.back())) + ")");
+    const retarget::ChannelBinding b = retarget::bind_channels(s.channels, names);
+    if (b.num_bound() == 0)
+      throw UsageError("no channel of " + o.params + " names a parameter of " + o.rig +
+                       " (the rig's parameters: " + names.front() + ", ...)");
+    if (!s.is_valid(row) && !global.quiet)
+      std::fprintf(stderr, "rigmap: note: frame %lld of %s is marked invalid; posing it as stored\n",
+                   static_cast<long long>(o.frame), o.params.c_str());
+    for (size_t t = 0; t < names.size(); ++t)
+      if (b.source_of_target[t] >= 0) p[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
+    if (global.verbose) {
+      std::fprintf(stderr, "rigmap: bound %d of %zu rig parameters from %s\n", b.num_bound(),
+                   names.size(), o.params.c_str());
+      for (const auto& n : b.unmatched_target) std::fprintf(stderr, "  not driven: %s\n", n.c_str());
+    }
+  }
+  for (const std::string& kv : o.set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--set " + kv + ": expected name=value");
+    const std::string name = kv.substr(0, eq);
+    const int k = r.parameter_index(name);
+    if (k < 0) {
+      std::string list;
+      for (size_t i = 0; i < names.size() && i < 12; ++i) list += (i ? ", " : "") + names[i];
+      throw UsageError("--set " + kv + ": the rig has no parameter '" + name + "' (it has " + list +
+                       (names.size() > 12 ? ", ..." : "") + ")");
+    }
+    char* end = nullptr;
+    const double v = std::strtod(kv.c_str() + eq + 1, &end);
+    if (end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v))
+      throw UsageError("--set " + kv + ": the value is not a finite number");
+    p[k] = v;
+  }
+  rig::Evaluator ev(r);
+  const rig::Mesh& m = ev.evaluate(p);
+  for (const rig::ClampReport& c : ev.clamp_reports())
+    if (!global.quiet)
+      std::fprintf(stderr, "rigmap: warning: %s = %g clamped to [%g, %g]\n", c.parameter.c_str(),
+                   c.value, c.min, c.max);
+  rig::write_obj(m, o.output);
+  if (!global.quiet)
+    std::printf("wrote %s (%zu vertices, %zu triangles)\n", o.output.c_str(),
+                m.trimesh.n_vertices(), m.trimesh.n_faces());
+}
+
+void print_mesh_summary(const rig::Mesh& m) {
+  const rig::TriMesh& tm = m.trimesh;
+  std::printf("  vertices   %zu\n  triangles  %zu\n", tm.n_vertices(), tm.n_faces());
+  if (tm.n_vertices()) {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
+    for (auto v : tm.vertices()) {
+      const auto& q = tm.point(v);
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], q[k]);
+        hi[k] = std::max(hi[k], q[k]);
+      }
+    }
+    std::printf("  bounds     [%g, %g, %g] .. [%g, %g, %g]\n", lo.x(), lo.y(), lo.z(), hi.x(),
+                hi.y(), hi.z());
+  }
+  std::vector<size_t> count(m.materials.size(), 0);
+  for (uint16_t f : m.face_material)
+    if (f < count.size()) ++count[f];
+  std::printf("  groups     %zu\n", m.materials.size());
+  for (size_t i = 0; i < m.materials.size(); ++i) {
+    const auto& c = m.materials[i].color;
+    std::printf("    %-20s %8zu triangles  colour %.2f %.2f %.2f\n", m.materials[i].name.c_str(),
+                count[i], c[0], c[1], c[2]);
+  }
+}
+
+void print_rig(const std::string& spec, const rig::Rig& r) {
+  std::printf("%s: rig '%s'\n", spec.c_str(), r.name.c_str());
+  print_mesh_summary(r.neutral());
+  std::printf("  controls   %zu\n", r.controls.size());
+  for (const rig::Control& c : r.controls) {
+    std::printf("    %-16s %-8s [%g, %g] default %g  drives", c.name.c_str(),
+                c.group.empty() ? "-" : c.group.c_str(), c.min, c.max, c.default_value);
+    for (const rig::Drive& d : c.drives) std::printf(" %s", d.shape.c_str());
+    for (const rig::Joint& j : r.joints)
+      for (const rig::JointRotation& rot : j.rotations)
+        if (rot.driver == c.name) std::printf(" joint:%s", j.name.c_str());
+    std::printf("\n");
+  }
+  std::printf("  shapes     %zu\n", r.shapes.size());
+  for (const rig::Blendshape& s : r.shapes) {
+    std::printf("    %-24s %8zu vertices", s.name.c_str(), s.vertices.size());
+    if (!s.combination.empty()) {
+      std::printf("  combination of");
+      for (const auto& in : s.combination) std::printf(" %s", in.c_str());
+    }
+    std::printf("\n");
+  }
+  std::printf("  joints     %zu\n", r.joints.size());
+  for (const rig::Joint& j : r.joints) {
+    std::printf("    %-16s pivot [%g, %g, %g] %zu vertices, driven by", j.name.c_str(), j.pivot.x(),
+                j.pivot.y(), j.pivot.z(), j.vertices.size());
+    for (const rig::JointRotation& rot : j.rotations) std::printf(" %s", rot.driver.c_str());
+    std::printf("\n");
+  }
+  std::printf("  parameters %zu (%s)\n", r.parameter_names().size(),
+              r.controls.empty() ? "blendshape weights, bound by name" : "controls");
+}
+
+}  // namespace
 
 void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
-  (void)app;
-  (void)global;
+  auto pose_opts = std::make_shared<PoseOptions>();
+  CLI::App* pose = app.add_subcommand(
+      "pose", "Pose a rig with one frame of a parameter sequence (or --set values) and write the "
+              "mesh with normals as OBJ");
+  pose->add_option("--rig", pose_opts->rig,
+                   "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:actor or "
+                   "builtin:character")
+      ->required();
+  pose->add_option("--params", pose_opts->params,
+                   "Parameter sequence (CSV, Live Link Face CSV, .anim), bound to the rig's "
+                   "parameters by channel name");
+  pose->add_option("--frame", pose_opts->frame, "Frame index in --params (default 0)");
+  pose->add_option("--set", pose_opts->set, "name=value: set one parameter (repeatable; after --params)");
+  pose->add_option("-o,--output", pose_opts->output, "Output .obj")->required();
+  pose->add_option("--data-root", pose_opts->data_root,
+                   "Folder that \"data:\" paths in a rig description refer to (default "
+                   "$RIGMAP_DATA_ROOT, else ../shared/data)");
+  pose->callback([pose_opts, &global]() { run_pose(*pose_opts, global); });
+
+  CLI::App* rigcmd = app.add_subcommand("rig", "Make rig descriptions");
+  rigcmd->require_subcommand(1);
+  auto dir = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* from_obj = rigcmd->add_subcommand(
+      "from-obj", "Write the rig description of a folder of OBJs (a neutral + one OBJ per shape)");
+  from_obj->add_option("DIR", *dir, "Folder of OBJs")->required();
+  from_obj->add_option("-o,--output", *out, "Output .rig.json")->required();
+  from_obj->callback([dir, out, &global]() {
+    rig::write_obj_folder_rig_json(*dir, *out);
+    if (!global.quiet) std::printf("wrote %s\n", out->c_str());
+  });
 }
 
-}  // namespace cli
-
-namespace cli {
 bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global) {
-  (void)path;
-  (void)global;
-  return false;
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::error_code ec;
+  const bool is_rig = path.rfind("builtin:", 0) == 0 || fs::is_directory(path, ec) ||
+                      ext == ".json" || ext == ".glb" || ext == ".gltf";
+  const bool is_mesh = ext == ".obj" || ext == ".ply" || ext == ".off";
+  if (!is_rig && !is_mesh) return false;
+  if (is_mesh) {
+    const rig::Mesh m = rig::read_mesh(path);
+    if (!global.quiet) {
+      std::printf("%s: mesh\n", path.c_str());
+      print_mesh_summary(m);
+    }
+    return true;
+  }
+  rig::LoadOptions lo;
+  lo.data_root = data_root_or_default("");
+  const rig::Rig r = rig::load_rig(path, lo);
+  if (!global.quiet) print_rig(path, r);
+  return true;
 }
+
 }  // namespace cli

@@ -22,6 +22,7 @@ Evaluator::Evaluator(const Rig& rig) : rig_(rig), mesh_(rig.neutral_mesh) {
   const size_t nv = tm.n_vertices();
   neutral_xyz_.resize(nv * 3);
   if (nv) std::memcpy(neutral_xyz_.data(), tm.point(OpenMesh::VertexHandle(0)).data(), nv * 3 * sizeof(float));
+  delta_xyz_.assign(nv * 3, 0.0);
   const Eigen::Index np = static_cast<Eigen::Index>(rig.parameter_names().size());
   clamped_ = rig.default_parameters();
   weights_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(rig.shapes.size()));
@@ -159,26 +160,36 @@ void Evaluator::compute_normals() {
   }
 }
 
+// The deltas are summed in double apart from the neutral and added once: summing 57 ICT shapes
+// onto float coordinates of ~10 cm loses up to ~3e-5 cm; this keeps the result within the final
+// float rounding of neutral + sum of deltas.
+void Evaluator::add_neutral() {
+  float* P = mesh_.trimesh.point(OpenMesh::VertexHandle(0)).data();
+  const float* N = neutral_xyz_.data();
+  const double* D = delta_xyz_.data();
+  const size_t n = neutral_xyz_.size();
+  for (size_t i = 0; i < n; ++i) P[i] = static_cast<float>(N[i] + D[i]);
+}
+
 const Mesh& Evaluator::evaluate(const Eigen::VectorXd& params) {
   compute_weights(params);
-  TriMesh& tm = mesh_.trimesh;
-  const size_t nv = tm.n_vertices();
-  float* P = tm.point(OpenMesh::VertexHandle(0)).data();
-  std::memcpy(P, neutral_xyz_.data(), nv * 3 * sizeof(float));
+  double* P = delta_xyz_.data();
+  std::memset(P, 0, delta_xyz_.size() * sizeof(double));
   for (size_t s = 0; s < rig_.shapes.size(); ++s) {
-    const float w = static_cast<float>(weights_[static_cast<Eigen::Index>(s)]);
-    if (w == 0.0f) continue;
+    const double w = weights_[static_cast<Eigen::Index>(s)];
+    if (w == 0.0) continue;
     const Blendshape& b = rig_.shapes[s];
     const uint32_t* idx = b.vertices.data();
     const Eigen::Vector3f* d = b.deltas.data();
     const size_t n = b.vertices.size();
     for (size_t k = 0; k < n; ++k) {
-      float* p = P + 3 * static_cast<size_t>(idx[k]);
+      double* p = P + 3 * static_cast<size_t>(idx[k]);
       p[0] += w * d[k][0];
       p[1] += w * d[k][1];
       p[2] += w * d[k][2];
     }
   }
+  add_neutral();
   apply_joints();
   compute_normals();
   return mesh_;
@@ -196,13 +207,14 @@ const Mesh& Evaluator::evaluate_dense(const Eigen::VectorXd& params) {
     }
   }
   compute_weights(params);
-  float* P = mesh_.trimesh.point(OpenMesh::VertexHandle(0)).data();
-  std::memcpy(P, neutral_xyz_.data(), nv * 3 * sizeof(float));
+  double* P = delta_xyz_.data();
+  std::memset(P, 0, delta_xyz_.size() * sizeof(double));
   for (size_t s = 0; s < ns; ++s) {
-    const float w = static_cast<float>(weights_[static_cast<Eigen::Index>(s)]);
+    const double w = weights_[static_cast<Eigen::Index>(s)];
     const float* d = dense_.data() + s * nv * 3;
     for (size_t i = 0; i < nv * 3; ++i) P[i] += w * d[i];
   }
+  add_neutral();
   apply_joints();
   compute_normals();
   return mesh_;

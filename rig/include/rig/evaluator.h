@@ -52,6 +52,8 @@ class Evaluator {
   Mesh mesh_;
   std::vector<std::array<uint32_t, 3>> triangles_;
   std::vector<float> neutral_xyz_;   // #V*3
+  std::vector<double> delta_xyz_;    // #V*3: sum of weighted deltas, added to the neutral last
+  void add_neutral();
   Eigen::VectorXd clamped_;
   Eigen::VectorXd weights_;
   std::vector<int> report_index_;    // per parameter: index into reports_ or -1

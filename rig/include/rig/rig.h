@@ -124,7 +124,7 @@ struct LoadOptions {
   std::string data_root;
   // Blendshape vertices that move by at most this (max abs coordinate, mesh units) are dropped
   // from the sparse deltas.
-  double delta_tolerance = 1e-6;
+  double delta_tolerance = 1e-7;
 };
 
 // spec: a *.rig.json path, a folder of OBJs (neutral + one OBJ per shape, the ICT-FaceKit layout),
