@@ -1,0 +1,363 @@
+// Faults: write failures (a read-only and a full output folder), outputs that name an input, and
+// runs killed with SIGKILL at several moments. Every case runs the real `rigmap` binary in a
+// child process and checks what it leaves on disk.
+//
+// The read-only and full folders are small tmpfs mounts made inside a private mount namespace
+// (`unshare -rm`, which needs no privileges where unprivileged user namespaces are enabled, and
+// works for root); where that is not possible the read-only case falls back to a folder without
+// write permission (not for root) and the full case is skipped with the reason.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ChildResult {
+  int exit_code = -1;  // -1 when killed by a signal
+  int signal = 0;
+  std::string output;  // stdout and stderr together
+  double seconds = 0;
+};
+
+// Runs argv in a child (stdout+stderr to a file). kill_after > 0: SIGKILL after that many
+// seconds if still running.
+ChildResult run_child(const std::vector<std::string>& argv, const std::string& log,
+                      double kill_after = 0) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (!f) _exit(126);
+    dup2(fileno(stdout), 2);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  ChildResult r;
+  int status = 0;
+  if (kill_after > 0) {
+    const auto deadline = t0 + std::chrono::duration<double>(kill_after);
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() >= deadline) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  } else {
+    waitpid(pid, &status, 0);
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  std::ifstream in(log, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string out_dir(const std::string& name) {
+  const std::string d = std::string(RIGMAP_TEST_OUTPUT) + "/faults/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A generic CSV with `frames` rows of `channels` smooth channels.
+std::string write_take(const std::string& path, int frames, int channels) {
+  std::ofstream f(path);
+  f << "frame";
+  for (int c = 0; c < channels; ++c) f << ",ch" << c;
+  f << "\n";
+  for (int i = 0; i < frames; ++i) {
+    f << i;
+    for (int c = 0; c < channels; ++c) f << "," << 0.5 + 0.5 * std::sin(0.01 * i * (c + 1) + c);
+    f << "\n";
+  }
+  return path;
+}
+
+bool have_unshare() {
+  return std::system("unshare -rm sh -c 'd=$(mktemp -d) && mount -t tmpfs -o size=64k tmpfs $d' "
+                     ">/dev/null 2>&1") == 0;
+}
+
+// Runs `rigmap ARGS` inside a private mount namespace where `mountpoint` (an existing empty
+// folder) is a fresh tmpfs mounted with `mount_options`; the output ends with a line "LEFT:" and
+// the names the tmpfs holds after the run. Outside the namespace the folder stays empty.
+ChildResult run_on_tmpfs(const std::string& mountpoint, const std::string& mount_options,
+                         const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv = {
+      "unshare", "-rm", "sh", "-c",
+      "m=$1; o=$2; shift 2; mount -t tmpfs -o \"$o\" tmpfs \"$m\" || exit 99; \"$@\"; rc=$?; "
+      "echo LEFT:; ls -A \"$m\"; exit $rc",
+      "sh", mountpoint, mount_options, RIGMAP_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_child(argv, log);
+}
+
+std::string after(const std::string& text, const std::string& marker) {
+  const size_t p = text.rfind(marker);
+  return p == std::string::npos ? "(no marker)" : text.substr(p + marker.size());
+}
+
+}  // namespace
+
+TEST(WriteFailure, ReadOnlyFolderIsExit3WithNothingWritten) {
+  const std::string d = out_dir("readonly");
+  const std::string in = write_take(d + "/take.csv", 50, 3);
+  const std::string before = read_all(in);
+  if (have_unshare()) {
+    const std::string m = d + "/mnt";
+    fs::create_directories(m);
+    for (const char* out : {"/out.csv", "/out.anim"}) {
+      const ChildResult r = run_on_tmpfs(m, "ro", {"convert", in, m + out}, d + "/log.txt");
+      EXPECT_EQ(r.exit_code, 3) << r.output;
+      EXPECT_NE(r.output.find("out."), std::string::npos) << "the message names the file:\n"
+                                                          << r.output;
+      EXPECT_NE(r.output.find("ead-only"), std::string::npos) << "and says why:\n" << r.output;
+      EXPECT_EQ(after(r.output, "LEFT:"), "\n") << "nothing left in the folder";
+    }
+  } else if (geteuid() != 0) {
+    const std::string ro = d + "/ro";
+    fs::create_directories(ro);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+    const ChildResult r = run_child({RIGMAP_EXE, "convert", in, ro + "/out.csv"}, d + "/log.txt");
+    fs::permissions(ro, fs::perms::owner_all);
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_TRUE(fs::is_empty(ro));
+  } else {
+    GTEST_SKIP() << "running as root without mount namespaces: no way to make a read-only folder";
+  }
+  EXPECT_EQ(read_all(in), before) << "the input is untouched";
+}
+
+TEST(WriteFailure, FullFolderIsExit3WithNoPartialFile) {
+  if (!have_unshare())
+    GTEST_SKIP() << "would mount a 16 KiB tmpfs in a private mount namespace (unshare -rm), "
+                    "which this system does not allow";
+  const std::string d = out_dir("full");
+  // About 300 KB of CSV: far more than the 16 KiB the folder holds.
+  const std::string in = write_take(d + "/take.csv", 3000, 6);
+  const std::string before = read_all(in);
+  const std::string m = d + "/mnt";
+  fs::create_directories(m);
+  for (const char* out : {"/out.csv", "/out.anim"}) {
+    const ChildResult r = run_on_tmpfs(m, "size=16k", {"convert", in, m + out}, d + "/log.txt");
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("out."), std::string::npos) << r.output;
+    EXPECT_EQ(after(r.output, "LEFT:"), "\n") << "no partial or temporary file left:\n"
+                                              << r.output;
+  }
+  // A retarget whose output does not fit: same outcome, and its inputs untouched.
+  std::ofstream(d + "/ex.csv") << "frame,p\n0,0\n500,0.5\n1000,1\n2000,0.25\n";
+  const std::string ex_before = read_all(d + "/ex.csv");
+  const ChildResult r =
+      run_on_tmpfs(m, "size=16k",
+                   {"retarget", "--source", in, "--examples", d + "/ex.csv", "-o", m + "/p.csv",
+                    "--kernel", "linear", "--regularizer", "none"},
+                   d + "/log.txt");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_EQ(after(r.output, "LEFT:"), "\n") << r.output;
+  EXPECT_EQ(read_all(in), before);
+  EXPECT_EQ(read_all(d + "/ex.csv"), ex_before);
+}
+
+TEST(OutputIsInput, Refused) {
+  const std::string d = out_dir("same");
+  const std::string in = write_take(d + "/take.csv", 20, 2);
+  std::ofstream(d + "/ex.csv") << "frame,p\n0,0\n5,0.5\n10,1\n";
+  fs::create_symlink(in, d + "/link.csv");
+  const std::string before = read_all(in), ex_before = read_all(d + "/ex.csv");
+  const std::vector<std::vector<std::string>> cases = {
+      {RIGMAP_EXE, "convert", in, in},
+      {RIGMAP_EXE, "convert", in, d + "/./take.csv"},
+      {RIGMAP_EXE, "convert", in, d + "/link.csv"},
+      {RIGMAP_EXE, "retarget", "--source", in, "--examples", d + "/ex.csv", "-o", in},
+      {RIGMAP_EXE, "retarget", "--source", in, "--examples", d + "/ex.csv", "-o", d + "/ex.csv"},
+  };
+  for (const auto& argv : cases) {
+    const ChildResult r = run_child(argv, d + "/log.txt");
+    EXPECT_EQ(r.exit_code, 2) << argv.back() << "\n" << r.output;
+    EXPECT_NE(r.output.find("input"), std::string::npos) << r.output;
+    EXPECT_EQ(read_all(in), before) << argv.back();
+    EXPECT_EQ(read_all(d + "/ex.csv"), ex_before) << argv.back();
+  }
+  // A model file named like an input.
+  const ChildResult r =
+      run_child({RIGMAP_EXE, "retarget", "--source", in, "--examples", d + "/ex.csv", "-o",
+                 d + "/p.csv", "--model-out", d + "/ex.csv"},
+                d + "/log.txt");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(read_all(d + "/ex.csv"), ex_before);
+}
+
+namespace {
+
+bool is_temporary(const fs::path& p) {
+  const std::string n = p.filename().string();
+  return !n.empty() && n[0] == '.' && n.find(".tmp") != std::string::npos;
+}
+
+// Every output file of a run, by relative path, with its content; manifests (which hold
+// timings) are left out.
+std::map<std::string, std::string> outputs(const std::string& dir, std::vector<std::string>* temps) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (is_temporary(e.path())) {
+      if (temps) temps->push_back(rel);
+      continue;
+    }
+    if (e.path().filename().string().rfind("manifest", 0) == 0) continue;
+    if (rel == "log.txt") continue;
+    out[rel] = read_all(e.path().string());
+  }
+  return out;
+}
+
+// Whether a file with its final name is complete, judged by its format's own end marker.
+std::string incomplete_reason(const std::string& rel, const std::string& data) {
+  const std::string ext = fs::path(rel).extension().string();
+  if (data.empty()) return "empty";
+  if (ext == ".png") {
+    if (data.size() < 12 || data.compare(data.size() - 8, 4, "IEND") != 0) return "no IEND chunk";
+  } else if (ext == ".json") {
+    if (!nlohmann::json::accept(data)) return "not complete JSON";
+  } else if (ext == ".csv") {
+    if (data.back() != '\n') return "last line cut";
+  } else if (ext == ".anim") {
+    if (data.find_last_not_of(" \n") == std::string::npos ||
+        data[data.find_last_not_of(" \n")] != '}')
+      return "no closing brace";
+  } else if (ext == ".mp4") {
+    // Top-level boxes must tile the file exactly and include the movie header.
+    size_t at = 0;
+    bool moov = false;
+    while (at + 8 <= data.size()) {
+      uint64_t size = (uint64_t(uint8_t(data[at])) << 24) | (uint64_t(uint8_t(data[at + 1])) << 16) |
+                      (uint64_t(uint8_t(data[at + 2])) << 8) | uint64_t(uint8_t(data[at + 3]));
+      if (data.compare(at + 4, 4, "moov") == 0) moov = true;
+      if (size < 8) return "bad box";
+      at += size;
+    }
+    if (at != data.size() || !moov) return "boxes do not tile the file or no moov";
+  }
+  return "";
+}
+
+std::string write_small_job(const std::string& dir) {
+  nlohmann::json job = {
+      {"version", 1},
+      {"source", {{"sequence", "builtin:performance"}, {"rig", "builtin:actor"}}},
+      {"character", "builtin:character"},
+      {"examples", {{"suggest", 6}, {"artist", "builtin:artist"}}},
+      {"methods", {"rls-none-linear", "rls-lle-rbf"}},
+      {"outputs",
+       {{"video", "clip.mp4"}, {"frames", "frames"}, {"sheet", "sheet.png"},
+        {"tracks", "tracks"}, {"models", "models"}}},
+      {"render", {{"size", {32, 32}}, {"sheet_frames", 4}, {"frames", "0-29"}}}};
+  const std::string path = dir + "/job.json";
+  std::ofstream(path) << job.dump(2);
+  return path;
+}
+
+}  // namespace
+
+// A run killed at several moments leaves only complete files under their final names, and the
+// rerun gives exactly the files of an uninterrupted run.
+TEST(Interrupted, KilledRunLeavesCompleteFilesAndRerunMatches) {
+  const std::string base = out_dir("killed");
+  const std::string job = write_small_job(base);
+  const std::string ref = base + "/ref";
+  const ChildResult full = run_child({RIGMAP_EXE, "-q", "run", job, "-o", ref}, base + "/ref.log");
+  ASSERT_EQ(full.exit_code, 0) << full.output;
+  const auto expected = outputs(ref, nullptr);
+  ASSERT_GT(expected.size(), 30u) << "frames, tracks, models, sheet and clip";
+  ASSERT_TRUE(expected.count("clip.mp4"));
+
+  for (const double fraction : {0.15, 0.45, 0.75, 0.95}) {
+    SCOPED_TRACE("killed at " + std::to_string(fraction) + " of a full run");
+    const std::string dir = base + "/k" + std::to_string(int(fraction * 100));
+    const ChildResult k = run_child({RIGMAP_EXE, "-q", "run", job, "-o", dir}, base + "/k.log",
+                                    fraction * full.seconds);
+    if (k.signal != SIGKILL) {
+      ADD_FAILURE() << "the run ended before the kill (exit " << k.exit_code << ")";
+      continue;
+    }
+    std::vector<std::string> temps;
+    if (fs::exists(dir)) {
+      for (const auto& [rel, data] : outputs(dir, &temps)) {
+        const std::string why = incomplete_reason(rel, data);
+        EXPECT_EQ(why, "") << rel << " is under its final name but incomplete";
+        if (why.empty() && expected.count(rel)) {
+          EXPECT_TRUE(expected.at(rel) == data)
+              << rel << " is complete but differs from the uninterrupted run's";
+        }
+      }
+    }
+    const ChildResult again = run_child({RIGMAP_EXE, "-q", "run", job, "-o", dir}, base + "/r.log");
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    const auto got = outputs(dir, nullptr);
+    EXPECT_EQ(got.size(), expected.size());
+    for (const auto& [rel, data] : expected) {
+      auto it = got.find(rel);
+      if (it == got.end()) {
+        ADD_FAILURE() << rel << " missing after the rerun";
+      } else {
+        EXPECT_TRUE(it->second == data) << rel << " differs from the uninterrupted run's";
+      }
+    }
+  }
+}
+
+// An image size over 16384 pixels a side is refused with a message before anything is allocated:
+// on the command line and in a job file.
+TEST(HostileSizes, ImageOver16384PixelsIsRefused) {
+  const std::string d = out_dir("image_size");
+  const ChildResult demo =
+      run_child({RIGMAP_EXE, "demo", "-o", d + "/demo", "--size", "20000"}, d + "/log.txt");
+  EXPECT_TRUE(demo.exit_code == 1 || demo.exit_code == 2) << demo.exit_code << "\n" << demo.output;
+  EXPECT_NE(demo.output.find("16384"), std::string::npos) << demo.output;
+  EXPECT_FALSE(fs::exists(d + "/demo/frames")) << "nothing rendered";
+  write_small_job(d);
+  nlohmann::json job = nlohmann::json::parse(read_all(d + "/job.json"));
+  job["render"]["size"] = {64, 20000};
+  std::ofstream(d + "/big.json") << job.dump();
+  const ChildResult run = run_child({RIGMAP_EXE, "run", d + "/big.json", "-o", d + "/out"},
+                                    d + "/log.txt");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("16384"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(d + "/out/frames"));
+}
