@@ -151,7 +151,10 @@ TEST(Renderer, PerFrameUploadChangesImageAndWireframeOverlays) {
   render::Look wire = test_look();
   wire.wireframe = true;
   const render::Image wired = renderer.render(head, camera, wire);
+  render::write_image(wired, render_test::output_dir("renderer") + "/wireframe_head.png");
   EXPECT_NE(wired.pixels, posed.pixels);
+  // The overlay blends colour only: the image stays opaque.
+  for (size_t i = 3; i < wired.pixels.size(); i += 4) ASSERT_EQ(wired.pixels[i], 255) << i;
   // A mesh with another vertex count is refused until set_topology.
   const rig::Mesh coarse = render_test::make_head(8, 8);
   EXPECT_THROW(renderer.draw(coarse, camera, test_look()), std::invalid_argument);

@@ -22,7 +22,7 @@
   X(PFNGLDEPTHMASKPROC, DepthMask)                                    \
   X(PFNGLPOLYGONMODEPROC, PolygonMode)                                \
   X(PFNGLPOLYGONOFFSETPROC, PolygonOffset)                            \
-  X(PFNGLBLENDFUNCPROC, BlendFunc)                                    \
+  X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                    \
   X(PFNGLDRAWELEMENTSPROC, DrawElements)                              \
   X(PFNGLREADPIXELSPROC, ReadPixels)                                  \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                                \

@@ -204,6 +204,12 @@ GlContext::~GlContext() { impl_->release(); }
 
 void* GlContext::get_proc_address(const char* name) const { return impl_->proc(name); }
 void GlContext::make_current() const { impl_->make_current(); }
+void GlContext::ensure_current() const {
+  const bool current = impl_->backend == GlBackend::osmesa
+                           ? OSMesaGetCurrentContext() == impl_->osmesa
+                           : eglGetCurrentContext() == impl_->egl;
+  if (!current) impl_->make_current();
+}
 GlBackend GlContext::backend() const { return impl_->backend; }
 const std::string& GlContext::renderer() const { return impl_->renderer; }
 const std::string& GlContext::version() const { return impl_->version; }

@@ -70,6 +70,7 @@ void main() {
 }  // namespace
 
 struct Renderer::Impl {
+  const GlContext& context;
   GlApi gl;
   int width = 0;
   int height = 0;
@@ -90,7 +91,7 @@ struct Renderer::Impl {
   std::vector<Range> ranges;
   std::vector<uint8_t> row_buffer;
 
-  explicit Impl(const GlContext& context) : gl(context) {}
+  explicit Impl(const GlContext& c) : context(c), gl(c) {}
 
   GLuint compile(GLenum stage, const char* source, const char* name) {
     GLuint shader = gl.CreateShader(stage);
@@ -217,6 +218,7 @@ Renderer::Renderer(const GlContext& context, const RendererOptions& options)
                                 std::to_string(options.height) + " is outside 1..16384");
   }
   Impl& r = *impl_;
+  context.ensure_current();
   r.width = options.width;
   r.height = options.height;
   r.samples = options.samples;
@@ -231,7 +233,14 @@ Renderer::Renderer(const GlContext& context, const RendererOptions& options)
   }
 }
 
-Renderer::~Renderer() { impl_->release(); }
+Renderer::~Renderer() {
+  try {
+    impl_->context.ensure_current();
+    impl_->release();
+  } catch (...) {
+    // The context is gone or cannot be made current: its objects went with it.
+  }
+}
 
 int Renderer::width() const { return impl_->width; }
 int Renderer::height() const { return impl_->height; }
@@ -239,6 +248,7 @@ int Renderer::samples() const { return impl_->samples; }
 
 void Renderer::set_topology(const rig::Mesh& mesh) {
   Impl& r = *impl_;
+  r.context.ensure_current();
   const auto& tm = mesh.trimesh;
   const size_t nf = tm.n_faces();
   const size_t nv = tm.n_vertices();
@@ -292,6 +302,7 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
 
 void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& look) {
   Impl& r = *impl_;
+  r.context.ensure_current();
   if (!r.has_topology) set_topology(mesh);
   const auto& tm = mesh.trimesh;
   if (tm.n_vertices() != r.num_vertices || tm.n_faces() != r.num_faces) {
@@ -360,7 +371,8 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   if (look.wireframe) {
     gl.Disable(GL_POLYGON_OFFSET_FILL);
     gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    // Colour blends; destination alpha stays 1 (the image is opaque).
+    gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
     gl.DepthMask(GL_FALSE);
     gl.DepthFunc(GL_LEQUAL);
     gl.PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
@@ -387,6 +399,7 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
 
 void Renderer::read(Image& out) {
   Impl& r = *impl_;
+  r.context.ensure_current();
   GlApi& gl = r.gl;
   out.resize(r.width, r.height);
   gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r.fbo_resolve);

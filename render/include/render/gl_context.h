@@ -35,6 +35,9 @@ class GlContext {
   void* get_proc_address(const char* name) const;
   // Makes the context current on the calling thread (it is current after construction).
   void make_current() const;
+  // make_current() only when another (or no) context is current: the Renderer calls this
+  // before its GL work, so several contexts can live in one thread.
+  void ensure_current() const;
 
   GlBackend backend() const;
   const std::string& renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"

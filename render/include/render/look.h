@@ -26,7 +26,7 @@ struct Look {
   Color background{0.16f, 0.17f, 0.19f};
   bool wireframe = false;   // draw the triangle edges over the shaded surface
   Color wire_color{0.05f, 0.05f, 0.05f};
-  float wire_opacity = 0.35f;
+  float wire_opacity = 0.25f;
 };
 
 }  // namespace render

@@ -1,0 +1,120 @@
+// Compositor: layout, captions, frame label, curve strip cursor; contact sheet; timecodes.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "render/compositor.h"
+#include "render/text.h"
+
+namespace {
+
+render::Image solid(int w, int h, float r, float g, float b) { return render::Image(w, h, {r, g, b}); }
+
+// Number of pixels in a rectangle that differ from `bg`.
+int count_non(const render::Image& image, int x0, int y0, int w, int h, const uint8_t* bg) {
+  int n = 0;
+  for (int y = y0; y < y0 + h; ++y) {
+    for (int x = x0; x < x0 + w; ++x) {
+      const uint8_t* p = image.pixel(x, y);
+      if (p[0] != bg[0] || p[1] != bg[1] || p[2] != bg[2]) ++n;
+    }
+  }
+  return n;
+}
+
+TEST(RenderText, Timecode) {
+  EXPECT_EQ(render::format_timecode(0.0, 30.0), "00:00:00:00");
+  EXPECT_EQ(render::format_timecode(1.5, 30.0), "00:00:01:15");
+  EXPECT_EQ(render::format_timecode(3661.0 + 29.0 / 30.0, 30.0), "01:01:01:29");
+  EXPECT_EQ(render::format_timecode(12.0 / 29.97, 29.97), "00:00:00:12");
+  EXPECT_THROW(render::check_font("/nonexistent/font.ttf"), std::runtime_error);
+  EXPECT_GT(render::text_width("jawOpen", 16, render::default_font_path()), 20);
+}
+
+TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
+  render::CompositorOptions options;
+  options.panel_width = 63;  // odd on purpose: the frame must still be even
+  options.panel_height = 50;
+  options.captions = {"source", "rls", "svr"};
+  options.columns = 2;
+  render::CurveSet curves;
+  curves.names = {"jawOpen", "smile"};
+  curves.values = {{0.0f, 0.5f, 1.0f, 0.5f, 0.0f}, {1.0f, 0.8f, 0.6f, 0.4f, 0.2f}};
+  const render::Compositor compositor(options, &curves);
+  EXPECT_EQ(compositor.width() % 2, 0);
+  EXPECT_EQ(compositor.height() % 2, 0);
+  EXPECT_GE(compositor.width(), 2 * 63);
+  EXPECT_GE(compositor.height(), 2 * 50 + options.strip_height);
+
+  const render::Image red = solid(63, 50, 1, 0, 0), green = solid(63, 50, 0, 1, 0);
+  const render::Image big_blue = solid(126, 50, 0, 0, 1);  // fitted: letterboxed into 63x50
+  render::Image frame;
+  compositor.compose({&red, &green, &big_blue}, {12, 0.4, 30.0}, 2, frame);
+  ASSERT_EQ(frame.width, compositor.width());
+  // Each panel lands where panel_x / panel_y say, in grid order (2 columns).
+  EXPECT_EQ(frame.pixel(compositor.panel_x(0) + 30, compositor.panel_y(0) + 25)[0], 255);
+  EXPECT_EQ(frame.pixel(compositor.panel_x(1) + 30, compositor.panel_y(1) + 25)[1], 255);
+  EXPECT_GT(compositor.panel_y(2), compositor.panel_y(0) + 50);
+  EXPECT_EQ(frame.pixel(compositor.panel_x(2) + 30, compositor.panel_y(2) + 25)[2], 255);
+  EXPECT_NE(frame.pixel(compositor.panel_x(2) + 30, compositor.panel_y(2) + 2)[2], 255);  // letterbox
+  // Captions: text pixels in the strip above each panel.
+  const uint8_t* bg = frame.pixel(frame.width - 1, 0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(count_non(frame, compositor.panel_x(i), compositor.panel_y(i) - options.font_size,
+                        40, options.font_size - 2, bg),
+              10)
+        << "caption " << i;
+  }
+  // The label depends on the frame; the cursor on the curve index.
+  render::Image other, moved;
+  compositor.compose({&red, &green, &big_blue}, {13, 0.433, 30.0}, 2, other);
+  compositor.compose({&red, &green, &big_blue}, {12, 0.4, 30.0}, 4, moved);
+  EXPECT_NE(frame.pixels, other.pixels);
+  EXPECT_NE(frame.pixels, moved.pixels);
+  const int strip_top = compositor.panel_y(2) + 50 + 4;
+  int diff_rows_above_strip = 0;
+  for (int y = 0; y < strip_top; ++y) {
+    if (std::memcmp(frame.pixel(0, y), moved.pixel(0, y), frame.width * 4) != 0) ++diff_rows_above_strip;
+  }
+  EXPECT_EQ(diff_rows_above_strip, 0) << "the cursor must move only inside the strip";
+  EXPECT_THROW(compositor.compose({&red}, {0, 0, 30}, 0, frame), std::invalid_argument);
+}
+
+TEST(RenderCompositor, RejectsBadOptions) {
+  render::CompositorOptions options;
+  EXPECT_THROW(render::Compositor{options}, std::invalid_argument);  // no captions
+  options.captions = {"a"};
+  options.font = "/nonexistent/font.ttf";
+  EXPECT_THROW(render::Compositor{options}, std::runtime_error);
+}
+
+TEST(RenderContactSheet, TilesWithCaptions) {
+  std::vector<render::Image> tiles;
+  std::vector<std::string> captions;
+  for (int i = 0; i < 5; ++i) {
+    tiles.push_back(solid(40, 30, i / 4.0f, 0.5f, 1.0f - i / 4.0f));
+    captions.push_back("frame " + std::to_string(i * 10));
+  }
+  render::ContactSheetOptions options;
+  options.columns = 3;
+  options.title = "take S07";
+  const render::Image sheet = render::make_contact_sheet(tiles, captions, options);
+  EXPECT_EQ(sheet.width % 2, 0);
+  EXPECT_GE(sheet.width, 3 * 40);
+  EXPECT_GE(sheet.height, 2 * 30 + 2 * options.font_size);
+  // Tile colours appear in order: count pixels of each tile's exact colour.
+  for (int i = 0; i < 5; ++i) {
+    const uint8_t* want = tiles[i].pixel(0, 0);
+    int n = 0;
+    for (int y = 0; y < sheet.height; ++y) {
+      for (int x = 0; x < sheet.width; ++x) {
+        if (std::memcmp(sheet.pixel(x, y), want, 4) == 0) ++n;
+      }
+    }
+    EXPECT_EQ(n, 40 * 30) << "tile " << i;
+  }
+  EXPECT_THROW(render::make_contact_sheet(tiles, {"one"}, options), std::invalid_argument);
+  EXPECT_THROW(render::make_contact_sheet({}, {}, options), std::invalid_argument);
+}
+
+}  // namespace
