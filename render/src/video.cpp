@@ -11,6 +11,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 #include <libavutil/imgutils.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -97,6 +98,9 @@ class VideoSink : public FrameSink {
 
  private:
   void open() {
+    // libx264 and the muxer log statistics to stderr at the default level: a farm log wants our
+    // progress lines, not theirs. Errors still come through (and every failed call throws).
+    if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_ERROR);
     const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
     if (!codec) {
       fail(options_.path, "FFmpeg has no libx264 encoder (apt-get install libavcodec59 libx264-164)");
