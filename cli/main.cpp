@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
       "rigmap"};
   app.set_version_flag("--version", std::string("rigmap ") + RIGMAP_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // -q and -v work after the subcommand too
   cli::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "Print errors only")->configurable(false);
   app.add_flag("-v,--verbose", global.verbose, "Print more detail");
