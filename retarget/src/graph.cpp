@@ -40,9 +40,18 @@ SparseMatrix graph_laplacian(const Neighbours& nb) {
   const SparseMatrix W = heat_weights(nb);
   const long N = W.rows();
   const Eigen::VectorXd degree = W * Eigen::VectorXd::Ones(N);
-  SparseMatrix L = -W;
-  for (long i = 0; i < N; ++i) L.coeffRef(i, i) += degree(i);
-  L.makeCompressed();
+  // Built from triplets: inserting diagonal entries into a compressed matrix one by one would
+  // cost O(nnz) each.
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<size_t>(W.nonZeros() + N));
+  for (long c = 0; c < W.outerSize(); ++c) {
+    for (SparseMatrix::InnerIterator it(W, c); it; ++it) {
+      triplets.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), -it.value());
+    }
+  }
+  for (long i = 0; i < N; ++i) triplets.emplace_back(static_cast<int>(i), static_cast<int>(i), degree(i));
+  SparseMatrix L(N, N);
+  L.setFromTriplets(triplets.begin(), triplets.end());
   return L;
 }
 

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "retarget/parallel.h"
 
 namespace retarget {
@@ -60,9 +62,16 @@ struct Node {
   int left = -1, right = -1;  // children, -1 for a leaf
 };
 
+// The tree is built on principal-component coordinates P (N x p, p <= D; an orthonormal
+// projection, so box distances there are lower bounds on the true distances) and measures exact
+// distances on the original rows X (N x D). Floating-point error in the projection is covered by
+// `margin` (far larger than any rounding, far smaller than any distance that matters): a box is
+// skipped only when its bound exceeds the current k-th distance by more than the margin.
 class KdTree {
  public:
-  KdTree(const RowMajor& P, int leaf_size) : P_(P), D_(static_cast<int>(P.cols())) {
+  KdTree(const RowMajor& P, const RowMajor& X, int leaf_size, double margin)
+      : P_(P), X_(X), D_(static_cast<int>(P.cols())), DX_(static_cast<int>(X.cols())),
+        margin_(margin) {
     perm_.resize(P.rows());
     std::iota(perm_.begin(), perm_.end(), 0);
     nodes_.reserve(4 * P.rows() / leaf_size + 4);
@@ -70,7 +79,7 @@ class KdTree {
   }
 
   void query(int q, Best& best) const {
-    if (!nodes_.empty()) search(0, q, P_.row(q).data(), best);
+    if (!nodes_.empty()) search(0, q, P_.row(q).data(), X_.row(q).data(), best);
   }
 
  private:
@@ -131,29 +140,32 @@ class KdTree {
     return s;
   }
 
-  void search(int id, int q, const double* x, Best& best) const {
+  void search(int id, int q, const double* y, const double* x, Best& best) const {
     const Node& node = nodes_[id];
     if (node.left < 0) {
       for (int i = node.begin; i < node.end; ++i) {
         const int j = perm_[i];
         if (j == q) continue;
         const double limit = best.bound();
-        const double d2 = distance2(x, P_.row(j).data(), D_, limit);
+        const double d2 = distance2(x, X_.row(j).data(), DX_, limit);
         if (d2 <= limit) best.offer(d2, j);
       }
       return;
     }
-    const double bl = box_bound(node.left, x, best.bound());
-    const double br = box_bound(node.right, x, best.bound());
+    const double bl = box_bound(node.left, y, best.bound() + margin_);
+    const double br = box_bound(node.right, y, best.bound() + margin_);
     const int first = bl <= br ? node.left : node.right;
     const int second = bl <= br ? node.right : node.left;
-    // A box at exactly the bound may still hold a tie with a lower index: visit it.
-    if (std::min(bl, br) <= best.bound()) search(first, q, x, best);
-    if (std::max(bl, br) <= best.bound()) search(second, q, x, best);
+    // Visit unless the box is certainly farther than the k-th distance (a tie may still win on
+    // index).
+    if (std::min(bl, br) - margin_ <= best.bound()) search(first, q, y, x, best);
+    if (std::max(bl, br) - margin_ <= best.bound()) search(second, q, y, x, best);
   }
 
   const RowMajor& P_;
-  int D_;
+  const RowMajor& X_;
+  int D_, DX_;
+  double margin_;
   std::vector<int> perm_;
   std::vector<Node> nodes_;
   std::vector<double> lo_, hi_;
@@ -181,8 +193,19 @@ Neighbours nearest_neighbours(const Eigen::MatrixXd& X, int k) {
   k = static_cast<int>(std::max<long>(0, std::min<long>(k, N - 1)));
   Neighbours nb = allocate(N, k);
   if (k == 0) return nb;
-  const RowMajor P = X;
-  const KdTree tree(P, 12);
+  const RowMajor XR = X;
+  // Principal axes of X: the tree splits where the performance varies.
+  const Eigen::RowVectorXd mean = X.colwise().mean();
+  const Eigen::MatrixXd centred = X.rowwise() - mean;
+  const Eigen::MatrixXd cov = centred.transpose() * centred;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
+  const long p = std::min<long>(X.cols(), 16);
+  const Eigen::MatrixXd V = eig.eigenvectors().rightCols(p).rowwise().reverse();
+  const RowMajor P = centred * V;
+  // Every squared distance is at most the sum of squared coordinate ranges.
+  const double extent = (X.colwise().maxCoeff() - X.colwise().minCoeff()).squaredNorm();
+  const double margin = 1e-9 * extent + 1e-300;
+  const KdTree tree(P, XR, 12, margin);
   parallel_for_chunks(N, 256, [&](long i0, long i1) {
     for (long i = i0; i < i1; ++i) {
       Best best(k);
