@@ -287,7 +287,9 @@ TEST(Anim, MoreBadInput) {
   const retarget::AnimFile far = retarget::parse_anim(
       head + "    0 0 linear linear 1 0 0;\n    1e12 1 linear linear 1 0 0;\n  }\n}\n", "m.anim");
   e = catch_input_error([&] { retarget::anim_to_sequence(far, "m.anim"); });
-  EXPECT_NE(e.message.find("10,000,000"), std::string::npos) << e.message;
+  ASSERT_TRUE(e.thrown);
+  EXPECT_NE(e.message.find("key times span 1e+12 frames"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("a sequence may hold"), std::string::npos) << e.message;
 }
 
 TEST(Anim, WriterNamesTimeUnitAndRejectsBadNames) {
