@@ -5,9 +5,11 @@
 // are exact; a row is excluded from its own list by index (a duplicate row is a neighbour);
 // ties go to the lower index. The answer is the same as the brute force's, bit for bit.
 //
-// Found with a k-d tree (median splits on the widest coordinate, bounding-box pruning whose
-// floating-point lower bounds never exceed the true sums) and partial-distance early exit;
-// queries run on worker threads and are independent of each other.
+// Found with a k-d tree built on the (up to 16) principal axes of X (median splits on the widest
+// axis; a box's distance there is a lower bound on the true distance, and a box is skipped only
+// when it exceeds the current k-th distance by a margin of 1e-9 x the data's squared extent, far
+// above any rounding) and partial-distance early exit; the distances themselves are always the
+// exact sums on X. Queries run on worker threads and are independent of each other.
 
 #include <Eigen/Core>
 
