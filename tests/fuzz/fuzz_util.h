@@ -21,21 +21,22 @@
 namespace fuzz {
 
 inline const std::string& scratch_dir() {
-  static const std::string dir = [] {
+  // Never destroyed (the exit handler that removes the folder runs after static destructors).
+  static const std::string* dir = [] {
     namespace fs = std::filesystem;
     std::string base;
     if (const char* t = std::getenv("TMPDIR"); t && *t) base = t;
     else if (fs::is_directory("/dev/shm")) base = "/dev/shm";
     else base = "/tmp";
-    const std::string d = base + "/rigmap-fuzz-" + std::to_string(::getpid());
-    fs::create_directories(d);
+    auto* d = new std::string(base + "/rigmap-fuzz-" + std::to_string(::getpid()));
+    fs::create_directories(*d);
     std::atexit([] {
       std::error_code ec;
       fs::remove_all(scratch_dir(), ec);
     });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 // Writes `size` bytes to scratch_dir()/name and returns the path.
