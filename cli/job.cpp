@@ -181,6 +181,8 @@ JobSpec read_job(const std::string& path) {
     j = json::parse(text.str());
   } catch (const json::parse_error& e) {
     throw UsageError(path + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+    throw UsageError(path + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) throw UsageError(path + ": expected a JSON object at the top");
 

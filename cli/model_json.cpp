@@ -253,6 +253,10 @@ retarget::Model load_model(const std::string& path) {
     throw retarget::InputError(path, line, column,
                                "not valid JSON (a rigmap model file was expected): " +
                                    std::string(e.what()));
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+    throw retarget::InputError(path, 0, 0,
+                               "not valid JSON (a rigmap model file was expected): " +
+                                   std::string(e.what()));
   }
   return model_from_json(j, path);
 }

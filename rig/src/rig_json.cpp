@@ -147,6 +147,8 @@ class Reader {
       root = json::parse(in);
     } catch (const json::parse_error& e) {
       throw InputError(file_, "byte " + std::to_string(e.byte), std::string("not JSON: ") + e.what());
+    } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+      throw InputError(file_, "", std::string("not JSON: ") + e.what());
     }
     allow_keys(root, "", {"format", "version", "name", "neutral", "identity", "delta_tolerance",
                           "shapes", "controls", "joints", "materials", "description"});
