@@ -104,6 +104,9 @@ ObjGroups scan_obj(const std::string& path) {
       while (ss >> tok) {
         ++n;
         const size_t a = tok.find('/');
+        if (a == 0)
+          throw InputError(path, "line " + std::to_string(lineno),
+                           "face corner '" + tok + "' has no vertex index");
         check_index(tok.substr(0, a), g.vertex_lines, "vertex");
         if (a != std::string::npos) {
           const size_t b = tok.find('/', a + 1);
