@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "model_json.h"
+#include "retarget/builtin_performance.h"
 #include "retarget/error.h"
 #include "retarget/extrapolation.h"
 #include "retarget/model.h"
@@ -22,7 +23,7 @@ namespace cli {
 namespace {
 
 struct RetargetOptions {
-  std::string source, examples, output, model_out, select;
+  std::string source, examples, output, model_out, select, extrapolation_out;
   std::string solver = "rls", regularizer = "lle", kernel = "rbf", gamma = "scale";
   double fps = 0;
   retarget::MethodOptions method;
@@ -34,6 +35,7 @@ struct ApplyOptions {
 };
 
 struct SuggestOptions {
+  std::string pose_with, pose_out;
   std::string source, examples;
   int k = 12;
   double fps = 0;
@@ -71,17 +73,20 @@ std::vector<int> labelled_rows(const retarget::Sequence& source, const retarget:
   std::set<int64_t> seen;
   for (int i = 0; i < ex.num_frames(); ++i) {
     const int64_t frame = ex.frames[static_cast<size_t>(i)];
-    const std::string where = "example " + std::to_string(i + 1) + " (frame " +
-                              std::to_string(frame) + ")";
+    const std::string where =
+        "example " + std::to_string(i + 1) + " (frame " + std::to_string(frame) + ")";
     if (!seen.insert(frame).second) {
-      throw retarget::InputError(ex_path, 0, 0, where + ": found the frame twice, expected each "
-                                                "labelled frame once");
+      throw retarget::InputError(ex_path, 0, 0,
+                                 where +
+                                     ": found the frame twice, expected each "
+                                     "labelled frame once");
     }
     if (!ex.is_valid(i)) {
       throw retarget::InputError(ex_path, 0, 0, where + ": marked invalid, expected a posed frame");
     }
     if (!ex.values.row(i).allFinite()) {
-      throw retarget::InputError(ex_path, 0, 0, where + ": found NaN or infinity, expected numbers");
+      throw retarget::InputError(ex_path, 0, 0,
+                                 where + ": found NaN or infinity, expected numbers");
     }
     const int row = source.row_of_frame(frame);
     if (row < 0) {
@@ -213,6 +218,9 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   const long extrapolating = (e.array() > 1.0).count();
 
   retarget::write_sequence(output_sequence(source, F, examples.channels), o.output);
+  if (!o.extrapolation_out.empty()) {
+    retarget::write_sequence(output_sequence(source, e, {"extrapolation"}), o.extrapolation_out);
+  }
   if (!o.model_out.empty()) {
     nlohmann::json extra;
     if (o.select == "loo") {
@@ -223,8 +231,8 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   if (!global.quiet) {
     const int invalid = source.num_frames() - source.num_valid();
     std::printf("%s: %d frames (%d valid), %d labels, %d -> %d channels\n", o.source.c_str(),
-                source.num_frames(), source.num_valid(), model.num_labels,
-                source.num_channels(), examples.num_channels());
+                source.num_frames(), source.num_valid(), model.num_labels, source.num_channels(),
+                examples.num_channels());
     if (o.select == "loo") {
       std::printf("selected by leave-one-out over %d grid points (LOO mse %.6g):\n", candidates,
                   loo);
@@ -293,8 +301,8 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   retarget::write_sequence(output_sequence(source, F, channels), o.output);
   if (!global.quiet) {
     std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
-                retarget::method_name(model.options).c_str(), source.num_frames(),
-                o.output.c_str(), static_cast<int>(channels.size()));
+                retarget::method_name(model.options).c_str(), source.num_frames(), o.output.c_str(),
+                static_cast<int>(channels.size()));
   }
 }
 
@@ -308,9 +316,18 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
     const retarget::Sequence ex = retarget::read_sequence(o.examples, {});
     existing = labelled_rows(source, ex, o.examples, o.source, 0);
   }
-  const std::vector<int> rows = retarget::suggest_frames(source.values, o.k, valid_flags(source),
-                                                         existing);
-  for (int r : rows) std::printf("%lld\n", static_cast<long long>(source.frames[static_cast<size_t>(r)]));
+  const std::vector<int> rows =
+      retarget::suggest_frames(source.values, o.k, valid_flags(source), existing);
+  for (int r : rows) {
+    std::printf("%lld\n", static_cast<long long>(source.frames[static_cast<size_t>(r)]));
+  }
+  if (!o.pose_out.empty()) {
+    // The built-in artist poses the suggested frames: an examples file for demos and tests.
+    if (o.pose_with != "builtin:artist") {
+      throw UsageError("--pose-with '" + o.pose_with + "': rigmap's only artist is builtin:artist");
+    }
+    retarget::write_sequence(retarget::builtin_artist_pose(source, rows), o.pose_out);
+  }
 }
 
 }  // namespace
@@ -349,14 +366,17 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--coef0", m.coef0, "poly coef0")->capture_default_str();
     cmd->add_option("--C", m.C, "svr box constraint")->capture_default_str();
     cmd->add_option("--epsilon", m.epsilon, "svr tube width")->capture_default_str();
-    cmd->add_option("--tol", m.tol, "svr stopping tolerance on the KKT gap")
-        ->capture_default_str();
+    cmd->add_option("--tol", m.tol, "svr stopping tolerance on the KKT gap")->capture_default_str();
     cmd->add_option("--landmarks", m.landmarks, "Nystroem landmarks for rbf/poly")
         ->capture_default_str();
     cmd->add_option("--select", opt->select,
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")
         ->check(CLI::IsMember({"loo"}));
     cmd->add_option("--model-out", opt->model_out, "Also save the fitted model (JSON)");
+    cmd->add_option(
+        "--extrapolation", opt->extrapolation_out,
+        "Also write, per frame, the distance to the nearest labelled frame over the "
+        "labels' spread (CSV; above 1 the mapping is extrapolating: pose such a frame)");
     cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
     cmd->callback([opt, &global]() { run_retarget(*opt, global); });
   }
@@ -380,6 +400,13 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("-k", opt->k, "How many frames")->capture_default_str();
     cmd->add_option("--examples", opt->examples, "Frames already posed: extend this set");
     cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
+    cmd->add_option("--pose-to", opt->pose_out,
+                    "Also write the suggested frames as an examples CSV, posed by --pose-with");
+    opt->pose_with = "builtin:artist";
+    cmd->add_option("--pose-with", opt->pose_with,
+                    "Who poses them: builtin:artist (the built-in character's controls from ARKit "
+                    "coefficients, the mapping `rigmap demo` uses)")
+        ->capture_default_str();
     cmd->callback([opt, &global]() { run_suggest(*opt, global); });
   }
 }

@@ -184,6 +184,7 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
   retarget::Sequence labels;
   if (job.suggest_examples > 0) {
     ex.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid);
+    std::sort(ex.rows.begin(), ex.rows.end());  // the artist's poses come in frame order
     labels = retarget::builtin_artist_pose(src, ex.rows);
     const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
     retarget::write_sequence(labels, path);

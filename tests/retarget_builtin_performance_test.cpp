@@ -52,6 +52,9 @@ TEST(BuiltinArtist, MapsCoefficientsToTheCharactersControls) {
   EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("blink_L")), 0.0);
   EXPECT_DOUBLE_EQ(pose.values(0, pose.channel_index("pucker")), 1.0);
 
+  const auto unordered = builtin_artist_pose(perf, {9, row, 5});
+  EXPECT_EQ(unordered.frames, (std::vector<int64_t>{row, 5, 9})) << "poses come in frame order";
+
   const auto all = builtin_artist_pose(perf);
   EXPECT_EQ(all.num_frames(), perf.num_frames());
   EXPECT_GE(all.values.minCoeff(), -1.0);

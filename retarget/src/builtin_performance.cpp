@@ -143,6 +143,9 @@ Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>
     rows.resize(performance.num_frames());
     for (int i = 0; i < performance.num_frames(); ++i) rows[i] = i;
   }
+  // A sequence's frames increase: the poses come out in frame order, whatever order was asked.
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
   Sequence out;
   out.channels = {"mouth_open", "smile",  "brows",  "blink_L",
                   "blink_R",    "eyes_x", "eyes_y", "pucker"};

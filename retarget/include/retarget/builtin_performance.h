@@ -29,7 +29,8 @@ Sequence builtin_performance(const BuiltinPerformanceOptions& options = {});
 
 // The character's control values for the given rows of `performance` (which must hold the
 // channels of builtin_performance()): a sequence with a `frame` index per row, the
-// performance's frame indices of those rows. rows empty = every frame.
+// performance's frame indices of those rows, in increasing order (rows are sorted and repeats
+// dropped). rows empty = every frame.
 Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>& rows = {});
 
 }  // namespace retarget
