@@ -361,3 +361,29 @@ TEST(HostileSizes, ImageOver16384PixelsIsRefused) {
   EXPECT_NE(run.output.find("16384"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(d + "/out/frames"));
 }
+
+// Job and model files the fuzzers found (tests/data/regress/): refused as bad input naming the
+// file, by the readers and by the command line (exit 2).
+TEST(FuzzRegressions, JobAndModelFilesAreRefusedCleanly) {
+  const std::string dir = std::string(RIGMAP_TEST_DATA) + "/regress";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string p = e.path().string(), name = e.path().filename().string();
+    auto ends = [&](const std::string& s) {
+      return name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+    };
+    if (!ends(".job.json") && !ends(".model.json")) continue;
+    ++n;
+    const std::string d = out_dir("regress_" + name);
+    const ChildResult r =
+        ends(".job.json")
+            ? run_child({RIGMAP_EXE, "run", p, "-o", d + "/out"}, d + "/log.txt")
+            : run_child({RIGMAP_EXE, "apply", "--model", p, "--source",
+                         write_take(d + "/take.csv", 10, 2), "-o", d + "/o.csv"},
+                        d + "/log.txt");
+    EXPECT_EQ(r.exit_code, 2) << name << "\n" << r.output;
+    EXPECT_NE(r.output.find(name), std::string::npos) << "names the file:\n" << r.output;
+    EXPECT_NE(r.output.find("JSON"), std::string::npos) << r.output;
+  }
+  EXPECT_GE(n, 2);
+}
