@@ -90,6 +90,12 @@ void print_sequence_info(const std::string& path, const retarget::Sequence& s) {
 }
 
 void run_info(const InfoOptions& o, const GlobalOptions& global) {
+  // Built-in rigs and OBJ folders are not files: rig/ describes them.
+  std::error_code ec;
+  if ((o.path.rfind("builtin:", 0) == 0 || std::filesystem::is_directory(o.path, ec)) &&
+      print_mesh_or_rig_info(o.path, global)) {
+    return;
+  }
   const retarget::SequenceFormat format = retarget::sniff_sequence_format(o.path);
   if (format == retarget::SequenceFormat::kUnknown) {
     if (print_mesh_or_rig_info(o.path, global)) return;
