@@ -70,12 +70,12 @@ for t in "${targets[@]}"; do
       -max_len=$maxlen -print_final_stats=1 -artifact_prefix="$artifacts/" \
       "$corpus" "$build/fuzz/seeds/$t" > "$build/fuzz/fuzz_$t.log" 2>&1
   rc=$?
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$build/fuzz/fuzz_$t.log" | grep -o '[0-9]*$' | tail -1)
+  runs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$build/fuzz/fuzz_$t.log" | grep -o '[0-9]*$' | tail -1)
   took=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then
     status=1
     summary+=("fuzz_$t: FOUND SOMETHING (exit $rc) after ${took} s, ${runs:-?} runs; see $build/fuzz/fuzz_$t.log and $artifacts/")
-    grep -m3 -E 'ERROR|runtime error|fuzz: ' "$build/fuzz/fuzz_$t.log"
+    grep -a -m3 -E 'ERROR|runtime error|fuzz: ' "$build/fuzz/fuzz_$t.log"
   else
     summary+=("fuzz_$t: clean, ${took} s, ${runs:-?} runs, corpus $(ls "$corpus" | wc -l) inputs")
   fi
