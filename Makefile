@@ -44,8 +44,9 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# Benchmarks print their figures (and ratios against baselines run in the same process).
 bench: build
-	./$(BUILD)/tests/rigmap_bench
+	@for b in $(BUILD)/tests/bench_*; do echo "== $$b"; ./$$b || exit 1; done
 
 # Reliability: libFuzzer targets (clang) for every reader, FUZZ_SECONDS each (tests/fuzz/run_fuzz.sh),
 # and the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails).
@@ -53,6 +54,7 @@ FUZZ_BUILD   ?= build-fuzz
 FUZZ_SECONDS ?= 60
 ASAN_BUILD   ?= build-asan
 
+fuzz: PACKAGES += clang libclang-rt-14-dev
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release \
 	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DRIGMAP_FUZZ=ON -DRIGMAP_BUILD_BENCH=OFF $(CMAKE_ARGS)
