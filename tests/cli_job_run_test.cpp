@@ -44,7 +44,9 @@ std::string slurp(const fs::path& p) {
 class JobRun : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(RIGMAP_TEST_OUTPUT) / "job_run";
+    // ctest runs tests in parallel processes: each test gets its own folder.
+    dir_ = fs::path(RIGMAP_TEST_OUTPUT) / "job_run" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // A small clip: 24 frames of the built-in take, 64x64 panels, two methods.

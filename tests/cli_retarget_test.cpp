@@ -22,7 +22,9 @@ namespace {
 
 fs::path dir() {
   static const fs::path d = [] {
-    fs::path p = fs::path(RIGMAP_TEST_OUTPUT) / "cli_retarget";
+    // ctest runs tests in parallel processes: each test gets its own folder.
+    fs::path p = fs::path(RIGMAP_TEST_OUTPUT) / "cli_retarget" /
+                 ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(p);
     fs::create_directories(p);
     // A small performance: 90 frames x 4 channels, frames 10..14 invalid (tracking lost).

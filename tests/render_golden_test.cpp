@@ -170,7 +170,10 @@ TEST(RenderGolden, ContactSheet) {
 class RenderGoldenHelper : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = render_test::output_dir("golden_helper");
+    // ctest runs tests in parallel processes: each test gets its own folder.
+    dir_ = render_test::output_dir(
+        std::string("golden_helper/") +
+        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     options_.golden_dir = dir_ + "/golden";
