@@ -62,14 +62,6 @@ struct SolveCmdOptions {
   double fps = 30.0;
 };
 
-std::string data_root_or_default(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("RIGMAP_DATA_ROOT")) return env;
-  std::error_code ec;
-  if (fs::is_directory("../shared/data", ec)) return "../shared/data";
-  return "";
-}
-
 void say(const GlobalOptions& g, const std::string& s) {
   if (!g.quiet) std::fprintf(stderr, "rigmap: %s\n", s.c_str());
 }

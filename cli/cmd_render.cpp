@@ -57,14 +57,6 @@ std::pair<int, int> parse_size(const std::string& text) {
   return {w, h};
 }
 
-std::string data_root_or_default(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("RIGMAP_DATA_ROOT")) return env;
-  std::error_code ec;
-  if (fs::is_directory("../shared/data", ec)) return "../shared/data";
-  return "";
-}
-
 // A rig driven by a parameter track: the track's channels bound to the rig's parameters by
 // canonical name (retarget::bind_channels); unbound parameters keep their defaults.
 struct DrivenRig {

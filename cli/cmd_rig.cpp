@@ -21,16 +21,6 @@ namespace cli {
 
 namespace {
 
-// The data root for "data:" paths in rig descriptions: --data-root, else $RIGMAP_DATA_ROOT, else
-// ../shared/data when it exists.
-std::string data_root_or_default(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("RIGMAP_DATA_ROOT")) return env;
-  std::error_code ec;
-  if (fs::is_directory("../shared/data", ec)) return "../shared/data";
-  return "";
-}
-
 struct PoseOptions {
   std::string rig;
   std::string params;
@@ -217,4 +207,14 @@ bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global
   return true;
 }
 
+}  // namespace cli
+
+namespace cli {
+std::string data_root_or_default(const std::string& given) {
+  if (!given.empty()) return given;
+  if (const char* env = std::getenv("RIGMAP_DATA_ROOT")) return env;
+  std::error_code ec;
+  if (std::filesystem::is_directory("../shared/data", ec)) return "../shared/data";
+  return "";
+}
 }  // namespace cli

@@ -37,4 +37,8 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval
 // Returns false when the file is not of a kind that rig/ reads.
 bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global);
 
+// The data root for "data:" paths in rig descriptions: `given` (--data-root), else
+// $RIGMAP_DATA_ROOT, else ../shared/data when it exists, else "".
+std::string data_root_or_default(const std::string& given);
+
 }  // namespace cli

@@ -95,7 +95,7 @@ retarget::MethodOptions method_options(const JobMethod& m, bool& select_loo) {
 
 rig::LoadOptions rig_options(const JobSpec& job) {
   rig::LoadOptions o;
-  o.data_root = job.data_root;
+  o.data_root = data_root_or_default(job.data_root);  // as every other command
   return o;
 }
 
