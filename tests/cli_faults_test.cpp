@@ -307,14 +307,18 @@ TEST(Interrupted, KilledRunLeavesCompleteFilesAndRerunMatches) {
   ASSERT_GT(expected.size(), 30u) << "frames, tracks, models, sheet and clip";
   ASSERT_TRUE(expected.count("clip.mp4"));
 
+  int killed = 0;
   for (const double fraction : {0.15, 0.45, 0.75, 0.95}) {
     SCOPED_TRACE("killed at " + std::to_string(fraction) + " of a full run");
     const std::string dir = base + "/k" + std::to_string(int(fraction * 100));
     const ChildResult k = run_child({RIGMAP_EXE, "-q", "run", job, "-o", dir}, base + "/k.log",
                                     fraction * full.seconds);
     if (k.signal != SIGKILL) {
-      ADD_FAILURE() << "the run ended before the kill (exit " << k.exit_code << ")";
-      continue;
+      // Run times vary from run to run: a late moment may come after the run ended. Then it must
+      // simply have succeeded (its files are compared with the reference below).
+      EXPECT_EQ(k.exit_code, 0) << "the run ended before the kill, and failed: " << k.output;
+    } else {
+      ++killed;
     }
     std::vector<std::string> temps;
     if (fs::exists(dir)) {
@@ -340,6 +344,7 @@ TEST(Interrupted, KilledRunLeavesCompleteFilesAndRerunMatches) {
       }
     }
   }
+  EXPECT_GE(killed, 2) << "too few of the four moments came before the run ended";
 }
 
 // An image size over 16384 pixels a side is refused with a message before anything is allocated:
