@@ -1,6 +1,8 @@
 // `rigmap eval` and `rigmap solve` run as a user would (RIGMAP_EXE): a reduced evaluation on the
 // built-in faces (2 label counts, 2 seeds, 4 methods), its files parsed; solve recovering a pose.
 #include <gtest/gtest.h>
+
+#include "cli_test_util.h"
 #include <sys/wait.h>
 
 #include <cmath>
@@ -23,23 +25,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string output;
-};
-
-RunResult rigmap(const std::string& args) {
-  RunResult r;
-  const std::string command = std::string("'") + RIGMAP_EXE + "' " + args + " 2>&1";
-  std::FILE* p = popen(command.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using cli_test::rigmap;
+using cli_test::RunResult;
 
 std::string out_dir(const std::string& name) {
   const fs::path d = fs::path(RIGMAP_TEST_OUTPUT) / "cli_eval" / name;

@@ -5,32 +5,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "cli_test_util.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(RIGMAP_EXE) + " " + args + " 2>&1";
-  Result r;
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using cli_test::rigmap;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -65,18 +50,18 @@ class JobRun : public ::testing::Test {
 
 TEST_F(JobRun, ShardsEqualAWholeRunAndEncodeJoinsThem) {
   const fs::path sharded = dir_ / "sharded", whole = dir_ / "whole";
-  Result r = run("run " + job_ + " -o " + sharded.string() + " --stage fit");
+  cli_test::RunResult r = rigmap("run " + job_ + " -o " + sharded.string() + " --stage fit");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(sharded / "models" / "svr-none-rbf.json"));
   EXPECT_TRUE(fs::exists(sharded / "tracks" / "rls-lle-linear.anim"));
   for (int i = 0; i < 4; ++i) {
-    r = run("run " + job_ + " -o " + sharded.string() + " --stage render --shard " +
-            std::to_string(i) + "/4");
+    r = rigmap("run " + job_ + " -o " + sharded.string() + " --stage render --shard " +
+               std::to_string(i) + "/4");
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_TRUE(fs::exists(sharded / ("manifest-render-shard" + std::to_string(i) + ".json")));
   }
   EXPECT_FALSE(fs::exists(sharded / "comparison.mp4")) << "a shard writes no video";
-  r = run("run " + job_ + " -o " + whole.string() + " -q");
+  r = rigmap("run " + job_ + " -o " + whole.string() + " -q");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << "--quiet prints nothing: " << r.output;
   ASSERT_TRUE(fs::exists(whole / "comparison.mp4"));
@@ -93,9 +78,9 @@ TEST_F(JobRun, ShardsEqualAWholeRunAndEncodeJoinsThem) {
   EXPECT_EQ(frames, 24);
   EXPECT_TRUE(fs::exists(whole / "frames" / "frame_00023.png"));
 
-  r = run("encode " + sharded.string() + " -o " + (sharded / "joined.mp4").string());
+  r = rigmap("encode " + sharded.string() + " -o " + (sharded / "joined.mp4").string());
   ASSERT_EQ(r.status, 0) << r.output;
-  r = run("encode " + whole.string() + " -o " + (whole / "joined.mp4").string());
+  r = rigmap("encode " + whole.string() + " -o " + (whole / "joined.mp4").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(slurp(sharded / "joined.mp4"), slurp(whole / "joined.mp4"));
   EXPECT_EQ(slurp(whole / "comparison.mp4"), slurp(whole / "joined.mp4"))
@@ -114,23 +99,23 @@ TEST_F(JobRun, ShardsEqualAWholeRunAndEncodeJoinsThem) {
 
 TEST_F(JobRun, RerunKeepsCompleteFramesAndEncodeListsMissingOnes) {
   const fs::path out = dir_ / "resume";
-  Result r = run("run " + job_ + " -o " + out.string());
+  cli_test::RunResult r = rigmap("run " + job_ + " -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string before = slurp(out / "frames" / "frame_00005.png");
   fs::remove(out / "frames" / "frame_00007.png");
   fs::remove(out / "frames" / "frame_00008.png");
   fs::remove(out / "frames" / "frame_00020.png");
-  r = run("encode " + out.string() + " -o " + (out / "x.mp4").string());
+  r = rigmap("encode " + out.string() + " -o " + (out / "x.mp4").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("3 of 24 frames are missing: 7-8, 20"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / "x.mp4"));
 
-  r = run("run " + job_ + " -o " + out.string() + " --stage render");
+  r = rigmap("run " + job_ + " -o " + out.string() + " --stage render");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("21 frames were already complete"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_00007.png"));
   EXPECT_EQ(slurp(out / "frames" / "frame_00005.png"), before);
-  r = run("encode " + out.string() + " -o " + (out / "x.mp4").string());
+  r = rigmap("encode " + out.string() + " -o " + (out / "x.mp4").string());
   EXPECT_EQ(r.status, 0) << r.output;
 }
 
@@ -138,9 +123,9 @@ TEST_F(JobRun, ABadJobFailsBeforeAnyWork) {
   const std::string bad = (dir_ / "bad.json").string();
   std::ofstream(bad) << R"({"source": "nope.csv", "character": "builtin:character",
                             "examples": "nope-examples.csv", "methods": ["svr-lle-rbf"]})";
-  const Result r = run("run " + bad + " -o " + (dir_ / "bad-out").string());
+  const cli_test::RunResult r = rigmap("run " + bad + " -o " + (dir_ / "bad-out").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("2 problems"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad-out")) << "nothing is written for a bad job";
-  EXPECT_EQ(run("encode " + (dir_ / "nowhere").string() + " -o x.mp4").status, 2);
+  EXPECT_EQ(rigmap("encode " + (dir_ / "nowhere").string() + " -o x.mp4").status, 2);
 }

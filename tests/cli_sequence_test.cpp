@@ -1,6 +1,8 @@
 // `rigmap info` and `rigmap convert`, run as a user would: the built binary, its exit status, its
 // messages, and the files it leaves.
 #include <gtest/gtest.h>
+
+#include "cli_test_util.h"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -15,23 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-RunResult rigmap(const std::string& args) {
-  RunResult r;
-  const std::string command = std::string("'") + RIGMAP_EXE + "' " + args + " 2>&1";
-  std::FILE* p = popen(command.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using cli_test::rigmap;
+using cli_test::RunResult;
 
 std::string data(const std::string& name) {
   return std::string(RIGMAP_TEST_DATA) + "/sequence/" + name;
