@@ -13,6 +13,7 @@
 #include "retarget/graph.h"
 #include "retarget/knn.h"
 #include "retarget/model.h"
+#include "retarget/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/select.h"
 
@@ -49,12 +50,15 @@ Eigen::MatrixXd dense_M(const Eigen::MatrixXd& X, retarget::Regularizer reg, int
   const long N = X.rows();
   if (reg == retarget::Regularizer::kNone) return Eigen::MatrixXd::Zero(N, N);
   const auto nb = retarget::nearest_neighbours(X, k);
-  if (reg == retarget::Regularizer::kLaplacian) return Eigen::MatrixXd(retarget::graph_laplacian(nb));
-  const Eigen::MatrixXd IW = Eigen::MatrixXd::Identity(N, N) - Eigen::MatrixXd(retarget::lle_weights(X, nb));
+  if (reg == retarget::Regularizer::kLaplacian)
+    return Eigen::MatrixXd(retarget::graph_laplacian(nb));
+  const Eigen::MatrixXd IW =
+      Eigen::MatrixXd::Identity(N, N) - Eigen::MatrixXd(retarget::lle_weights(X, nb));
   return IW.transpose() * IW;
 }
 
-// The contract's dense cross-check: [J K + alpha I + b' M K, J 1; 1^T J K, l] [a; b] = [J Y; 1^T J Y].
+// The contract's dense cross-check: [J K + alpha I + b' M K, J 1; 1^T J K, l] [a; b] = [J Y; 1^T J
+// Y].
 Eigen::MatrixXd dense_rls(const Eigen::MatrixXd& K, const Eigen::MatrixXd& M,
                           const std::vector<int>& L, const Eigen::MatrixXd& YL, double alpha,
                           double beta_eff) {
@@ -96,8 +100,9 @@ TEST(Rls, EqualsRidgeWithUnpenalizedBiasWhenBetaIsZero) {
   for (size_t i = 0; i < kLabels.size(); ++i) XL.row(i) = X.row(kLabels[i]);
   const Eigen::RowVectorXd xbar = XL.colwise().mean(), ybar = Y.colwise().mean();
   const Eigen::MatrixXd Xc = XL.rowwise() - xbar, Yc = Y.rowwise() - ybar;
-  const Eigen::MatrixXd w =
-      (Xc.transpose() * Xc + 0.05 * Eigen::MatrixXd::Identity(4, 4)).ldlt().solve(Xc.transpose() * Yc);
+  const Eigen::MatrixXd w = (Xc.transpose() * Xc + 0.05 * Eigen::MatrixXd::Identity(4, 4))
+                                .ldlt()
+                                .solve(Xc.transpose() * Yc);
   const Eigen::RowVectorXd b = ybar - xbar * w;
   EXPECT_LT((model.weights - w).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((model.bias - b).cwiseAbs().maxCoeff(), 1e-12);
@@ -112,8 +117,8 @@ TEST(Rls, MatchesTheDenseFormulaForEveryRegularizerAndKernel) {
   const Eigen::MatrixXd Y = targets(X, kLabels);
   for (auto reg : {retarget::Regularizer::kNone, retarget::Regularizer::kLaplacian,
                    retarget::Regularizer::kLle}) {
-    for (auto kernel : {retarget::KernelType::kLinear, retarget::KernelType::kRbf,
-                        retarget::KernelType::kPoly}) {
+    for (auto kernel :
+         {retarget::KernelType::kLinear, retarget::KernelType::kRbf, retarget::KernelType::kPoly}) {
       retarget::MethodOptions o;
       o.regularizer = reg;
       o.kernel = kernel;
@@ -220,7 +225,8 @@ TEST(Model, InvalidFramesAreLeftOutOfTheFitAndFilledFromTheNearestValidOne) {
   for (size_t i = 0; i < keep.size(); ++i) Xv.row(i) = X.row(keep[i]);
   const std::vector<int> L = {3, 12, 30, 50, 61};
   std::vector<int> Lv;
-  for (int r : L) Lv.push_back(static_cast<int>(std::find(keep.begin(), keep.end(), r) - keep.begin()));
+  for (int r : L)
+    Lv.push_back(static_cast<int>(std::find(keep.begin(), keep.end(), r) - keep.begin()));
   const Eigen::MatrixXd Y = targets(X, L);
   retarget::MethodOptions o;
   o.regularizer = retarget::Regularizer::kLaplacian;
@@ -282,6 +288,30 @@ TEST(Select, LooPicksTheGridPointWithTheLeastLooError) {
       };
       EXPECT_NEAR(loo(s.options), s.loo_mse, 1e-8 * s.loo_mse);
       EXPECT_LE(s.loo_mse, loo(o) * (1 + 1e-9));
+    }
+  }
+}
+
+// Determinism: the same fit, to the bit, whatever the number of threads. N = 5000 puts every
+// parallel piece (kNN queries, graph Gram row blocks, kernel rows, Cholesky inverse and
+// congruence column blocks, apply) over several chunks.
+TEST(Model, SameNumbersWhateverTheThreadCount) {
+  const Eigen::MatrixXd X = take(5000, 17);
+  const std::vector<int> labels = {10, 400, 900, 1500, 2100, 2600, 3300, 3900, 4400, 4950};
+  const Eigen::MatrixXd Y = targets(X, labels);
+  for (const char* name :
+       {"rls-lle-rbf", "rls-laplacian-poly", "svr-laplacian-rbf", "rls-lle-linear"}) {
+    retarget::MethodOptions o = retarget::parse_method(name);
+    o.landmarks = 300;
+    std::vector<Eigen::MatrixXd> F;
+    for (int threads : {1, 2, 3, 7}) {
+      retarget::set_worker_threads(threads);
+      F.push_back(retarget::fit(X, labels, Y, o).apply(X));
+    }
+    retarget::set_worker_threads(0);
+    for (size_t i = 1; i < F.size(); ++i) {
+      EXPECT_TRUE(F[i] == F[0]) << name << ": run " << i << " differs by "
+                                << (F[i] - F[0]).cwiseAbs().maxCoeff();
     }
   }
 }
