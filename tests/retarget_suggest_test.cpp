@@ -93,6 +93,92 @@ TEST(FarthestPoint, MillionRows) {
   }
 }
 
+// The plain O(N m D) algorithm, written the obvious way: the pruned implementation must choose
+// the same rows in the same order, bit for bit (it measures every row that could change with
+// the same sum, so the minimum distances are the same numbers).
+V plain_farthest_points(const Eigen::MatrixXd& X, V selected, int count,
+                        const std::vector<uint8_t>& valid) {
+  const Eigen::Index N = X.rows();
+  auto d2 = [&](Eigen::Index a, const Eigen::RowVectorXd& p) {
+    double s = 0.0;
+    for (Eigen::Index d = 0; d < X.cols(); ++d) s += (X(a, d) - p[d]) * (X(a, d) - p[d]);
+    return s;
+  };
+  std::vector<char> out(static_cast<size_t>(N), 0);
+  long eligible = 0;
+  for (Eigen::Index r = 0; r < N; ++r) {
+    out[r] = !valid.empty() && !valid[r];
+    eligible += !out[r];
+  }
+  std::vector<double> md(static_cast<size_t>(N), std::numeric_limits<double>::infinity());
+  auto take = [&](Eigen::Index s) {
+    const Eigen::RowVectorXd p = X.row(s);
+    for (Eigen::Index r = 0; r < N; ++r) md[r] = std::min(md[r], d2(r, p));
+    if (!out[s]) --eligible;
+    out[s] = 1;
+  };
+  for (int s : selected) take(s);
+  if (selected.empty() && eligible > 0) {
+    Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(X.cols());
+    for (Eigen::Index r = 0; r < N; ++r) {
+      if (!out[r]) mean += X.row(r);
+    }
+    mean /= static_cast<double>(eligible);
+    Eigen::Index first = -1;
+    for (Eigen::Index r = 0; r < N; ++r) {
+      if (!out[r] && (first < 0 || d2(r, mean) > d2(first, mean))) first = r;
+    }
+    selected.push_back(static_cast<int>(first));
+    take(first);
+  }
+  while (static_cast<long>(selected.size()) < count && eligible > 0) {
+    Eigen::Index best = -1;
+    for (Eigen::Index r = 0; r < N; ++r) {
+      if (!out[r] && (best < 0 || md[r] > md[best])) best = r;
+    }
+    selected.push_back(static_cast<int>(best));
+    take(best);
+  }
+  return selected;
+}
+
+// Smooth takes with holds (exact duplicates) and noise, clustered points, points on a grid (many
+// exact ties), with and without a starting selection and invalid rows.
+TEST(FarthestPoint, PrunedEqualsPlainOnVariedData) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int c = 0; c < 6; ++c) {
+    const Eigen::Index N = 700 + 150 * c, D = 1 + 4 * c;
+    Eigen::MatrixXd X(N, D);
+    for (Eigen::Index t = 0; t < N; ++t) {
+      const Eigen::Index tt = (t % 100 < 15) ? t - t % 100 : t;  // holds
+      for (Eigen::Index d = 0; d < D; ++d) {
+        switch (c % 3) {
+          case 0:
+            X(t, d) = std::sin(0.01 * (d + 1) * tt + d) + (tt == t ? 0.01 * g(rng) : 0.0);
+            break;
+          case 1:
+            X(t, d) = static_cast<double>((t * 7 + d * 3) % 5) + 0.2 * (t % 4);  // clusters
+            break;
+          default:
+            X(t, d) = static_cast<double>((t / (d + 1)) % 6);  // a grid: exact ties
+        }
+      }
+    }
+    std::vector<uint8_t> valid;
+    if (c >= 3) {
+      valid.assign(static_cast<size_t>(N), 1);
+      for (Eigen::Index t = 5; t < N; t += 37) valid[t] = 0;
+    }
+    const V start = c % 2 ? V{3, 40} : V{};
+    for (int count : {1, 25, 300}) {
+      EXPECT_EQ(farthest_point_sampling(X, start, count, valid),
+                plain_farthest_points(X, start, count, valid))
+          << "case " << c << ", " << count << " rows";
+    }
+  }
+}
+
 TEST(Suggest, ReturnsOnlyTheNewFrames) {
   const Eigen::MatrixXd X = column({0, 1, 2, 3, 10});
   EXPECT_EQ(suggest_frames(X, 3, {}), (V{4, 0, 3}));
