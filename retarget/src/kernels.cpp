@@ -37,6 +37,12 @@ double scale_gamma(const Eigen::MatrixXd& X) {
 Eigen::MatrixXd kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                               const KernelParams& kernel) {
   Eigen::MatrixXd K(A.rows(), B.rows());
+  kernel_matrix(A, B, kernel, K);
+  return K;
+}
+
+void kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const KernelParams& kernel,
+                   Eigen::Ref<Eigen::MatrixXd> K) {
   const Eigen::RowVectorXd b2 = B.rowwise().squaredNorm().transpose();
   parallel_for_chunks(A.rows(), 1024, [&](long r0, long r1) {
     const long n = r1 - r0;
@@ -60,7 +66,6 @@ Eigen::MatrixXd kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B
         break;
     }
   });
-  return K;
 }
 
 }  // namespace retarget

@@ -1,13 +1,12 @@
 #include "retarget/knn.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cassert>
 #include <limits>
 #include <numeric>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "retarget/parallel.h"
 
@@ -58,7 +57,7 @@ inline double distance2(const double* a, const double* b, int D, double limit) {
 }
 
 struct Node {
-  int begin, end;          // range in the permutation
+  int begin, end;             // range in the permutation
   int left = -1, right = -1;  // children, -1 for a leaf
 };
 
@@ -70,7 +69,10 @@ struct Node {
 class KdTree {
  public:
   KdTree(const RowMajor& P, const RowMajor& X, int leaf_size, double margin)
-      : P_(P), X_(X), D_(static_cast<int>(P.cols())), DX_(static_cast<int>(X.cols())),
+      : P_(P),
+        X_(X),
+        D_(static_cast<int>(P.cols())),
+        DX_(static_cast<int>(X.cols())),
         margin_(margin) {
     perm_.resize(P.rows());
     std::iota(perm_.begin(), perm_.end(), 0);
@@ -78,8 +80,12 @@ class KdTree {
     if (P.rows() > 0) build(0, static_cast<int>(P.rows()), leaf_size);
   }
 
-  void query(int q, Best& best) const {
-    if (!nodes_.empty()) search(0, q, P_.row(q).data(), X_.row(q).data(), best);
+  // The k nearest of row q among the rows outside [skip_lo, skip_hi] (which must contain q; the
+  // caller has offered the others in that range already).
+  void query(int q, int skip_lo, int skip_hi, Best& best) const {
+    if (!nodes_.empty()) {
+      search(0, Query{P_.row(q).data(), X_.row(q).data(), skip_lo, skip_hi}, best);
+    }
   }
 
  private:
@@ -140,26 +146,32 @@ class KdTree {
     return s;
   }
 
-  void search(int id, int q, const double* y, const double* x, Best& best) const {
+  struct Query {
+    const double* y;  // projected coordinates
+    const double* x;  // the row itself
+    int skip_lo, skip_hi;
+  };
+
+  void search(int id, const Query& q, Best& best) const {
     const Node& node = nodes_[id];
     if (node.left < 0) {
       for (int i = node.begin; i < node.end; ++i) {
         const int j = perm_[i];
-        if (j == q) continue;
+        if (j >= q.skip_lo && j <= q.skip_hi) continue;
         const double limit = best.bound();
-        const double d2 = distance2(x, X_.row(j).data(), DX_, limit);
+        const double d2 = distance2(q.x, X_.row(j).data(), DX_, limit);
         if (d2 <= limit) best.offer(d2, j);
       }
       return;
     }
-    const double bl = box_bound(node.left, y, best.bound() + margin_);
-    const double br = box_bound(node.right, y, best.bound() + margin_);
+    const double bl = box_bound(node.left, q.y, best.bound() + margin_);
+    const double br = box_bound(node.right, q.y, best.bound() + margin_);
     const int first = bl <= br ? node.left : node.right;
     const int second = bl <= br ? node.right : node.left;
     // Visit unless the box is certainly farther than the k-th distance (a tie may still win on
     // index).
-    if (std::min(bl, br) - margin_ <= best.bound()) search(first, q, y, x, best);
-    if (std::max(bl, br) - margin_ <= best.bound()) search(second, q, y, x, best);
+    if (std::min(bl, br) - margin_ <= best.bound()) search(first, q, best);
+    if (std::max(bl, br) - margin_ <= best.bound()) search(second, q, best);
   }
 
   const RowMajor& P_;
@@ -195,21 +207,37 @@ Neighbours nearest_neighbours(const Eigen::MatrixXd& X, int k) {
   if (k == 0) return nb;
   const RowMajor XR = X;
   // Principal axes of X: the tree splits where the performance varies.
+  // (The axes only shape the tree: any orthonormal V gives exact answers, so the covariance is
+  // taken as X^T X - N mean^T mean without a centred copy of X.)
   const Eigen::RowVectorXd mean = X.colwise().mean();
-  const Eigen::MatrixXd centred = X.rowwise() - mean;
-  const Eigen::MatrixXd cov = centred.transpose() * centred;
+  const Eigen::MatrixXd cov = X.transpose() * X - static_cast<double>(N) * mean.transpose() * mean;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
   const long p = std::min<long>(X.cols(), 16);
   const Eigen::MatrixXd V = eig.eigenvectors().rightCols(p).rowwise().reverse();
-  const RowMajor P = centred * V;
+  RowMajor P = X * V;
+  P.rowwise() -= mean * V;
   // Every squared distance is at most the sum of squared coordinate ranges.
   const double extent = (X.colwise().maxCoeff() - X.colwise().minCoeff()).squaredNorm();
   const double margin = 1e-9 * extent + 1e-300;
   const KdTree tree(P, XR, 12, margin);
+  // A take is a time series: the frames next to i are usually among its nearest. Offering them
+  // first gives the search a tight bound from the start, so far more of the tree is pruned. The
+  // answer does not change: every row is offered exactly once, and the k best of a set do not
+  // depend on the order it is offered in.
+  const int window = k;
   parallel_for_chunks(N, 256, [&](long i0, long i1) {
     for (long i = i0; i < i1; ++i) {
       Best best(k);
-      tree.query(static_cast<int>(i), best);
+      const int lo = static_cast<int>(std::max<long>(0, i - window));
+      const int hi = static_cast<int>(std::min<long>(N - 1, i + window));
+      const double* x = XR.row(i).data();
+      for (int j = lo; j <= hi; ++j) {
+        if (j == i) continue;
+        const double limit = best.bound();
+        const double d2 = distance2(x, XR.row(j).data(), static_cast<int>(XR.cols()), limit);
+        if (d2 <= limit) best.offer(d2, j);
+      }
+      tree.query(static_cast<int>(i), lo, hi, best);
       store(nb, i, best);
     }
   });
@@ -227,8 +255,7 @@ Neighbours nearest_neighbours_brute_force(const Eigen::MatrixXd& X, int k) {
     Best best(k);
     for (long j = 0; j < N; ++j) {
       if (j == i) continue;
-      best.offer(distance2(P.row(i).data(), P.row(j).data(), D, Best::kInf),
-                 static_cast<int>(j));
+      best.offer(distance2(P.row(i).data(), P.row(j).data(), D, Best::kInf), static_cast<int>(j));
     }
     store(nb, i, best);
   }

@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 
+#include "big_matrix.h"
 #include "fit_detail.h"
 #include "retarget/error.h"
 #include "retarget/knn.h"
@@ -18,36 +19,70 @@ namespace detail {
 namespace {
 
 // Z^T M Z for the problem's graph matrix M, Z: N x p. Rows are processed in fixed blocks whose
-// partial products are summed in block order, so the result does not depend on the threads.
-Eigen::MatrixXd graph_gram(const Problem& P, const Eigen::MatrixXd& Z) {
+// partial products are summed in block order, so the result does not depend on the threads. The
+// per-slot buffers are allocated once, not per block.
+Eigen::MatrixXd graph_gram(const Problem& P, const Eigen::Ref<const Eigen::MatrixXd>& Z) {
   const long N = Z.rows();
   const long p = Z.cols();
   constexpr long kBlock = 2048;
   const long blocks = (N + kBlock - 1) / kBlock;
-  const long group = worker_threads();
+  const long group = std::min<long>(worker_threads(), blocks);
   Eigen::MatrixXd total = Eigen::MatrixXd::Zero(p, p);
-  std::vector<Eigen::MatrixXd> partial(static_cast<size_t>(std::min(group, blocks)));
+  std::vector<BigMatrix> partial(static_cast<size_t>(group));
+  std::vector<BigMatrix> scratch(static_cast<size_t>(group));
   for (long g0 = 0; g0 < blocks; g0 += group) {
     const long g1 = std::min(blocks, g0 + group);
     parallel_for_chunks(g1 - g0, 1, [&](long c0, long c1) {
       for (long c = c0; c < c1; ++c) {
         const long r0 = (g0 + c) * kBlock;
         const long n = std::min(N, r0 + kBlock) - r0;
-        Eigen::MatrixXd& out = partial[static_cast<size_t>(c)];
-        out.setZero(p, p);
+        BigMatrix& out_buffer = partial[static_cast<size_t>(c)];
+        BigMatrix& B_buffer = scratch[static_cast<size_t>(c)];
+        out_buffer.resize(p, p);
+        B_buffer.resize(n, p);
+        auto& out = out_buffer.m();
+        auto& B = B_buffer.m();
+        out.setZero();
         if (P.regularizer == Regularizer::kLaplacian) {
-          const Eigen::MatrixXd LZ = P.laplacian.middleRows(r0, n) * Z;
-          out.triangularView<Eigen::Lower>() += Z.middleRows(r0, n).transpose() * LZ;
+          B.noalias() = P.laplacian.middleRows(r0, n) * Z;
+          out.triangularView<Eigen::Lower>() += Z.middleRows(r0, n).transpose() * B;
         } else {
-          const Eigen::MatrixXd B = P.i_minus_w.middleRows(r0, n) * Z;
+          B.noalias() = P.i_minus_w.middleRows(r0, n) * Z;
           out.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
         }
       }
     });
-    for (long c = 0; c < g1 - g0; ++c) total += partial[static_cast<size_t>(c)];
+    for (long c = 0; c < g1 - g0; ++c) total += partial[static_cast<size_t>(c)].m();
   }
   total.triangularView<Eigen::StrictlyUpper>() = total.transpose();
   return total;
+}
+
+// T^T A T for a symmetric A (m x m) and the feature transform T (m x r), by column blocks of the
+// result on worker threads (each block computed the same way whatever their number). With the
+// triangular Cholesky transform the zero rows of each block of T are skipped and T^T is applied
+// as a triangular product: 2 m^3 flops instead of 4 m^3.
+Eigen::MatrixXd congruence(const Eigen::MatrixXd& A, const FeatureMap& map) {
+  const Eigen::MatrixXd& T = map.transform;
+  const long m = T.rows();
+  const long r = T.cols();
+  Eigen::MatrixXd R(r, r);
+  constexpr long kBlock = 64;
+  parallel_for_chunks(r, kBlock, [&](long c0, long c1) {
+    const long n = c1 - c0;
+    if (map.triangular) {
+      Eigen::MatrixXd Y(m, n);
+      Y.noalias() = A.leftCols(c1) * T.block(0, c0, c1, n);
+      R.middleCols(c0, n).noalias() = T.transpose().triangularView<Eigen::Lower>() * Y;
+    } else {
+      const Eigen::MatrixXd Y = A * T.middleCols(c0, n);
+      R.middleCols(c0, n).noalias() = T.transpose() * Y;
+    }
+  });
+  for (long j = 0; j < r; ++j) {
+    for (long i = j + 1; i < r; ++i) R(i, j) = R(j, i) = 0.5 * (R(i, j) + R(j, i));
+  }
+  return R;
 }
 
 }  // namespace
@@ -84,18 +119,20 @@ Problem prepare(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
   std::vector<int> row_in_valid(static_cast<size_t>(N_all), -1);
   long n_valid = 0;
   for (long i = 0; i < N_all; ++i) {
-    if (valid.empty() || valid[static_cast<size_t>(i)]) row_in_valid[static_cast<size_t>(i)] = static_cast<int>(n_valid++);
+    if (valid.empty() || valid[static_cast<size_t>(i)])
+      row_in_valid[static_cast<size_t>(i)] = static_cast<int>(n_valid++);
   }
   P.X.resize(n_valid, X_all.cols());
   for (long i = 0; i < N_all; ++i) {
-    if (row_in_valid[static_cast<size_t>(i)] >= 0) P.X.row(row_in_valid[static_cast<size_t>(i)]) = X_all.row(i);
+    if (row_in_valid[static_cast<size_t>(i)] >= 0)
+      P.X.row(row_in_valid[static_cast<size_t>(i)]) = X_all.row(i);
   }
   if (!P.X.allFinite()) throw InputError("source: a valid frame holds NaN or infinite values");
   std::set<int> seen;
   for (int row : labelled) {
     if (row < 0 || row >= N_all) {
-      throw InputError("examples: labelled row " + std::to_string(row) + " is outside the source's " +
-                       std::to_string(N_all) + " frames");
+      throw InputError("examples: labelled row " + std::to_string(row) +
+                       " is outside the source's " + std::to_string(N_all) + " frames");
     }
     if (row_in_valid[static_cast<size_t>(row)] < 0) {
       throw InputError("examples: labelled row " + std::to_string(row) +
@@ -112,7 +149,7 @@ Problem prepare(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
   if (options.regularizer != Regularizer::kNone) {
     const Neighbours nb = nearest_neighbours(P.X, options.neighbors);
     if (options.regularizer == Regularizer::kLaplacian) {
-      P.laplacian = graph_laplacian(nb);
+      P.laplacian = graph_laplacian_rows(nb);
     } else {
       P.i_minus_w = identity_minus(lle_weights(P.X, nb, options.lle_reg));
     }
@@ -138,12 +175,9 @@ Features featurize(const Problem& P, const KernelParams& kernel) {
   f.map = nystroem_feature_map(P.X, P.landmarks, kernel);
   f.Phi_L = f.map.features(XL);
   if (P.regularizer != Regularizer::kNone) {
-    const Eigen::MatrixXd K = f.map.landmark_kernel(P.X);  // N x m
-    const Eigen::MatrixXd GK = graph_gram(P, K);            // m x m
-    const Eigen::MatrixXd T = f.map.transform;
-    const Eigen::MatrixXd GT = GK * T;
-    f.G.noalias() = T.transpose() * GT;
-    f.G = 0.5 * (f.G + f.G.transpose()).eval();
+    BigMatrix K(P.X.rows(), f.map.landmarks.rows());  // N x m
+    kernel_matrix(P.X, f.map.landmarks, f.map.kernel, K.m());
+    f.G = congruence(graph_gram(P, K.m()), f.map);  // r x r
   }
   return f;
 }
@@ -207,8 +241,8 @@ Model fit_prepared(const Problem& P, const Features& f, const MethodOptions& opt
 
 Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
   if (X.cols() != input_dim()) {
-    throw InputError("source: found " + std::to_string(X.cols()) +
-                     " channels, the model expects " + std::to_string(input_dim()));
+    throw InputError("source: found " + std::to_string(X.cols()) + " channels, the model expects " +
+                     std::to_string(input_dim()));
   }
   Eigen::MatrixXd F(X.rows(), output_dim());
   KernelParams k = detail::kernel_params(options, options.gamma);
@@ -218,8 +252,9 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
     if (options.kernel == KernelType::kLinear) {
       F.middleRows(r0, n).noalias() = X.middleRows(r0, n) * weights;
     } else {
-      Eigen::MatrixXd K(n, landmarks.rows());
-      // kernel_matrix would start threads of its own: evaluate the block inline.
+      detail::BigMatrix K_buffer(n, landmarks.rows());
+      auto& K = K_buffer.m();
+      // Evaluated inline (a nested kernel_matrix would run on this thread anyway).
       K.noalias() = X.middleRows(r0, n) * landmarks.transpose();
       if (k.type == KernelType::kRbf) {
         const Eigen::VectorXd a2 = X.middleRows(r0, n).rowwise().squaredNorm();
@@ -239,8 +274,9 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
   return F;
 }
 
-Model fit(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled, const Eigen::MatrixXd& Y_L,
-          const MethodOptions& options, const std::vector<uint8_t>& valid) {
+Model fit(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
+          const Eigen::MatrixXd& Y_L, const MethodOptions& options,
+          const std::vector<uint8_t>& valid) {
   const detail::Problem P = detail::prepare(X_all, labelled, Y_L, options, valid);
   MethodOptions resolved = options;
   resolved.gamma = options.gamma > 0 ? options.gamma : P.scale_gamma;
@@ -266,8 +302,10 @@ void fill_invalid_rows(Eigen::MatrixXd& F, const std::vector<uint8_t>& valid) {
     if (valid[static_cast<size_t>(i)]) continue;
     const long p = prev[static_cast<size_t>(i)], q = next[static_cast<size_t>(i)];
     long src = -1;
-    if (p >= 0 && (q < 0 || i - p <= q - i)) src = p;
-    else if (q >= 0) src = q;
+    if (p >= 0 && (q < 0 || i - p <= q - i))
+      src = p;
+    else if (q >= 0)
+      src = q;
     if (src >= 0) F.row(i) = F.row(src);
   }
 }

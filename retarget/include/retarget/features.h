@@ -7,6 +7,11 @@
 //     expressed in the orthonormal basis U_r of their span, so every inner product, norm, and
 //     hence every fitted F is the same, and the solves are (r+1) x (r+1) instead of singular
 //     (m+1) x (m+1) ones when eigenvalues are cut.
+//   When K_SS is certainly well enough conditioned that no eigenvalue is cut (a bound checked on
+//     its Cholesky factor, features.cpp), the m features L^{-1} k_S(x) (K_SS = L L^T) are used
+//     instead: another orthonormal basis of the same span, so again the same F, for a fraction of
+//     the eigensolver's cost. Then `transform` is the upper-triangular L^{-T} and `eigenvalues`
+//     is empty.
 
 #include <Eigen/Core>
 #include <vector>
@@ -18,8 +23,9 @@ namespace retarget {
 struct FeatureMap {
   KernelParams kernel;
   Eigen::MatrixXd landmarks;    // m x D (empty for linear)
-  Eigen::MatrixXd transform;    // m x r: U_r diag(lam_r^-1/2) (empty for linear)
-  Eigen::VectorXd eigenvalues;  // r kept eigenvalues of K_SS, descending
+  Eigen::MatrixXd transform;    // m x r: U_r diag(lam_r^-1/2), or L^{-T} (empty for linear)
+  Eigen::VectorXd eigenvalues;  // r kept eigenvalues of K_SS, descending (empty if triangular)
+  bool triangular = false;      // transform = L^{-T} (m x m, upper triangular)
   int input_dim = 0;            // D
 
   bool is_linear() const { return kernel.type == KernelType::kLinear; }
@@ -40,9 +46,14 @@ std::vector<int> nystroem_landmarks(const Eigen::MatrixXd& X, const std::vector<
 // phi(x) = x, D features.
 FeatureMap linear_feature_map(int input_dim);
 
+// Which basis of the Nystroem span: kAuto takes the Cholesky one where it is certified to cut
+// nothing (else the eigenvectors); kEigen always the eigenvectors (tests compare the two).
+enum class NystroemBasis { kAuto, kEigen };
+
 // Nystroem on the rows `landmark_rows` of X (N x D). For the linear kernel returns
 // linear_feature_map. cutoff: relative eigenvalue cut-off (contract: 1e-10).
 FeatureMap nystroem_feature_map(const Eigen::MatrixXd& X, const std::vector<int>& landmark_rows,
-                                const KernelParams& kernel, double cutoff = 1e-10);
+                                const KernelParams& kernel, double cutoff = 1e-10,
+                                NystroemBasis basis = NystroemBasis::kAuto);
 
 }  // namespace retarget

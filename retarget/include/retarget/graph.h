@@ -9,7 +9,7 @@
 
 namespace retarget {
 
-using SparseMatrix = Eigen::SparseMatrix<double>;                         // column-major
+using SparseMatrix = Eigen::SparseMatrix<double>;  // column-major
 using SparseRowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 // Heat weights, symmetrized: W_ij = exp(-|x_i-x_j|^2 / (2 t^2)) when j in kNN(i) or i in kNN(j),
@@ -20,6 +20,8 @@ SparseMatrix heat_weights(const Neighbours& nb, double* t = nullptr);
 
 // The unnormalized graph Laplacian L = D - W of heat_weights (D_ii = sum_j W_ij). N x N.
 SparseMatrix graph_laplacian(const Neighbours& nb);
+// The same matrix in row-major storage (what the solvers multiply with).
+SparseRowMatrix graph_laplacian_rows(const Neighbours& nb);
 
 // LLE reconstruction weights: for each row i, C = rows x_j - x_i (j in kNN(i)), G = C C^T
 // (k x k), solve (G + reg * trace(G) * I) w = 1 (w = 1/k if trace(G) = 0), normalize sum(w) = 1.

@@ -33,5 +33,8 @@ double scale_gamma(const Eigen::MatrixXd& X);
 // never the neighbour graph. Rows are split across threads; the result does not depend on how.
 Eigen::MatrixXd kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                               const KernelParams& kernel);
+// The same, written into K (A.rows() x B.rows()), e.g. memory the caller chose.
+void kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const KernelParams& kernel,
+                   Eigen::Ref<Eigen::MatrixXd> K);
 
 }  // namespace retarget
