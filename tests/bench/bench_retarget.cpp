@@ -29,8 +29,7 @@
 namespace {
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 long status_kb(const char* key) {
@@ -142,11 +141,11 @@ double dense_baseline(const Eigen::MatrixXd& X, const std::vector<int>& L, const
   A(N, N) = static_cast<double>(L.size());
   const double beta_eff = beta * static_cast<double>(L.size()) / N;
   if (reg == retarget::Regularizer::kLaplacian) {
-    A.topLeftCorner(N, N) += beta_eff * (retarget::graph_laplacian(
-                                             retarget::nearest_neighbours(X, 10)) * K);
+    A.topLeftCorner(N, N) +=
+        beta_eff * (retarget::graph_laplacian(retarget::nearest_neighbours(X, 10)) * K);
   } else if (reg == retarget::Regularizer::kLle) {
-    const auto IW = retarget::identity_minus(
-        retarget::lle_weights(X, retarget::nearest_neighbours(X, 10)));
+    const auto IW =
+        retarget::identity_minus(retarget::lle_weights(X, retarget::nearest_neighbours(X, 10)));
     const Eigen::MatrixXd B = IW * K;
     A.topLeftCorner(N, N) += beta_eff * (IW.transpose() * B);
   }
@@ -169,17 +168,20 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
   if (sizes.empty()) sizes = {1000, 4000, 20000};
-  std::printf("bench_retarget: N x 52 generated source, 12 labels (suggested), 12 outputs, "
-              "m = 1000 landmarks (rbf, poly), k = 10; fit + apply, each case in its own process\n");
+  std::printf(
+      "bench_retarget: N x 52 generated source, 12 labels (suggested), 12 outputs, "
+      "m = 1000 landmarks (rbf, poly), k = 10; fit + apply, each case in its own process\n");
   {
     std::ifstream load("/proc/loadavg");
     std::string l1;
     load >> l1;
-    std::printf("load average at start: %s on %u hardware threads (wall seconds suffer from "
-                "other processes; cpu seconds less so)\n", l1.c_str(), std::thread::hardware_concurrency());
+    std::printf(
+        "load average at start: %s on %u hardware threads (wall seconds suffer from "
+        "other processes; cpu seconds less so)\n",
+        l1.c_str(), std::thread::hardware_concurrency());
   }
-  std::printf("%-7s %-22s %9s %9s %9s %10s %10s %8s\n", "N", "method", "wall s", "cpu s",
-              "peak MB", "dense wall", "dense cpu", "ratio");
+  std::printf("%-7s %-22s %9s %9s %9s %10s %10s %8s %8s\n", "N", "method", "wall s", "cpu s",
+              "peak MB", "dense wall", "dense cpu", "wall x", "cpu x");
   for (int N : sizes) {
     const Eigen::MatrixXd X = generate_source(N, 7u + static_cast<unsigned>(N));
     const std::vector<int> labels = retarget::suggest_frames(X, 12, {});
@@ -202,25 +204,24 @@ int main(int argc, char** argv) {
         return model.apply(X).sum();
       });
       const int reg = static_cast<int>(o.regularizer);
-      const bool compare = o.solver == retarget::Solver::kRls && o.kernel == retarget::KernelType::kRbf &&
-                           dense[reg] > 0;
+      const bool compare = o.solver == retarget::Solver::kRls &&
+                           o.kernel == retarget::KernelType::kRbf && dense[reg] > 0;
       if (compare) {
-        std::printf("%-7d %-22s %9.3f %9.3f %9.1f %10.3f %10.3f %7.1fx\n", N, name.c_str(),
-                    r.seconds, r.cpu, r.peak_mb, dense[reg], dense_cpu[reg],
+        std::printf("%-7d %-22s %9.3f %9.3f %9.1f %10.3f %10.3f %7.1fx %7.1fx\n", N, name.c_str(),
+                    r.seconds, r.cpu, r.peak_mb, dense[reg], dense_cpu[reg], dense[reg] / r.seconds,
                     dense_cpu[reg] / r.cpu);
       } else {
-        std::printf("%-7d %-22s %9.3f %9.3f %9.1f\n", N, name.c_str(), r.seconds, r.cpu,
-                    r.peak_mb);
+        std::printf("%-7d %-22s %9.3f %9.3f %9.1f\n", N, name.c_str(), r.seconds, r.cpu, r.peak_mb);
       }
       std::fflush(stdout);
     }
     if (N <= 4000) {
       for (int r = 0; r < 3; ++r) {
-        std::printf("%-7d %-22s %9.3f %9.3f %9.1f   (dense N x N closed form, rbf, full K)\n",
-                    N,
-                    ("dense-" + retarget::regularizer_name(static_cast<retarget::Regularizer>(r)) +
-                     "-rbf").c_str(),
-                    dense[r], dense_cpu[r], dense_mb[r]);
+        std::printf(
+            "%-7d %-22s %9.3f %9.3f %9.1f   (dense N x N closed form, rbf, full K)\n", N,
+            ("dense-" + retarget::regularizer_name(static_cast<retarget::Regularizer>(r)) + "-rbf")
+                .c_str(),
+            dense[r], dense_cpu[r], dense_mb[r]);
       }
     }
   }
