@@ -1,6 +1,7 @@
 // `rigmap retarget`, `rigmap apply`, `rigmap suggest` as a user runs them: exit codes, outputs,
 // nothing written on error.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -9,9 +10,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
+#include "cli_test_util.h"
 #include "model_json.h"
 #include "retarget/error.h"
 #include "retarget/sequence_io.h"
@@ -35,8 +36,8 @@ fs::path dir() {
       const bool valid = i < 10 || i > 14;
       src << i << "," << (valid ? 0.5 + 0.4 * std::sin(t) : 0) << ","
           << (valid ? 0.5 + 0.3 * std::cos(1.7 * t) : 0) << ","
-          << (valid ? 0.2 + 0.2 * std::sin(2.3 * t) : 0) << ","
-          << (valid ? 0.1 * t : 0) << "," << (valid ? 1 : 0) << "\n";
+          << (valid ? 0.2 + 0.2 * std::sin(2.3 * t) : 0) << "," << (valid ? 0.1 * t : 0) << ","
+          << (valid ? 1 : 0) << "\n";
     }
     std::ofstream ex(p / "examples.csv");
     ex << "frame,ctrl_jaw,ctrl_smile\n0,0.1,0.2\n20,0.4,0.3\n45,0.9,0.1\n70,0.3,0.8\n89,0.5,0.5\n";
@@ -45,22 +46,19 @@ fs::path dir() {
   return d;
 }
 
+// (Through a pipe: ctest runs these tests as parallel processes, so a shared log file would mix
+// their outputs.)
 int run(const std::string& args, std::string* out = nullptr) {
-  const fs::path log = dir() / "stdout.txt";
-  const std::string cmd = std::string(RIGMAP_EXE) + " " + args + " >" + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  if (out) {
-    std::ifstream in(log);
-    std::stringstream s;
-    s << in.rdbuf();
-    *out = s.str();
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const cli_test::RunResult r = cli_test::rigmap(args);
+  if (out) *out = r.output;
+  return r.status;
 }
 
 std::string p(const std::string& name) { return (dir() / name).string(); }
 
-void write(const std::string& name, const std::string& text) { std::ofstream(dir() / name) << text; }
+void write(const std::string& name, const std::string& text) {
+  std::ofstream(dir() / name) << text;
+}
 
 // Nothing named `stem*` or a hidden temporary is left in the folder.
 void expect_nothing_written(const std::string& stem) {
@@ -119,8 +117,10 @@ TEST(CliRetarget, RetargetThenApplyGivesTheSameFile) {
 TEST(CliRetarget, SelectLooPrintsAndStoresTheChosenValues) {
   std::string out;
   ASSERT_EQ(run("retarget --source " + p("source.csv") + " --examples " + p("examples.csv") +
-                    " -o " + p("loo.anim") + " --select loo --solver svr --kernel linear "
-                    "--regularizer laplacian --model-out " + p("loo.json"),
+                    " -o " + p("loo.anim") +
+                    " --select loo --solver svr --kernel linear "
+                    "--regularizer laplacian --model-out " +
+                    p("loo.json"),
                 &out),
             0)
       << out;
@@ -141,9 +141,8 @@ TEST(CliRetarget, SuggestPrintsKValidFrames) {
   ASSERT_EQ(frames.size(), 6u) << out;
   for (int f : frames) EXPECT_TRUE(f < 10 || f > 14) << f;
   // Extending the examples: none of theirs is suggested again.
-  ASSERT_EQ(run("suggest --source " + p("source.csv") + " -k 3 --examples " + p("examples.csv"),
-                &out),
-            0)
+  ASSERT_EQ(
+      run("suggest --source " + p("source.csv") + " -k 3 --examples " + p("examples.csv"), &out), 0)
       << out;
   std::istringstream in2(out);
   int count = 0;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_test_util.h"
 #include "rig/builtin.h"
 #include "rig/mesh_io.h"
 #include "rig/rig_io.h"
@@ -21,23 +22,21 @@ std::string out_dir() {
   return d.string();
 }
 
-// Runs rigmap with args; returns the exit status, stdout+stderr in *out.
+// Runs rigmap with args; returns the exit status, stdout+stderr in *out. (Through a pipe: ctest
+// runs these tests as parallel processes, so a shared log file would mix their outputs.)
 int rigmap(const std::string& args, std::string* out) {
-  const std::string log = out_dir() + "/log.txt";
-  const std::string cmd = std::string(RIGMAP_EXE) + " " + args + " >" + log + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *out = ss.str();
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  const cli_test::RunResult r = cli_test::rigmap(args);
+  *out = r.output;
+  return r.status;
 }
 
 TEST(RigCommands, PoseWithSetWritesTheMesh) {
   const std::string obj = out_dir() + "/smile.obj";
   fs::remove(obj);
   std::string out;
-  ASSERT_EQ(rigmap("pose --rig builtin:character --set smile=1 --set mouth_open=0.5 -o " + obj, &out), 0) << out;
+  ASSERT_EQ(
+      rigmap("pose --rig builtin:character --set smile=1 --set mouth_open=0.5 -o " + obj, &out), 0)
+      << out;
   const rig::Mesh m = rig::read_mesh(obj);
   const rig::Rig c = rig::builtin_character();
   ASSERT_EQ(m.trimesh.n_vertices(), c.neutral().trimesh.n_vertices());
@@ -57,9 +56,11 @@ TEST(RigCommands, PoseClampsAndWarns) {
 
 TEST(RigCommands, PoseErrors) {
   std::string out;
-  EXPECT_EQ(rigmap("pose --rig builtin:character --set grin=1 -o " + out_dir() + "/x.obj", &out), 2) << out;
+  EXPECT_EQ(rigmap("pose --rig builtin:character --set grin=1 -o " + out_dir() + "/x.obj", &out), 2)
+      << out;
   EXPECT_NE(out.find("no parameter 'grin'"), std::string::npos) << out;
-  EXPECT_EQ(rigmap("pose --rig builtin:nobody --set a=1 -o " + out_dir() + "/x.obj", &out), 2) << out;
+  EXPECT_EQ(rigmap("pose --rig builtin:nobody --set a=1 -o " + out_dir() + "/x.obj", &out), 2)
+      << out;
   EXPECT_EQ(rigmap("pose --set a=1 -o " + out_dir() + "/x.obj", &out), 1) << out;  // --rig missing
   EXPECT_FALSE(fs::exists(out_dir() + "/x.obj"));
 }
@@ -69,7 +70,9 @@ TEST(RigCommands, PoseFromALiveLinkFaceTakeBindsByName) {
   if (!fs::exists(take)) GTEST_SKIP() << "needs " << take;
   const std::string obj = out_dir() + "/take.obj";
   std::string out;
-  ASSERT_EQ(rigmap("pose --rig builtin:actor --params " + take + " --frame 1200 -o " + obj, &out), 0) << out;
+  ASSERT_EQ(rigmap("pose --rig builtin:actor --params " + take + " --frame 1200 -o " + obj, &out),
+            0)
+      << out;
   const rig::Mesh m = rig::read_mesh(obj);
   const rig::Rig a = rig::builtin_actor();
   double moved = 0.0;
@@ -77,7 +80,8 @@ TEST(RigCommands, PoseFromALiveLinkFaceTakeBindsByName) {
     moved = std::max(moved, double((m.trimesh.point(v) - a.neutral().trimesh.point(v)).norm()));
   EXPECT_GT(moved, 0.01);
   // The character's controls are not ARKit-named: nothing binds.
-  EXPECT_EQ(rigmap("pose --rig builtin:character --params " + take + " -o " + obj + "2", &out), 2) << out;
+  EXPECT_EQ(rigmap("pose --rig builtin:character --params " + take + " -o " + obj + "2", &out), 2)
+      << out;
 }
 
 TEST(RigCommands, FromObjAndInfo) {
