@@ -83,9 +83,8 @@ std::string header(int channels, const std::string& prefix) {
 }  // namespace
 
 TEST(RetargetLimits, MoreThan4096ChannelsAreRefused) {
-  std::string e = input_error([] {
-    retarget::parse_csv("frame" + header(5000, "c") + "\n", "wide.csv");
-  });
+  std::string e =
+      input_error([] { retarget::parse_csv("frame" + header(5000, "c") + "\n", "wide.csv"); });
   EXPECT_NE(e.find("4096"), std::string::npos) << e;
   EXPECT_NE(e.find("5000"), std::string::npos) << e;
   e = input_error([] {
@@ -96,18 +95,18 @@ TEST(RetargetLimits, MoreThan4096ChannelsAreRefused) {
   std::string anim = "animVersion 1.1;\ntimeUnit film;\n";
   for (int c = 0; c < 4097; ++c) {
     anim += "anim a" + std::to_string(c) + " a" + std::to_string(c) + " n 0 0 0;\n";
-    anim += "animData {\n input time;\n output unitless;\n keys {\n 1 0 linear linear 1 0 0;\n }\n}\n";
+    anim +=
+        "animData {\n input time;\n output unitless;\n keys {\n 1 0 linear linear 1 0 0;\n }\n}\n";
   }
-  e = input_error([&] {
-    retarget::anim_to_sequence(retarget::parse_anim(anim, "wide.anim"), "wide.anim");
-  });
+  e = input_error(
+      [&] { retarget::anim_to_sequence(retarget::parse_anim(anim, "wide.anim"), "wide.anim"); });
   EXPECT_NE(e.find("4096"), std::string::npos) << e;
   // The limit itself is allowed.
   std::string row = "0";
   for (int c = 0; c < 4096; ++c) row += ",0";
-  EXPECT_EQ(retarget::parse_csv("frame" + header(4096, "c") + "\n" + row + "\n", "ok.csv")
-                .num_channels(),
-            4096);
+  EXPECT_EQ(
+      retarget::parse_csv("frame" + header(4096, "c") + "\n" + row + "\n", "ok.csv").num_channels(),
+      4096);
 }
 
 TEST(RetargetLimits, AnimKeyRangesBeyondWhatASequenceHoldsAreRefused) {
@@ -119,8 +118,8 @@ TEST(RetargetLimits, AnimKeyRangesBeyondWhatASequenceHoldsAreRefused) {
   for (const char* last : {"1000000000", "1e300"}) {
     std::string text = "animVersion 1.1;\ntimeUnit film;\n" + curve;
     text.replace(text.find("KEY"), 3, last);
-    const std::string e =
-        input_error([&] { retarget::anim_to_sequence(retarget::parse_anim(text, "x.anim"), "x.anim"); });
+    const std::string e = input_error(
+        [&] { retarget::anim_to_sequence(retarget::parse_anim(text, "x.anim"), "x.anim"); });
     EXPECT_NE(e, "") << last;
   }
 }
@@ -150,10 +149,10 @@ TEST(RetargetLimits, MillionFrameCsvWithBoundedMemory) {
   for (int k = 0; k < 2; ++k) {
     const std::string src = make(sizes[k]);
     const std::string out = d + "/big_out" + std::to_string(sizes[k]) + ".csv";
-    const Child c = run_child({RIGMAP_EXE, "-q", "retarget", "--source", src, "--examples",
-                               d + "/big_ex.csv", "-o", out, "--kernel", "linear",
-                               "--regularizer", "none"},
-                              d + "/big.log");
+    const Child c =
+        run_child({RIGMAP_EXE, "-q", "retarget", "--source", src, "--examples", d + "/big_ex.csv",
+                   "-o", out, "--kernel", "linear", "--regularizer", "none"},
+                  d + "/big.log");
     ASSERT_EQ(c.exit_code, 0) << c.output;
     rss[k] = c.peak_rss_kb;
     std::printf("%d frames: peak RSS %.1f MB\n", sizes[k], c.peak_rss_kb / 1024.0);
@@ -182,8 +181,8 @@ void expect_finite_or_clear_error(const std::string& name, const std::string& so
   std::ofstream(ex) << examples;
   const std::string out = d + "/" + name + "_out.csv";
   fs::remove(out);
-  std::vector<std::string> argv = {RIGMAP_EXE, "retarget", "--source", src, "--examples", ex,
-                                   "-o", out};
+  std::vector<std::string> argv = {RIGMAP_EXE,   "retarget", "--source", src,
+                                   "--examples", ex,         "-o",       out};
   std::stringstream m(method);
   std::string solver, reg, kernel;
   std::getline(m, solver, '-');
@@ -220,8 +219,8 @@ std::string rows(int n, const std::function<std::string(int)>& row) {
 
 TEST(RetargetLimits, NumericalTroubleNeverWritesNaN) {
   const std::string labels = "frame,p\n0,0\n10,0.5\n20,1\n30,0.25\n";
-  const std::vector<std::string> methods = {"rls-none-linear", "rls-laplacian-rbf",
-                                            "rls-lle-rbf", "svr-lle-rbf", "rls-none-poly"};
+  const std::vector<std::string> methods = {"rls-none-linear", "rls-laplacian-rbf", "rls-lle-rbf",
+                                            "svr-lle-rbf", "rls-none-poly"};
   // Every frame the same: zero variance in every channel, a singular covariance.
   const std::string constant = "frame,a,b\n" + rows(40, [](int) { return "0.5,0.5"; });
   // Each frame repeated four times: duplicate points make LLE's local systems singular.

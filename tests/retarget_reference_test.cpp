@@ -114,8 +114,8 @@ const Reference& reference() {
       std::ofstream p(r.dir / "in" / "params.txt");
       p << std::setprecision(17) << "alpha " << r.base.alpha << "\nbeta " << r.base.beta
         << "\nneighbors " << r.base.neighbors << "\nC " << r.base.C << "\nepsilon "
-        << r.base.epsilon << "\ntol " << r.base.tol << "\ndegree " << r.base.degree
-        << "\ncoef0 " << r.base.coef0 << "\nlandmarks_small " << kSmallLandmarks << "\n";
+        << r.base.epsilon << "\ntol " << r.base.tol << "\ndegree " << r.base.degree << "\ncoef0 "
+        << r.base.coef0 << "\nlandmarks_small " << kSmallLandmarks << "\n";
     }
     const std::string cmd = py + " " + RIGMAP_TESTS_DIR + "/reference/retarget_reference.py " +
                             (r.dir / "in").string() + " " + (r.dir / "out").string();
@@ -129,11 +129,11 @@ const Reference& reference() {
   return ref;
 }
 
-#define REQUIRE_REFERENCE()                                              \
-  const Reference& ref = reference();                                    \
-  if (!ref.ready) {                                                      \
-    if (ref.skip.rfind("FAILED", 0) == 0) FAIL() << ref.skip;            \
-    GTEST_SKIP() << "SKIPPED (no independent reference): " << ref.skip;  \
+#define REQUIRE_REFERENCE()                                             \
+  const Reference& ref = reference();                                   \
+  if (!ref.ready) {                                                     \
+    if (ref.skip.rfind("FAILED", 0) == 0) FAIL() << ref.skip;           \
+    GTEST_SKIP() << "SKIPPED (no independent reference): " << ref.skip; \
   }
 
 double max_abs(const Eigen::MatrixXd& M) { return M.cwiseAbs().maxCoeff(); }
@@ -188,7 +188,8 @@ TEST(Reference, NystroemOnFarthestPointLandmarks) {
   retarget::MethodOptions o = retarget::parse_method("rls-none-rbf", ref.base);
   o.landmarks = kSmallLandmarks;
   const retarget::Model model = retarget::fit(ref.X, ref.labels, ref.Y, o);
-  const Eigen::MatrixXd S = load(ref.dir / "out" / ("landmarks_m" + std::to_string(kSmallLandmarks) + ".txt"));
+  const Eigen::MatrixXd S =
+      load(ref.dir / "out" / ("landmarks_m" + std::to_string(kSmallLandmarks) + ".txt"));
   ASSERT_EQ(S.rows(), kSmallLandmarks);
   for (int s = 0; s < kSmallLandmarks; ++s) {
     EXPECT_TRUE(model.landmarks.row(s) == ref.X.row(static_cast<int>(S(s, 0)))) << "landmark " << s;

@@ -53,7 +53,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     // The folder exists but refuses the file (read-only, no permission, full): a failed write
     // (exit 3), not bad input.
     throw std::runtime_error(path_ + ": cannot write: cannot create a file in '" + dir.string() +
-                             "'" + (open_errno ? ": " + std::string(std::strerror(open_errno)) : ""));
+                             "'" +
+                             (open_errno ? ": " + std::string(std::strerror(open_errno)) : ""));
   }
 }
 

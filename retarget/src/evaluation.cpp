@@ -55,7 +55,8 @@ std::vector<std::pair<int, int>> crosstalk_pairs(const Eigen::MatrixXd& X,
   for (int a = 0; a + o.lag < N; ++a) {
     const int b = a + o.lag;
     if (!ok(a) || !ok(b)) continue;
-    if (!frames.empty() && frames[static_cast<size_t>(b)] - frames[static_cast<size_t>(a)] != o.lag) continue;
+    if (!frames.empty() && frames[static_cast<size_t>(b)] - frames[static_cast<size_t>(a)] != o.lag)
+      continue;
     double mouth = 0.0, brow = 0.0;
     for (int c : o.mouth_columns) mouth = std::max(mouth, std::abs(X(b, c) - X(a, c)));
     for (int c : o.brow_columns) brow = std::max(brow, std::abs(X(b, c) - X(a, c)));
@@ -99,7 +100,8 @@ ParsedMethod parse_eval_method(const std::string& name, const MethodOptions& bas
   }
   std::string core = name;
   const std::string suffix = "-loo";
-  if (core.size() > suffix.size() && core.compare(core.size() - suffix.size(), suffix.size(), suffix) == 0) {
+  if (core.size() > suffix.size() &&
+      core.compare(core.size() - suffix.size(), suffix.size(), suffix) == 0) {
     m.loo = true;
     core.resize(core.size() - suffix.size());
   }
@@ -115,7 +117,8 @@ ParsedMethod parse_eval_method(const std::string& name, const MethodOptions& bas
 
 int count_valid(int N, const std::vector<uint8_t>& valid) {
   if (valid.empty()) return N;
-  return static_cast<int>(std::count_if(valid.begin(), valid.end(), [](uint8_t v) { return v != 0; }));
+  return static_cast<int>(
+      std::count_if(valid.begin(), valid.end(), [](uint8_t v) { return v != 0; }));
 }
 
 }  // namespace
@@ -124,18 +127,20 @@ void check_evaluation_setup(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
                             const EvaluationSetup& s) {
   if (X.rows() != T.rows())
     throw InputError("--truth", 0, 0,
-                     "the truth has " + std::to_string(T.rows()) + " frames, expected the source's " +
-                         std::to_string(X.rows()));
+                     "the truth has " + std::to_string(T.rows()) +
+                         " frames, expected the source's " + std::to_string(X.rows()));
   if (!s.valid.empty() && s.valid.size() != static_cast<size_t>(X.rows()))
     throw InputError("valid", 0, 0, "expected one flag per frame");
   const int nv = count_valid(static_cast<int>(X.rows()), s.valid);
-  if (s.label_counts.empty()) throw InputError("--labels", 0, 0, "expected at least one label count");
+  if (s.label_counts.empty())
+    throw InputError("--labels", 0, 0, "expected at least one label count");
   for (int l : s.label_counts)
     if (l < 2 || l >= nv)
       throw InputError("--labels", 0, 0,
                        "found " + std::to_string(l) + ", expected 2 <= l < " + std::to_string(nv) +
                            " (the valid frames; some must stay unlabelled)");
-  if (s.selections.empty()) throw InputError("--selection", 0, 0, "expected suggested and/or random");
+  if (s.selections.empty())
+    throw InputError("--selection", 0, 0, "expected suggested and/or random");
   for (const std::string& sel : s.selections)
     if (sel != "suggested" && sel != "random")
       throw InputError("--selection", 0, 0, "found '" + sel + "', expected suggested or random");
@@ -144,7 +149,8 @@ void check_evaluation_setup(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
   check_method_options(s.base);
   auto in_range = [](const std::vector<int>& cols, Eigen::Index n, const char* what) {
     for (int c : cols)
-      if (c < 0 || c >= n) throw InputError(what, 0, 0, "column " + std::to_string(c) + " out of range");
+      if (c < 0 || c >= n)
+        throw InputError(what, 0, 0, "column " + std::to_string(c) + " out of range");
   };
   in_range(s.crosstalk.mouth_columns, X.cols(), "crosstalk mouth columns");
   in_range(s.crosstalk.brow_columns, X.cols(), "crosstalk brow columns");
@@ -187,7 +193,8 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
       for (int r : labelled) is_label[static_cast<size_t>(r)] = 1;
       std::vector<int> unlabelled;
       for (int r = 0; r < N; ++r)
-        if (!is_label[static_cast<size_t>(r)] && (setup.valid.empty() || setup.valid[static_cast<size_t>(r)]))
+        if (!is_label[static_cast<size_t>(r)] &&
+            (setup.valid.empty() || setup.valid[static_cast<size_t>(r)]))
           unlabelled.push_back(r);
       Eigen::MatrixXd Y_L(l, T.cols());
       for (int i = 0; i < l; ++i) Y_L.row(i) = T.row(labelled[static_cast<size_t>(i)]);
@@ -204,15 +211,18 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
             F = Y_L.colwise().mean().replicate(N, 1);
           } else if (parsed[m].loo) {
             const Selection s = select_loo(X, labelled, Y_L, parsed[m].options, setup.valid);
-            row.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            row.fit_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             F = s.model.apply(X);
           } else {
             const Model model = fit(X, labelled, Y_L, parsed[m].options, setup.valid);
-            row.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            row.fit_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             F = model.apply(X);
           }
           if (parsed[m].label_mean)
-            row.fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            row.fit_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           fill_invalid_rows(F, setup.valid);
           const ErrorStats e = compare_rows(F, T, unlabelled);
           row.rmse = e.rmse;
@@ -238,9 +248,10 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
         rows.push_back(std::move(row));
         ++done;
         if (setup.progress)
-          setup.progress(done, total,
-                         methods[m] + " " + draws[d].first + " l=" + std::to_string(l) +
-                             (draws[d].first == "random" ? " seed=" + std::to_string(draws[d].second) : ""));
+          setup.progress(
+              done, total,
+              methods[m] + " " + draws[d].first + " l=" + std::to_string(l) +
+                  (draws[d].first == "random" ? " seed=" + std::to_string(draws[d].second) : ""));
       }
     }
   }
@@ -299,7 +310,8 @@ std::vector<EvaluationSummary> summarize(const std::vector<EvaluationRow>& rows)
     for (size_t i = 0; i < k; ++i) s.mean[i] /= static_cast<double>(values.size());
     for (const auto& v : values)
       for (size_t i = 0; i < k; ++i) s.stddev[i] += (v[i] - s.mean[i]) * (v[i] - s.mean[i]);
-    for (size_t i = 0; i < k; ++i) s.stddev[i] = std::sqrt(s.stddev[i] / static_cast<double>(values.size()));
+    for (size_t i = 0; i < k; ++i)
+      s.stddev[i] = std::sqrt(s.stddev[i] / static_cast<double>(values.size()));
   }
   return out;
 }

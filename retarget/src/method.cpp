@@ -45,8 +45,9 @@ MethodOptions parse_method(const std::string& name, MethodOptions base) {
   const auto b = a == std::string::npos ? a : name.find('-', a + 1);
   if (b == std::string::npos) {
     throw InputError("method", 0, 0,
-                     "'" + name + "' is not a method name, expected <solver>-<regularizer>-<kernel>"
-                     " such as rls-lle-rbf");
+                     "'" + name +
+                         "' is not a method name, expected <solver>-<regularizer>-<kernel>"
+                         " such as rls-lle-rbf");
   }
   base.solver = parse_solver(name.substr(0, a));
   base.regularizer = parse_regularizer(name.substr(a + 1, b - a - 1));

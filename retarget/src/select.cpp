@@ -74,7 +74,8 @@ Selection select_loo(const Eigen::MatrixXd& X_all, const std::vector<int>& label
             options.regularizer == Regularizer::kNone ? 0.0 : beta * P.beta_factor();
         if (options.solver == Solver::kRls) {
           const RlsSolution s = solve_rls(f.Phi_L, P.Y, f.G, alpha, beta_eff, true);
-          const double mse = s.loo_residual.squaredNorm() / static_cast<double>(s.loo_residual.size());
+          const double mse =
+              s.loo_residual.squaredNorm() / static_cast<double>(s.loo_residual.size());
           ++best.candidates;
           if (mse < best.loo_mse || !have) {
             best.loo_mse = mse;

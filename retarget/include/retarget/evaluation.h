@@ -78,10 +78,10 @@ double crosstalk(const Eigen::MatrixXd& F, const std::vector<std::pair<int, int>
 struct EvaluationSetup {
   std::vector<int> label_counts = {4, 6, 8, 10, 12, 15, 20, 30};
   std::vector<std::string> selections = {"suggested", "random"};
-  int seeds = 10;            // random selection: seeds first_seed .. first_seed + seeds - 1
+  int seeds = 10;  // random selection: seeds first_seed .. first_seed + seeds - 1
   uint64_t first_seed = 1;
   std::vector<std::string> methods;  // empty = all 18, their -loo variants and label-mean
-  MethodOptions base;        // every hyperparameter other than solver, regularizer, kernel
+  MethodOptions base;                // every hyperparameter other than solver, regularizer, kernel
   CrosstalkOptions crosstalk;
   std::vector<uint8_t> valid;   // N (empty = all valid)
   std::vector<int64_t> frames;  // N frame numbers (empty = consecutive)

@@ -17,22 +17,22 @@ struct MethodOptions {
   Solver solver = Solver::kRls;
   Regularizer regularizer = Regularizer::kLle;
   KernelType kernel = KernelType::kRbf;
-  int neighbors = 10;      // k of the neighbour graph (laplacian, lle)
-  double alpha = 1e-3;     // weight of |w|^2 (RKHS norm); > 0
-  double beta = 0.1;       // weight of the graph term, times l/N (ignored for regularizer none)
-  double gamma = 0.0;      // rbf / poly; 0 = "scale": 1 / (D var(X)) over the fitted frames
-  int degree = 3;          // poly
-  double coef0 = 1.0;      // poly
-  double C = 1.0;          // svr box constraint
-  double epsilon = 0.01;   // svr tube width
-  double tol = 1e-6;       // svr KKT-gap stopping tolerance
-  int landmarks = 1000;    // Nystroem landmarks (rbf, poly): m = min(N, max(landmarks, l))
-  double lle_reg = 1e-3;   // LLE Tikhonov regularization, times trace(G)
+  int neighbors = 10;     // k of the neighbour graph (laplacian, lle)
+  double alpha = 1e-3;    // weight of |w|^2 (RKHS norm); > 0
+  double beta = 0.1;      // weight of the graph term, times l/N (ignored for regularizer none)
+  double gamma = 0.0;     // rbf / poly; 0 = "scale": 1 / (D var(X)) over the fitted frames
+  int degree = 3;         // poly
+  double coef0 = 1.0;     // poly
+  double C = 1.0;         // svr box constraint
+  double epsilon = 0.01;  // svr tube width
+  double tol = 1e-6;      // svr KKT-gap stopping tolerance
+  int landmarks = 1000;   // Nystroem landmarks (rbf, poly): m = min(N, max(landmarks, l))
+  double lle_reg = 1e-3;  // LLE Tikhonov regularization, times trace(G)
 };
 
-std::string solver_name(Solver solver);            // "rls", "svr"
-std::string regularizer_name(Regularizer reg);     // "none", "laplacian", "lle"
-Solver parse_solver(const std::string& name);      // throws InputError naming --solver
+std::string solver_name(Solver solver);                  // "rls", "svr"
+std::string regularizer_name(Regularizer reg);           // "none", "laplacian", "lle"
+Solver parse_solver(const std::string& name);            // throws InputError naming --solver
 Regularizer parse_regularizer(const std::string& name);  // throws InputError naming --regularizer
 
 // "<solver>-<regularizer>-<kernel>".

@@ -45,8 +45,9 @@ struct Model {
 // X_all: N_all x D, every frame; labelled: l distinct row indices of X_all (l >= 2, all valid);
 // Y_L: l x n targets (row i for labelled[i]); valid: N_all flags (empty = all valid).
 // Throws InputError on unusable input (NaN, fewer than 2 labels, duplicates, bad options).
-Model fit(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled, const Eigen::MatrixXd& Y_L,
-          const MethodOptions& options, const std::vector<uint8_t>& valid = {});
+Model fit(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
+          const Eigen::MatrixXd& Y_L, const MethodOptions& options,
+          const std::vector<uint8_t>& valid = {});
 
 // Rows of F (N x n) whose valid flag is 0 are overwritten with the nearest valid row's values
 // (nearest by row distance, ties to the earlier row). Nothing changes when no row is valid.
