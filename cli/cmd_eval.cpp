@@ -85,6 +85,7 @@ retarget::Sequence read_source(const EvalOptions& o) {
   ro.fps = o.fps;
   retarget::Sequence s =
       o.source == "builtin:performance" ? retarget::builtin_performance() : retarget::read_sequence(o.source, ro);
+  retarget::check_solver_range(s, o.source);
   if (o.every > 1) {
     retarget::Sequence t = s;
     std::vector<int> rows;

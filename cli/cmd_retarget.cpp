@@ -187,6 +187,8 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   ro.fps = o.fps;
   const retarget::Sequence source = retarget::read_sequence(o.source, ro);
   const retarget::Sequence examples = retarget::read_sequence(o.examples, {});
+  retarget::check_solver_range(source, o.source);
+  retarget::check_solver_range(examples, o.examples);
   if (source.num_channels() < 1 || source.num_frames() < 1) {
     throw retarget::InputError(o.source, 0, 0, "found no frames or no channels");
   }
@@ -262,6 +264,7 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
   const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  retarget::check_solver_range(source, o.source);
   // The model's input channels, by name, in the model's order.
   Eigen::MatrixXd X(source.num_frames(), model.input_dim());
   if (!model.input_channels.empty()) {
@@ -311,6 +314,7 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
   const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  retarget::check_solver_range(source, o.source);
   std::vector<int> existing;
   if (!o.examples.empty()) {
     const retarget::Sequence ex = retarget::read_sequence(o.examples, {});

@@ -195,6 +195,7 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
   } else {
     const std::string path = resolve(job, job.examples);
     labels = retarget::read_sequence(path);
+    retarget::check_solver_range(labels, path);
     manifest.add_input("examples", path);
     for (int i = 0; i < labels.num_frames(); ++i) {
       const int64_t frame = labels.frames[i];
@@ -512,7 +513,10 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
 
 retarget::Sequence load_source(const JobSpec& job) {
   if (job.source == "builtin:performance") return retarget::builtin_performance();
-  return retarget::read_sequence(resolve(job, job.source));
+  const std::string path = resolve(job, job.source);
+  retarget::Sequence s = retarget::read_sequence(path);
+  retarget::check_solver_range(s, path);
+  return s;
 }
 
 void run_job(const JobSpec& job, const RunOptions& options) {

@@ -244,3 +244,34 @@ TEST(RetargetLimits, NumericalTroubleNeverWritesNaN) {
     expect_finite_or_clear_error("huge", huge, labels, method);
   }
 }
+
+// Values that would overflow inside the fit are bad input: exit 2, naming the file, the channel
+// and the frame, and nothing written (not exit 3 from a stage that found NaN afterwards).
+TEST(RetargetLimits, OverflowingValuesAreBadInputNamingTheChannel) {
+  const std::string d = out_dir();
+  const std::string src = d + "/overflow_src.csv", ex = d + "/overflow_ex.csv";
+  std::ofstream(src) << "frame,jawOpen,mouthSmileLeft\n" + rows(40, [](int i) {
+                          return std::string(i == 17 ? "0.5,1e300" : "0.5,0.25");
+                        });
+  std::ofstream(ex) << "frame,p\n0,0\n10,0.5\n20,1\n30,0.25\n";
+  const std::string out = d + "/overflow_out.csv";
+  fs::remove(out);
+  for (const char* method : {"linear", "rbf"}) {
+    const Child c = run_child(
+        {RIGMAP_EXE, "retarget", "--source", src, "--examples", ex, "-o", out, "--kernel", method},
+        d + "/overflow.log");
+    EXPECT_EQ(c.exit_code, 2) << c.output;
+    EXPECT_NE(c.output.find("overflow_src.csv"), std::string::npos) << c.output;
+    EXPECT_NE(c.output.find("channel 'mouthSmileLeft', frame 17"), std::string::npos) << c.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // The same in a label: the examples file is named.
+  std::ofstream(ex) << "frame,p\n0,0\n10,-1e200\n20,1\n";
+  std::ofstream(src) << "frame,jawOpen,mouthSmileLeft\n" +
+                            rows(40, [](int) { return std::string("0.5,0.25"); });
+  const Child c = run_child({RIGMAP_EXE, "retarget", "--source", src, "--examples", ex, "-o", out},
+                            d + "/overflow.log");
+  EXPECT_EQ(c.exit_code, 2) << c.output;
+  EXPECT_NE(c.output.find("overflow_ex.csv"), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("channel 'p', frame 10"), std::string::npos) << c.output;
+}

@@ -1,6 +1,10 @@
 #include "retarget/sequence.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "retarget/error.h"
 
 namespace retarget {
 
@@ -18,6 +22,28 @@ int Sequence::channel_index(const std::string& name) const {
 int Sequence::row_of_frame(int64_t frame) const {
   auto it = std::lower_bound(frames.begin(), frames.end(), frame);
   return (it == frames.end() || *it != frame) ? -1 : static_cast<int>(it - frames.begin());
+}
+
+void check_solver_range(const Sequence& s, const std::string& file, double limit) {
+  for (int r = 0; r < s.num_frames(); ++r) {
+    if (!s.is_valid(r)) continue;
+    for (int c = 0; c < s.num_channels(); ++c) {
+      const double v = s.values(r, c);
+      if (std::isfinite(v) && std::abs(v) <= limit) continue;
+      char value[64];
+      std::snprintf(value, sizeof value, "%.6g", v);
+      const std::string channel =
+          c < static_cast<int>(s.channels.size()) ? s.channels[c] : std::to_string(c);
+      const std::string frame =
+          r < static_cast<int>(s.frames.size()) ? std::to_string(s.frames[r]) : std::to_string(r);
+      char range[32];
+      std::snprintf(range, sizeof range, "%g", limit);
+      throw InputError(file, 0, 0,
+                       "channel '" + channel + "', frame " + frame + ": found " + value +
+                           ", expected a finite value within +-" + range +
+                           " (larger values overflow the fit's squared distances)");
+    }
+  }
 }
 
 }  // namespace retarget

@@ -29,4 +29,15 @@ struct Sequence {
   bool is_valid(int row) const { return valid.empty() || valid[row] != 0; }
 };
 
+// Largest magnitude the solvers accept in a sequence they fit or apply to. Squared distances
+// and Gram sums over up to 4096 channels stay finite below it (4096 x (1e150)^2 < 1.8e308); a
+// take's coefficients and a rig's parameters are many orders of magnitude smaller.
+constexpr double kMaxSolverMagnitude = 1e150;
+
+// Throws InputError(file, ...) naming the channel and frame of the first value of a valid frame
+// that is not finite or whose magnitude exceeds `limit`: such input would overflow inside a fit
+// and surface as NaN, so it is refused as what it is, bad input.
+void check_solver_range(const Sequence& s, const std::string& file,
+                        double limit = kMaxSolverMagnitude);
+
 }  // namespace retarget
