@@ -16,8 +16,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -36,6 +36,7 @@ struct ChildResult {
   int signal = 0;
   std::string output;  // stdout and stderr together
   double seconds = 0;
+  long peak_rss_kb = 0;  // the child's peak resident memory (when it was waited for normally)
 };
 
 // Runs argv in a child (stdout+stderr to a file). kill_after > 0: SIGKILL after that many
@@ -67,7 +68,9 @@ ChildResult run_child(const std::vector<std::string>& argv, const std::string& l
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   } else {
-    waitpid(pid, &status, 0);
+    rusage usage{};
+    wait4(pid, &status, 0, &usage);
+    r.peak_rss_kb = usage.ru_maxrss;
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
@@ -108,8 +111,9 @@ std::string write_take(const std::string& path, int frames, int channels) {
 }
 
 bool have_unshare() {
-  return std::system("unshare -rm sh -c 'd=$(mktemp -d) && mount -t tmpfs -o size=64k tmpfs $d' "
-                     ">/dev/null 2>&1") == 0;
+  return std::system(
+             "unshare -rm sh -c 'd=$(mktemp -d) && mount -t tmpfs -o size=64k tmpfs $d' "
+             ">/dev/null 2>&1") == 0;
 }
 
 // Runs `rigmap ARGS` inside a private mount namespace where `mountpoint` (an existing empty
@@ -118,10 +122,16 @@ bool have_unshare() {
 ChildResult run_on_tmpfs(const std::string& mountpoint, const std::string& mount_options,
                          const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> argv = {
-      "unshare", "-rm", "sh", "-c",
+      "unshare",
+      "-rm",
+      "sh",
+      "-c",
       "m=$1; o=$2; shift 2; mount -t tmpfs -o \"$o\" tmpfs \"$m\" || exit 99; \"$@\"; rc=$?; "
       "echo LEFT:; ls -A \"$m\"; exit $rc",
-      "sh", mountpoint, mount_options, RIGMAP_EXE};
+      "sh",
+      mountpoint,
+      mount_options,
+      RIGMAP_EXE};
   argv.insert(argv.end(), args.begin(), args.end());
   return run_child(argv, log);
 }
@@ -176,17 +186,15 @@ TEST(WriteFailure, FullFolderIsExit3WithNoPartialFile) {
     const ChildResult r = run_on_tmpfs(m, "size=16k", {"convert", in, m + out}, d + "/log.txt");
     EXPECT_EQ(r.exit_code, 3) << r.output;
     EXPECT_NE(r.output.find("out."), std::string::npos) << r.output;
-    EXPECT_EQ(after(r.output, "LEFT:"), "\n") << "no partial or temporary file left:\n"
-                                              << r.output;
+    EXPECT_EQ(after(r.output, "LEFT:"), "\n") << "no partial or temporary file left:\n" << r.output;
   }
   // A retarget whose output does not fit: same outcome, and its inputs untouched.
   std::ofstream(d + "/ex.csv") << "frame,p\n0,0\n500,0.5\n1000,1\n2000,0.25\n";
   const std::string ex_before = read_all(d + "/ex.csv");
-  const ChildResult r =
-      run_on_tmpfs(m, "size=16k",
-                   {"retarget", "--source", in, "--examples", d + "/ex.csv", "-o", m + "/p.csv",
-                    "--kernel", "linear", "--regularizer", "none"},
-                   d + "/log.txt");
+  const ChildResult r = run_on_tmpfs(m, "size=16k",
+                                     {"retarget", "--source", in, "--examples", d + "/ex.csv", "-o",
+                                      m + "/p.csv", "--kernel", "linear", "--regularizer", "none"},
+                                     d + "/log.txt");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_EQ(after(r.output, "LEFT:"), "\n") << r.output;
   EXPECT_EQ(read_all(in), before);
@@ -214,10 +222,9 @@ TEST(OutputIsInput, Refused) {
     EXPECT_EQ(read_all(d + "/ex.csv"), ex_before) << argv.back();
   }
   // A model file named like an input.
-  const ChildResult r =
-      run_child({RIGMAP_EXE, "retarget", "--source", in, "--examples", d + "/ex.csv", "-o",
-                 d + "/p.csv", "--model-out", d + "/ex.csv"},
-                d + "/log.txt");
+  const ChildResult r = run_child({RIGMAP_EXE, "retarget", "--source", in, "--examples",
+                                   d + "/ex.csv", "-o", d + "/p.csv", "--model-out", d + "/ex.csv"},
+                                  d + "/log.txt");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(read_all(d + "/ex.csv"), ex_before);
 }
@@ -231,7 +238,8 @@ bool is_temporary(const fs::path& p) {
 
 // Every output file of a run, by relative path, with its content; manifests (which hold
 // timings) are left out.
-std::map<std::string, std::string> outputs(const std::string& dir, std::vector<std::string>* temps) {
+std::map<std::string, std::string> outputs(const std::string& dir,
+                                           std::vector<std::string>* temps) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
@@ -266,7 +274,8 @@ std::string incomplete_reason(const std::string& rel, const std::string& data) {
     size_t at = 0;
     bool moov = false;
     while (at + 8 <= data.size()) {
-      uint64_t size = (uint64_t(uint8_t(data[at])) << 24) | (uint64_t(uint8_t(data[at + 1])) << 16) |
+      uint64_t size = (uint64_t(uint8_t(data[at])) << 24) |
+                      (uint64_t(uint8_t(data[at + 1])) << 16) |
                       (uint64_t(uint8_t(data[at + 2])) << 8) | uint64_t(uint8_t(data[at + 3]));
       if (data.compare(at + 4, 4, "moov") == 0) moov = true;
       if (size < 8) return "bad box";
@@ -278,16 +287,18 @@ std::string incomplete_reason(const std::string& rel, const std::string& data) {
 }
 
 std::string write_small_job(const std::string& dir) {
-  nlohmann::json job = {
-      {"version", 1},
-      {"source", {{"sequence", "builtin:performance"}, {"rig", "builtin:actor"}}},
-      {"character", "builtin:character"},
-      {"examples", {{"suggest", 6}, {"artist", "builtin:artist"}}},
-      {"methods", {"rls-none-linear", "rls-lle-rbf"}},
-      {"outputs",
-       {{"video", "clip.mp4"}, {"frames", "frames"}, {"sheet", "sheet.png"},
-        {"tracks", "tracks"}, {"models", "models"}}},
-      {"render", {{"size", {32, 32}}, {"sheet_frames", 4}, {"frames", "0-29"}}}};
+  nlohmann::json job = {{"version", 1},
+                        {"source", {{"sequence", "builtin:performance"}, {"rig", "builtin:actor"}}},
+                        {"character", "builtin:character"},
+                        {"examples", {{"suggest", 6}, {"artist", "builtin:artist"}}},
+                        {"methods", {"rls-none-linear", "rls-lle-rbf"}},
+                        {"outputs",
+                         {{"video", "clip.mp4"},
+                          {"frames", "frames"},
+                          {"sheet", "sheet.png"},
+                          {"tracks", "tracks"},
+                          {"models", "models"}}},
+                        {"render", {{"size", {32, 32}}, {"sheet_frames", 4}, {"frames", "0-29"}}}};
   const std::string path = dir + "/job.json";
   std::ofstream(path) << job.dump(2);
   return path;
@@ -360,8 +371,8 @@ TEST(HostileSizes, ImageOver16384PixelsIsRefused) {
   nlohmann::json job = nlohmann::json::parse(read_all(d + "/job.json"));
   job["render"]["size"] = {64, 20000};
   std::ofstream(d + "/big.json") << job.dump();
-  const ChildResult run = run_child({RIGMAP_EXE, "run", d + "/big.json", "-o", d + "/out"},
-                                    d + "/log.txt");
+  const ChildResult run =
+      run_child({RIGMAP_EXE, "run", d + "/big.json", "-o", d + "/out"}, d + "/log.txt");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("16384"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(d + "/out/frames"));
@@ -380,15 +391,51 @@ TEST(FuzzRegressions, JobAndModelFilesAreRefusedCleanly) {
     if (!ends(".job.json") && !ends(".model.json")) continue;
     ++n;
     const std::string d = out_dir("regress_" + name);
-    const ChildResult r =
-        ends(".job.json")
-            ? run_child({RIGMAP_EXE, "run", p, "-o", d + "/out"}, d + "/log.txt")
-            : run_child({RIGMAP_EXE, "apply", "--model", p, "--source",
-                         write_take(d + "/take.csv", 10, 2), "-o", d + "/o.csv"},
-                        d + "/log.txt");
+    const ChildResult r = ends(".job.json")
+                              ? run_child({RIGMAP_EXE, "run", p, "-o", d + "/out"}, d + "/log.txt")
+                              : run_child({RIGMAP_EXE, "apply", "--model", p, "--source",
+                                           write_take(d + "/take.csv", 10, 2), "-o", d + "/o.csv"},
+                                          d + "/log.txt");
     EXPECT_EQ(r.exit_code, 2) << name << "\n" << r.output;
     EXPECT_NE(r.output.find(name), std::string::npos) << "names the file:\n" << r.output;
     EXPECT_NE(r.output.find("JSON"), std::string::npos) << r.output;
   }
   EXPECT_GE(n, 2);
+}
+
+// A render streams its frames: 10,000 frames (PNG files and an H.264 video) use the same memory
+// as 1,000, within 16 MB, where holding the 64 x 64 RGBA frames would take 150 MB more. The rig
+// is the small OBJ set in tests/data so that 11,000 frames take seconds.
+TEST(Limits, TenThousandFrameRenderUsesConstantMemory) {
+  const std::string d = out_dir("stream");
+  const std::string params = d + "/params.csv";
+  {
+    std::ofstream f(params);
+    f << "frame,up,wide\n";
+    for (int i = 0; i < 10000; ++i) {
+      f << i << "," << 0.5 + 0.5 * std::sin(0.05 * i) << "," << 0.5 + 0.5 * std::sin(0.031 * i)
+        << "\n";
+    }
+  }
+  const std::string rig = std::string(RIGMAP_TEST_DATA) + "/rig/objset";
+  auto render = [&](const std::string& frames, const std::string& name) {
+    fs::remove_all(d + "/" + name);
+    const ChildResult r =
+        run_child({RIGMAP_EXE, "render", "--rig", rig, "--params", params, "--frames", frames,
+                   "--size", "64x64", "-o", d + "/" + name, "--video", d + "/" + name + ".mp4"},
+                  d + "/" + name + ".log");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r;
+  };
+  const ChildResult small = render("0-999", "k1");
+  const ChildResult big = render("0-9999", "k10");
+  long pngs = 0;
+  for (const auto& e : fs::directory_iterator(d + "/k10")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 10000);
+  EXPECT_GT(fs::file_size(d + "/k10.mp4"), fs::file_size(d + "/k1.mp4"));
+  std::printf("peak resident memory: 1,000 frames %.1f MB, 10,000 frames %.1f MB\n",
+              small.peak_rss_kb / 1024.0, big.peak_rss_kb / 1024.0);
+  ASSERT_GT(small.peak_rss_kb, 0);
+  EXPECT_LT(big.peak_rss_kb - small.peak_rss_kb, 16 * 1024);
+  fs::remove_all(d);  // 40 MB of frames
 }
