@@ -3,14 +3,14 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
-#include <string>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
 
 #include "rig/error.h"
 
@@ -88,6 +88,11 @@ ObjGroups scan_obj(const std::string& path) {
   };
   while (std::getline(in, line)) {
     ++lineno;
+    // OpenMesh's reader skips leading white space before the keyword: so must this check (an
+    // indented ` f /1/1 3/1/1` made OpenMesh assert, and indented vertices went uncounted).
+    const size_t start = line.find_first_not_of(" \t\r\v\f");
+    if (start == std::string::npos) continue;
+    if (start > 0) line.erase(0, start);
     if (line.size() < 2) continue;
     if (line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
       if (++g.vertex_lines > kMaxVertices)
@@ -160,8 +165,8 @@ void check_declared_vertices(const std::string& path, const std::string& ext) {
   }
   if (declared > static_cast<double>(kMaxVertices))
     throw InputError(path, "header",
-                     "declares " + std::to_string(static_cast<long long>(
-                                       std::min(declared, 1e18))) +
+                     "declares " +
+                         std::to_string(static_cast<long long>(std::min(declared, 1e18))) +
                          " vertices, expected 0..50,000,000");
 }
 
@@ -222,8 +227,10 @@ Mesh read_mesh(const std::string& path) {
     throw InputError(path, "", "unknown mesh format '" + ext + "' (expected .obj, .ply or .off)");
   // Rigmap's own checks first (declared sizes, face indices), then OpenMesh.
   ObjGroups g;
-  if (ext == ".obj") g = scan_obj(path);
-  else check_declared_vertices(path, ext);
+  if (ext == ".obj")
+    g = scan_obj(path);
+  else
+    check_declared_vertices(path, ext);
   Mesh mesh;
   OpenMesh::IO::Options opt;
   if (!OpenMesh::IO::read_mesh(mesh.trimesh, path, opt))
@@ -231,19 +238,20 @@ Mesh read_mesh(const std::string& path) {
   if (mesh.trimesh.n_faces() == 0) throw InputError(path, "", "the mesh has no faces");
   if (ext == ".obj") {
     if (g.vertex_lines != mesh.trimesh.n_vertices())
-      throw InputError(path, "", "the file has " + std::to_string(g.vertex_lines) +
-                                     " vertices but OpenMesh made " +
-                                     std::to_string(mesh.trimesh.n_vertices()) +
-                                     " (a non-manifold mesh?)");
+      throw InputError(path, "",
+                       "the file has " + std::to_string(g.vertex_lines) +
+                           " vertices but OpenMesh made " +
+                           std::to_string(mesh.trimesh.n_vertices()) + " (a non-manifold mesh?)");
     if (g.triangle_material.size() != mesh.trimesh.n_faces())
-      throw InputError(path, "", "the faces triangulate to " +
-                                     std::to_string(g.triangle_material.size()) +
-                                     " triangles but OpenMesh kept " +
-                                     std::to_string(mesh.trimesh.n_faces()) +
-                                     " (non-manifold or degenerate faces were dropped)");
+      throw InputError(path, "",
+                       "the faces triangulate to " + std::to_string(g.triangle_material.size()) +
+                           " triangles but OpenMesh kept " +
+                           std::to_string(mesh.trimesh.n_faces()) +
+                           " (non-manifold or degenerate faces were dropped)");
     mesh.face_material = std::move(g.triangle_material);
     for (const std::string& n : g.names) mesh.materials.push_back(Material{n});
-    if (!g.mtllib.empty()) read_mtl((fs::path(path).parent_path() / g.mtllib).string(), mesh.materials);
+    if (!g.mtllib.empty())
+      read_mtl((fs::path(path).parent_path() / g.mtllib).string(), mesh.materials);
   } else {
     mesh.face_material.assign(mesh.trimesh.n_faces(), 0);
     mesh.materials.push_back(Material{"default"});
