@@ -187,7 +187,8 @@ struct RenderCommand {
 };
 
 void run_render(const RenderCommand& c, const GlobalOptions& global) {
-  const auto [w, h] = parse_size(c.view.size);
+  const auto size = parse_size(c.view.size);
+  const int w = size.first, h = size.second;
   DrivenRig d = load_driven(c.rig, c.params, c.view, global);
   const std::vector<int> rows = selected_rows(d.track, c.frames, c.every);
   render::GlContext gl(gl_backend(c.view.gl));
@@ -223,7 +224,8 @@ struct CompareCommand {
 
 bool is_video_file(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return std::tolower(ch); });
   return ext == ".mov" || ext == ".mp4" || ext == ".mkv" || ext == ".avi" || ext == ".m4v";
 }
 
@@ -237,14 +239,16 @@ PanelSpec parse_panel(const std::string& text) {
   const size_t colon = text.rfind(':');
   if (eq == std::string::npos || colon == std::string::npos || colon < eq || eq == 0 ||
       colon == eq + 1 || colon + 1 == text.size()) {
-    throw UsageError("--panel '" + text + "': expected caption=RIG:PARAMS, e.g. "
+    throw UsageError("--panel '" + text +
+                     "': expected caption=RIG:PARAMS, e.g. "
                      "\"rls=builtin:character:rls.csv\"");
   }
   return {text.substr(0, eq), text.substr(eq + 1, colon - eq - 1), text.substr(colon + 1)};
 }
 
 void run_compare(const CompareCommand& c, const GlobalOptions& global) {
-  const auto [w, h] = parse_size(c.view.size);
+  const auto size = parse_size(c.view.size);
+  const int w = size.first, h = size.second;  // named (a lambda below captures them)
   if (c.panels.empty()) throw UsageError("compare: give at least one --panel caption=RIG:PARAMS");
   std::vector<PanelSpec> specs;
   for (const auto& p : c.panels) specs.push_back(parse_panel(p));
@@ -373,7 +377,8 @@ struct SheetCommand {
 };
 
 void run_sheet(const SheetCommand& c, const GlobalOptions& global) {
-  const auto [w, h] = parse_size(c.view.size);
+  const auto size = parse_size(c.view.size);
+  const int w = size.first, h = size.second;
   DrivenRig d = load_driven(c.rig, c.params, c.view, global);
   std::vector<int> rows;
   if (!c.at.empty()) {
@@ -383,7 +388,8 @@ void run_sheet(const SheetCommand& c, const GlobalOptions& global) {
       const std::string item = c.at.substr(start, end - start);
       char* stop = nullptr;
       const long long f = std::strtoll(item.c_str(), &stop, 10);
-      if (item.empty() || *stop != '\0') throw UsageError("--at '" + c.at + "': expected frames like 0,10,20");
+      if (item.empty() || *stop != '\0')
+        throw UsageError("--at '" + c.at + "': expected frames like 0,10,20");
       const int r = d.track.row_of_frame(f);
       if (r < 0) throw UsageError("--at: " + c.params + " has no frame " + item);
       rows.push_back(r);
@@ -392,9 +398,9 @@ void run_sheet(const SheetCommand& c, const GlobalOptions& global) {
   } else {
     const int n = std::max(1, std::min(c.count, d.track.num_frames()));
     for (int k = 0; k < n; ++k) {
-      rows.push_back(n == 1 ? 0
-                            : static_cast<int>(std::lround(double(k) * (d.track.num_frames() - 1) /
-                                                           (n - 1))));
+      rows.push_back(
+          n == 1 ? 0
+                 : static_cast<int>(std::lround(double(k) * (d.track.num_frames() - 1) / (n - 1))));
     }
   }
   render::GlContext gl(gl_backend(c.view.gl));
@@ -416,7 +422,8 @@ void run_sheet(const SheetCommand& c, const GlobalOptions& global) {
   so.columns = c.columns;
   so.title = c.title;
   render::write_image(render::make_contact_sheet(tiles, captions, so), c.output);
-  if (!global.quiet) std::fprintf(stderr, "rigmap: wrote %s (%zu frames)\n", c.output.c_str(), rows.size());
+  if (!global.quiet)
+    std::fprintf(stderr, "rigmap: wrote %s (%zu frames)\n", c.output.c_str(), rows.size());
 }
 
 }  // namespace
@@ -428,7 +435,8 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
         "render", "Render a rig driven by a parameter track: frame_%05d.png and an optional MP4");
     cmd->add_option("--rig", c->rig, "Rig: *.rig.json, an OBJ folder, builtin:actor|character")
         ->required();
-    cmd->add_option("--params", c->params, "Parameter track (CSV, Live Link Face, .anim)")->required();
+    cmd->add_option("--params", c->params, "Parameter track (CSV, Live Link Face, .anim)")
+        ->required();
     cmd->add_option("--frames", c->frames, "Frame range A-B (frame numbers)");
     cmd->add_option("--every", c->every, "Every Nth frame")->capture_default_str();
     add_view_flags(cmd, c->view);
@@ -439,13 +447,16 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
     auto c = std::make_shared<CompareCommand>();
     CLI::App* cmd = app.add_subcommand(
         "compare", "Render a comparison clip: the source beside one panel per method");
-    cmd->add_option("--source", c->source,
-                    "Source: a performance (shown on --source-rig), a frame folder or pattern, or a "
-                    "video (.mov, .mp4)");
+    cmd->add_option(
+        "--source", c->source,
+        "Source: a performance (shown on --source-rig), a frame folder or pattern, or a "
+        "video (.mov, .mp4)");
     cmd->add_option("--source-rig", c->source_rig, "Rig that shows a source performance")
         ->capture_default_str();
-    cmd->add_option("--panel", c->panels, "caption=RIG:PARAMS (repeat for each method)")->required();
-    cmd->add_option("--plot", c->plot, "Channels of the first panel's track to plot")->delimiter(',');
+    cmd->add_option("--panel", c->panels, "caption=RIG:PARAMS (repeat for each method)")
+        ->required();
+    cmd->add_option("--plot", c->plot, "Channels of the first panel's track to plot")
+        ->delimiter(',');
     cmd->add_option("--frames", c->frames, "Frame range A-B");
     cmd->add_option("--every", c->every, "Every Nth frame")->capture_default_str();
     add_view_flags(cmd, c->view);
@@ -460,7 +471,8 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--params", c->params, "Parameter track")->required();
     cmd->add_option("-o,--output", c->output, "Sheet image (.png, .jpg, .exr)")->required();
     cmd->add_option("--at", c->at, "Frames to show, e.g. 0,10,20 (default: --count spread)");
-    cmd->add_option("--count", c->count, "Frames spread evenly over the track")->capture_default_str();
+    cmd->add_option("--count", c->count, "Frames spread evenly over the track")
+        ->capture_default_str();
     cmd->add_option("--columns", c->columns, "Tiles per row")->capture_default_str();
     cmd->add_option("--title", c->title, "Title line");
     add_view_flags(cmd, c->view);
