@@ -27,6 +27,8 @@
 #include <thread>
 #include <vector>
 
+#include "cli_test_util.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -436,6 +438,11 @@ TEST(Limits, TenThousandFrameRenderUsesConstantMemory) {
   std::printf("peak resident memory: 1,000 frames %.1f MB, 10,000 frames %.1f MB\n",
               small.peak_rss_kb / 1024.0, big.peak_rss_kb / 1024.0);
   ASSERT_GT(small.peak_rss_kb, 0);
-  EXPECT_LT(big.peak_rss_kb - small.peak_rss_kb, 16 * 1024);
+  if (cli_test::kAddressSanitizer) {
+    std::printf(
+        "(AddressSanitizer build: its quarantine grows with what is freed; not compared)\n");
+  } else {
+    EXPECT_LT(big.peak_rss_kb - small.peak_rss_kb, 16 * 1024);
+  }
   fs::remove_all(d);  // 40 MB of frames
 }

@@ -8,6 +8,20 @@
 
 namespace cli_test {
 
+// True in a build with AddressSanitizer, whose quarantine and shadow memory make resident-memory
+// figures say nothing about rigmap's own use (tests that measure memory skip that part).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 struct RunResult {
   int status = -1;     // exit status, -1 when it did not exit normally
   std::string output;  // stdout and stderr
