@@ -5,7 +5,7 @@
 # ../shared/data (large ones cut to their first lines; GLBs whole). They are assembled under
 # BUILD_DIR/fuzz/seeds/<target>/ (never in the source tree); what the fuzzer learns accumulates in
 # BUILD_DIR/fuzz/corpus/<target>/ across runs, crashes land in BUILD_DIR/fuzz/artifacts/<target>/.
-# Exit status: 0 when no target found anything, 1 otherwise.
+# FUZZ_JOBS=N runs N targets at a time. Exit status: 0 when no target found anything, 1 otherwise.
 set -u
 build=${1:?usage: run_fuzz.sh BUILD_DIR [SECONDS] [TARGET...]}
 seconds=${2:-60}
@@ -53,16 +53,19 @@ make_seeds() {
 }
 make_seeds
 
-status=0
-summary=()
-for t in "${targets[@]}"; do
-  exe="$build/tests/fuzz/fuzz_$t"
-  if [ ! -x "$exe" ]; then echo "run_fuzz: $exe is not built" >&2; status=1; continue; fi
-  corpus="$build/fuzz/corpus/$t" artifacts="$build/fuzz/artifacts/$t"
+# run_one TARGET: fuzzes one target; writes its one-line summary to $build/fuzz/summary_TARGET and
+# exits 1 when the fuzzer found something.
+run_one() {
+  local t=$1
+  local exe="$build/tests/fuzz/fuzz_$t"
+  local out="$build/fuzz/summary_$t"
+  if [ ! -x "$exe" ]; then echo "fuzz_$t: not built ($exe)" > "$out"; return 1; fi
+  local corpus="$build/fuzz/corpus/$t" artifacts="$build/fuzz/artifacts/$t"
   mkdir -p "$corpus" "$artifacts"
-  maxlen=65536
+  local maxlen=65536
   [ "$t" = gltf ] && maxlen=1048576
   echo "== fuzz_$t: $seconds s"
+  local start rc runs took
   start=$(date +%s)
   ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:allocator_may_return_null=1} \
   UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
@@ -73,12 +76,28 @@ for t in "${targets[@]}"; do
   runs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$build/fuzz/fuzz_$t.log" | grep -o '[0-9]*$' | tail -1)
   took=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then
-    status=1
-    summary+=("fuzz_$t: FOUND SOMETHING (exit $rc) after ${took} s, ${runs:-?} runs; see $build/fuzz/fuzz_$t.log and $artifacts/")
-    grep -a -m3 -E 'ERROR|runtime error|fuzz: ' "$build/fuzz/fuzz_$t.log"
-  else
-    summary+=("fuzz_$t: clean, ${took} s, ${runs:-?} runs, corpus $(ls "$corpus" | wc -l) inputs")
+    { echo "fuzz_$t: FOUND SOMETHING (exit $rc) after ${took} s, ${runs:-?} runs; see $build/fuzz/fuzz_$t.log and $artifacts/"
+      grep -a -m3 -E 'ERROR|runtime error|fuzz: ' "$build/fuzz/fuzz_$t.log"; } > "$out"
+    return 1
+  fi
+  echo "fuzz_$t: clean, ${took} s, ${runs:-?} runs, corpus $(ls "$corpus" | wc -l) inputs" > "$out"
+}
+
+# FUZZ_JOBS targets at a time (default 1; CI uses one per core).
+jobs=${FUZZ_JOBS:-1}
+status=0
+running=0
+for t in "${targets[@]}"; do
+  run_one "$t" &
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || status=1
+    running=$((running - 1))
   fi
 done
-printf '%s\n' "${summary[@]}"
+while [ "$running" -gt 0 ]; do
+  wait -n || status=1
+  running=$((running - 1))
+done
+for t in "${targets[@]}"; do cat "$build/fuzz/summary_$t"; done
 exit $status
