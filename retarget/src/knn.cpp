@@ -219,7 +219,7 @@ Neighbours nearest_neighbours(const Eigen::MatrixXd& X, int k) {
   // Every squared distance is at most the sum of squared coordinate ranges.
   const double extent = (X.colwise().maxCoeff() - X.colwise().minCoeff()).squaredNorm();
   const double margin = 1e-9 * extent + 1e-300;
-  const KdTree tree(P, XR, 12, margin);
+  const KdTree tree(P, XR, 16, margin);
   // A take is a time series: the frames next to i are usually among its nearest. Offering them
   // first gives the search a tight bound from the start, so far more of the tree is pruned. The
   // answer does not change: every row is offered exactly once, and the k best of a set do not
