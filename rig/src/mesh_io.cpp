@@ -88,25 +88,24 @@ ObjGroups scan_obj(const std::string& path) {
   };
   while (std::getline(in, line)) {
     ++lineno;
-    // OpenMesh's reader skips leading white space before the keyword: so must this check (an
-    // indented ` f /1/1 3/1/1` made OpenMesh assert, and indented vertices went uncounted).
-    const size_t start = line.find_first_not_of(" \t\r\v\f");
-    if (start == std::string::npos) continue;
-    if (start > 0) line.erase(0, start);
-    if (line.size() < 2) continue;
-    if (line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
+    // The keyword is the first white-space-delimited word, as OpenMesh's reader takes it
+    // (`stream >> keyword`): an indented ` f /1/1 3/1/1`, or `f` followed by a form feed, made
+    // OpenMesh assert while a check that read the first column let it through.
+    std::istringstream ls(line);
+    std::string keyword;
+    if (!(ls >> keyword)) continue;
+    if (keyword == "v") {
       if (++g.vertex_lines > kMaxVertices)
         throw InputError(path, "line " + std::to_string(lineno),
                          "more than 50,000,000 vertices, more than rigmap reads");
-    } else if (line[0] == 'v' && line[1] == 't') {
+    } else if (keyword == "vt") {
       ++texcoord_lines;
-    } else if (line[0] == 'v' && line[1] == 'n') {
+    } else if (keyword == "vn") {
       ++normal_lines;
-    } else if (line[0] == 'f' && (line[1] == ' ' || line[1] == '\t')) {
-      std::istringstream ss(line.substr(2));
+    } else if (keyword == "f") {
       std::string tok;
       int n = 0;
-      while (ss >> tok) {
+      while (ls >> tok) {
         ++n;
         const size_t a = tok.find('/');
         if (a == 0)
@@ -125,14 +124,12 @@ ObjGroups scan_obj(const std::string& path) {
                          "a face needs at least 3 vertices, found " + std::to_string(n));
       if (current < 0) use("default");
       for (int k = 0; k < n - 2; ++k) g.triangle_material.push_back(static_cast<uint16_t>(current));
-    } else if (line.rfind("usemtl", 0) == 0 || (!any_usemtl && line[0] == 'g' && line[1] == ' ')) {
-      std::istringstream ss(line.substr(line[0] == 'g' ? 1 : 6));
+    } else if (keyword == "usemtl" || (!any_usemtl && keyword == "g")) {
       std::string name;
-      ss >> name;
+      ls >> name;
       use(name.empty() ? "default" : name);
-    } else if (line.rfind("mtllib", 0) == 0) {
-      std::istringstream ss(line.substr(6));
-      ss >> g.mtllib;
+    } else if (keyword == "mtllib") {
+      ls >> g.mtllib;
     }
   }
   return g;
