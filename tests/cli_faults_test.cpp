@@ -33,56 +33,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct ChildResult {
-  int exit_code = -1;  // -1 when killed by a signal
-  int signal = 0;
-  std::string output;  // stdout and stderr together
-  double seconds = 0;
-  long peak_rss_kb = 0;  // the child's peak resident memory (when it was waited for normally)
-};
-
-// Runs argv in a child (stdout+stderr to a file). kill_after > 0: SIGKILL after that many
-// seconds if still running.
-ChildResult run_child(const std::vector<std::string>& argv, const std::string& log,
-                      double kill_after = 0) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    FILE* f = std::freopen(log.c_str(), "w", stdout);
-    if (!f) _exit(126);
-    dup2(fileno(stdout), 2);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  ChildResult r;
-  int status = 0;
-  if (kill_after > 0) {
-    const auto deadline = t0 + std::chrono::duration<double>(kill_after);
-    while (waitpid(pid, &status, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() >= deadline) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  } else {
-    rusage usage{};
-    wait4(pid, &status, 0, &usage);
-    r.peak_rss_kb = usage.ru_maxrss;
-  }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-  std::ifstream in(log, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.output = ss.str();
-  return r;
-}
+using cli_test::ChildResult;
+using cli_test::run_child;
 
 std::string read_all(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

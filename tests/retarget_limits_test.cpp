@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_test_util.h"
 #include "retarget/anim.h"
 #include "retarget/csv.h"
 #include "retarget/error.h"
@@ -43,36 +44,8 @@ std::string input_error(F&& f) {
   return "";
 }
 
-struct Child {
-  int exit_code = -1;
-  long peak_rss_kb = 0;
-  std::string output;
-};
-
-// Runs argv, stdout+stderr to `log`; the peak RSS comes from wait4's rusage of that child.
-Child run_child(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!std::freopen(log.c_str(), "w", stdout)) _exit(126);
-    dup2(fileno(stdout), 2);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  struct rusage ru {};
-  wait4(pid, &status, 0, &ru);
-  Child c;
-  c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  c.peak_rss_kb = ru.ru_maxrss;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  c.output = ss.str();
-  return c;
-}
+using Child = cli_test::ChildResult;
+using cli_test::run_child;
 
 std::string header(int channels, const std::string& prefix) {
   std::string h;
