@@ -34,6 +34,7 @@
 #include "rig/mesh_io.h"
 #include "rig/rig.h"
 #include "rig/solve.h"
+#include "rigmap/atomic_file.h"
 
 namespace cli {
 
@@ -47,8 +48,8 @@ struct EvalOptions {
   std::vector<std::string> selection = {"suggested", "random"};
   int seeds = 10;
   std::vector<std::string> methods;
-  int every = 1;         // use every k-th source frame
-  int vertex_every = 1;  // mesh protocol: vertex errors on every k-th frame
+  int every = 1;          // use every k-th source frame
+  int vertex_every = 1;   // mesh protocol: vertex errors on every k-th frame
   double unit_mm = 10.0;  // mesh units in mm (ICT-FaceKit and the built-in faces: cm)
   double smoothness = 0.0;
   double fps = 0.0;
@@ -83,8 +84,8 @@ std::vector<int> columns_where(const std::vector<std::string>& names, bool brow)
 retarget::Sequence read_source(const EvalOptions& o) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
-  retarget::Sequence s =
-      o.source == "builtin:performance" ? retarget::builtin_performance() : retarget::read_sequence(o.source, ro);
+  retarget::Sequence s = o.source == "builtin:performance" ? retarget::builtin_performance()
+                                                           : retarget::read_sequence(o.source, ro);
   retarget::check_solver_range(s, o.source);
   if (o.every > 1) {
     retarget::Sequence t = s;
@@ -133,24 +134,7 @@ std::string fmt(double v, int prec = 4) {
 
 // Writes `text` to dir/name under a temporary name, renamed when complete.
 void write_text_file(const fs::path& dir, const std::string& name, const std::string& text) {
-  const fs::path final_path = dir / name;
-  const fs::path tmp = dir / ("." + name + ".tmp");
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw StageError("could not write " + tmp.string());
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw StageError("could not rename " + tmp.string() + " to " + final_path.string());
-  }
+  rigmap::write_file_atomically((dir / name).string(), [&](std::ostream& f) { f << text; });
 }
 
 struct EvalData {
@@ -174,8 +158,8 @@ std::string csv_results(const std::vector<retarget::EvaluationRow>& rows, bool m
   };
   for (const auto& r : rows) {
     if (!r.ok) continue;  // failures are listed in report.md
-    s << r.method << "," << r.selection << "," << r.labels << "," << r.seed << "," << num(r.rmse) << ","
-      << num(r.max_error) << "," << num(r.roughness) << "," << num(r.crosstalk) << ","
+    s << r.method << "," << r.selection << "," << r.labels << "," << r.seed << "," << num(r.rmse)
+      << "," << num(r.max_error) << "," << num(r.roughness) << "," << num(r.crosstalk) << ","
       << num(r.fit_seconds);
     if (mesh) s << "," << num(r.extra.at(0)) << "," << num(r.extra.at(1));
     s << "\n";
@@ -196,9 +180,10 @@ std::string markdown_table(const std::vector<retarget::EvaluationSummary>& sum,
   for (const std::string& m : methods) {
     s << "| " << m << " |";
     for (int l : labels) {
-      const auto it = std::find_if(sum.begin(), sum.end(), [&](const retarget::EvaluationSummary& e) {
-        return e.method == m && e.selection == selection && e.labels == l;
-      });
+      const auto it =
+          std::find_if(sum.begin(), sum.end(), [&](const retarget::EvaluationSummary& e) {
+            return e.method == m && e.selection == selection && e.labels == l;
+          });
       if (it == sum.end() || it->runs == 0) {
         s << " failed |";
       } else if (it->runs > 1) {
@@ -224,7 +209,8 @@ void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationSumm
   std::vector<std::string> groups;
   for (const auto& m : methods) {
     const std::string g = solver_group(m);
-    if (!g.empty() && std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    if (!g.empty() && std::find(groups.begin(), groups.end(), g) == groups.end())
+      groups.push_back(g);
   }
   if (groups.empty()) groups.push_back("label-mean");
   const bool have_mean = std::find(methods.begin(), methods.end(), "label-mean") != methods.end();
@@ -233,7 +219,8 @@ void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationSumm
     std::string file, label;
   };
   std::vector<Measure> measures = {{0, "rmse", "parameter RMSE on the unlabelled frames"}};
-  if (mesh) measures.push_back({5, "vertex_mean_mm", "mean vertex error (mm) on the unlabelled frames"});
+  if (mesh)
+    measures.push_back({5, "vertex_mean_mm", "mean vertex error (mm) on the unlabelled frames"});
   for (const std::string& sel : o.selection) {
     for (const Measure& me : measures) {
       for (const std::string& g : groups) {
@@ -244,9 +231,10 @@ void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationSumm
           render::PlotSeries ps;
           ps.name = m;
           for (int l : o.labels) {
-            const auto it = std::find_if(sum.begin(), sum.end(), [&](const retarget::EvaluationSummary& e) {
-              return e.method == m && e.selection == sel && e.labels == l;
-            });
+            const auto it =
+                std::find_if(sum.begin(), sum.end(), [&](const retarget::EvaluationSummary& e) {
+                  return e.method == m && e.selection == sel && e.labels == l;
+                });
             if (it == sum.end() || it->runs == 0) continue;
             ps.x.push_back(l);
             ps.y.push_back(it->mean[me.k]);
@@ -255,8 +243,9 @@ void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationSumm
           series.push_back(ps);
         }
         render::PlotOptions po;
-        po.title = me.file + " vs labels: " + g + " methods, " + sel + " labels" +
-                   (sel == "random" ? " (mean +/- sd over " + std::to_string(o.seeds) + " seeds)" : "");
+        po.title =
+            me.file + " vs labels: " + g + " methods, " + sel + " labels" +
+            (sel == "random" ? " (mean +/- sd over " + std::to_string(o.seeds) + " seeds)" : "");
         po.x_label = "labelled frames l";
         po.y_label = me.label;
         po.log_y = true;
@@ -270,15 +259,16 @@ void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationSumm
     std::vector<render::PlotBar> bars;
     bars.push_back({"truth", truth.crosstalk, 0.0});
     for (const std::string& m : methods) {
-      const auto it = std::find_if(sum.begin(), sum.end(), [&](const retarget::EvaluationSummary& e) {
-        return e.method == m && e.selection == sel && e.labels == lmax;
-      });
+      const auto it =
+          std::find_if(sum.begin(), sum.end(), [&](const retarget::EvaluationSummary& e) {
+            return e.method == m && e.selection == sel && e.labels == lmax;
+          });
       if (it == sum.end() || it->runs == 0) continue;
       bars.push_back({m, it->mean[3], it->stddev[3]});
     }
     render::PlotOptions po;
-    po.title = "cross-talk: brow movement when only the mouth moves (" + sel + ", l=" +
-               std::to_string(lmax) + ")";
+    po.title = "cross-talk: brow movement when only the mouth moves (" + sel +
+               ", l=" + std::to_string(lmax) + ")";
     po.x_label = "mean |change of the brow parameters| over qualifying frame pairs";
     po.height = 300;
     const std::string name = "plot_crosstalk_" + sel + ".png";
@@ -311,9 +301,9 @@ EvalData load_parameter_protocol(const EvalOptions& o, const GlobalOptions& g) {
 struct MeshTruth {
   std::unique_ptr<rig::Rig> character;
   std::unique_ptr<rig::RigSolver> solver;
-  std::vector<int> rows;                  // frames with stored true meshes
-  std::vector<int> slot;                  // per frame row: index into meshes or -1
-  std::vector<Eigen::MatrixXf> meshes;    // #A x 3 true positions (character's active vertices)
+  std::vector<int> rows;                // frames with stored true meshes
+  std::vector<int> slot;                // per frame row: index into meshes or -1
+  std::vector<Eigen::MatrixXf> meshes;  // #A x 3 true positions (character's active vertices)
   double fit_floor_mean = 0.0, fit_floor_max = 0.0;
 };
 
@@ -327,13 +317,15 @@ EvalData load_mesh_protocol(const EvalOptions& o, const GlobalOptions& g, MeshTr
   mt.character = std::make_unique<rig::Rig>(rig::load_rig(o.character, lo));
   const rig::Rig& ch = *mt.character;
   if (actor.neutral().trimesh.n_vertices() != ch.neutral().trimesh.n_vertices())
-    throw UsageError("--actor " + o.actor + " has " + std::to_string(actor.neutral().trimesh.n_vertices()) +
+    throw UsageError("--actor " + o.actor + " has " +
+                     std::to_string(actor.neutral().trimesh.n_vertices()) +
                      " vertices and --character " + o.character + " " +
                      std::to_string(ch.neutral().trimesh.n_vertices()) +
                      ": the mesh protocol needs one topology");
   const auto binding = retarget::bind_channels(d.source.channels, actor.parameter_names());
   if (binding.num_bound() == 0)
-    throw UsageError("--source " + o.source + ": none of its channels names a parameter of " + o.actor);
+    throw UsageError("--source " + o.source + ": none of its channels names a parameter of " +
+                     o.actor);
   say(g, "eval: mesh protocol, " + std::to_string(binding.num_bound()) + " of " +
              std::to_string(actor.parameter_names().size()) + " actor parameters bound");
   rig::RigSolver actor_pose(actor);
@@ -362,14 +354,14 @@ EvalData load_mesh_protocol(const EvalOptions& o, const GlobalOptions& g, MeshTr
     d.T.row(r) = res.parameters.transpose();
     if (d.source.is_valid(r) && r % o.vertex_every == 0) {
       Eigen::MatrixXf m(static_cast<Eigen::Index>(active.size()), 3);
-      for (size_t k = 0; k < active.size(); ++k) m.row(static_cast<Eigen::Index>(k)) = target.row(active[k]).cast<float>();
+      for (size_t k = 0; k < active.size(); ++k)
+        m.row(static_cast<Eigen::Index>(k)) = target.row(active[k]).cast<float>();
       mt.slot[static_cast<size_t>(r)] = static_cast<int>(mt.meshes.size());
       mt.meshes.push_back(std::move(m));
       mt.rows.push_back(r);
       // The fit floor: how far the character rig's best pose is from the true mesh.
       const Eigen::MatrixXd fitted = mt.solver->pose_active(res.parameters);
-      const Eigen::VectorXd dist =
-          (fitted - mt.meshes.back().cast<double>()).rowwise().norm();
+      const Eigen::VectorXd dist = (fitted - mt.meshes.back().cast<double>()).rowwise().norm();
       floor_sum += dist.sum();
       floor_count += dist.size();
       mt.fit_floor_max = std::max(mt.fit_floor_max, dist.maxCoeff() * o.unit_mm);
@@ -393,16 +385,21 @@ void run_eval(const EvalOptions& o, const GlobalOptions& g) {
   const bool mesh = !o.actor.empty() || !o.character.empty();
   if (mesh && (o.actor.empty() || o.character.empty()))
     throw UsageError("the mesh protocol needs both --actor and --character");
-  if (mesh && !o.truth.empty()) throw UsageError("give --truth (parameter protocol) or --actor/--character (mesh protocol), not both");
-  if (!mesh && o.truth.empty()) throw UsageError("give --truth TRUTH.csv (or builtin:artist), or --actor and --character");
+  if (mesh && !o.truth.empty())
+    throw UsageError(
+        "give --truth (parameter protocol) or --actor/--character (mesh protocol), not both");
+  if (!mesh && o.truth.empty())
+    throw UsageError("give --truth TRUTH.csv (or builtin:artist), or --actor and --character");
   if (o.truth == "builtin:artist" && o.source != "builtin:performance" && !o.source.empty()) {
     // The built-in artist reads ARKit channels by canonical name: any take with them works.
   }
-  if (o.every < 1 || o.vertex_every < 1) throw UsageError("--every and --vertex-every must be >= 1");
+  if (o.every < 1 || o.vertex_every < 1)
+    throw UsageError("--every and --vertex-every must be >= 1");
   const fs::path dir(o.out_dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw StageError("-o " + o.out_dir + ": cannot create the folder");
+  if (!fs::is_directory(dir, ec))
+    throw StageError("-o " + o.out_dir + ": cannot create the folder");
 
   MeshTruth mt;
   EvalData d = mesh ? load_mesh_protocol(o, g, mt) : load_parameter_protocol(o, g);
@@ -428,12 +425,14 @@ void run_eval(const EvalOptions& o, const GlobalOptions& g) {
         const int s = mt.slot[static_cast<size_t>(r)];
         if (s < 0) continue;
         const Eigen::MatrixXd X = mt.solver->pose_active(F.row(r).transpose());
-        const Eigen::VectorXd dist = (X - mt.meshes[static_cast<size_t>(s)].cast<double>()).rowwise().norm();
+        const Eigen::VectorXd dist =
+            (X - mt.meshes[static_cast<size_t>(s)].cast<double>()).rowwise().norm();
         sum += dist.sum();
         count += dist.size();
         worst = std::max(worst, dist.maxCoeff());
       }
-      return std::vector<double>{count ? sum / static_cast<double>(count) * unit : 0.0, worst * unit};
+      return std::vector<double>{count ? sum / static_cast<double>(count) * unit : 0.0,
+                                 worst * unit};
     };
   }
   std::unique_ptr<Progress> progress;
@@ -460,15 +459,17 @@ void run_eval(const EvalOptions& o, const GlobalOptions& g) {
   md << "Command: `";
   for (size_t i = 0; i < o.argv.size(); ++i) md << (i ? " " : "") << o.argv[i];
   md << "`\n\n";
-  md << "- source: " << o.source << " (" << d.X.rows() << " frames" << (o.every > 1 ? ", every " + std::to_string(o.every) + "th frame of the take" : "") << ", " << d.X.cols() << " channels)\n";
+  md << "- source: " << o.source << " (" << d.X.rows() << " frames"
+     << (o.every > 1 ? ", every " + std::to_string(o.every) + "th frame of the take" : "") << ", "
+     << d.X.cols() << " channels)\n";
   if (mesh) {
     md << "- actor: " << o.actor << "; character: " << o.character << " (" << d.T.cols()
        << " controls; truth = rig-space solve of the transferred actor mesh)\n";
     md << "- vertex errors over the character's " << mt.solver->active().size()
        << " face-region vertices on " << mt.rows.size() << " frames (every " << o.vertex_every
        << "), in mm (1 mesh unit = " << o.unit_mm << " mm)\n";
-    md << "- fit floor (the character's best pose vs the true mesh): mean " << fmt(mt.fit_floor_mean)
-       << " mm, max " << fmt(mt.fit_floor_max) << " mm\n";
+    md << "- fit floor (the character's best pose vs the true mesh): mean "
+       << fmt(mt.fit_floor_mean) << " mm, max " << fmt(mt.fit_floor_max) << " mm\n";
   } else {
     md << "- truth: " << o.truth << " (" << d.T.cols() << " channels)\n";
   }
@@ -477,12 +478,14 @@ void run_eval(const EvalOptions& o, const GlobalOptions& g) {
   md << "; selections:";
   for (const auto& s : o.selection) md << " " << s;
   md << "; random seeds 1.." << o.seeds << " (suggested: seed 0, one run)\n";
-  md << "- cross-talk: " << retarget::crosstalk_pairs(d.X, setup.crosstalk, setup.valid, setup.frames).size()
-     << " frame pairs " << o.lag << " frames apart where a mouth channel moves by >= "
-     << setup.crosstalk.mouth_min << " and no brow channel by more than " << setup.crosstalk.brow_max
-     << "; brow outputs:";
+  md << "- cross-talk: "
+     << retarget::crosstalk_pairs(d.X, setup.crosstalk, setup.valid, setup.frames).size()
+     << " frame pairs " << o.lag
+     << " frames apart where a mouth channel moves by >= " << setup.crosstalk.mouth_min
+     << " and no brow channel by more than " << setup.crosstalk.brow_max << "; brow outputs:";
   for (int b : d.brow_outputs) md << " " << d.outputs[static_cast<size_t>(b)];
-  md << "\n- the truth itself: roughness " << fmt(truth.roughness) << ", cross-talk " << fmt(truth.crosstalk) << "\n";
+  md << "\n- the truth itself: roughness " << fmt(truth.roughness) << ", cross-talk "
+     << fmt(truth.crosstalk) << "\n";
   for (const auto& n : d.notes) md << "- note: " << n << "\n";
   md << "\nCells are mean ± population sd over the seeds (random) or the single run (suggested).\n";
   struct Section {
@@ -508,7 +511,9 @@ void run_eval(const EvalOptions& o, const GlobalOptions& g) {
   if (failed) {
     md << "\n## Failed runs\n\n";
     for (const auto& r : rows)
-      if (!r.ok) md << "- " << r.method << " " << r.selection << " l=" << r.labels << " seed " << r.seed << ": " << r.error << "\n";
+      if (!r.ok)
+        md << "- " << r.method << " " << r.selection << " l=" << r.labels << " seed " << r.seed
+           << ": " << r.error << "\n";
   }
   md << "\n## Plots\n\n";
   for (const auto& p : plots) md << "![" << p << "](" << p << ")\n";
@@ -519,10 +524,12 @@ void run_eval(const EvalOptions& o, const GlobalOptions& g) {
 }
 
 void run_solve(const SolveCmdOptions& o, const GlobalOptions& g) {
-  if (o.mesh.empty() == o.meshes.empty()) throw UsageError("give one of --mesh POSED.obj or --meshes DIR");
+  if (o.mesh.empty() == o.meshes.empty())
+    throw UsageError("give one of --mesh POSED.obj or --meshes DIR");
   {
     std::string e = fs::path(o.output).extension().string();
-    if (e != ".csv" && e != ".anim") throw UsageError("-o " + o.output + ": expected a .csv or .anim file");
+    if (e != ".csv" && e != ".anim")
+      throw UsageError("-o " + o.output + ": expected a .csv or .anim file");
   }
   rig::LoadOptions lo;
   lo.data_root = data_root_or_default(o.data_root);
@@ -532,30 +539,35 @@ void run_solve(const SolveCmdOptions& o, const GlobalOptions& g) {
     files.push_back(o.mesh);
   } else {
     std::error_code ec;
-    if (!fs::is_directory(o.meshes, ec)) throw UsageError("--meshes " + o.meshes + ": not a folder");
+    if (!fs::is_directory(o.meshes, ec))
+      throw UsageError("--meshes " + o.meshes + ": not a folder");
     for (const auto& e : fs::directory_iterator(o.meshes)) {
       std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (e.is_regular_file() && (ext == ".obj" || ext == ".ply" || ext == ".off")) files.push_back(e.path().string());
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
+      if (e.is_regular_file() && (ext == ".obj" || ext == ".ply" || ext == ".off"))
+        files.push_back(e.path().string());
     }
     std::sort(files.begin(), files.end());
-    if (files.empty()) throw UsageError("--meshes " + o.meshes + ": holds no .obj, .ply or .off mesh");
+    if (files.empty())
+      throw UsageError("--meshes " + o.meshes + ": holds no .obj, .ply or .off mesh");
   }
   std::vector<Eigen::MatrixXd> targets;
   for (const auto& f : files) {
     const rig::Mesh m = rig::read_mesh(f);
     if (m.trimesh.n_vertices() != r.neutral().trimesh.n_vertices())
-      throw rig::InputError(f, "", "has " + std::to_string(m.trimesh.n_vertices()) +
-                                       " vertices, expected the rig's " +
-                                       std::to_string(r.neutral().trimesh.n_vertices()) + " (same topology)");
+      throw rig::InputError(
+          f, "",
+          "has " + std::to_string(m.trimesh.n_vertices()) + " vertices, expected the rig's " +
+              std::to_string(r.neutral().trimesh.n_vertices()) + " (same topology)");
     targets.push_back(rig::mesh_positions(m));
   }
   rig::SolveOptions so;
   so.smoothness = o.smoothness;
   std::vector<rig::SolveResult> res;
   Progress progress("solve", static_cast<int64_t>(targets.size()), g.quiet);
-  const Eigen::MatrixXd P = rig::solve_rig_sequence(r, targets, so, &res,
-                                                    [&](int done) { progress.update(done); });
+  const Eigen::MatrixXd P =
+      rig::solve_rig_sequence(r, targets, so, &res, [&](int done) { progress.update(done); });
   progress.finish();
   retarget::Sequence s;
   s.channels = r.parameter_names();
@@ -565,13 +577,14 @@ void run_solve(const SolveCmdOptions& o, const GlobalOptions& g) {
   s.format = "csv";
   retarget::write_sequence(s, o.output);
   double worst = 0.0, rms = 0.0;
-  for (const auto& x : res) worst = std::max(worst, x.residual_max), rms = std::max(rms, x.residual_rms);
+  for (const auto& x : res)
+    worst = std::max(worst, x.residual_max), rms = std::max(rms, x.residual_rms);
   say(g, "solve: " + std::to_string(targets.size()) + " mesh(es), residual rms <= " + fmt(rms) +
              ", max " + fmt(worst) + " (mesh units); wrote " + o.output);
   if (g.verbose)
     for (size_t i = 0; i < files.size(); ++i)
-      std::fprintf(stderr, "rigmap: solve: frame %zu = %s (%d iterations, rms %s)\n", i, files[i].c_str(),
-                   res[i].iterations, fmt(res[i].residual_rms).c_str());
+      std::fprintf(stderr, "rigmap: solve: frame %zu = %s (%d iterations, rms %s)\n", i,
+                   files[i].c_str(), res[i].iterations, fmt(res[i].residual_rms).c_str());
 }
 
 }  // namespace
@@ -580,23 +593,34 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
   auto eo = std::make_shared<EvalOptions>();
   CLI::App* eval = app.add_subcommand(
       "eval", "Score the retargeting methods against ground truth (report.md, results.csv, plots)");
-  eval->add_option("--source", eo->source, "Source performance (CSV, Live Link Face, .anim) or builtin:performance")
+  eval->add_option("--source", eo->source,
+                   "Source performance (CSV, Live Link Face, .anim) or builtin:performance")
       ->required();
-  eval->add_option("--truth", eo->truth, "Parameter protocol: the true rig parameters of every source frame (CSV), or builtin:artist");
-  eval->add_option("--actor", eo->actor, "Mesh protocol: the rig the source drives (e.g. the ICT-FaceKit folder)");
-  eval->add_option("--character", eo->character, "Mesh protocol: the character rig, same topology as the actor");
-  eval->add_option("--data-root", eo->data_root, "Folder for data: paths in rig JSON (default $RIGMAP_DATA_ROOT or ../shared/data)");
+  eval->add_option(
+      "--truth", eo->truth,
+      "Parameter protocol: the true rig parameters of every source frame (CSV), or builtin:artist");
+  eval->add_option("--actor", eo->actor,
+                   "Mesh protocol: the rig the source drives (e.g. the ICT-FaceKit folder)");
+  eval->add_option("--character", eo->character,
+                   "Mesh protocol: the character rig, same topology as the actor");
+  eval->add_option(
+      "--data-root", eo->data_root,
+      "Folder for data: paths in rig JSON (default $RIGMAP_DATA_ROOT or ../shared/data)");
   eval->add_option("-o,--output", eo->out_dir, "Output folder")->required();
-  eval->add_option("--labels", eo->labels, "Label counts (default 4,6,8,10,12,15,20,30)")->delimiter(',');
-  eval->add_option("--selection", eo->selection, "suggested and/or random (default both)")->delimiter(',');
+  eval->add_option("--labels", eo->labels, "Label counts (default 4,6,8,10,12,15,20,30)")
+      ->delimiter(',');
+  eval->add_option("--selection", eo->selection, "suggested and/or random (default both)")
+      ->delimiter(',');
   eval->add_option("--seeds", eo->seeds, "Random selections: seeds 1..S (default 10)");
   eval->add_option("--methods", eo->methods,
                    "Methods <solver>-<regularizer>-<kernel>[-loo] or label-mean (default: all 37)")
       ->delimiter(',');
   eval->add_option("--every", eo->every, "Use every k-th frame of the source (default 1)");
-  eval->add_option("--vertex-every", eo->vertex_every, "Mesh protocol: vertex errors on every k-th frame (default 1)");
+  eval->add_option("--vertex-every", eo->vertex_every,
+                   "Mesh protocol: vertex errors on every k-th frame (default 1)");
   eval->add_option("--unit-mm", eo->unit_mm, "Millimetres per mesh unit (default 10: centimetres)");
-  eval->add_option("--crosstalk-lag", eo->lag, "Frames between the two frames of a cross-talk pair (default 5)");
+  eval->add_option("--crosstalk-lag", eo->lag,
+                   "Frames between the two frames of a cross-talk pair (default 5)");
   eval->add_option("--fps", eo->fps, "Override the source frame rate");
   eval->callback([eo, &global, eval]() {
     eo->argv = {"rigmap", "eval"};
@@ -613,12 +637,17 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
   auto so = std::make_shared<SolveCmdOptions>();
   CLI::App* solve = app.add_subcommand(
       "solve", "Control values whose posed mesh is closest to a target mesh (rig-space solve)");
-  solve->add_option("--rig", so->rig, "Rig: .rig.json, OBJ folder, .glb, builtin:actor, builtin:character")->required();
+  solve
+      ->add_option("--rig", so->rig,
+                   "Rig: .rig.json, OBJ folder, .glb, builtin:actor, builtin:character")
+      ->required();
   solve->add_option("--mesh", so->mesh, "One posed mesh (OBJ/PLY/OFF) of the rig's topology");
-  solve->add_option("--meshes", so->meshes, "A folder of posed meshes, one frame each in name order");
+  solve->add_option("--meshes", so->meshes,
+                    "A folder of posed meshes, one frame each in name order");
   solve->add_option("-o,--output", so->output, "Control values (.csv or .anim)")->required();
   solve->add_option("--data-root", so->data_root, "Folder for data: paths in rig JSON");
-  solve->add_option("--smoothness", so->smoothness, "Weight of |p_t - p_{t-1}|^2 over frames (default 0)");
+  solve->add_option("--smoothness", so->smoothness,
+                    "Weight of |p_t - p_{t-1}|^2 over frames (default 0)");
   solve->add_option("--fps", so->fps, "Frame rate written with the values (default 30)");
   solve->callback([so, &global]() { run_solve(*so, global); });
 }

@@ -5,7 +5,7 @@
 #include "frame_selection.h"
 #include "job.h"
 #include "pipeline.h"
-#include "retarget/atomic_file.h"
+#include "rigmap/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;
@@ -94,7 +94,7 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
       fs::create_directories(args->out);
       const std::string job_path = (fs::path(args->out) / "job.json").string();
       {
-        retarget::AtomicFile f(job_path);
+        rigmap::AtomicFile f(job_path);
         f.stream() << job.to_json().dump(2) << '\n';
         f.commit();
       }

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "rigmap/error.h"
+
 namespace cli {
 
 // Options every subcommand sees.
@@ -17,14 +19,10 @@ struct GlobalOptions {
   bool verbose = false;  // extra detail (renderer string, timings per stage)
 };
 
-// Bad input found by cli/ itself (an option that names nothing, a mismatch between files).
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-// A stage that failed for a reason other than bad input (exit 3).
-struct StageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// Bad input found by cli/ itself (an option that names nothing, a mismatch between files) and a
+// stage that failed for another reason: rigmap's one error hierarchy (<rigmap/error.h>).
+using UsageError = rigmap::InputError;
+using StageError = rigmap::StageError;
 
 void add_sequence_commands(CLI::App& app, const GlobalOptions& global);  // info, convert
 void add_retarget_commands(CLI::App& app, const GlobalOptions& global);  // retarget, apply, suggest

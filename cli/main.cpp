@@ -3,8 +3,7 @@
 #include <exception>
 
 #include "commands.h"
-#include "retarget/error.h"
-#include "rig/error.h"
+#include "rigmap/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -31,13 +30,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 1;
-  } catch (const retarget::InputError& e) {
-    std::fprintf(stderr, "rigmap: error: %s\n", e.what());
-    return 2;
-  } catch (const rig::InputError& e) {
-    std::fprintf(stderr, "rigmap: error: %s\n", e.what());
-    return 2;
-  } catch (const cli::UsageError& e) {
+  } catch (const rigmap::InputError& e) {
     std::fprintf(stderr, "rigmap: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "retarget/atomic_file.h"
+#include "rigmap/atomic_file.h"
 #include "sha256.h"
 
 namespace cli {
@@ -53,7 +53,7 @@ void Manifest::add_output(const std::string& path, const std::string& relative_t
 void Manifest::set(const std::string& key, nlohmann::json value) { json_[key] = std::move(value); }
 
 void Manifest::write(const std::string& path) const {
-  retarget::AtomicFile file(path);
+  rigmap::AtomicFile file(path);
   file.stream() << json_.dump(2) << '\n';
   file.commit();
 }

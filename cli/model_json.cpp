@@ -5,8 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "retarget/atomic_file.h"
 #include "retarget/error.h"
+#include "rigmap/atomic_file.h"
 
 namespace cli {
 namespace {
@@ -208,9 +208,9 @@ retarget::Model model_from_json(const json& j, const std::string& file) {
   }
   if (m.weights.rows() != expected_rows) {
     r.fail("weights", std::to_string(m.weights.rows()) + " rows",
-           std::to_string(expected_rows) +
-               (m.options.kernel == retarget::KernelType::kLinear ? " (one per input channel)"
-                                                                  : " (one per landmark)"));
+           std::to_string(expected_rows) + (m.options.kernel == retarget::KernelType::kLinear
+                                                ? " (one per input channel)"
+                                                : " (one per landmark)"));
   }
   m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
   m.num_labels = r.integer(j, "num_labels", "num_labels");
@@ -226,7 +226,7 @@ void save_model(const retarget::Model& model, const std::string& path, const jso
   if (extra.is_object()) j.update(extra);
   // dump() writes doubles with the shortest text that reads back exactly.
   const std::string text = j.dump(1) + "\n";
-  retarget::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+  rigmap::write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 retarget::Model load_model(const std::string& path) {
@@ -250,13 +250,12 @@ retarget::Model load_model(const std::string& path) {
         ++column;
       }
     }
-    throw retarget::InputError(path, line, column,
-                               "not valid JSON (a rigmap model file was expected): " +
-                                   std::string(e.what()));
+    throw retarget::InputError(
+        path, line, column,
+        "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
   } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
-    throw retarget::InputError(path, 0, 0,
-                               "not valid JSON (a rigmap model file was expected): " +
-                                   std::string(e.what()));
+    throw retarget::InputError(
+        path, 0, 0, "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
   }
   return model_from_json(j, path);
 }

@@ -19,7 +19,6 @@
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
-#include "retarget/atomic_file.h"
 #include "retarget/builtin_performance.h"
 #include "retarget/channel_names.h"
 #include "retarget/error.h"
@@ -29,6 +28,7 @@
 #include "retarget/suggest.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
+#include "rigmap/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;
@@ -142,7 +142,7 @@ void write_clip_info(const ClipInfo& clip, const std::string& path) {
             {"frames", clip.frames},
             {"frames_dir", clip.frames_dir},
             {"pattern", clip.pattern}};
-  retarget::AtomicFile f(path);
+  rigmap::AtomicFile f(path);
   f.stream() << j.dump() << '\n';
   f.commit();
 }

@@ -19,7 +19,7 @@ file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
 add_library(rigmap_render STATIC ${RENDER_SOURCES})
 add_library(rigmap::render ALIAS rigmap_render)
 target_include_directories(rigmap_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rigmap_render PUBLIC rigmap::rig
+target_link_libraries(rigmap_render PUBLIC rigmap::base rigmap::rig
   PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO PkgConfig::OSMESA PkgConfig::EGL PkgConfig::FFMPEG Threads::Threads)
 target_compile_definitions(rigmap_render PRIVATE RIGMAP_DEFAULT_FONT="${RIGMAP_FONT}")
 rigmap_warnings(rigmap_render)

@@ -11,6 +11,7 @@
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "render_test_util.h"
+#include "rigmap/error.h"
 
 namespace fs = std::filesystem;
 
@@ -86,8 +87,7 @@ TEST(RenderImageIo, PngExrJpegRoundTripAndAtomicNames) {
   // EXR holds linear values: mid-grey display 128 is about 0.22 linear (-> 56 as 8-bit).
   EXPECT_LT(exr.pixel(20, 15)[0], image.pixel(20, 15)[0]);
   EXPECT_FALSE(any_temporary(dir));
-  EXPECT_EQ(render::temporary_path("/a/b/frame_00012.png"), "/a/b/.frame_00012.png.tmp.png");
-  EXPECT_THROW(render::write_image(image, dir + "/card.bmpx"), std::invalid_argument);
+  EXPECT_THROW(render::write_image(image, dir + "/card.bmpx"), rigmap::InputError);
   EXPECT_THROW(render::read_image(dir + "/missing.png"), std::exception);
 }
 
@@ -100,7 +100,8 @@ TEST(RenderImageIo, PngCompressionLevelIsApplied) {
   render::write_image(image, dir + "/level0.png", fast);
   render::write_image(image, dir + "/level9.png", small);
   EXPECT_GT(fs::file_size(dir + "/level0.png"), 2 * fs::file_size(dir + "/level9.png"));
-  EXPECT_EQ(render::read_image(dir + "/level0.png").pixels, render::read_image(dir + "/level9.png").pixels);
+  EXPECT_EQ(render::read_image(dir + "/level0.png").pixels,
+            render::read_image(dir + "/level9.png").pixels);
 }
 
 TEST(RenderSinks, ImageSequenceUsesRealFrameNumbersOnItsThread) {

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "retarget/atomic_file.h"
 #include "retarget/sequence.h"
 #include "retarget/sequence_io.h"
 #include "retarget_sequence_test_util.h"
+#include "rigmap/atomic_file.h"
 
 namespace fs = std::filesystem;
 
@@ -127,7 +127,7 @@ TEST(AtomicFile, RenamesWhenCompleteAndRemovesOnFailure) {
   const std::string path = test_output("atomic.txt");
   write_text(path, "old");
   try {
-    retarget::write_file_atomically(path, [&](std::ostream& out) {
+    rigmap::write_file_atomically(path, [&](std::ostream& out) {
       out << "half";
       throw std::runtime_error("stage failed");
     });
@@ -141,7 +141,7 @@ TEST(AtomicFile, RenamesWhenCompleteAndRemovesOnFailure) {
   }
   EXPECT_EQ(leftover_temporaries(path), 0);
   {
-    retarget::AtomicFile f(path);
+    rigmap::AtomicFile f(path);
     f.stream() << "new";
     EXPECT_TRUE(fs::exists(f.temporary_path()));
     EXPECT_EQ(fs::path(f.temporary_path()).parent_path(), fs::path(path).parent_path());
@@ -151,7 +151,7 @@ TEST(AtomicFile, RenamesWhenCompleteAndRemovesOnFailure) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, "new");
   EXPECT_EQ(leftover_temporaries(path), 0);
-  const CaughtError e = catch_input_error([&] { retarget::AtomicFile dir(RIGMAP_TEST_OUTPUT); });
+  const CaughtError e = catch_input_error([&] { rigmap::AtomicFile dir(RIGMAP_TEST_OUTPUT); });
   EXPECT_TRUE(e.thrown);
 }
 

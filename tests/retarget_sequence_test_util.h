@@ -48,12 +48,12 @@ inline std::string detail_read(const std::string& path) {
 inline void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
-// Files in the directory of `path` whose name starts with "." + filename(path) (temporaries).
+// The atomic writer's temporaries of `path` in its directory (".<stem>.tmp-<random><ext>").
 inline int leftover_temporaries(const std::string& path) {
   const std::filesystem::path p(path);
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(p.parent_path())) {
-    if (e.path().filename().string().rfind("." + p.filename().string() + ".tmp-", 0) == 0) ++n;
+    if (e.path().filename().string().rfind("." + p.stem().string() + ".tmp-", 0) == 0) ++n;
   }
   return n;
 }

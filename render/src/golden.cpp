@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "render/image_io.h"
+#include "rigmap/atomic_file.h"
 
 namespace render {
 
@@ -43,13 +44,7 @@ void write_golden(const Image& actual, const std::string& png, const std::string
   j["width"] = actual.width;
   j["height"] = actual.height;
   j["made_by"] = options.made_by;
-  const std::string tmp = temporary_path(meta);
-  {
-    std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  commit_file(tmp, meta);
+  rigmap::write_file_atomically(meta, [&](std::ostream& f) { f << j.dump(2) << "\n"; });
 }
 
 }  // namespace
@@ -96,11 +91,11 @@ GoldenResult check_golden(const Image& actual, const std::string& name,
     result.max_y = cmp.maxy;
     result.fail_share =
         static_cast<double>(cmp.nfail) / (static_cast<double>(actual.width) * actual.height);
-    passed = (result.exact_tier ? cmp.nfail == 0
-                                              : result.fail_share * 100.0 <= options.fail_percent);
-    msg << (result.exact_tier ? "exact tier (renderer '" + recorded + "')"
-                              : "loose tier (golden from '" + recorded + "', this is '" +
-                                    options.renderer + "')")
+    passed =
+        (result.exact_tier ? cmp.nfail == 0 : result.fail_share * 100.0 <= options.fail_percent);
+    msg << (result.exact_tier
+                ? "exact tier (renderer '" + recorded + "')"
+                : "loose tier (golden from '" + recorded + "', this is '" + options.renderer + "')")
         << ", max error " << result.max_error << " at (" << result.max_x << ", " << result.max_y
         << "), " << result.fail_share * 100.0 << "% of pixels over " << threshold;
   }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rig/error.h"
+#include "rigmap/atomic_file.h"
 
 namespace render {
 
@@ -36,33 +37,20 @@ bool is_opaque(const Image& image) {
 
 }  // namespace
 
-std::string temporary_path(const std::string& path) {
-  const fs::path p(path);
-  const std::string name = "." + p.filename().string() + ".tmp" + p.extension().string();
-  return (p.parent_path() / name).string();
-}
-
-void commit_file(const std::string& from, const std::string& to) {
-  if (std::rename(from.c_str(), to.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(from.c_str());
-    throw std::runtime_error("could not rename " + from + " to " + to + ": " + why);
-  }
-}
-
 void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
   if (image.empty()) throw std::invalid_argument("write_image: empty image for " + path);
   const std::string ext = lower_extension(path);
   const bool exr = ext == ".exr";
   const bool jpeg = ext == ".jpg" || ext == ".jpeg";
   if (!exr && !jpeg && ext != ".png") {
-    throw std::invalid_argument("cannot write '" + path +
-                                "': unknown image extension (expected .png, .exr, .jpg)");
+    throw rig::InputError(path, 0, 0,
+                          "cannot write: unknown image extension (expected .png, .exr, .jpg)");
   }
-  const std::string tmp = temporary_path(path);
+  rigmap::AtomicFile file(path, rigmap::AtomicFile::Writer::kExternal);
+  const std::string& tmp = file.temporary_path();
   auto out = OIIO::ImageOutput::create(tmp);
   if (!out) {
-    throw std::runtime_error("cannot write '" + path + "': " + OIIO::geterror());
+    throw rigmap::StageError("cannot write '" + path + "': " + OIIO::geterror());
   }
   const int channels = (jpeg || is_opaque(image)) ? 3 : 4;
   OIIO::ImageSpec spec(image.width, image.height, channels,
@@ -73,7 +61,7 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
   if (jpeg) spec.attribute("CompressionQuality", std::clamp(options.jpeg_quality, 1, 100));
   if (exr) spec.attribute("compression", "zip");
   if (!out->open(tmp, spec)) {
-    throw std::runtime_error("cannot write '" + path + "': " + out->geterror());
+    throw rigmap::StageError("cannot write '" + path + "': " + out->geterror());
   }
   bool ok = false;
   const OIIO::stride_t xstride = 4;  // bytes per source pixel (RGBA); channels beyond are skipped
@@ -98,10 +86,9 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
   const std::string error = ok ? "" : out->geterror();
   const bool closed = out->close();
   if (!ok || !closed) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + (ok ? out->geterror() : error));
+    throw rigmap::StageError("cannot write '" + path + "': " + (ok ? out->geterror() : error));
   }
-  commit_file(tmp, path);
+  file.commit();
 }
 
 Image read_image(const std::string& path) {

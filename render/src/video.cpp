@@ -6,6 +6,7 @@
 
 #include "render/frame_sink.h"
 #include "rig/error.h"
+#include "rigmap/atomic_file.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -34,7 +35,11 @@ std::string av_error(int code) {
 class VideoSink : public FrameSink {
  public:
   VideoSink(int width, int height, const VideoOptions& options)
-      : options_(options), tmp_(temporary_path(options.path)), width_(width), height_(height) {
+      : options_(options),
+        file_(options.path, rigmap::AtomicFile::Writer::kExternal),
+        tmp_(file_.temporary_path()),
+        width_(width),
+        height_(height) {
     if (width < 1 || height < 1) fail(options.path, "frame size must be positive");
     if (options.fps.num < 1 || options.fps.den < 1) fail(options.path, "frame rate must be > 0");
     enc_width_ = width + (width & 1);
@@ -43,14 +48,12 @@ class VideoSink : public FrameSink {
       open();
     } catch (...) {
       close();
-      std::remove(tmp_.c_str());
       throw;
     }
   }
 
   ~VideoSink() override {
-    close();
-    if (!finished_) std::remove(tmp_.c_str());
+    close();  // file_ removes the temporary unless finish() committed it
   }
 
   void write(const Image& image, int64_t /*frame*/) override {
@@ -70,7 +73,8 @@ class VideoSink : public FrameSink {
         const uint8_t* row = image.pixel(0, std::min(y, height_ - 1));
         uint8_t* dst = padded_.data() + static_cast<size_t>(y) * enc_width_ * 4;
         std::copy(row, row + width_ * 4, dst);
-        if (enc_width_ != width_) std::copy(row + (width_ - 1) * 4, row + width_ * 4, dst + width_ * 4);
+        if (enc_width_ != width_)
+          std::copy(row + (width_ - 1) * 4, row + width_ * 4, dst + width_ * 4);
       }
       src = padded_.data();
       stride = enc_width_ * 4;
@@ -92,7 +96,7 @@ class VideoSink : public FrameSink {
     rc = av_write_trailer(format_);
     if (rc < 0) fail(options_.path, "av_write_trailer failed", rc);
     close();
-    commit_file(tmp_, options_.path);
+    file_.commit();
     finished_ = true;
   }
 
@@ -103,7 +107,8 @@ class VideoSink : public FrameSink {
     if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_ERROR);
     const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
     if (!codec) {
-      fail(options_.path, "FFmpeg has no libx264 encoder (apt-get install libavcodec59 libx264-164)");
+      fail(options_.path,
+           "FFmpeg has no libx264 encoder (apt-get install libavcodec59 libx264-164)");
     }
     int rc = avformat_alloc_output_context2(&format_, nullptr, "mp4", tmp_.c_str());
     if (rc < 0 || !format_) fail(options_.path, "avformat_alloc_output_context2(mp4) failed", rc);
@@ -129,8 +134,9 @@ class VideoSink : public FrameSink {
     rc = avcodec_open2(codec_, codec, &opts);
     av_dict_free(&opts);
     if (rc < 0) {
-      fail(options_.path, "avcodec_open2(libx264, preset " + options_.preset + ", crf " +
-                              std::to_string(options_.crf) + ") failed",
+      fail(options_.path,
+           "avcodec_open2(libx264, preset " + options_.preset + ", crf " +
+               std::to_string(options_.crf) + ") failed",
            rc);
     }
     rc = avcodec_parameters_from_context(stream_->codecpar, codec_);
@@ -189,6 +195,7 @@ class VideoSink : public FrameSink {
   }
 
   VideoOptions options_;
+  rigmap::AtomicFile file_;
   std::string tmp_;
   int width_, height_, enc_width_ = 0, enc_height_ = 0;
   AVFormatContext* format_ = nullptr;
@@ -255,7 +262,8 @@ struct VideoReader::Impl {
       int rc = avcodec_receive_frame(codec, frame);
       if (rc == 0) return true;
       if (rc == AVERROR_EOF) return false;
-      if (rc != AVERROR(EAGAIN)) throw rig::InputError(path, "", "decoding failed: " + av_error(rc));
+      if (rc != AVERROR(EAGAIN))
+        throw rig::InputError(path, "", "decoding failed: " + av_error(rc));
       if (eof) return false;
       rc = av_read_frame(format, packet);
       if (rc < 0) {
@@ -277,10 +285,9 @@ struct VideoReader::Impl {
 
   void convert(Image& out) {
     out.resize(frame->width, frame->height);
-    sws = sws_getCachedContext(sws, frame->width, frame->height,
-                               static_cast<AVPixelFormat>(frame->format), frame->width,
-                               frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr,
-                               nullptr);
+    sws = sws_getCachedContext(
+        sws, frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width,
+        frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr, nullptr);
     if (!sws) throw std::runtime_error("video '" + path + "': sws_getCachedContext failed");
     uint8_t* planes[1] = {out.pixels.data()};
     const int strides[1] = {out.width * 4};

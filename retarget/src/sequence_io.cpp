@@ -5,11 +5,11 @@
 #include <sstream>
 
 #include "retarget/anim.h"
-#include "retarget/atomic_file.h"
 #include "retarget/channel_names.h"
 #include "retarget/csv.h"
 #include "retarget/error.h"
 #include "retarget/livelinkface.h"
+#include "rigmap/atomic_file.h"
 #include "text_input.h"
 
 namespace retarget {
@@ -166,8 +166,8 @@ void write_sequence(const Sequence& sequence, const std::string& path,
     write_anim(seq, text, options, path);
   }
   const std::string content = text.str();
-  write_file_atomically(path,
-                        [&](std::ostream& out) { out.write(content.data(), content.size()); });
+  rigmap::write_file_atomically(
+      path, [&](std::ostream& out) { out.write(content.data(), content.size()); });
 }
 
 std::string describe_format(const std::string& format) {

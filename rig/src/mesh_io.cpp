@@ -13,6 +13,7 @@
 #include <string>
 
 #include "rig/error.h"
+#include "rigmap/atomic_file.h"
 
 namespace fs = std::filesystem;
 
@@ -269,12 +270,7 @@ void write_obj(const Mesh& mesh, const std::string& path) {
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       throw InputError(path, "vertex " + std::to_string(v.idx()), "not finite; nothing written");
   }
-  const fs::path target(path);
-  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  rigmap::write_file_atomically(path, [&](std::ostream& out) {
     out << "# rigmap posed mesh: " << tm.n_vertices() << " vertices, " << tm.n_faces()
         << " triangles\n";
     char buf[128];
@@ -308,20 +304,7 @@ void write_obj(const Mesh& mesh, const std::string& path) {
       }
       out << "\n";
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("write failed: " + tmp.string());
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path);
-  }
+  });
 }
 
 }  // namespace rig

@@ -11,6 +11,7 @@
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig_io.h"
+#include "rigmap/atomic_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -74,7 +75,8 @@ class Reader {
       if (!ok) {
         std::string list;
         for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;
-        fail(key.empty() ? it.key() : key + "." + it.key(), "unknown key (expected one of " + list + ")");
+        fail(key.empty() ? it.key() : key + "." + it.key(),
+             "unknown key (expected one of " + list + ")");
       }
     }
   }
@@ -146,12 +148,14 @@ class Reader {
     try {
       root = json::parse(in);
     } catch (const json::parse_error& e) {
-      throw InputError(file_, "byte " + std::to_string(e.byte), std::string("not JSON: ") + e.what());
+      throw InputError(file_, "byte " + std::to_string(e.byte),
+                       std::string("not JSON: ") + e.what());
     } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
       throw InputError(file_, "", std::string("not JSON: ") + e.what());
     }
-    allow_keys(root, "", {"format", "version", "name", "neutral", "identity", "delta_tolerance",
-                          "shapes", "controls", "joints", "materials", "description"});
+    allow_keys(root, "",
+               {"format", "version", "name", "neutral", "identity", "delta_tolerance", "shapes",
+                "controls", "joints", "materials", "description"});
     if (root.contains("format") && string(root["format"], "format") != "rigmap-rig")
       fail("format", "expected \"rigmap-rig\"");
     if (root.contains("version") && number(root["version"], "version") != 1.0)
@@ -180,7 +184,8 @@ class Reader {
     if (root.contains("identity")) {
       const json& ids = root["identity"];
       if (!ids.is_array()) fail("identity", "expected a list of {mesh, weight}");
-      std::vector<Eigen::Vector3f> offset(rig.neutral_mesh.trimesh.n_vertices(), Eigen::Vector3f::Zero());
+      std::vector<Eigen::Vector3f> offset(rig.neutral_mesh.trimesh.n_vertices(),
+                                          Eigen::Vector3f::Zero());
       for (size_t i = 0; i < ids.size(); ++i) {
         const std::string key = "identity[" + std::to_string(i) + "]";
         allow_keys(ids[i], key, {"mesh", "weight"});
@@ -226,10 +231,13 @@ class Reader {
       for (size_t i = 0; i < shapes.size(); ++i) {
         const std::string key = "shapes[" + std::to_string(i) + "]";
         const json& s = shapes[i];
-        allow_keys(s, key, {"name", "mesh", "builtin", "vertices", "deltas", "combination", "min", "max", "default"});
+        allow_keys(s, key,
+                   {"name", "mesh", "builtin", "vertices", "deltas", "combination", "min", "max",
+                    "default"});
         Blendshape b;
         const std::string name = string(required(s, "name", key), key + ".name");
-        int sources = int(s.contains("mesh")) + int(s.contains("builtin")) + int(s.contains("deltas"));
+        int sources =
+            int(s.contains("mesh")) + int(s.contains("builtin")) + int(s.contains("deltas"));
         if (sources != 1 && !(sources == 0 && s.contains("combination")))
           fail(key, "give exactly one of mesh, builtin or vertices+deltas");
         if (s.contains("mesh")) {
@@ -252,13 +260,15 @@ class Reader {
             const std::string vk = key + ".vertices[" + std::to_string(k) + "]";
             if (!vs[k].is_number_unsigned()) fail(vk, "expected a vertex index (0-based)");
             b.vertices.push_back(vs[k].get<uint32_t>());
-            b.deltas.push_back(vec3(ds[k], key + ".deltas[" + std::to_string(k) + "]").cast<float>());
+            b.deltas.push_back(
+                vec3(ds[k], key + ".deltas[" + std::to_string(k) + "]").cast<float>());
           }
         }
         b.name = name;
         if (s.contains("combination")) {
           const json& c = s["combination"];
-          if (!c.is_array() || c.size() < 2) fail(key + ".combination", "expected a list of at least two shape names");
+          if (!c.is_array() || c.size() < 2)
+            fail(key + ".combination", "expected a list of at least two shape names");
           for (size_t k = 0; k < c.size(); ++k)
             b.combination.push_back(string(c[k], key + ".combination[" + std::to_string(k) + "]"));
         }
@@ -305,7 +315,8 @@ class Reader {
       for (size_t i = 0; i < js.size(); ++i) {
         const std::string key = "joints[" + std::to_string(i) + "]";
         const json& j = js[i];
-        allow_keys(j, key, {"name", "pivot", "rotations", "vertices", "weights", "materials", "weight"});
+        allow_keys(j, key,
+                   {"name", "pivot", "rotations", "vertices", "weights", "materials", "weight"});
         Joint jt;
         jt.name = string(required(j, "name", key), key + ".name");
         jt.pivot = vec3(required(j, "pivot", key), key + ".pivot");
@@ -395,8 +406,9 @@ FolderListing list_obj_folder(const std::string& dir) {
     const std::string stem = p.stem().string();
     if (stem.find("neutral") != std::string::npos) {
       if (!out.neutral.empty())
-        throw InputError(dir, "", "two neutral meshes: " + fs::path(out.neutral).filename().string() +
-                                      " and " + p.filename().string());
+        throw InputError(dir, "",
+                         "two neutral meshes: " + fs::path(out.neutral).filename().string() +
+                             " and " + p.filename().string());
       out.neutral = p.string();
     } else if (!std::regex_match(stem, identity)) {
       out.shapes.push_back(p.string());
@@ -424,8 +436,8 @@ Rig import_obj_folder(const std::string& dir, const LoadOptions& options) {
   rig.neutral_mesh = read_mesh(l.neutral);
   for (const std::string& p : l.shapes) {
     const Mesh m = read_mesh(p);
-    rig.shapes.push_back(blendshape_from_meshes(fs::path(p).stem().string(), rig.neutral_mesh, m,
-                                                p, options.delta_tolerance));
+    rig.shapes.push_back(blendshape_from_meshes(fs::path(p).stem().string(), rig.neutral_mesh, m, p,
+                                                options.delta_tolerance));
   }
   rig.index();
   return rig;
@@ -452,25 +464,7 @@ void write_obj_folder_rig_json(const std::string& dir, const std::string& out_pa
   for (const std::string& p : l.shapes)
     shapes.push_back({{"name", fs::path(p).stem().string()}, {"mesh", rel(p)}});
   j["shapes"] = shapes;
-  const fs::path target(out_path);
-  const fs::path tmp = out_dir / ("." + target.filename().string() + ".tmp");
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp);
-      throw std::runtime_error("write failed: " + tmp.string());
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp.string() + " to " + out_path);
-  }
+  rigmap::write_file_atomically(out_path, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
 }
 
 }  // namespace rig

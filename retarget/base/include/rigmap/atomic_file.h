@@ -1,0 +1,51 @@
+#pragma once
+// The one way rigmap writes a file: the content goes to a temporary file with a unique name in the
+// same directory (".<stem>.tmp-<random><extension>", created exclusively, so two processes writing
+// the same output never share a temporary; the extension is kept for writers that choose a format
+// by it) and is renamed over the destination only once it is complete and flushed. Any other
+// outcome (an exception in the writer, a failed stream, a destructor reached without commit())
+// removes the temporary file. An existing destination is left untouched until the rename, and a
+// reader never sees a partial file: the last writer to commit wins with a whole file.
+
+#include <fstream>
+#include <functional>
+#include <string>
+
+namespace rigmap {
+
+class AtomicFile {
+ public:
+  // How the content is written: through stream(), or by another library (OpenImageIO, FFmpeg)
+  // that opens temporary_path() itself.
+  enum class Writer { kStream, kExternal };
+
+  // Creates the temporary file. Throws InputError naming `path` when the destination is wrong
+  // (empty, its directory does not exist, or it names a directory), and StageError (exit 3) when
+  // the directory refuses the file (read-only, no permission, full), with the system's reason.
+  explicit AtomicFile(std::string path, Writer writer = Writer::kStream);
+  ~AtomicFile();  // removes the temporary file unless commit() succeeded
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream() { return out_; }
+  const std::string& path() const { return path_; }
+  const std::string& temporary_path() const { return temp_; }
+
+  // Flushes and closes the stream (kStream) and renames the temporary file to path(). Throws
+  // StageError (and removes the temporary) when the stream failed or the rename fails.
+  void commit();
+
+ private:
+  std::string path_;
+  std::string temp_;
+  std::ofstream out_;
+  Writer writer_;
+  bool committed_ = false;
+};
+
+// Runs `write` on the stream of an AtomicFile for `path` and commits. If `write` throws, the
+// exception propagates and no file (temporary or final) is left.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& write);
+
+}  // namespace rigmap
