@@ -8,7 +8,7 @@ file(GLOB RIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(rigmap_rig STATIC ${RIG_SOURCES})
 add_library(rigmap::rig ALIAS rigmap_rig)
 target_include_directories(rigmap_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rigmap_rig PUBLIC rigmap::base Eigen3::Eigen OpenMeshCore
+target_link_libraries(rigmap_rig PUBLIC rigmap::base rigmap::sequence Eigen3::Eigen OpenMeshCore
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_compile_definitions(rigmap_rig PUBLIC _USE_MATH_DEFINES
   RIGMAP_RIG_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
