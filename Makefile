@@ -18,7 +18,7 @@ PACKAGES := cmake g++ make pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench format clean fuzz test-asan
+.PHONY: all deps configure build demo test bench format clean fuzz test-asan test-farm
 
 all: build
 
@@ -72,6 +72,14 @@ test-asan: deps
 	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(CMAKE_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
+
+# The farm recipe on a real Slurm: one node (munged, slurmctld, slurmd) on localhost with its
+# configuration, key, ports and logs in a temporary folder (tests/farm/cluster.sh); the generated
+# scripts run a 4-shard job, a cancelled and requeued task, and a failing job (tests/farm/test_farm.sh).
+# Needs root (slurmd starts jobs as their user). Everything it started is stopped at the end.
+test-farm: PACKAGES += slurm-wlm munge
+test-farm: build
+	tests/farm/test_farm.sh $(BUILD)
 
 format:
 	find retarget rig render cli tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i

@@ -30,6 +30,7 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global);       // pose
 void add_render_commands(CLI::App& app, const GlobalOptions& global);    // render, compare, sheet
 void add_job_commands(CLI::App& app, const GlobalOptions& global);       // demo, run, encode
 void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval, solve
+void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary.
 // Returns false when the file is not of a kind that rig/ reads.
