@@ -14,6 +14,15 @@ cluster_free_port() {
   python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
 }
 
+# When slurmd's log blames cgroups: which settings avoid them.
+cluster_cgroup_hint() {
+  if grep -qi cgroup "$FARM_CLUSTER/log/slurmd.log" "$FARM_CLUSTER/log/slurmd.err" 2>/dev/null; then
+    cluster_log "slurmd wants cgroups, which this machine does not give it: keep" \
+      "ProctrackType=proctrack/linuxproc, TaskPlugin=task/none and no cgroup.conf (or give the" \
+      "container a writable cgroup v2 tree with the cpu and memory controllers delegated)"
+  fi
+}
+
 cluster_why_not() {
   local missing=""
   for b in munged slurmctld slurmd sbatch squeue scontrol sacct scancel python3; do
@@ -104,6 +113,7 @@ EOF
   }
   slurmd -f "$SLURM_CONF" 2>>"$d/log/slurmd.err" || {
     cluster_log "slurmd did not start: $(tail -5 "$d/log/slurmd.log" "$d/log/slurmd.err" 2>/dev/null)"
+    cluster_cgroup_hint
     return 1
   }
   local state="" i
@@ -117,6 +127,7 @@ EOF
     *)
       cluster_log "node $host is '${state:-unknown}' after 30 s, not idle; slurmd's log says:"
       tail -20 "$d/log/slurmd.log" >&2 2>/dev/null || true
+      cluster_cgroup_hint
       return 1
       ;;
   esac
