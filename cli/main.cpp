@@ -3,9 +3,12 @@
 #include <exception>
 
 #include "commands.h"
+#include "rigmap/atomic_file.h"
 #include "rigmap/error.h"
 
 int main(int argc, char** argv) {
+  // A farm cancelling a task (SIGTERM), Ctrl-C: no temporary file is left behind.
+  rigmap::remove_temporaries_on_termination();
   CLI::App app{
       "rigmap: learn a mapping from an actor's tracked expression coefficients (ARKit / Live Link "
       "Face, any CSV) to a character's rig parameters from a few posed example frames and all the "

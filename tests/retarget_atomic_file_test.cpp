@@ -1,11 +1,14 @@
 // The one atomic writer: unique temporaries, whole files, nothing left behind, even when two
-// processes write the same output at once.
+// processes write the same output at once, or when a signal ends the writer.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "retarget_sequence_test_util.h"
 #include "rigmap/atomic_file.h"
@@ -72,4 +75,67 @@ TEST(AtomicFile, AWrongDestinationIsBadInput) {
   EXPECT_THROW(rigmap::AtomicFile(test_output("no/such/dir/x.txt")), rigmap::InputError);
   EXPECT_THROW(rigmap::AtomicFile(""), rigmap::InputError);
   EXPECT_THROW(rigmap::AtomicFile(RIGMAP_TEST_OUTPUT), rigmap::InputError);
+}
+
+namespace {
+
+// A child that opens `open` AtomicFiles for `path` (and commits none), says so on a pipe and
+// waits for a signal; with `handler`, remove_temporaries_on_termination() was called first.
+// Returns how the child ended and how many temporaries it left.
+struct Terminated {
+  int signal = 0;
+  int leftover = -1;
+};
+Terminated terminate_writer(const std::string& path, int open, bool handler, int sig) {
+  int ready[2];
+  if (::pipe(ready) != 0) return {};
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(ready[0]);
+    if (handler) rigmap::remove_temporaries_on_termination();
+    std::vector<std::unique_ptr<rigmap::AtomicFile>> files;
+    for (int i = 0; i < open; ++i) {
+      files.push_back(std::make_unique<rigmap::AtomicFile>(path));
+      files.back()->stream() << "part of a file";
+    }
+    char c = 'r';
+    if (::write(ready[1], &c, 1) != 1) ::_exit(2);
+    for (;;) ::pause();
+  }
+  ::close(ready[1]);
+  char c = 0;
+  Terminated t;
+  if (child < 0 || ::read(ready[0], &c, 1) != 1) return t;
+  ::close(ready[0]);
+  ::kill(child, sig);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  t.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  t.leftover = leftover_temporaries(path);
+  return t;
+}
+
+}  // namespace
+
+TEST(AtomicFile, TerminationSignalsRemoveTheTemporariesNotYetCommitted) {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+    const std::string path = test_output("terminated.png");
+    fs::remove(path);
+    const Terminated t = terminate_writer(path, 3, true, sig);
+    EXPECT_EQ(t.signal, sig) << "the process ends as the signal says";
+    EXPECT_EQ(t.leftover, 0) << "signal " << sig;
+    EXPECT_FALSE(fs::exists(path));
+  }
+}
+
+TEST(AtomicFile, WithoutTheHandlerATerminatedWriterLeavesItsTemporaries) {
+  // What the handler is for: the same child without it leaves its three temporaries.
+  const std::string path = test_output("terminated-unhandled.png");
+  const Terminated t = terminate_writer(path, 3, false, SIGTERM);
+  EXPECT_EQ(t.signal, SIGTERM);
+  EXPECT_EQ(t.leftover, 3);
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path())) {
+    if (e.path().filename().string().rfind(".terminated-unhandled.tmp-", 0) == 0)
+      fs::remove(e.path());
+  }
 }

@@ -156,6 +156,7 @@ for f in "$work"/cancel/frames/frame_*.png; do
   cmp -s "$f" "$work/whole/frames/$(basename "$f")" || partial=$((partial + 1))
 done
 check "every frame on disk after the cancel is complete ($partial differ)" test "$partial" = 0
+check "the cancelled task left no temporary file (rigmap removes them on SIGTERM)" no_temporaries "$work/cancel/frames"
 "$work/cancel/farm/requeue.sh" "$victim"
 source "$work/cancel/farm/jobs.env"
 wait_jobs 300 "$task" "$encode"

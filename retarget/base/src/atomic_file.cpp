@@ -3,7 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -25,7 +27,56 @@ std::string random_suffix() {
   return s;
 }
 
+// The temporaries not yet committed, where a signal handler can read them: fixed slots, each a
+// path and a state (0 free, 1 being filled, 2 holds a path), no allocation, no lock.
+constexpr int kLiveSlots = 256;
+constexpr size_t kLivePathMax = 4096;
+struct LiveTemporary {
+  std::atomic<int> state{0};
+  char path[kLivePathMax];
+};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
+LiveTemporary g_live[kLiveSlots];
+
+int track_temporary(const std::string& path) {
+  if (path.size() >= kLivePathMax) return -1;
+  for (int i = 0; i < kLiveSlots; ++i) {
+    int expected = 0;
+    if (g_live[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_live[i].path, path.c_str(), path.size() + 1);
+      g_live[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;  // more than kLiveSlots at once: this one is not removed on a signal
+}
+
+// Called after the temporary was renamed or removed: a handler that still unlinks the old name
+// finds nothing (names are unique and never reused while tracked).
+void untrack_temporary(int slot) {
+  if (slot >= 0) g_live[slot].state.store(0);
+}
+
+extern "C" void remove_live_temporaries(int sig) {
+  for (LiveTemporary& t : g_live) {
+    if (t.state.load() == 2) ::unlink(t.path);
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);  // delivered when the handler returns: the process ends as the signal says
+}
+
 }  // namespace
+
+void remove_temporaries_on_termination() {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0 || old.sa_handler != SIG_DFL) continue;
+    struct sigaction action {};
+    action.sa_handler = remove_live_temporaries;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(sig, &action, nullptr);
+  }
+}
 
 AtomicFile::AtomicFile(std::string path, Writer writer) : path_(std::move(path)), writer_(writer) {
   std::error_code ec;
@@ -52,6 +103,7 @@ AtomicFile::AtomicFile(std::string path, Writer writer) : path_(std::move(path))
     }
     ::close(fd);
     temp_ = temp.string();
+    live_slot_ = track_temporary(temp_);
   }
   if (temp_.empty()) {
     // The folder exists but refuses the file (read-only, no permission, full): a failed write
@@ -63,6 +115,7 @@ AtomicFile::AtomicFile(std::string path, Writer writer) : path_(std::move(path))
     out_.open(temp_, std::ios::binary | std::ios::trunc);
     if (!out_.is_open()) {
       fs::remove(temp_, ec);
+      untrack_temporary(live_slot_);
       temp_.clear();
       throw StageError(path_ + ": cannot write: cannot open a file in '" + dir.string() + "'");
     }
@@ -74,6 +127,7 @@ AtomicFile::~AtomicFile() {
   if (out_.is_open()) out_.close();
   std::error_code ec;
   fs::remove(temp_, ec);
+  untrack_temporary(live_slot_);
 }
 
 void AtomicFile::commit() {
@@ -84,6 +138,7 @@ void AtomicFile::commit() {
     out_.close();
     if (!good || out_.fail()) {
       fs::remove(temp_, ec);
+      untrack_temporary(live_slot_);
       temp_.clear();
       throw StageError(path_ + ": writing failed (disk full or I/O error)");
     }
@@ -92,9 +147,11 @@ void AtomicFile::commit() {
   if (ec) {
     std::error_code ignored;
     fs::remove(temp_, ignored);
+    untrack_temporary(live_slot_);
     temp_.clear();
     throw StageError(path_ + ": cannot rename the finished file into place: " + ec.message());
   }
+  untrack_temporary(live_slot_);
   committed_ = true;
 }
 

@@ -41,7 +41,15 @@ class AtomicFile {
   std::ofstream out_;
   Writer writer_;
   bool committed_ = false;
+  int live_slot_ = -1;  // where remove_temporaries_on_termination() finds temp_ (-1: not there)
 };
+
+// Makes SIGTERM, SIGINT and SIGHUP (a farm cancelling a task, Ctrl-C, a closed terminal) remove
+// the temporary file of every AtomicFile not yet committed, then end the process as the signal
+// would have. Files already under their final names are whole and stay. Call it once, early in
+// main(); a signal whose handler is not the default one is left alone. (SIGKILL cannot be caught:
+// it can leave a temporary, never a partial file under a final name.)
+void remove_temporaries_on_termination();
 
 // Runs `write` on the stream of an AtomicFile for `path` and commits. If `write` throws, the
 // exception propagates and no file (temporary or final) is left.
