@@ -78,7 +78,9 @@ const Reference& reference() {
                std::string(RIGMAP_PYTHON) + "): install python3-sklearn";
       return r;
     }
-    r.dir = fs::path(RIGMAP_TEST_OUTPUT) / "retarget_reference";
+    // A folder per test: ctest runs each test in its own process, at the same time as others.
+    r.dir = fs::path(RIGMAP_TEST_OUTPUT) / "retarget_reference" /
+            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::create_directories(r.dir / "in");
     fs::create_directories(r.dir / "out");
     // A smooth 2-D performance embedded in 5 channels, with noise and a held pose.
