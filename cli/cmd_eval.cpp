@@ -30,6 +30,7 @@
 #include "retarget/error.h"
 #include "retarget/evaluation.h"
 #include "retarget/sequence_io.h"
+#include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig.h"
@@ -322,11 +323,8 @@ EvalData load_mesh_protocol(const EvalOptions& o, const GlobalOptions& g, MeshTr
                      " vertices and --character " + o.character + " " +
                      std::to_string(ch.neutral().trimesh.n_vertices()) +
                      ": the mesh protocol needs one topology");
-  const auto binding = retarget::bind_channels(d.source.channels, actor.parameter_names());
-  if (binding.num_bound() == 0)
-    throw UsageError("--source " + o.source + ": none of its channels names a parameter of " +
-                     o.actor);
-  say(g, "eval: mesh protocol, " + std::to_string(binding.num_bound()) + " of " +
+  const rig::BoundTrack bound = rig::bind_track(d.source, actor, "--source " + o.source);
+  say(g, "eval: mesh protocol, " + std::to_string(bound.num_bound()) + " of " +
              std::to_string(actor.parameter_names().size()) + " actor parameters bound");
   rig::RigSolver actor_pose(actor);
   mt.solver = std::make_unique<rig::RigSolver>(ch);
@@ -334,7 +332,6 @@ EvalData load_mesh_protocol(const EvalOptions& o, const GlobalOptions& g, MeshTr
   const Eigen::MatrixXd C0 = rig::mesh_positions(ch.neutral());
   const std::vector<int>& active = mt.solver->active();
   const int N = d.source.num_frames();
-  const Eigen::VectorXd defaults = actor.default_parameters();
   d.T.resize(N, static_cast<Eigen::Index>(ch.parameter_names().size()));
   mt.slot.assign(static_cast<size_t>(N), -1);
   rig::SolveOptions so;
@@ -343,11 +340,7 @@ EvalData load_mesh_protocol(const EvalOptions& o, const GlobalOptions& g, MeshTr
   double floor_sum = 0.0;
   long floor_count = 0;
   for (int r = 0; r < N; ++r) {
-    Eigen::VectorXd p = defaults;
-    for (size_t t = 0; t < binding.source_of_target.size(); ++t) {
-      const int s = binding.source_of_target[t];
-      if (s >= 0) p[static_cast<Eigen::Index>(t)] = d.source.values(r, s);
-    }
+    const Eigen::VectorXd p = bound.parameters.row(r).transpose();
     const Eigen::MatrixXd target = rig::transfer_expression(A0, actor_pose.pose(p), C0);
     const rig::SolveResult res = mt.solver->solve(target, so, start);
     start = res.parameters;

@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "commands.h"
-#include "retarget/channel_names.h"
 #include "retarget/sequence_io.h"
+#include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
@@ -30,63 +30,71 @@ struct PoseOptions {
   std::string data_root;
 };
 
-void run_pose(const PoseOptions& o, const GlobalOptions& global) {
-  rig::LoadOptions lo;
-  lo.data_root = data_root_or_default(o.data_root);
-  const rig::Rig r = rig::load_rig(o.rig, lo);
-  const auto& names = r.parameter_names();
-  Eigen::VectorXd p = r.default_parameters();
-  if (!o.params.empty()) {
-    const retarget::Sequence s = retarget::read_sequence(o.params);
-    const int row = s.row_of_frame(o.frame);
-    if (row < 0)
-      throw UsageError("--frame " + std::to_string(o.frame) + ": " + o.params + " has no such frame (" +
-                       std::to_string(s.num_frames()) + " frames" +
-                       (s.frames.empty() ? "" : ", " + std::to_string(s.frames.front()) + ".." +
-                                                    std::to_string(s.frames.back())) + ")");
-    const retarget::ChannelBinding b = retarget::bind_channels(s.channels, names);
-    if (b.num_bound() == 0)
-      throw UsageError("no channel of " + o.params + " names a parameter of " + o.rig +
-                       " (the rig's parameters: " + names.front() + ", ...)");
-    if (!s.is_valid(row) && !global.quiet)
-      std::fprintf(stderr, "rigmap: note: frame %lld of %s is marked invalid; posing it as stored\n",
-                   static_cast<long long>(o.frame), o.params.c_str());
-    for (size_t t = 0; t < names.size(); ++t)
-      if (b.source_of_target[t] >= 0) p[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
+void run_pose(const PoseOptions& options, const GlobalOptions& global) {
+  rig::LoadOptions load;
+  load.data_root = data_root_or_default(options.data_root);
+  const rig::Rig target_rig = rig::load_rig(options.rig, load);
+  const auto& names = target_rig.parameter_names();
+  Eigen::VectorXd parameters = target_rig.default_parameters();
+  if (!options.params.empty()) {
+    const retarget::Sequence track = retarget::read_sequence(options.params);
+    const int row = track.row_of_frame(options.frame);
+    if (row < 0) {
+      throw UsageError("--frame " + std::to_string(options.frame) + ": " + options.params +
+                       " has no such frame (" + std::to_string(track.num_frames()) + " frames" +
+                       (track.frames.empty() ? ""
+                                             : ", " + std::to_string(track.frames.front()) + ".." +
+                                                   std::to_string(track.frames.back())) +
+                       ")");
+    }
+    const rig::BoundTrack bound = rig::bind_track(track, target_rig, options.params);
+    if (!track.is_valid(row) && !global.quiet) {
+      std::fprintf(stderr,
+                   "rigmap: note: frame %lld of %s is marked invalid; posing it as stored\n",
+                   static_cast<long long>(options.frame), options.params.c_str());
+    }
+    parameters = bound.parameters.row(row).transpose();
     if (global.verbose) {
-      std::fprintf(stderr, "rigmap: bound %d of %zu rig parameters from %s\n", b.num_bound(),
-                   names.size(), o.params.c_str());
-      for (const auto& n : b.unmatched_target) std::fprintf(stderr, "  not driven: %s\n", n.c_str());
+      std::fprintf(stderr, "rigmap: %s %s\n", options.params.c_str(),
+                   bound.summary(target_rig).c_str());
+      for (const auto& name : bound.undriven_parameters()) {
+        std::fprintf(stderr, "  not driven: %s\n", name.c_str());
+      }
     }
   }
-  for (const std::string& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--set " + kv + ": expected name=value");
-    const std::string name = kv.substr(0, eq);
-    const int k = r.parameter_index(name);
-    if (k < 0) {
+  for (const std::string& assignment : options.set) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--set " + assignment + ": expected name=value");
+    }
+    const std::string name = assignment.substr(0, eq);
+    const int index = target_rig.parameter_index(name);
+    if (index < 0) {
       std::string list;
       for (size_t i = 0; i < names.size() && i < 12; ++i) list += (i ? ", " : "") + names[i];
-      throw UsageError("--set " + kv + ": the rig has no parameter '" + name + "' (it has " + list +
-                       (names.size() > 12 ? ", ..." : "") + ")");
+      throw UsageError("--set " + assignment + ": the rig has no parameter '" + name +
+                       "' (it has " + list + (names.size() > 12 ? ", ..." : "") + ")");
     }
     char* end = nullptr;
-    const double v = std::strtod(kv.c_str() + eq + 1, &end);
-    if (end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v))
-      throw UsageError("--set " + kv + ": the value is not a finite number");
-    p[k] = v;
+    const double value = std::strtod(assignment.c_str() + eq + 1, &end);
+    if (end == assignment.c_str() + eq + 1 || *end != '\0' || !std::isfinite(value)) {
+      throw UsageError("--set " + assignment + ": the value is not a finite number");
+    }
+    parameters[index] = value;
   }
-  rig::Evaluator ev(r);
-  const rig::Mesh& m = ev.evaluate(p);
-  for (const rig::ClampReport& c : ev.clamp_reports())
-    if (!global.quiet)
-      std::fprintf(stderr, "rigmap: warning: %s = %g clamped to [%g, %g]\n", c.parameter.c_str(),
-                   c.value, c.min, c.max);
-  rig::write_obj(m, o.output);
-  if (!global.quiet)
-    std::printf("wrote %s (%zu vertices, %zu triangles)\n", o.output.c_str(),
-                m.trimesh.n_vertices(), m.trimesh.n_faces());
+  rig::Evaluator evaluator(target_rig);
+  const rig::Mesh& mesh = evaluator.evaluate(parameters);
+  for (const rig::ClampReport& clamp : evaluator.clamp_reports()) {
+    if (!global.quiet) {
+      std::fprintf(stderr, "rigmap: warning: %s = %g clamped to [%g, %g]\n",
+                   clamp.parameter.c_str(), clamp.value, clamp.min, clamp.max);
+    }
+  }
+  rig::write_obj(mesh, options.output);
+  if (!global.quiet) {
+    std::printf("wrote %s (%zu vertices, %zu triangles)\n", options.output.c_str(),
+                mesh.trimesh.n_vertices(), mesh.trimesh.n_faces());
+  }
 }
 
 void print_mesh_summary(const rig::Mesh& m) {
@@ -153,8 +161,9 @@ void print_rig(const std::string& spec, const rig::Rig& r) {
 void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   auto pose_opts = std::make_shared<PoseOptions>();
   CLI::App* pose = app.add_subcommand(
-      "pose", "Pose a rig with one frame of a parameter sequence (or --set values) and write the "
-              "mesh with normals as OBJ");
+      "pose",
+      "Pose a rig with one frame of a parameter sequence (or --set values) and write the "
+      "mesh with normals as OBJ");
   pose->add_option("--rig", pose_opts->rig,
                    "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:actor or "
                    "builtin:character")
@@ -163,7 +172,8 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
                    "Parameter sequence (CSV, Live Link Face CSV, .anim), bound to the rig's "
                    "parameters by channel name");
   pose->add_option("--frame", pose_opts->frame, "Frame index in --params (default 0)");
-  pose->add_option("--set", pose_opts->set, "name=value: set one parameter (repeatable; after --params)");
+  pose->add_option("--set", pose_opts->set,
+                   "name=value: set one parameter (repeatable; after --params)");
   pose->add_option("-o,--output", pose_opts->output, "Output .obj")->required();
   pose->add_option("--data-root", pose_opts->data_root,
                    "Folder that \"data:\" paths in a rig description refer to (default "

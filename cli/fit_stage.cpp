@@ -1,0 +1,188 @@
+// The fit stage of `rigmap run`: the examples (a file, or frames suggested and posed by the
+// built-in artist), each method fitted and applied to the source, its model and track written,
+// and clip.json for the render stage.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "manifest.h"
+#include "model_json.h"
+#include "retarget/builtin_performance.h"
+#include "retarget/error.h"
+#include "retarget/model.h"
+#include "retarget/select.h"
+#include "retarget/sequence_io.h"
+#include "retarget/suggest.h"
+#include "stages.h"
+
+namespace cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+retarget::MethodOptions method_options(const JobMethod& method, bool& select_loo) {
+  retarget::MethodOptions parsed = retarget::parse_method(method.name);
+  select_loo = false;
+  if (!method.options.is_object()) return parsed;
+  const json& given = method.options;
+  auto num = [&](const char* key, double& out) {
+    if (given.contains(key)) out = given.at(key).get<double>();
+  };
+  auto integer = [&](const char* key, int& out) {
+    if (given.contains(key)) out = given.at(key).get<int>();
+  };
+  try {
+    num("alpha", parsed.alpha);
+    num("beta", parsed.beta);
+    num("gamma", parsed.gamma);
+    num("coef0", parsed.coef0);
+    num("C", parsed.C);
+    num("epsilon", parsed.epsilon);
+    num("tol", parsed.tol);
+    integer("degree", parsed.degree);
+    integer("landmarks", parsed.landmarks);
+    integer("neighbors", parsed.neighbors);
+    if (given.contains("select")) {
+      const std::string criterion = given.at("select").get<std::string>();
+      if (criterion != "loo" && criterion != "none") {
+        throw UsageError("method " + method.name + ": options.select '" + criterion +
+                         "' (expected loo)");
+      }
+      select_loo = criterion == "loo";
+    }
+  } catch (const json::exception& e) {
+    throw UsageError("method " + method.name + ": bad options: " + e.what());
+  }
+  retarget::check_method_options(parsed);
+  return parsed;
+}
+
+struct Examples {
+  std::vector<int> rows;   // rows of the source
+  Eigen::MatrixXd values;  // l x n
+  std::vector<std::string> channels;
+};
+
+Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const RunOptions& options,
+                       Manifest& manifest) {
+  Examples examples;
+  retarget::Sequence labels;
+  if (job.suggest_examples > 0) {
+    examples.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid);
+    // The artist's poses come in frame order.
+    std::sort(examples.rows.begin(), examples.rows.end());
+    labels = retarget::builtin_artist_pose(src, examples.rows);
+    const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
+    retarget::write_sequence(labels, path);
+    manifest.add_output(path, options.out_dir);
+    std::string list;
+    for (int r : examples.rows) list += " " + std::to_string(src.frames[r]);
+    say(options, "suggest: posed frames" + list + " (" + job.artist + ")");
+  } else {
+    const std::string path = resolve(job, job.examples);
+    labels = retarget::read_sequence(path);
+    retarget::check_solver_range(labels, path);
+    manifest.add_input("examples", path);
+    for (int i = 0; i < labels.num_frames(); ++i) {
+      const int64_t frame = labels.frames[i];
+      const int row = src.row_of_frame(frame);
+      if (row < 0) {
+        throw retarget::InputError(path, i + 2, 1,
+                                   "frame " + std::to_string(frame) +
+                                       " is not a frame of the source (" +
+                                       std::to_string(src.frames.front()) + ".." +
+                                       std::to_string(src.frames.back()) + ")");
+      }
+      if (!src.valid.empty() && !src.valid[row]) {
+        throw retarget::InputError(path, i + 2, 1,
+                                   "frame " + std::to_string(frame) +
+                                       " is a frame where the source lost tracking; pose another");
+      }
+      examples.rows.push_back(row);
+    }
+  }
+  examples.values = labels.values;
+  examples.channels = labels.channels;
+  return examples;
+}
+
+}  // namespace
+
+void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Sequence& src,
+               Manifest& manifest) {
+  const auto start = std::chrono::steady_clock::now();
+  const Examples examples = load_examples(job, src, options, manifest);
+  const auto slugs = method_slugs(job);
+  fs::create_directories(fs::path(options.out_dir) / job.models_dir);
+  fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
+  json fitted = json::array();
+  for (size_t i = 0; i < job.methods.size(); ++i) {
+    const auto method_start = std::chrono::steady_clock::now();
+    bool select_loo = false;
+    const retarget::MethodOptions solver_options = method_options(job.methods[i], select_loo);
+    retarget::Model model;
+    json extra = {{"caption", job.methods[i].caption}};
+    if (select_loo) {
+      retarget::Selection selection = retarget::select_loo(
+          src.values, examples.rows, examples.values, solver_options, src.valid);
+      model = std::move(selection.model);
+      extra["selection"] = {{"criterion", "loo"},
+                            {"loo_mse", selection.loo_mse},
+                            {"candidates", selection.candidates},
+                            {"alpha", selection.options.alpha},
+                            {"beta", selection.options.beta},
+                            {"gamma", selection.options.gamma},
+                            {"C", selection.options.C},
+                            {"epsilon", selection.options.epsilon}};
+    } else {
+      model = retarget::fit(src.values, examples.rows, examples.values, solver_options, src.valid);
+    }
+    model.input_channels = src.channels;
+    model.output_channels = examples.channels;
+    Eigen::MatrixXd applied = model.apply(src.values);
+    retarget::fill_invalid_rows(applied, src.valid);
+
+    retarget::Sequence track;
+    track.channels = examples.channels;
+    track.values = applied;
+    track.fps = src.fps;
+    track.frames = src.frames;
+    track.timecodes = src.timecodes;
+    track.valid.assign(src.num_frames(), 1);  // invalid frames hold the nearest valid result
+    track.format = "csv";
+    const fs::path base = fs::path(options.out_dir);
+    const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
+    const std::string csv_path = (base / job.tracks_dir / (slugs[i] + ".csv")).string();
+    const std::string anim_path = (base / job.tracks_dir / (slugs[i] + ".anim")).string();
+    save_model(model, model_path, extra);
+    retarget::write_sequence(track, csv_path);
+    retarget::WriteOptions anim;
+    anim.node = "rig";
+    retarget::write_sequence(track, anim_path, anim);
+    for (const auto& path : {model_path, csv_path, anim_path}) {
+      manifest.add_output(path, options.out_dir);
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "fit: %-20s %6.2f s%s", slugs[i].c_str(),
+                  seconds_since(method_start),
+                  model.svr_converged ? "" : "  (SMO stopped before --tol)");
+    say(options, line);
+    fitted.push_back({{"method", job.methods[i].name}, {"model", model_path}, {"track", csv_path}});
+  }
+  ClipInfo clip;
+  clip.fps = src.fps;
+  for (int r : select_rows(src.frames, job_selection(job))) clip.frames.push_back(src.frames[r]);
+  clip.frames_dir = job.frames_dir.empty() ? "frames" : job.frames_dir;
+  write_clip_info(clip, (fs::path(options.out_dir) / "clip.json").string());
+  manifest.set("fit", {{"seconds", seconds_since(start)},
+                       {"methods", fitted},
+                       {"labelled_frames", [&] {
+                          std::vector<int64_t> labelled;
+                          for (int r : examples.rows) labelled.push_back(src.frames[r]);
+                          return labelled;
+                        }()}});
+}
+
+}  // namespace cli

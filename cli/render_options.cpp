@@ -1,0 +1,116 @@
+#include "render_options.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "render/camera.h"
+#include "retarget/sequence_io.h"
+
+namespace cli {
+
+namespace {
+
+std::pair<int, int> parse_size(const std::string& text) {
+  int width = 0, height = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 ||
+      (x != 'x' && x != 'X') || width < 2 || height < 2 || width > 8192 || height > 8192) {
+    throw UsageError("--size '" + text + "': expected WxH, e.g. 512x512 (2..8192)");
+  }
+  return {width, height};
+}
+
+}  // namespace
+
+void add_view_flags(CLI::App* cmd, ViewOptions& view) {
+  cmd->add_option("--size", view.size, "Panel size WxH")->capture_default_str();
+  cmd->add_option("--view", view.view, "front, three-quarter or profile")->capture_default_str();
+  cmd->add_option("--gl", view.gl, "Offscreen GL: osmesa or egl")->capture_default_str();
+  cmd->add_flag("--ortho", view.orthographic, "Orthographic camera");
+  cmd->add_flag("--wireframe", view.wireframe, "Overlay the triangle edges");
+  cmd->add_option("--data-root", view.data_root, "Folder for data: paths in rig descriptions");
+}
+
+void add_output_flags(CLI::App* cmd, OutputOptions& output) {
+  cmd->add_option("-o,--output", output.out_dir, "Folder for frame_%05d.png")->required();
+  cmd->add_option("--video", output.video, "Also write an H.264 MP4");
+  cmd->add_option("--png-compression", output.png_compression, "PNG zlib level 0..9")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 9));
+  cmd->add_option("--crf", output.crf, "x264 CRF")->capture_default_str()->check(CLI::Range(0, 51));
+  cmd->add_option("--preset", output.preset, "x264 preset")->capture_default_str();
+  cmd->add_flag("--no-frames", output.no_frames, "Write only the video");
+}
+
+render::ClipOptions clip_options(const ViewOptions& view) {
+  render::ClipOptions options;
+  const auto size = parse_size(view.size);
+  options.panel_width = size.first;
+  options.panel_height = size.second;
+  try {
+    options.camera.view = render::parse_view_preset(view.view);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--view: ") + e.what());
+  }
+  options.camera.perspective = !view.orthographic;
+  options.look.wireframe = view.wireframe;
+  return options;
+}
+
+render::GlBackend gl_backend(const std::string& name) {
+  try {
+    return render::parse_gl_backend(name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--gl: ") + e.what());
+  }
+}
+
+render::ClipOutputOptions clip_output_options(const OutputOptions& output, double fps, int every) {
+  render::ClipOutputOptions options;
+  if (!output.no_frames) options.frames_directory = output.out_dir;
+  options.write.png_compression = output.png_compression;
+  options.video = output.video;
+  options.video_fps = fps / every;
+  options.crf = output.crf;
+  options.preset = output.preset;
+  return options;
+}
+
+DrivenRig load_driven(const std::string& rig_spec, const std::string& params_path,
+                      const ViewOptions& view, const GlobalOptions& global) {
+  DrivenRig driven;
+  rig::LoadOptions load;
+  load.data_root = data_root_or_default(view.data_root);
+  driven.rig = std::make_unique<rig::Rig>(rig::load_rig(rig_spec, load));
+  driven.track = retarget::read_sequence(params_path);
+  driven.bound = rig::bind_track(driven.track, *driven.rig, params_path);
+  if (global.verbose) {
+    std::fprintf(stderr, "rigmap: %s %s\n", params_path.c_str(),
+                 driven.bound.summary(*driven.rig).c_str());
+  }
+  return driven;
+}
+
+PanelSpec parse_panel(const std::string& text) {
+  // "caption=RIG:PARAMS"; RIG may itself hold ':' (builtin:character), so split at the last ':'.
+  const size_t eq = text.find('=');
+  const size_t colon = text.rfind(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq || eq == 0 ||
+      colon == eq + 1 || colon + 1 == text.size()) {
+    throw UsageError("--panel '" + text +
+                     "': expected caption=RIG:PARAMS, e.g. "
+                     "\"rls=builtin:character:rls.csv\"");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1, colon - eq - 1), text.substr(colon + 1)};
+}
+
+render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven) {
+  render::ClipPanel panel;
+  panel.caption = caption;
+  panel.rig = driven.rig.get();
+  panel.parameters = driven.bound.parameters;
+  panel.frames = driven.track.frames;
+  return panel;
+}
+
+}  // namespace cli

@@ -1,0 +1,64 @@
+#pragma once
+// The options `render`, `compare` and `sheet` share: how panels look (size, view, GL back end)
+// and where a clip goes (frames, video), and loading a rig with the track that drives it.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "render/clip.h"
+#include "render/gl_context.h"
+#include "retarget/sequence.h"
+#include "rig/bind.h"
+#include "rig/rig.h"
+
+namespace cli {
+
+struct ViewOptions {
+  std::string size = "512x512";
+  std::string view = "front";
+  std::string gl = "osmesa";
+  bool orthographic = false;
+  bool wireframe = false;
+  std::string data_root;
+};
+
+struct OutputOptions {
+  std::string out_dir;
+  std::string video;
+  int png_compression = 1;
+  int crf = 18;
+  std::string preset = "veryfast";
+  bool no_frames = false;
+};
+
+void add_view_flags(CLI::App* cmd, ViewOptions& view);
+void add_output_flags(CLI::App* cmd, OutputOptions& output);
+
+// Panel size, camera and look of --size, --view, --ortho, --wireframe (UsageError when bad).
+render::ClipOptions clip_options(const ViewOptions& view);
+// --gl; UsageError naming the option when bad.
+render::GlBackend gl_backend(const std::string& name);
+// Frames into -o (unless --no-frames) and --video at the track's rate divided by --every (so
+// that the video keeps real time).
+render::ClipOutputOptions clip_output_options(const OutputOptions& output, double fps, int every);
+
+// A rig and the track that drives it (rig::bind_track).
+struct DrivenRig {
+  std::unique_ptr<rig::Rig> rig;
+  retarget::Sequence track;
+  rig::BoundTrack bound;
+};
+DrivenRig load_driven(const std::string& rig_spec, const std::string& params_path,
+                      const ViewOptions& view, const GlobalOptions& global);
+
+// "caption=RIG:PARAMS" of --panel (RIG may hold ':', as builtin:character does).
+struct PanelSpec {
+  std::string caption, rig, params;
+};
+PanelSpec parse_panel(const std::string& text);
+// A clip panel showing `driven`'s rig posed by its track (blank at frames the track lacks).
+render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven);
+
+}  // namespace cli

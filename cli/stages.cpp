@@ -1,0 +1,75 @@
+#include "stages.h"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "rigmap/atomic_file.h"
+
+namespace cli {
+using nlohmann::json;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void say(const RunOptions& options, const std::string& line) {
+  if (!options.global.quiet) std::fprintf(stderr, "%s\n", line.c_str());
+}
+
+// File-system-safe names for the methods' outputs: the method name, made unique by a suffix.
+std::vector<std::string> method_slugs(const JobSpec& job) {
+  std::vector<std::string> slugs;
+  std::map<std::string, int> seen;
+  for (const auto& method : job.methods) {
+    const int count = ++seen[method.name];
+    slugs.push_back(count == 1 ? method.name : method.name + "-" + std::to_string(count));
+  }
+  return slugs;
+}
+
+rig::LoadOptions rig_options(const JobSpec& job) {
+  rig::LoadOptions load;
+  load.data_root = data_root_or_default(job.data_root);  // as every other command
+  return load;
+}
+
+// What a fit stage leaves for the render stage and for `rigmap encode`.
+void write_clip_info(const ClipInfo& clip, const std::string& path) {
+  json description = {{"format", "rigmap-clip"},
+                      {"version", 1},
+                      {"fps", clip.fps},
+                      {"frames", clip.frames},
+                      {"frames_dir", clip.frames_dir},
+                      {"pattern", clip.pattern}};
+  rigmap::AtomicFile file(path);
+  file.stream() << description.dump() << '\n';
+  file.commit();
+}
+
+ClipInfo read_clip_info(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    throw UsageError(path + ": missing (run the fit stage first: rigmap run JOB.json --stage fit)");
+  }
+  try {
+    const json description = json::parse(in);
+    ClipInfo clip;
+    clip.fps = description.at("fps").get<double>();
+    clip.frames = description.at("frames").get<std::vector<int64_t>>();
+    clip.frames_dir = description.at("frames_dir").get<std::string>();
+    clip.pattern = description.at("pattern").get<std::string>();
+    return clip;
+  } catch (const json::exception& e) {
+    throw UsageError(path + ": not a rigmap clip description: " + e.what());
+  }
+}
+
+// The frames the job's clip covers (render.frames; all when empty).
+FrameSelection job_selection(const JobSpec& job) {
+  FrameSelection selection;
+  if (!job.frames.empty()) parse_frame_range(job.frames, selection);
+  return selection;
+}
+
+}  // namespace cli

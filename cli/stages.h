@@ -1,0 +1,49 @@
+#pragma once
+// The stages of `rigmap run` (fit_stage.cpp, render_stage.cpp) and what they share: the
+// methods' file names, clip.json (what the fit stage leaves for the render stage and for
+// `rigmap encode`) and the job's frame range.
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "frame_selection.h"
+#include "job.h"
+#include "manifest.h"
+#include "pipeline.h"
+#include "retarget/sequence.h"
+#include "rig/rig.h"
+
+namespace cli {
+
+constexpr const char* kFramePattern = "frame_%05d.png";
+
+double seconds_since(std::chrono::steady_clock::time_point start);
+// A line on stderr unless --quiet.
+void say(const RunOptions& options, const std::string& line);
+
+// File-system-safe names for the methods' outputs: the method name, made unique by a suffix.
+std::vector<std::string> method_slugs(const JobSpec& job);
+// How the job's rigs load (its data root, as every other command).
+rig::LoadOptions rig_options(const JobSpec& job);
+
+struct ClipInfo {
+  double fps = 30.0;
+  std::vector<int64_t> frames;
+  std::string frames_dir;
+  std::string pattern = kFramePattern;
+};
+void write_clip_info(const ClipInfo& clip, const std::string& path);
+// Throws UsageError when missing (run the fit stage first) or not a clip description.
+ClipInfo read_clip_info(const std::string& path);
+
+// The frames the job's clip covers (render.frames; all when empty).
+FrameSelection job_selection(const JobSpec& job);
+
+void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Sequence& src,
+               Manifest& manifest);
+void render_stage(const JobSpec& job, const RunOptions& options, const retarget::Sequence& src,
+                  Manifest& manifest);
+
+}  // namespace cli

@@ -1,0 +1,187 @@
+#pragma once
+// The clip renderer: every rendered clip of rigmap (`render`, `compare`, `sheet` and the render
+// stage of `run`) is panels over a timeline, streamed one frame at a time through
+//
+//   evaluate each rig panel -> draw -> read back -> compose the panels -> the sinks
+//
+// A panel shows a rig posed by a parameter matrix (rig::bind_track), a video, a numbered image
+// sequence, or nothing. Frames are composed with captions, frame number and timecode and an
+// optional curve strip (render/compositor.h), or, for a single panel, are the panel's own image.
+// The loop allocates nothing per frame (panel images, the composed frame and the parameter rows
+// are reused), and the sinks hold a few frames at most, never the clip.
+//
+//   render::ClipRenderer clip(gl, panels, render::timeline_of(track), options);
+//   render::ClipRun run;
+//   run.rows = rows;
+//   run.sinks = {frames.get(), video.get()};
+//   const render::ClipStats stats = clip.run(run);
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/compositor.h"
+#include "render/frame_sink.h"
+#include "render/gl_context.h"
+#include "render/image.h"
+#include "render/look.h"
+#include "retarget/sequence.h"
+#include "rig/rig.h"
+
+namespace render {
+
+// The frames of a clip: frame numbers, their times and the rate (a track's).
+struct ClipTimeline {
+  std::vector<int64_t> frames;    // frame number of each row
+  std::vector<double> timecodes;  // seconds of each row; empty: frame / fps
+  double fps = 30.0;
+};
+ClipTimeline timeline_of(const retarget::Sequence& track);
+
+struct ClipPanel {
+  std::string caption;
+  // A rig posed by `parameters` (#rows x #P, the rig's parameter order). The rig must outlive the
+  // ClipRenderer; panels of one rig share its renderer.
+  const rig::Rig* rig = nullptr;
+  Eigen::MatrixXd parameters;
+  // The frame number of each parameter row; when set, a timeline frame the track lacks leaves
+  // the panel blank. Empty: parameter row i is timeline row i.
+  std::vector<int64_t> frames;
+  // Or a video (anything FFmpeg reads): timeline row i shows the video's frame i, blank past its
+  // end.
+  std::string video;
+  // Or numbered images (DIR/frame_%05d.png) holding the timeline's frame numbers; a missing image
+  // leaves the panel blank.
+  std::string image_pattern;
+  // None of them: a blank panel.
+};
+
+// What a path given as a clip's source is: a video (.mov, .mp4, .mkv, .avi, .m4v), numbered
+// images (a folder of frame_%05d.png, or a pattern holding a '%'), or else a track.
+enum class SourceKind { video, images, track };
+SourceKind source_kind(const std::string& path);
+// The pattern of an images source: DIR/frame_%05d.png for a folder, else the path itself.
+std::string image_source_pattern(const std::string& path);
+
+struct ClipOptions {
+  int panel_width = 512;
+  int panel_height = 512;
+  CameraOptions camera;  // every rig panel's camera frames its rig's neutral
+  Look look;
+  // Compose the panels with captions, frame label and curves. false: exactly one panel, and a
+  // frame is its image (panel_width x panel_height).
+  bool compose = true;
+  // Panels per row: 0 one row; kBalancedColumns two rows when more than five panels.
+  int columns = 0;
+  static constexpr int kBalancedColumns = -1;
+  CurveSet curves;  // the strip under the panels (none when empty)
+  // true: the curves hold one value per frame of the run (the cursor is the frame's place in the
+  // run); false: one value per timeline row.
+  bool curves_over_run = false;
+};
+
+// Collects chosen frames as tiles (caption "frame N") and writes them as one contact sheet
+// (render::make_contact_sheet) when finished; writes nothing when no frame came.
+class ContactSheetSink : public FrameSink {
+ public:
+  // `frames`: the frame numbers it keeps; empty: every frame written.
+  ContactSheetSink(std::string path, std::vector<int64_t> frames, ContactSheetOptions options);
+  bool wants(int64_t frame) const;
+  void write(const Image& image, int64_t frame) override;
+  void finish() override;
+  size_t tiles() const { return tiles_.size(); }
+
+ private:
+  std::string path_;
+  std::vector<int64_t> frames_;
+  ContactSheetOptions options_;
+  std::vector<Image> tiles_;
+  std::vector<std::string> captions_;
+};
+
+// `count` rows evenly spread over `rows` (first and last included), at most rows.size().
+std::vector<int> spread_rows(const std::vector<int>& rows, int count);
+
+// Appends the channels `names` of `track` to `curves`, each over `rows` (empty: every row) and
+// named name + label_suffix. Throws rigmap::InputError(option, ...) for a name that is not a
+// channel of the track (`track_name` in the message).
+void add_track_curves(const retarget::Sequence& track, const std::vector<std::string>& names,
+                      const std::vector<int>& rows, const std::string& label_suffix,
+                      const std::string& option, const std::string& track_name, CurveSet& curves);
+
+// What one run of a clip renders and where it goes.
+struct ClipRun {
+  std::vector<int> rows;              // timeline rows, in order
+  std::vector<FrameSink*> sinks;      // every frame of the run (kept ones too)
+  FrameSink* new_frames = nullptr;    // only the frames this run renders
+  ContactSheetSink* sheet = nullptr;  // the frames it wants (kept ones too)
+  // Resume: a frame whose file (directory / format_frame_name(pattern, frame)) exists is kept,
+  // not rendered; it is read back only when a sink needs it. Empty directory: render every frame.
+  std::string keep_directory, keep_pattern;
+  std::function<void(int64_t done, int64_t total)> progress;
+};
+
+// The files of a clip: a frame sequence (PNG, EXR or JPEG by the pattern's extension) and an
+// H.264 MP4, each written on its own thread.
+struct ClipOutputOptions {
+  std::string frames_directory;  // empty: no frames (created when missing)
+  std::string frame_pattern = "frame_%05d.png";
+  ImageWriteOptions write;
+  std::string video;  // empty: no video (its folder is created when missing)
+  double video_fps = 30.0;
+  int crf = 18;
+  std::string preset = "veryfast";
+};
+struct ClipOutputs {
+  std::unique_ptr<FrameSink> frames, video;
+  // The frames take what this run renders (frames kept from an earlier run are on disk already),
+  // the video every frame of the run.
+  void attach(ClipRun& run) const;
+};
+ClipOutputs make_clip_outputs(const ClipOutputOptions& options, int width, int height);
+
+struct ClipStats {
+  int64_t rendered = 0, kept = 0;
+  double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
+};
+
+// Joins the numbered images `frames` of DIRECTORY/PATTERN (a clip rendered in shards) into a
+// video of the first image's size, streaming one image at a time. Throws rigmap::InputError
+// naming the folder and listing the missing frames (as runs, 12-40) when any is missing, or when
+// `frames` is empty.
+void encode_image_sequence(const std::string& directory, const std::string& pattern,
+                           const std::vector<int64_t>& frames, const VideoOptions& video,
+                           const std::function<void(int64_t done, int64_t total)>& progress = {});
+
+class ClipRenderer {
+ public:
+  // `gl` must outlive the renderer. Throws std::invalid_argument for no panels (or not one panel
+  // without compose), a parameter matrix of the wrong width or height; rig::InputError for a
+  // video that cannot be opened.
+  ClipRenderer(const GlContext& gl, std::vector<ClipPanel> panels, ClipTimeline timeline,
+               const ClipOptions& options);
+  ~ClipRenderer();
+  ClipRenderer(const ClipRenderer&) = delete;
+  ClipRenderer& operator=(const ClipRenderer&) = delete;
+
+  int width() const;  // of a frame
+  int height() const;
+  const ClipTimeline& timeline() const;
+
+  // Renders timeline row `row` (`run_index`: its place in the run, for the curve cursor); the
+  // image is owned by the renderer and overwritten by the next call.
+  const Image& render_frame(int row, int run_index);
+  // Renders run.rows through the sinks and finishes them (new_frames, sinks, sheet).
+  ClipStats run(const ClipRun& run);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace render

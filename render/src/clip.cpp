@@ -1,0 +1,374 @@
+#include "render/clip.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "rig/evaluator.h"
+#include "rigmap/error.h"
+
+namespace render {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+ClipTimeline timeline_of(const retarget::Sequence& track) {
+  ClipTimeline timeline;
+  timeline.frames = track.frames;
+  timeline.timecodes = track.timecodes;
+  timeline.fps = track.fps;
+  return timeline;
+}
+
+SourceKind source_kind(const std::string& path) {
+  std::string extension = fs::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char letter) { return std::tolower(letter); });
+  for (const char* video : {".mov", ".mp4", ".mkv", ".avi", ".m4v"}) {
+    if (extension == video) return SourceKind::video;
+  }
+  if (fs::is_directory(path) || path.find('%') != std::string::npos) return SourceKind::images;
+  return SourceKind::track;
+}
+
+std::string image_source_pattern(const std::string& path) {
+  return fs::is_directory(path) ? (fs::path(path) / "frame_%05d.png").string() : path;
+}
+
+std::vector<int> spread_rows(const std::vector<int>& rows, int count) {
+  std::vector<int> spread;
+  const int n = std::min<int>(count, static_cast<int>(rows.size()));
+  for (int k = 0; k < n; ++k) {
+    spread.push_back(rows[static_cast<size_t>(
+        n == 1 ? 0 : std::lround(double(k) * (rows.size() - 1) / (n - 1)))]);
+  }
+  return spread;
+}
+
+void add_track_curves(const retarget::Sequence& track, const std::vector<std::string>& names,
+                      const std::vector<int>& rows, const std::string& label_suffix,
+                      const std::string& option, const std::string& track_name, CurveSet& curves) {
+  for (const std::string& name : names) {
+    const int channel = track.channel_index(name);
+    if (channel < 0) {
+      throw rigmap::InputError(option, "", "'" + name + "' is not a channel of " + track_name);
+    }
+    std::vector<float> values;
+    if (rows.empty()) {
+      for (Eigen::Index r = 0; r < track.values.rows(); ++r) {
+        values.push_back(static_cast<float>(track.values(r, channel)));
+      }
+    } else {
+      for (int r : rows) values.push_back(static_cast<float>(track.values(r, channel)));
+    }
+    curves.names.push_back(name + label_suffix);
+    curves.values.push_back(std::move(values));
+  }
+}
+
+// ---- contact sheet ----
+
+ContactSheetSink::ContactSheetSink(std::string path, std::vector<int64_t> frames,
+                                   ContactSheetOptions options)
+    : path_(std::move(path)), frames_(std::move(frames)), options_(std::move(options)) {}
+
+bool ContactSheetSink::wants(int64_t frame) const {
+  return frames_.empty() || std::count(frames_.begin(), frames_.end(), frame) > 0;
+}
+
+void ContactSheetSink::write(const Image& image, int64_t frame) {
+  if (!wants(frame)) return;
+  tiles_.push_back(image);
+  captions_.push_back("frame " + std::to_string(frame));
+}
+
+void ContactSheetSink::finish() {
+  if (!tiles_.empty()) write_image(make_contact_sheet(tiles_, captions_, options_), path_);
+}
+
+// ---- outputs ----
+
+void ClipOutputs::attach(ClipRun& run) const {
+  if (frames) run.new_frames = frames.get();
+  if (video) run.sinks.push_back(video.get());
+}
+
+ClipOutputs make_clip_outputs(const ClipOutputOptions& options, int width, int height) {
+  ClipOutputs outputs;
+  if (!options.frames_directory.empty()) {
+    fs::create_directories(options.frames_directory);
+    ImageSequenceOptions sequence;
+    sequence.directory = options.frames_directory;
+    sequence.pattern = options.frame_pattern;
+    sequence.write = options.write;
+    outputs.frames = make_threaded_sink(make_image_sequence_sink(sequence));
+  }
+  if (!options.video.empty()) {
+    const fs::path parent = fs::path(options.video).parent_path();
+    if (!parent.empty()) fs::create_directories(parent);
+    VideoOptions video;
+    video.path = options.video;
+    video.fps = fps_to_rational(options.video_fps);
+    video.crf = options.crf;
+    video.preset = options.preset;
+    outputs.video = make_threaded_sink(make_video_sink(width, height, video));
+  }
+  return outputs;
+}
+
+void encode_image_sequence(const std::string& directory, const std::string& pattern,
+                           const std::vector<int64_t>& frames, const VideoOptions& video,
+                           const std::function<void(int64_t done, int64_t total)>& progress) {
+  const auto file_of = [&](int64_t frame) {
+    return (fs::path(directory) / format_frame_name(pattern, frame)).string();
+  };
+  std::vector<int64_t> missing;
+  for (int64_t frame : frames) {
+    if (!fs::exists(file_of(frame))) missing.push_back(frame);
+  }
+  if (!missing.empty()) {
+    // Runs of consecutive frames read better than thousands of numbers.
+    std::string list;
+    for (size_t i = 0; i < missing.size();) {
+      size_t j = i;
+      while (j + 1 < missing.size() && missing[j + 1] == missing[j] + 1) ++j;
+      list += (list.empty() ? "" : ", ") + std::to_string(missing[i]) +
+              (j > i ? "-" + std::to_string(missing[j]) : "");
+      i = j + 1;
+    }
+    throw rigmap::InputError(directory, "",
+                             std::to_string(missing.size()) + " of " +
+                                 std::to_string(frames.size()) + " frames are missing: " + list);
+  }
+  if (frames.empty()) throw rigmap::InputError(directory, "", "the clip has no frames");
+  Image image = read_image(file_of(frames[0]));
+  auto sink = make_threaded_sink(make_video_sink(image.width, image.height, video));
+  const int64_t total = static_cast<int64_t>(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (i > 0) image = read_image(file_of(frames[i]));
+    sink->write(image, frames[i]);
+    if (progress) progress(static_cast<int64_t>(i + 1), total);
+  }
+  sink->finish();
+}
+
+// ---- the clip ----
+
+struct ClipRenderer::Impl {
+  struct Panel {
+    ClipPanel spec;
+    Renderer* renderer = nullptr;
+    std::unique_ptr<rig::Evaluator> evaluator;
+    Camera camera;
+    std::vector<int> parameter_row;  // per timeline row, or -1 (blank)
+    Eigen::VectorXd parameters;      // the row being drawn
+    std::unique_ptr<VideoReader> video;
+    Image image;
+  };
+
+  ClipTimeline timeline;
+  ClipOptions options;
+  std::vector<std::pair<const rig::Rig*, std::unique_ptr<Renderer>>> renderers;  // one per rig
+  std::vector<Panel> panels;
+  std::vector<const Image*> panel_images;
+  std::unique_ptr<Compositor> compositor;
+  Image frame;
+  double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
+
+  Renderer& renderer_of(const GlContext& gl, const rig::Rig* rig) {
+    for (auto& entry : renderers) {
+      if (entry.first == rig) return *entry.second;
+    }
+    renderers.emplace_back(rig,
+                           std::make_unique<Renderer>(
+                               gl, RendererOptions{options.panel_width, options.panel_height, 4}));
+    return *renderers.back().second;
+  }
+
+  void draw_panel(Panel& panel, int row) {
+    const int frame_number_row = panel.parameter_row[static_cast<size_t>(row)];
+    if (frame_number_row < 0) {
+      panel.image = Image();
+      return;
+    }
+    panel.parameters = panel.spec.parameters.row(frame_number_row).transpose();
+    const auto evaluate_start = Clock::now();
+    const rig::Mesh& mesh = panel.evaluator->evaluate(panel.parameters);
+    evaluate_seconds += seconds_since(evaluate_start);
+    const auto draw_start = Clock::now();
+    panel.renderer->draw(mesh, panel.camera, options.look);
+    panel.renderer->read(panel.image);
+    draw_seconds += seconds_since(draw_start);
+  }
+
+  void fill_panel(Panel& panel, int row) {
+    if (panel.evaluator) {
+      draw_panel(panel, row);
+    } else if (panel.video) {
+      if (!panel.video->read_frame(row, panel.image)) panel.image = Image();
+    } else if (!panel.spec.image_pattern.empty()) {
+      const std::string file =
+          format_frame_name(panel.spec.image_pattern, timeline.frames[static_cast<size_t>(row)]);
+      panel.image = fs::exists(file) ? read_image(file) : Image();
+    }
+  }
+
+  const Image& render(int row, int run_index) {
+    for (size_t i = 0; i < panels.size(); ++i) fill_panel(panels[i], row);
+    if (!compositor) return panels.front().image;
+    const auto compose_start = Clock::now();
+    FrameLabel label;
+    label.frame = timeline.frames[static_cast<size_t>(row)];
+    label.seconds = timeline.timecodes.empty() ? label.frame / timeline.fps
+                                               : timeline.timecodes[static_cast<size_t>(row)];
+    label.fps = timeline.fps;
+    compositor->compose(panel_images, label, options.curves_over_run ? run_index : row, frame);
+    compose_seconds += seconds_since(compose_start);
+    return frame;
+  }
+};
+
+ClipRenderer::ClipRenderer(const GlContext& gl, std::vector<ClipPanel> panels,
+                           ClipTimeline timeline, const ClipOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& clip = *impl_;
+  clip.timeline = std::move(timeline);
+  clip.options = options;
+  if (panels.empty()) throw std::invalid_argument("clip: no panels");
+  if (!options.compose && (panels.size() != 1 || !panels.front().rig)) {
+    throw std::invalid_argument("clip: a clip without composition has exactly one rig panel");
+  }
+  const size_t rows = clip.timeline.frames.size();
+  const float aspect = static_cast<float>(options.panel_width) / options.panel_height;
+  std::vector<std::string> captions;
+  for (ClipPanel& spec : panels) {
+    captions.push_back(spec.caption);
+    Impl::Panel panel;
+    panel.spec = std::move(spec);
+    if (const rig::Rig* rig = panel.spec.rig) {
+      const Eigen::MatrixXd& parameters = panel.spec.parameters;
+      if (parameters.cols() != static_cast<Eigen::Index>(rig->parameter_names().size())) {
+        throw std::invalid_argument("clip: panel '" + panel.spec.caption + "' has " +
+                                    std::to_string(parameters.cols()) + " parameters for " +
+                                    std::to_string(rig->parameter_names().size()));
+      }
+      const std::vector<int64_t>& frames = panel.spec.frames;
+      if (frames.empty() ? parameters.rows() < static_cast<Eigen::Index>(rows)
+                         : parameters.rows() != static_cast<Eigen::Index>(frames.size())) {
+        throw std::invalid_argument("clip: panel '" + panel.spec.caption + "' has " +
+                                    std::to_string(parameters.rows()) + " parameter rows");
+      }
+      panel.parameter_row.resize(rows);
+      for (size_t r = 0; r < rows; ++r) {
+        if (frames.empty()) {
+          panel.parameter_row[r] = static_cast<int>(r);
+          continue;
+        }
+        const auto it = std::lower_bound(frames.begin(), frames.end(), clip.timeline.frames[r]);
+        panel.parameter_row[r] = (it == frames.end() || *it != clip.timeline.frames[r])
+                                     ? -1
+                                     : static_cast<int>(it - frames.begin());
+      }
+      panel.renderer = &clip.renderer_of(gl, rig);
+      panel.evaluator = std::make_unique<rig::Evaluator>(*rig);
+      panel.camera = frame_camera(rig->neutral(), aspect, options.camera);
+      panel.parameters.resize(parameters.cols());
+    } else if (!panel.spec.video.empty()) {
+      panel.video = std::make_unique<VideoReader>(panel.spec.video);
+    }
+    clip.panels.push_back(std::move(panel));
+  }
+  clip.panel_images.resize(clip.panels.size());
+  for (size_t i = 0; i < clip.panels.size(); ++i) clip.panel_images[i] = &clip.panels[i].image;
+  if (options.compose) {
+    CompositorOptions layout;
+    layout.panel_width = options.panel_width;
+    layout.panel_height = options.panel_height;
+    layout.captions = captions;
+    layout.columns =
+        options.columns == ClipOptions::kBalancedColumns
+            ? (clip.panels.size() > 5 ? static_cast<int>(std::ceil(clip.panels.size() / 2.0)) : 0)
+            : options.columns;
+    clip.compositor = std::make_unique<Compositor>(
+        layout, options.curves.names.empty() ? nullptr : &options.curves);
+  }
+}
+
+ClipRenderer::~ClipRenderer() = default;
+
+int ClipRenderer::width() const {
+  return impl_->compositor ? impl_->compositor->width() : impl_->options.panel_width;
+}
+
+int ClipRenderer::height() const {
+  return impl_->compositor ? impl_->compositor->height() : impl_->options.panel_height;
+}
+
+const ClipTimeline& ClipRenderer::timeline() const { return impl_->timeline; }
+
+const Image& ClipRenderer::render_frame(int row, int run_index) {
+  if (row < 0 || static_cast<size_t>(row) >= impl_->timeline.frames.size()) {
+    throw std::out_of_range("clip: row " + std::to_string(row) + " of " +
+                            std::to_string(impl_->timeline.frames.size()));
+  }
+  return impl_->render(row, run_index);
+}
+
+ClipStats ClipRenderer::run(const ClipRun& run) {
+  Impl& clip = *impl_;
+  clip.evaluate_seconds = clip.draw_seconds = clip.compose_seconds = 0;
+  ClipStats stats;
+  Image kept_frame;
+  const int64_t total = static_cast<int64_t>(run.rows.size());
+  for (size_t k = 0; k < run.rows.size(); ++k) {
+    const int row = run.rows[k];
+    const int64_t number = clip.timeline.frames.at(static_cast<size_t>(row));
+    const bool sheet_wants = run.sheet && run.sheet->wants(number);
+    const Image* frame = nullptr;
+    std::string kept_file;
+    if (!run.keep_directory.empty()) {
+      kept_file =
+          (fs::path(run.keep_directory) / format_frame_name(run.keep_pattern, number)).string();
+      if (!fs::exists(kept_file)) kept_file.clear();
+    }
+    if (!kept_file.empty()) {
+      ++stats.kept;
+      if (!run.sinks.empty() || sheet_wants) {
+        kept_frame = read_image(kept_file);
+        frame = &kept_frame;
+      }
+    } else {
+      frame = &render_frame(row, static_cast<int>(k));
+      if (run.new_frames) run.new_frames->write(*frame, number);
+      ++stats.rendered;
+    }
+    if (frame) {
+      for (FrameSink* sink : run.sinks) sink->write(*frame, number);
+      if (sheet_wants) run.sheet->write(*frame, number);
+    }
+    if (run.progress) run.progress(static_cast<int64_t>(k + 1), total);
+  }
+  if (run.new_frames) run.new_frames->finish();
+  for (FrameSink* sink : run.sinks) sink->finish();
+  if (run.sheet) run.sheet->finish();
+  stats.evaluate_seconds = clip.evaluate_seconds;
+  stats.draw_seconds = clip.draw_seconds;
+  stats.compose_seconds = clip.compose_seconds;
+  return stats;
+}
+
+}  // namespace render
