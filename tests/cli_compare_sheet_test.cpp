@@ -1,0 +1,187 @@
+// `rigmap compare` and `rigmap sheet` through the executable: the frames they write, their sizes,
+// what each panel shows, the sources a comparison takes, and the frames a sheet picks.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli_test_util.h"
+#include "render/compositor.h"
+#include "render/image_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using cli_test::rigmap;
+
+const std::string kRig = std::string(RIGMAP_TEST_DATA) + "/rig/objset";  // parameters up, wide
+
+class CompareSheet : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (fs::path(RIGMAP_TEST_OUTPUT) / "compare_sheet" /
+            ::testing::UnitTest::GetInstance()->current_test_info()->name())
+               .string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // Two 10-frame tracks of the OBJ rig that pose it differently at every frame.
+    write_track(
+        "rising.csv", [](int i) { return i / 9.0; }, [](int) { return 0.0; });
+    write_track(
+        "wide.csv", [](int) { return 0.0; }, [](int i) { return 1.0 - i / 9.0; });
+  }
+  template <typename Up, typename Wide>
+  void write_track(const std::string& name, Up up, Wide wide) {
+    std::ofstream out(dir_ + "/" + name);
+    out << "frame,up,wide\n";
+    for (int i = 0; i < 10; ++i) out << i << "," << up(i) << "," << wide(i) << "\n";
+  }
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string dir_;
+};
+
+// Panel `i` of a composed frame, cut out as its own image.
+render::Image panel_of(const render::Image& frame, const render::Compositor& layout, int i,
+                       int width, int height) {
+  render::Image panel(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const uint8_t* from = frame.pixel(layout.panel_x(i) + x, layout.panel_y(i) + y);
+      std::copy(from, from + 4, panel.pixel(x, y));
+    }
+  }
+  return panel;
+}
+
+// The frame numbers of the PNGs in `dir`, sorted.
+std::vector<int> frame_files(const std::string& dir) {
+  std::vector<int> frames;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png") {
+      frames.push_back(std::stoi(name.substr(6, 5)));
+    }
+  }
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+TEST_F(CompareSheet, CompareWritesOneFramePerSelectedFrameWithTheSourceBesideEachMethod) {
+  const auto result =
+      rigmap("compare --source " + path("rising.csv") + " --source-rig " + kRig +
+             " --panel a=" + kRig + ":" + path("rising.csv") + " --panel b=" + kRig + ":" +
+             path("wide.csv") + " --plot up --frames 2-7 --size 64x48 -q -o " + path("clip"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(frame_files(path("clip")), (std::vector<int>{2, 3, 4, 5, 6, 7}));
+
+  render::CompositorOptions options;
+  options.panel_width = 64;
+  options.panel_height = 48;
+  options.captions = {"source: objset", "a", "b"};
+  render::CurveSet curves{{"up"}, {std::vector<float>(6, 0.0f)}};
+  const render::Compositor layout(options, &curves);
+  std::vector<render::Image> method_b;
+  for (int frame : {2, 5, 7}) {
+    const render::Image image =
+        render::read_image(path("clip/frame_0000" + std::to_string(frame) + ".png"));
+    ASSERT_EQ(image.width, layout.width());
+    ASSERT_EQ(image.height, layout.height());
+    const render::Image source = panel_of(image, layout, 0, 64, 48);
+    const render::Image a = panel_of(image, layout, 1, 64, 48);
+    const render::Image b = panel_of(image, layout, 2, 64, 48);
+    // The source and method a show one track on one rig; method b poses it otherwise.
+    EXPECT_EQ(source.pixels, a.pixels) << "frame " << frame;
+    EXPECT_NE(a.pixels, b.pixels) << "frame " << frame;
+    method_b.push_back(b);
+  }
+  EXPECT_NE(method_b[0].pixels, method_b[2].pixels);  // b moves over the clip
+}
+
+TEST_F(CompareSheet, CompareTakesAFrameFolderAsItsSourceAndWritesOnlyTheVideoWhenAsked) {
+  ASSERT_EQ(rigmap("render --rig " + kRig + " --params " + path("wide.csv") +
+                   " --size 32x32 -q -o " + path("shots"))
+                .status,
+            0);
+  const auto result = rigmap("compare --source " + path("shots") + " --panel a=" + kRig + ":" +
+                             path("rising.csv") + " --every 3 --size 64x48 -q --no-frames -o " +
+                             path("clip") + " --video " + path("clip.mp4"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_FALSE(fs::exists(path("clip")) && !fs::is_empty(path("clip")));
+  ASSERT_TRUE(fs::exists(path("clip.mp4")));
+  EXPECT_GT(fs::file_size(path("clip.mp4")), 0u);
+
+  ASSERT_EQ(rigmap("compare --source " + path("shots") + " --panel a=" + kRig + ":" +
+                   path("rising.csv") + " --every 3 --size 64x48 -q -o " + path("frames"))
+                .status,
+            0);
+  EXPECT_EQ(frame_files(path("frames")), (std::vector<int>{0, 3, 6, 9}));
+  render::CompositorOptions options;
+  options.panel_width = 64;
+  options.panel_height = 48;
+  options.captions = {"source", "a"};
+  const render::Compositor layout(options);
+  // Each 32 x 32 shot is fitted into the 64 x 48 source panel of its frame.
+  std::vector<render::Image> sources;
+  for (const std::string frame : {"00003", "00006"}) {
+    const render::Image composed = render::read_image(path("frames/frame_" + frame + ".png"));
+    render::Image fitted;
+    render::fit_image(render::read_image(path("shots/frame_" + frame + ".png")), 64, 48,
+                      options.background, fitted);
+    sources.push_back(panel_of(composed, layout, 0, 64, 48));
+    EXPECT_EQ(sources.back().pixels, fitted.pixels) << frame;
+  }
+  EXPECT_NE(sources[0].pixels, sources[1].pixels);
+}
+
+TEST_F(CompareSheet, ComparePanelsWithOtherFramesAreBadInput) {
+  std::ofstream(path("short.csv")) << "frame,up,wide\n0,0,0\n1,0.5,0.5\n";
+  const auto result =
+      rigmap("compare --panel a=" + kRig + ":" + path("rising.csv") + " --panel b=" + kRig + ":" +
+             path("short.csv") + " -q -o " + path("clip"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("short.csv has other frames"), std::string::npos) << result.output;
+}
+
+TEST_F(CompareSheet, SheetTilesTheSpreadFramesInRowsOfColumns) {
+  ASSERT_EQ(rigmap("sheet --rig " + kRig + " --params " + path("rising.csv") +
+                   " --count 3 --columns 2 --size 32x32 -q -o " + path("count.png"))
+                .status,
+            0);
+  const render::Image sheet = render::read_image(path("count.png"));
+  render::ContactSheetOptions options;
+  options.columns = 2;
+  const std::vector<render::Image> three(3, render::Image(32, 32));
+  const render::Image expected =
+      render::make_contact_sheet(three, {"frame 0", "frame 5", "frame 9"}, options);
+  EXPECT_EQ(sheet.width, expected.width);
+  EXPECT_EQ(sheet.height, expected.height);
+  const std::vector<render::Image> two(2, render::Image(32, 32));
+  EXPECT_GT(sheet.height, render::make_contact_sheet(two, {"a", "b"}, options).height);
+
+  // Three frames spread over 0..9 are 0, 5 and 9: the same sheet as --at 0,5,9, not --at 0,4,9.
+  ASSERT_EQ(rigmap("sheet --rig " + kRig + " --params " + path("rising.csv") +
+                   " --at 0,5,9 --columns 2 --size 32x32 -q -o " + path("at.png"))
+                .status,
+            0);
+  ASSERT_EQ(rigmap("sheet --rig " + kRig + " --params " + path("rising.csv") +
+                   " --at 0,4,9 --columns 2 --size 32x32 -q -o " + path("other.png"))
+                .status,
+            0);
+  EXPECT_EQ(render::read_image(path("at.png")).pixels, sheet.pixels);
+  EXPECT_NE(render::read_image(path("other.png")).pixels, sheet.pixels);
+}
+
+TEST_F(CompareSheet, SheetAtAFrameTheTrackLacksIsBadInput) {
+  const auto result = rigmap("sheet --rig " + kRig + " --params " + path("rising.csv") +
+                             " --at 0,12 -q -o " + path("sheet.png"));
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("has no frame 12"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(path("sheet.png")));
+}
+
+}  // namespace
