@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "render/camera.h"
+#include "render/clip.h"
 #include "render/compositor.h"
 #include "render/frame_sink.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
 #include "retarget/channel_names.h"
 #include "retarget/sequence_io.h"
+#include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
 
@@ -48,7 +50,8 @@ int main(int argc, char** argv) {
   std::vector<Eigen::VectorXd> params(n, rig.default_parameters());
   for (int r = 0; r < n; ++r) {
     for (size_t p = 0; p < names.size(); ++p) {
-      if (binding.source_of_target[p] >= 0) params[r][p] = seq.values(r, binding.source_of_target[p]);
+      if (binding.source_of_target[p] >= 0)
+        params[r][p] = seq.values(r, binding.source_of_target[p]);
     }
   }
   std::printf("take %s: %d frames used, %d of %zu parameters bound, %.3f fps\n", take.c_str(), n,
@@ -120,6 +123,36 @@ int main(int argc, char** argv) {
     sink->finish();
   }
   const double t_total = since(t) / n;
+
+  // The same clip through the clip renderer (render/clip.h), as `compare` and `run` render it.
+  {
+    retarget::Sequence clip_track = seq;
+    clip_track.values.conservativeResize(n, Eigen::NoChange);
+    clip_track.frames.resize(static_cast<size_t>(n));
+    if (!clip_track.timecodes.empty()) clip_track.timecodes.resize(static_cast<size_t>(n));
+    const rig::BoundTrack bound = rig::bind_track(clip_track, rig, take);
+    render::ClipOptions options;
+    options.panel_width = options.panel_height = size;
+    std::vector<render::ClipPanel> panels(2);
+    panels[0].caption = "source: ICT-FaceKit";
+    panels[0].rig = &rig;
+    panels[0].parameters = bound.parameters;
+    panels[1].caption = "method";
+    panels[1].rig = &rig;
+    panels[1].parameters = bound.parameters.colwise().reverse();
+    render::ClipRenderer clip(gl, panels, render::timeline_of(clip_track), options);
+    render::ClipOutputOptions output;
+    output.video = out;
+    output.video_fps = seq.fps;
+    const render::ClipOutputs outputs =
+        render::make_clip_outputs(output, clip.width(), clip.height());
+    render::ClipRun run;
+    for (int i = 0; i < n; ++i) run.rows.push_back(i);
+    outputs.attach(run);
+    t = Clock::now();
+    clip.run(run);
+  }
+  const double t_clip = since(t) / n;
   fs::remove(out);
   const double sum = 2 * t_eval + 2 * t_render + t_compose + t_encode;
 
@@ -132,8 +165,12 @@ int main(int argc, char** argv) {
   std::printf("| encode x264 veryfast crf 18 | %.2f | %.1f |\n", 1e3 * t_encode, 1 / t_encode);
   std::printf("| sum of stages, two panels | %.2f | %.1f |\n", 1e3 * sum, 1 / sum);
   std::printf("| two-panel clip end to end | %.2f | %.1f |\n", 1e3 * t_total, 1 / t_total);
-  std::printf("\nend to end / sum of stages: %.2f (target <= 1.5); targets: render+readback >= 25 "
-              "frames/s, clip >= 10 frames/s\n",
-              t_total / sum);
+  std::printf("| two-panel clip through render::ClipRenderer | %.2f | %.1f |\n", 1e3 * t_clip,
+              1 / t_clip);
+  std::printf(
+      "\nend to end / sum of stages: %.2f (target <= 1.5); targets: render+readback >= 25 "
+      "frames/s, clip >= 10 frames/s\n",
+      t_total / sum);
+  std::printf("clip renderer / hand-written loop, end to end: %.2f\n", t_clip / t_total);
   return 0;
 }
