@@ -54,15 +54,15 @@ void add_selection_options(CLI::App* cmd, std::string& frames, std::string& shar
 RunOptions run_options(const GlobalOptions& global, const std::string& out,
                        const std::string& stage, const std::string& frames,
                        const std::string& shard, int every, bool force) {
-  RunOptions o;
-  o.out_dir = out;
-  o.stage = stage;
-  o.force = force;
-  o.global = global;
-  if (!frames.empty()) parse_frame_range(frames, o.selection);
-  if (!shard.empty()) parse_shard(shard, o.selection);
-  o.selection.every = every;
-  return o;
+  RunOptions run;
+  run.out_dir = out;
+  run.stage = stage;
+  run.force = force;
+  run.global = global;
+  if (!frames.empty()) parse_frame_range(frames, run.selection);
+  if (!shard.empty()) parse_shard(shard, run.selection);
+  run.selection.every = every;
+  return run;
 }
 
 }  // namespace
@@ -99,10 +99,10 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         f.commit();
       }
       job = read_job(job_path);  // what `rigmap run` will read: the same checks, the same job
-      RunOptions o;
-      o.out_dir = args->out;
-      o.global = global;
-      run_job(job, o);
+      RunOptions run;
+      run.out_dir = args->out;
+      run.global = global;
+      run_job(job, run);
       if (!global.quiet) {
         std::printf(
             "demo: %s/comparison.mp4 (frames in %s/frames, tracks in %s/tracks, sheet %s/"

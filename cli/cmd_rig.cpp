@@ -97,29 +97,29 @@ void run_pose(const PoseOptions& options, const GlobalOptions& global) {
   }
 }
 
-void print_mesh_summary(const rig::Mesh& m) {
-  const rig::TriMesh& tm = m.trimesh;
-  std::printf("  vertices   %zu\n  triangles  %zu\n", tm.n_vertices(), tm.n_faces());
-  if (tm.n_vertices()) {
-    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
-    for (auto v : tm.vertices()) {
-      const auto& q = tm.point(v);
+void print_mesh_summary(const rig::Mesh& mesh) {
+  const rig::TriMesh& trimesh = mesh.trimesh;
+  std::printf("  vertices   %zu\n  triangles  %zu\n", trimesh.n_vertices(), trimesh.n_faces());
+  if (trimesh.n_vertices()) {
+    Eigen::Vector3f low = Eigen::Vector3f::Constant(1e30f), high = -low;
+    for (auto vertex : trimesh.vertices()) {
+      const auto& point = trimesh.point(vertex);
       for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], q[k]);
-        hi[k] = std::max(hi[k], q[k]);
+        low[k] = std::min(low[k], point[k]);
+        high[k] = std::max(high[k], point[k]);
       }
     }
-    std::printf("  bounds     [%g, %g, %g] .. [%g, %g, %g]\n", lo.x(), lo.y(), lo.z(), hi.x(),
-                hi.y(), hi.z());
+    std::printf("  bounds     [%g, %g, %g] .. [%g, %g, %g]\n", low.x(), low.y(), low.z(), high.x(),
+                high.y(), high.z());
   }
-  std::vector<size_t> count(m.materials.size(), 0);
-  for (uint16_t f : m.face_material)
-    if (f < count.size()) ++count[f];
-  std::printf("  groups     %zu\n", m.materials.size());
-  for (size_t i = 0; i < m.materials.size(); ++i) {
-    const auto& c = m.materials[i].color;
-    std::printf("    %-20s %8zu triangles  colour %.2f %.2f %.2f\n", m.materials[i].name.c_str(),
-                count[i], c[0], c[1], c[2]);
+  std::vector<size_t> count(mesh.materials.size(), 0);
+  for (uint16_t material : mesh.face_material)
+    if (material < count.size()) ++count[material];
+  std::printf("  groups     %zu\n", mesh.materials.size());
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    const auto& color = mesh.materials[i].color;
+    std::printf("    %-20s %8zu triangles  colour %.2f %.2f %.2f\n", mesh.materials[i].name.c_str(),
+                count[i], color[0], color[1], color[2]);
   }
 }
 
@@ -203,17 +203,17 @@ bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global
   const bool is_mesh = ext == ".obj" || ext == ".ply" || ext == ".off";
   if (!is_rig && !is_mesh) return false;
   if (is_mesh) {
-    const rig::Mesh m = rig::read_mesh(path);
+    const rig::Mesh mesh = rig::read_mesh(path);
     if (!global.quiet) {
       std::printf("%s: mesh\n", path.c_str());
-      print_mesh_summary(m);
+      print_mesh_summary(mesh);
     }
     return true;
   }
-  rig::LoadOptions lo;
-  lo.data_root = data_root_or_default("");
-  const rig::Rig r = rig::load_rig(path, lo);
-  if (!global.quiet) print_rig(path, r);
+  rig::LoadOptions load;
+  load.data_root = data_root_or_default("");
+  const rig::Rig loaded = rig::load_rig(path, load);
+  if (!global.quiet) print_rig(path, loaded);
   return true;
 }
 

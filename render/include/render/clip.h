@@ -7,8 +7,8 @@
 // A panel shows a rig posed by a parameter matrix (rig::bind_track), a video, a numbered image
 // sequence, or nothing. Frames are composed with captions, frame number and timecode and an
 // optional curve strip (render/compositor.h), or, for a single panel, are the panel's own image.
-// The loop allocates nothing per frame (panel images, the composed frame and the parameter rows
-// are reused), and the sinks hold a few frames at most, never the clip.
+// The loop reuses its panel images, the composed frame and the parameter rows (only a resumed
+// run builds each frame's file name), and the sinks hold a few frames at most, never the clip.
 //
 //   render::ClipRenderer clip(gl, panels, render::timeline_of(track), options);
 //   render::ClipRun run;
