@@ -14,7 +14,7 @@ PACKAGES := cmake g++ make pkg-config \
   libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libx264-dev \
   libcli11-dev nlohmann-json3-dev libtinygltf-dev fonts-dejavu-core \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  python3 python3-numpy python3-sklearn ffmpeg
+  python3 python3-numpy python3-sklearn ffmpeg chromium
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

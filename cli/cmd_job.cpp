@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "diff.h"
 #include "frame_selection.h"
 #include "job.h"
 #include "pipeline.h"
@@ -138,6 +139,8 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
           args->out.empty() ? (job.base_dir.empty() ? "." : job.base_dir) : args->out;
       run_job(job, run_options(global, out, args->stage, args->frames, args->shard, args->every,
                                args->force));
+      // The job's "check" compares a whole rendered clip with its reference (exit 4 on a fail).
+      if (args->stage != "fit" && args->shard.empty()) run_job_check(job, out, global);
     });
   }
   {

@@ -3,7 +3,8 @@
 // subcommands to the app; main.cpp only dispatches and maps errors to exit codes.
 //
 // Exit codes: 0 done, 1 usage error from CLI11 parsing, 2 bad input (a file, an option value),
-// 3 a stage failed (a write failed, a render or encode failed).
+// 3 a stage failed (a write failed, a render or encode failed), 4 `rigmap diff` (or a job's
+// check) found frames or tracks that differ beyond the thresholds.
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
@@ -23,6 +24,11 @@ struct GlobalOptions {
 // stage that failed for another reason: rigmap's one error hierarchy (<rigmap/error.h>).
 using UsageError = rigmap::InputError;
 using StageError = rigmap::StageError;
+// A comparison that found a difference beyond its thresholds (exit kExitDifferent).
+struct DifferenceFound : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+constexpr int kExitDifferent = 4;
 
 void add_sequence_commands(CLI::App& app, const GlobalOptions& global);  // info, convert
 void add_retarget_commands(CLI::App& app, const GlobalOptions& global);  // retarget, apply, suggest
@@ -31,6 +37,7 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global);    // rend
 void add_job_commands(CLI::App& app, const GlobalOptions& global);       // demo, run, encode
 void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval, solve
 void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
+void add_diff_commands(CLI::App& app, const GlobalOptions& global);      // diff
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary.
 // Returns false when the file is not of a kind that rig/ reads.

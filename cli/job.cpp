@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "diff.h"
 #include "frame_selection.h"
 #include "retarget/error.h"
 #include "retarget/method.h"
@@ -78,6 +79,7 @@ json JobSpec::to_json() const {
                  {"png_compression", png_compression},
                  {"gl", gl}};
   if (!frames.empty()) j["render"]["frames"] = frames;
+  if (!check.is_null()) j["check"] = check;
   return j;
 }
 
@@ -159,6 +161,7 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
       problems.push_back(std::string("render.frames: ") + e.what());
     }
   }
+  collect_check_problems(job, problems);
 }
 
 }  // namespace
@@ -191,8 +194,8 @@ JobSpec read_job(const std::string& path) {
   job.base_dir = fs::path(path).parent_path().string();
   std::vector<std::string> problems;
   for (auto it = j.begin(); it != j.end(); ++it) {
-    static const char* const known[] = {"version",  "source",  "data_root", "character",
-                                        "examples", "methods", "outputs",   "render"};
+    static const char* const known[] = {"version", "source",  "data_root", "character", "examples",
+                                        "methods", "outputs", "render",    "check"};
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
     if (!ok) problems.push_back(it.key() + ": unknown key");
@@ -275,6 +278,7 @@ JobSpec read_job(const std::string& path) {
     get(r, "gl", job.gl, "render.", problems);
     get(r, "frames", job.frames, "render.", problems);
   }
+  if (j.contains("check")) job.check = j["check"];
   collect_problems(job, problems);  // every problem, structural or not, listed at once
   if (!problems.empty()) throw_problems(path + ": ", problems);
   return job;

@@ -49,6 +49,8 @@ struct JobSpec {
   std::string gl = "osmesa";
   std::string frames;  // "A-B": the clip is these source frames only ("" = all)
 
+  nlohmann::json check;  // "check": compare the frames with a reference after rendering (diff.h)
+
   nlohmann::json to_json() const;  // the job as a file would hold it (paths as given)
 };
 

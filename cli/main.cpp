@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
       "rigmap: learn a mapping from an actor's tracked expression coefficients (ARKit / Live Link "
       "Face, any CSV) to a character's rig parameters from a few posed example frames and all the "
       "unlabelled frames, write the parameters (CSV, Maya .anim), and render review clips "
-      "offscreen.\n\nExit codes: 0 done, 1 bad command line, 2 bad input, 3 a stage failed.",
+      "offscreen.\n\nExit codes: 0 done, 1 bad command line, 2 bad input, 3 a stage failed, 4 "
+      "`diff` (or a job's check) found a difference beyond its thresholds.",
       "rigmap"};
   app.set_version_flag("--version", std::string("rigmap ") + RIGMAP_VERSION);
   app.require_subcommand(1);
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   cli::add_job_commands(app, global);
   cli::add_eval_commands(app, global);
   cli::add_farm_commands(app, global);
+  cli::add_diff_commands(app, global);
 
   try {
     app.parse(argc, argv);
@@ -37,6 +39,9 @@ int main(int argc, char** argv) {
   } catch (const rigmap::InputError& e) {
     std::fprintf(stderr, "rigmap: error: %s\n", e.what());
     return 2;
+  } catch (const cli::DifferenceFound& e) {
+    std::fprintf(stderr, "rigmap: differs: %s\n", e.what());
+    return cli::kExitDifferent;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rigmap: failed: %s\n", e.what());
     return 3;

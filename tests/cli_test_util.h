@@ -35,10 +35,10 @@ struct RunResult {
   std::string output;  // stdout and stderr
 };
 
-// Runs `rigmap ARGS` (ARGS as a shell would split them) and returns its exit status and output.
-inline RunResult rigmap(const std::string& args) {
+// Runs a shell command line and returns its exit status and output (stdout and stderr).
+inline RunResult shell(const std::string& command_line) {
   RunResult r;
-  const std::string command = std::string("'") + RIGMAP_EXE + "' " + args + " 2>&1";
+  const std::string command = command_line + " 2>&1";
   std::FILE* p = popen(command.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -47,6 +47,11 @@ inline RunResult rigmap(const std::string& args) {
   const int st = pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+// Runs `rigmap ARGS` (ARGS as a shell would split them) and returns its exit status and output.
+inline RunResult rigmap(const std::string& args) {
+  return shell(std::string("'") + RIGMAP_EXE + "' " + args);
 }
 
 struct ChildResult {

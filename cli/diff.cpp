@@ -1,0 +1,275 @@
+#include "diff.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "render/clip_diff.h"
+#include "render/diff_report.h"
+#include "retarget/atomic_file.h"
+#include "retarget/sequence_io.h"
+#include "retarget/track_diff.h"
+
+namespace cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+bool is_track_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  const std::string ext = fs::path(path).extension().string();
+  if (ext != ".csv" && ext != ".anim") return false;
+  return retarget::sniff_sequence_format(path) != retarget::SequenceFormat::kUnknown;
+}
+
+render::DiffReportTrack compare_track(const std::string& name, const std::string& expected,
+                                      const std::string& actual, const DiffOptions& o) {
+  render::DiffReportTrack t;
+  t.name = name;
+  t.tolerance = o.tolerance;
+  const retarget::TrackDiff d = retarget::diff_tracks(retarget::read_sequence(expected),
+                                                      retarget::read_sequence(actual), o.tolerance);
+  for (const auto& c : d.channels) {
+    t.channels.push_back({c.channel, c.max_abs, c.max_frame, c.first_failing_frame});
+  }
+  t.reason = d.reason;
+  const bool only_frames_or_missing = d.first_failing_frame < 0 && d.validity_changed.empty() &&
+                                      d.missing_channels.empty() && d.extra_channels.empty();
+  t.verdict = d.passed                                      ? render::Verdict::pass
+              : (only_frames_or_missing && !o.fail_missing) ? render::Verdict::warn
+                                                            : render::Verdict::fail;
+  return t;
+}
+
+void copy_file(const std::string& from, const std::string& to) {
+  std::ifstream in(from, std::ios::binary);
+  if (!in) throw UsageError(from + ": cannot be read");
+  retarget::write_file_atomically(to, [&](std::ostream& out) { out << in.rdbuf(); });
+}
+
+std::string describe(const render::FrameDiff& f) {
+  char b[256];
+  if (f.status != render::FrameStatus::compared || f.stats.size_mismatch) {
+    std::snprintf(b, sizeof b, "frame %lld: %s: %s", static_cast<long long>(f.frame),
+                  render::verdict_name(f.verdict), f.reason.c_str());
+  } else {
+    std::snprintf(
+        b, sizeof b,
+        "frame %lld: %s: RMS %.4g, max %.4g at (%d, %d), %.3g%% over -fail, SSIM %.4f%s%s",
+        static_cast<long long>(f.frame), render::verdict_name(f.verdict), f.stats.rms_error,
+        f.stats.max_error, f.stats.max_x, f.stats.max_y, 100.0 * f.stats.fail_share, f.stats.ssim,
+        f.reason.empty() ? "" : ": ", f.reason.c_str());
+  }
+  return b;
+}
+
+}  // namespace
+
+render::Verdict run_diff(const DiffOptions& o, const GlobalOptions& global) {
+  const bool tracks_only = is_track_file(o.expected) || is_track_file(o.actual);
+  std::error_code ec;
+  if (o.update && !tracks_only && !fs::exists(o.expected, ec) &&
+      fs::path(o.expected).filename().string().find('%') == std::string::npos) {
+    render::bless_frames(render::open_frame_set(o.actual), o.expected);
+    if (!global.quiet)
+      std::printf("diff: created the reference %s from %s\n", o.expected.c_str(), o.actual.c_str());
+    return render::Verdict::pass;
+  }
+  render::FrameSet expected, actual;
+  std::vector<render::DiffReportTrack> tracks;
+  std::vector<std::pair<std::string, std::string>> track_pairs;  // actual file -> expected file
+  if (tracks_only) {
+    if (o.update && !fs::exists(o.expected, ec)) {
+      copy_file(o.actual, o.expected);
+      return render::Verdict::pass;
+    }
+    expected.spec = o.expected;
+    actual.spec = o.actual;
+    tracks.push_back(
+        compare_track(fs::path(o.actual).filename().string(), o.expected, o.actual, o));
+    track_pairs.emplace_back(o.actual, o.expected);
+  } else {
+    expected = render::open_frame_set(o.expected);
+    actual = render::open_frame_set(o.actual);
+    // Tracks of two job folders, paired by file name.
+    for (const std::string& a : actual.tracks) {
+      const std::string name = fs::path(a).filename().string();
+      std::string match;
+      for (const std::string& e : expected.tracks) {
+        if (fs::path(e).filename().string() == name) match = e;
+      }
+      if (match.empty()) {
+        if (expected.kind == render::FrameSet::Kind::job) {
+          render::DiffReportTrack t;
+          t.name = "tracks/" + name;
+          t.verdict = o.fail_missing ? render::Verdict::fail : render::Verdict::warn;
+          t.reason = "not in the expected tracks";
+          tracks.push_back(t);
+        }
+        continue;
+      }
+      tracks.push_back(compare_track("tracks/" + name, match, a, o));
+      track_pairs.emplace_back(a, match);
+    }
+    for (const std::string& e : expected.tracks) {
+      const std::string name = fs::path(e).filename().string();
+      bool found = false;
+      for (const std::string& a : actual.tracks) found = found || fs::path(a).filename() == name;
+      if (!found && actual.kind == render::FrameSet::Kind::job) {
+        render::DiffReportTrack t;
+        t.name = "tracks/" + name;
+        t.verdict = o.fail_missing ? render::Verdict::fail : render::Verdict::warn;
+        t.reason = "missing from the actual tracks";
+        tracks.push_back(t);
+      }
+    }
+  }
+  render::ClipDiffOptions co;
+  co.thresholds = o.thresholds;
+  co.fail_missing = o.fail_missing;
+  co.threads = o.threads;
+  const render::ClipDiff clip =
+      tracks_only ? render::ClipDiff{} : render::diff_clips(expected, actual, co);
+
+  render::DiffReportOptions ro;
+  ro.out_dir = o.report_dir;
+  ro.junit_path = o.junit;
+  ro.thresholds = o.thresholds;
+  ro.image_frames = o.image_frames;
+  ro.diff_scale = o.diff_scale;
+  ro.video = o.video;
+  ro.rebless_command = o.rebless;
+  render::DiffReportFiles files;
+  if (!o.report_dir.empty() || !o.junit.empty()) {
+    files = render::write_diff_report(expected, actual, clip, tracks, ro);
+  }
+
+  render::Verdict verdict = clip.verdict;
+  int tracks_failed = 0;
+  for (const auto& t : tracks) {
+    verdict = std::max(verdict, t.verdict);
+    tracks_failed += t.verdict == render::Verdict::fail;
+  }
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: %zu frames, %d compared (%d passed, %d warned, %d failed), %d missing, %d "
+                "extra; %zu tracks, %d failed",
+                render::verdict_name(verdict), clip.frames.size(), clip.compared, clip.passed,
+                clip.warned, clip.failed, clip.missing, clip.extra, tracks.size(), tracks_failed);
+  std::string summary = line;
+  if (!global.quiet) {
+    std::printf("diff: %s\n", summary.c_str());
+    const std::vector<size_t> order = render::worst_first(clip);
+    int shown = 0;
+    for (size_t i : order) {
+      const render::FrameDiff& f = clip.frames[i];
+      if (f.verdict == render::Verdict::pass && !global.verbose) break;
+      if (shown++ >= (global.verbose ? 1 << 30 : 10)) break;
+      std::printf("  %s\n", describe(f).c_str());
+    }
+    for (const auto& t : tracks) {
+      if (t.verdict != render::Verdict::pass || global.verbose) {
+        std::printf("  %s: %s%s%s\n", t.name.c_str(), render::verdict_name(t.verdict),
+                    t.reason.empty() ? "" : ": ", t.reason.c_str());
+      }
+    }
+    if (!files.html.empty()) std::printf("  report: %s\n", files.html.c_str());
+    if (!files.junit.empty()) std::printf("  junit: %s\n", files.junit.c_str());
+  }
+  const bool changed = verdict != render::Verdict::pass;
+  if (o.update && changed) {
+    if (!tracks_only && clip.frames.size() > 0) {
+      const std::string reference =
+          expected.kind == render::FrameSet::Kind::job ? expected.directory : o.expected;
+      render::bless_frames(actual, reference);
+    }
+    for (const auto& [a, e] : track_pairs) copy_file(a, e);
+    if (!global.quiet)
+      std::printf("diff: blessed %s as the new %s\n", o.actual.c_str(), o.expected.c_str());
+    return verdict;
+  }
+  if (verdict == render::Verdict::fail) {
+    throw DifferenceFound(o.actual + " differs from " + o.expected + ": " + summary +
+                          (files.html.empty() ? "" : " (see " + files.html + ")"));
+  }
+  return verdict;
+}
+
+namespace {
+
+const char* const kCheckKeys[] = {
+    "expected", "fail",         "failpercent", "hardfail", "allowfailures", "warn", "warnpercent",
+    "hardwarn", "fail_missing", "tolerance",   "images",   "report",        "junit"};
+
+}  // namespace
+
+void collect_check_problems(const JobSpec& job, std::vector<std::string>& problems) {
+  if (job.check.is_null()) return;
+  const json& c = job.check;
+  if (!c.is_object()) {
+    problems.push_back("check: expected {\"expected\": PATH, thresholds...}");
+    return;
+  }
+  for (auto it = c.begin(); it != c.end(); ++it) {
+    bool known = false;
+    for (const char* k : kCheckKeys) known = known || it.key() == k;
+    if (!known) problems.push_back("check." + it.key() + ": unknown key");
+  }
+  if (!c.contains("expected") || !c["expected"].is_string()) {
+    problems.push_back(
+        "check.expected: missing (the reference frames: a folder, a pattern, a "
+        "video or a job's output folder)");
+  } else if (!fs::exists(resolve(job, c["expected"].get<std::string>()))) {
+    problems.push_back("check.expected '" + resolve(job, c["expected"].get<std::string>()) +
+                       "' does not exist (make it once with: rigmap diff REFERENCE OUTPUT "
+                       "--update)");
+  }
+  for (const char* k :
+       {"fail", "failpercent", "hardfail", "warn", "warnpercent", "hardwarn", "tolerance"}) {
+    if (c.contains(k) && (!c[k].is_number() || c[k].get<double>() < 0)) {
+      problems.push_back(std::string("check.") + k + ": expected a number >= 0, found " +
+                         c[k].dump());
+    }
+  }
+  for (const char* k : {"allowfailures", "images"}) {
+    if (c.contains(k) && (!c[k].is_number_integer() || c[k].get<int64_t>() < 0)) {
+      problems.push_back(std::string("check.") + k + ": expected an integer >= 0");
+    }
+  }
+  if (c.contains("fail_missing") && !c["fail_missing"].is_boolean()) {
+    problems.push_back("check.fail_missing: expected true or false");
+  }
+  for (const char* k : {"report", "junit"}) {
+    if (c.contains(k) && !c[k].is_string())
+      problems.push_back(std::string("check.") + k + ": expected a path");
+  }
+}
+
+void run_job_check(const JobSpec& job, const std::string& out_dir, const GlobalOptions& global) {
+  if (job.check.is_null()) return;
+  const json& c = job.check;
+  DiffOptions o;
+  o.expected = resolve(job, c.at("expected").get<std::string>());
+  o.actual = out_dir;
+  render::DiffThresholds& t = o.thresholds;
+  t.fail = c.value("fail", t.fail);
+  t.fail_percent = c.value("failpercent", t.fail_percent);
+  t.hard_fail = c.value("hardfail", t.hard_fail);
+  t.allow_failures = c.value("allowfailures", t.allow_failures);
+  t.warn = c.value("warn", t.warn);
+  t.warn_percent = c.value("warnpercent", t.warn_percent);
+  t.hard_warn = c.value("hardwarn", t.hard_warn);
+  o.fail_missing = c.value("fail_missing", false);
+  o.tolerance = c.value("tolerance", o.tolerance);
+  o.image_frames = c.value("images", o.image_frames);
+  o.report_dir = (fs::path(out_dir) / c.value("report", std::string("diff"))).string();
+  if (c.contains("junit")) o.junit = (fs::path(out_dir) / c["junit"].get<std::string>()).string();
+  o.rebless = "rigmap diff " + o.expected + " " + out_dir + " --update";
+  if (!global.quiet) std::printf("check: %s against %s\n", out_dir.c_str(), o.expected.c_str());
+  run_diff(o, global);
+}
+
+}  // namespace cli
