@@ -51,8 +51,9 @@ void add_diff_commands(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--tolerance", o->tolerance, "Parameter tracks: per-channel absolute tolerance")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--images", o->image_frames,
-                  "Frames shown with images in the report, the worst first (0 = all)")
+  cmd->add_option(
+         "--images", o->image_frames,
+         "Frames that did not pass shown with images in the report, the worst first (0 = all)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--scale", o->diff_scale, "Diff images: |a - b| x this")

@@ -20,7 +20,7 @@ struct DiffOptions {
   bool fail_missing = false;  // missing / extra frames (and tracks) fail instead of warning
   bool update = false;        // bless ACTUAL as the new EXPECTED when they differ
   double tolerance = 1e-6;    // parameter tracks: per-channel absolute tolerance
-  int image_frames = 24;      // frames shown with images in the report (0 = all)
+  int image_frames = 24;      // frames that did not pass shown with images (0 = all)
   double diff_scale = 16;     // diff images: |a - b| x scale
   bool video = true;          // failing.mp4
   int threads = 0;            // 0 = all cores

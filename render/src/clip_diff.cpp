@@ -20,6 +20,7 @@
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "rig/error.h"
+#include "rigmap/atomic_file.h"
 
 namespace render {
 
@@ -265,6 +266,20 @@ class FrameFeed {
   std::mutex mutex_;
 };
 
+// Files with the same bytes hold the same image: no need to decode them.
+bool same_bytes(const std::string& a, const std::string& b, std::string& bytes_a,
+                std::string& bytes_b) {
+  std::error_code ec;
+  const auto size = fs::file_size(a, ec);
+  if (ec || size != fs::file_size(b, ec) || ec) return false;
+  auto slurp = [](const std::string& path, std::string& out) {
+    std::ifstream in(path, std::ios::binary);
+    out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return static_cast<bool>(in) || in.eof();
+  };
+  return slurp(a, bytes_a) && slurp(b, bytes_b) && bytes_a == bytes_b;
+}
+
 }  // namespace
 
 ClipDiff diff_clips(const FrameSet& expected, const FrameSet& actual,
@@ -306,8 +321,10 @@ ClipDiff diff_clips(const FrameSet& expected, const FrameSet& actual,
   const bool sequential = fe.sequential() || fa.sequential();
   auto work = [&] {
     Image ie, ia;
+    std::string bytes_e, bytes_a;
     for (;;) {
       size_t k;
+      bool same = false;
       try {
         if (sequential) {
           std::lock_guard<std::mutex> lock(order);
@@ -320,10 +337,23 @@ ClipDiff diff_clips(const FrameSet& expected, const FrameSet& actual,
           k = next++;
           if (k >= to_compare.size()) return;
           const int64_t n = result.frames[to_compare[k]].frame;
-          fe.read(n, ie);
-          fa.read(n, ia);
+          const std::string& pe = expected.files.at(n);
+          const std::string& pa = actual.files.at(n);
+          same = same_bytes(pe, pa, bytes_e, bytes_a);
+          if (same) {
+            read_image_size(pe, ie.width, ie.height);
+          } else {
+            fe.read(n, ie);
+            fa.read(n, ia);
+          }
         }
         FrameDiff& f = result.frames[to_compare[k]];
+        if (same) {
+          f.stats = ImageDiffStats{};
+          f.stats.width = ie.width;
+          f.stats.height = ie.height;
+          continue;
+        }
         f.stats = compare_images(ie, ia, options.thresholds);
         f.verdict = f.stats.verdict;
         f.reason = f.stats.reason;
@@ -358,14 +388,11 @@ ClipDiff diff_clips(const FrameSet& expected, const FrameSet& actual,
 namespace {
 
 void copy_file_to(const std::string& from, const std::string& to) {
-  const std::string tmp = temporary_path(to);
+  rigmap::AtomicFile file(to, rigmap::AtomicFile::Writer::kExternal);
   std::error_code ec;
-  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot copy " + from + " to " + tmp + ": " + ec.message());
-  }
-  commit_file(tmp, to);
+  fs::copy_file(from, file.temporary_path(), fs::copy_options::overwrite_existing, ec);
+  if (ec) throw rigmap::StageError("cannot copy " + from + " to " + to + ": " + ec.message());
+  file.commit();
 }
 
 std::string unique_sibling(const fs::path& target, const char* tag) {

@@ -14,6 +14,7 @@
 #include "render/image_io.h"
 #include "render/plot.h"
 #include "rig/error.h"
+#include "rigmap/atomic_file.h"
 
 namespace render {
 
@@ -26,17 +27,7 @@ namespace {
 constexpr int kMaxVideoFrames = 120;
 
 void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = temporary_path(path);
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    f.flush();
-    if (!f) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + tmp);
-    }
-  }
-  commit_file(tmp, path);
+  rigmap::write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 std::string escape(const std::string& s) {  // HTML and XML text and attributes
@@ -281,6 +272,7 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
   std::vector<size_t> shown;
   for (size_t i : order) {
     if (diff.frames[i].status != FrameStatus::compared) continue;
+    if (diff.frames[i].verdict == Verdict::pass) break;  // rows are worst first
     if (options.image_frames > 0 && static_cast<int>(shown.size()) >= options.image_frames) break;
     shown.push_back(i);
   }
@@ -485,7 +477,8 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
     << diff.passed << " passed, " << diff.warned << " warned, " << diff.failed << " failed), "
     << diff.missing << " missing from actual, " << diff.extra
     << " only in actual. Thresholds (idiff's): <code>" << escape(thresholds_text(t))
-    << "</code>. Images for the " << shown.size() << " worst compared frames; every frame's "
+    << "</code>. Images for the " << shown.size()
+    << " worst frames that did not pass; every frame's "
     << "figures are in <a href=\"report.json\">report.json</a>."
     << (files.video.empty()
             ? ""

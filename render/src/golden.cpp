@@ -1,8 +1,5 @@
 #include "render/golden.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "render/image_diff.h"
 #include "render/image_io.h"
 #include "rigmap/atomic_file.h"
 
@@ -23,15 +21,6 @@ bool golden_update_requested() {
 }
 
 namespace {
-
-OIIO::ImageBuf wrap_rgb(const Image& image) {
-  // View the RGB channels of an RGBA image (alpha is always opaque in renders).
-  OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-  OIIO::ImageBuf rgba(spec, const_cast<uint8_t*>(image.pixels.data()));
-  OIIO::ImageBuf rgb;
-  OIIO::ImageBufAlgo::channels(rgb, rgba, 3, {});
-  return rgb;
-}
 
 void write_golden(const Image& actual, const std::string& png, const std::string& meta,
                   const GoldenOptions& options) {
@@ -83,21 +72,21 @@ GoldenResult check_golden(const Image& actual, const std::string& name,
     result.max_error = 1.0;
     result.fail_share = 1.0;
   } else {
-    const OIIO::ImageBuf a = wrap_rgb(actual), b = wrap_rgb(expected);
-    const float threshold = result.exact_tier ? 0.0f : options.fail_threshold;
-    const auto cmp = OIIO::ImageBufAlgo::compare(a, b, threshold, threshold);
-    result.max_error = cmp.maxerror;
-    result.max_x = cmp.maxx;
-    result.max_y = cmp.maxy;
-    result.fail_share =
-        static_cast<double>(cmp.nfail) / (static_cast<double>(actual.width) * actual.height);
-    passed =
-        (result.exact_tier ? cmp.nfail == 0 : result.fail_share * 100.0 <= options.fail_percent);
+    // One comparison for the project: idiff's, as `rigmap diff` makes it (render/image_diff.h).
+    DiffThresholds t;
+    t.fail = t.warn = result.exact_tier ? 0.0 : options.fail_threshold;
+    t.fail_percent = result.exact_tier ? 0.0 : options.fail_percent;
+    const ImageDiffStats cmp = compare_images(expected, actual, t);
+    result.max_error = cmp.max_error;
+    result.max_x = cmp.max_x;
+    result.max_y = cmp.max_y;
+    result.fail_share = cmp.fail_share;
+    passed = cmp.verdict != Verdict::fail;
     msg << (result.exact_tier
                 ? "exact tier (renderer '" + recorded + "')"
                 : "loose tier (golden from '" + recorded + "', this is '" + options.renderer + "')")
         << ", max error " << result.max_error << " at (" << result.max_x << ", " << result.max_y
-        << "), " << result.fail_share * 100.0 << "% of pixels over " << threshold;
+        << "), " << result.fail_share * 100.0 << "% of pixels over " << t.fail;
   }
   result.passed = passed;
   if (!passed) {
@@ -106,11 +95,7 @@ GoldenResult check_golden(const Image& actual, const std::string& name,
     write_image(actual, base + ".actual.png");
     write_image(expected, base + ".expected.png");
     if (expected.width == actual.width && expected.height == actual.height) {
-      Image diff(actual.width, actual.height);
-      for (size_t i = 0; i < diff.pixels.size(); ++i) {
-        const int d = std::abs(int{actual.pixels[i]} - int{expected.pixels[i]}) * 16;
-        diff.pixels[i] = (i % 4 == 3) ? 255 : static_cast<uint8_t>(std::min(d, 255));
-      }
+      const Image diff = abs_diff_image(actual, expected, 16);
       write_image(diff, base + ".diff.png");
     }
     msg << "; wrote " << base << ".{actual,expected,diff}.png";

@@ -1,8 +1,5 @@
 #include "render/image_diff.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -99,24 +96,56 @@ ImageDiffStats compare_images(const Image& expected, const Image& actual,
     return s;
   }
   s.channels = (opaque(expected) && opaque(actual)) ? 3 : 4;
-  const OIIO::ImageSpec spec(expected.width, expected.height, 4, OIIO::TypeDesc::UINT8);
-  const OIIO::ImageBuf a(spec, const_cast<uint8_t*>(expected.pixels.data()));
-  const OIIO::ImageBuf b(spec, const_cast<uint8_t*>(actual.pixels.data()));
-  const OIIO::ROI roi(0, expected.width, 0, expected.height, 0, 1, 0, s.channels);
-  const auto cr = OIIO::ImageBufAlgo::compare(a, b, static_cast<float>(thresholds.fail),
-                                              static_cast<float>(thresholds.warn), roi, 1);
-  s.mean_error = cr.meanerror;
-  s.rms_error = cr.rms_error;
-  s.psnr = cr.rms_error > 0 ? 20.0 * std::log10(1.0 / cr.rms_error)
-                            : std::numeric_limits<double>::infinity();
-  s.max_error = cr.maxerror;
-  s.max_x = cr.maxx;
-  s.max_y = cr.maxy;
-  s.max_channel = cr.maxc;
-  s.fail_pixels = static_cast<int64_t>(cr.nfail);
-  s.warn_pixels = static_cast<int64_t>(cr.nwarn);
-  s.fail_share = static_cast<double>(cr.nfail) / (static_cast<double>(s.width) * s.height);
-  s.ssim = ssim(expected, actual);
+  // One pass over the pixels in integers: channel differences d in 0..255 (error d / 255).
+  // A pixel is over a threshold when its largest d / 255 is; the first pixel with the largest
+  // error is kept, as ImageBufAlgo::compare keeps it.
+  auto cutoff = [](double threshold) {  // the smallest d with d / 255 > threshold
+    int d = 0;
+    while (d < 256 && !(d / 255.0 > threshold)) ++d;
+    return d;
+  };
+  const int fail_d = cutoff(thresholds.fail), warn_d = cutoff(thresholds.warn);
+  const int nc = s.channels;
+  uint64_t sum = 0, sum2 = 0;
+  int64_t nfail = 0, nwarn = 0;
+  int best = 0;
+  for (int y = 0; y < expected.height; ++y) {
+    const uint8_t* p = expected.pixel(0, y);
+    const uint8_t* q = actual.pixel(0, y);
+    uint32_t row_sum = 0, row_sum2 = 0;  // at most 16384 x 4 x 255^2 < 2^32
+    for (int x = 0; x < expected.width; ++x, p += 4, q += 4) {
+      int m = 0, mc = 0;
+      for (int c = 0; c < nc; ++c) {
+        const int d = std::abs(int{p[c]} - int{q[c]});
+        row_sum += static_cast<uint32_t>(d);
+        row_sum2 += static_cast<uint32_t>(d * d);
+        if (d > m) {
+          m = d;
+          mc = c;
+        }
+      }
+      nfail += m >= fail_d;
+      nwarn += m >= warn_d;
+      if (m > best) {
+        best = m;
+        s.max_x = x;
+        s.max_y = y;
+        s.max_channel = mc;
+      }
+    }
+    sum += row_sum;
+    sum2 += row_sum2;
+  }
+  const double values = static_cast<double>(expected.width) * expected.height * nc;
+  s.mean_error = static_cast<double>(sum) / 255.0 / values;
+  s.rms_error = std::sqrt(static_cast<double>(sum2) / values) / 255.0;
+  s.psnr = s.rms_error > 0 ? 20.0 * std::log10(1.0 / s.rms_error)
+                           : std::numeric_limits<double>::infinity();
+  s.max_error = best / 255.0;
+  s.fail_pixels = nfail;
+  s.warn_pixels = nwarn;
+  s.fail_share = static_cast<double>(nfail) / (static_cast<double>(s.width) * s.height);
+  s.ssim = sum == 0 ? 1.0 : ssim(expected, actual);  // equal pixels: 1 without the windows
   s.verdict = decide_verdict(s, thresholds, &s.reason);
   return s;
 }

@@ -91,6 +91,13 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
   file.commit();
 }
 
+void read_image_size(const std::string& path, int& width, int& height) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw rig::InputError(path, "", "cannot read image: " + OIIO::geterror());
+  width = in->spec().width;
+  height = in->spec().height;
+}
+
 Image read_image(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw rig::InputError(path, "", "cannot read image: " + OIIO::geterror());

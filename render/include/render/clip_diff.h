@@ -58,7 +58,8 @@ struct ClipDiff {
 };
 
 // Compares the frames that both sides have, in parallel (results do not depend on the thread
-// count), and lists the others. Whole-clip verdict: fail when a frame fails, else warn when a
+// count), and lists the others. Two files with the same bytes are equal without decoding (only
+// their header is read). Whole-clip verdict: fail when a frame fails, else warn when a
 // frame warns or a frame is missing or extra, else pass. Throws rig::InputError naming the file
 // (or the video and frame) that cannot be read.
 ClipDiff diff_clips(const FrameSet& expected, const FrameSet& actual,

@@ -7,7 +7,8 @@
 //   report.json   every frame's figures and verdict, plus reg-suit's item lists
 //                 (failedItems, passedItems, newItems, deletedItems, ...).
 //   JUnit XML     (when asked) one test case per frame and per track channel.
-//   expected/ actual/ diff/ heat/   PNGs of the frames shown with images (the worst ones);
+//   expected/ actual/ diff/ heat/   PNGs of the frames shown with images (the worst of those
+//                 that did not pass);
 //                 diff is |a - b| x scale, heat the largest channel error on the heat scale.
 //   failing.mp4   the failing frames side by side (expected | actual | diff), when any fails.
 //   error_plot.png, heat_scale.png

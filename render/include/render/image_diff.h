@@ -4,9 +4,11 @@
 //
 // Errors are per channel, in [0, 1] (8-bit values / 255). The channels compared are R, G, B, and
 // A when either image has a pixel that is not opaque (idiff compares the channels the files
-// have; rigmap writes opaque frames as RGB). Mean, RMS, PSNR, the max error and its pixel and the
-// pixel counts come from ImageBufAlgo::compare, the function idiff calls, and the verdict is
-// idiff's (OpenImageIO 2.4, Debian 12):
+// have; rigmap writes opaque frames as RGB). The figures are ImageBufAlgo::compare's, the
+// function idiff calls (mean and RMS over pixels and channels, PSNR = 20 log10(1 / RMS), the
+// max error and the first pixel that has it, the counts of pixels over -fail and -warn), computed
+// in one integer pass over the 8-bit values (tests check them against idiff's output). The verdict
+// is idiff's (OpenImageIO 2.4, Debian 12):
 //   nfail = pixels with some channel error > fail, nwarn = pixels with some channel error > warn;
 //   nfail <= allow_failures                            -> pass (idiff looks no further);
 //   nfail > fail_percent % of the pixels, or max error > hard_fail -> fail;

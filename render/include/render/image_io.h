@@ -26,4 +26,8 @@ void write_image(const Image& image, const std::string& path,
 // Throws rig::InputError naming the file when it cannot be read.
 Image read_image(const std::string& path);
 
+// The width and height in an image file's header, without decoding its pixels. Throws
+// rigmap::InputError naming the file when it cannot be opened as an image.
+void read_image_size(const std::string& path, int& width, int& height);
+
 }  // namespace render
