@@ -73,7 +73,27 @@ render::Verdict run_diff(const DiffOptions& o, const GlobalOptions& global) {
   std::error_code ec;
   if (o.update && !tracks_only && !fs::exists(o.expected, ec) &&
       fs::path(o.expected).filename().string().find('%') == std::string::npos) {
-    render::bless_frames(render::open_frame_set(o.actual), o.expected);
+    const render::FrameSet actual = render::open_frame_set(o.actual);
+    if (actual.kind == render::FrameSet::Kind::job) {
+      // A job's output folder makes a reference of the same shape: frames, tracks, manifest.
+      fs::create_directories(o.expected);
+      if (!actual.files.empty()) {
+        render::bless_frames(
+            actual, (fs::path(o.expected) / fs::path(actual.directory).filename()).string());
+      }
+      for (const std::string& t : actual.tracks) {
+        const fs::path to =
+            fs::path(o.expected) / fs::path(t).parent_path().filename() / fs::path(t).filename();
+        fs::create_directories(to.parent_path());
+        copy_file(t, to.string());
+      }
+      for (const char* f : {"clip.json", "manifest.json"}) {
+        if (fs::exists(fs::path(o.actual) / f))
+          copy_file((fs::path(o.actual) / f).string(), (fs::path(o.expected) / f).string());
+      }
+    } else {
+      render::bless_frames(actual, o.expected);
+    }
     if (!global.quiet)
       std::printf("diff: created the reference %s from %s\n", o.expected.c_str(), o.actual.c_str());
     return render::Verdict::pass;

@@ -311,6 +311,15 @@ TEST_F(DiffCommand, JobCheckComparesTheRunWithItsReference) {
       << "tracks compared: " << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "diff" / "report.html"));
   EXPECT_TRUE(fs::exists(dir_ / "out" / "junit.xml"));
+  // A reference made by --update from a run has the run's shape: frames, tracks, manifest.
+  r = rigmap("diff " + p("blessed") + " " + p("out") + " --update");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "blessed" / "manifest.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "blessed" / "tracks" / "rls-none-linear.csv"));
+  r = rigmap("diff " + p("blessed") + " " + p("out") + " --fail-missing");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("6 frames, 6 compared"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 tracks, 0 failed"), std::string::npos) << r.output;
   // The reference changes (as if the rig had): the run fails with exit 4.
   render::Image im = render::read_image(p("ref/frames/frame_00003.png"));
   render::fill_rect(im, 0, 0, 10, 10, {1.0f, 0.0f, 1.0f});
