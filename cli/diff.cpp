@@ -7,9 +7,9 @@
 
 #include "render/clip_diff.h"
 #include "render/diff_report.h"
-#include "retarget/atomic_file.h"
 #include "retarget/sequence_io.h"
 #include "retarget/track_diff.h"
+#include "rigmap/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;
@@ -47,7 +47,7 @@ render::DiffReportTrack compare_track(const std::string& name, const std::string
 void copy_file(const std::string& from, const std::string& to) {
   std::ifstream in(from, std::ios::binary);
   if (!in) throw UsageError(from + ": cannot be read");
-  retarget::write_file_atomically(to, [&](std::ostream& out) { out << in.rdbuf(); });
+  rigmap::write_file_atomically(to, [&](std::ostream& out) { out << in.rdbuf(); });
 }
 
 std::string describe(const render::FrameDiff& f) {

@@ -21,6 +21,7 @@
 #include "render/image_io.h"
 #include "rig/error.h"
 #include "rigmap/atomic_file.h"
+#include "rigmap/error.h"
 
 namespace render {
 
