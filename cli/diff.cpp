@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "render/clip_diff.h"
 #include "render/diff_report.h"
@@ -114,35 +115,22 @@ render::Verdict run_diff(const DiffOptions& o, const GlobalOptions& global) {
   } else {
     expected = render::open_frame_set(o.expected);
     actual = render::open_frame_set(o.actual);
-    // Tracks of two job folders, paired by file name.
-    for (const std::string& a : actual.tracks) {
-      const std::string name = fs::path(a).filename().string();
-      std::string match;
-      for (const std::string& e : expected.tracks) {
-        if (fs::path(e).filename().string() == name) match = e;
-      }
-      if (match.empty()) {
-        if (expected.kind == render::FrameSet::Kind::job) {
-          render::DiffReportTrack t;
-          t.name = "tracks/" + name;
-          t.verdict = o.fail_missing ? render::Verdict::fail : render::Verdict::warn;
-          t.reason = "not in the expected tracks";
-          tracks.push_back(t);
-        }
-        continue;
-      }
-      tracks.push_back(compare_track("tracks/" + name, match, a, o));
-      track_pairs.emplace_back(a, match);
-    }
-    for (const std::string& e : expected.tracks) {
-      const std::string name = fs::path(e).filename().string();
-      bool found = false;
-      for (const std::string& a : actual.tracks) found = found || fs::path(a).filename() == name;
-      if (!found && actual.kind == render::FrameSet::Kind::job) {
+    // Tracks of two job folders, paired by file name; one only on one side warns (or fails).
+    std::map<std::string, std::pair<std::string, std::string>> by_name;  // expected, actual
+    for (const std::string& e : expected.tracks) by_name[fs::path(e).filename()].first = e;
+    for (const std::string& a : actual.tracks) by_name[fs::path(a).filename()].second = a;
+    const bool both_jobs =
+        expected.kind == render::FrameSet::Kind::job && actual.kind == render::FrameSet::Kind::job;
+    for (const auto& [name, files] : by_name) {
+      if (!files.first.empty() && !files.second.empty()) {
+        tracks.push_back(compare_track("tracks/" + name, files.first, files.second, o));
+        track_pairs.emplace_back(files.second, files.first);
+      } else if (both_jobs) {
         render::DiffReportTrack t;
         t.name = "tracks/" + name;
         t.verdict = o.fail_missing ? render::Verdict::fail : render::Verdict::warn;
-        t.reason = "missing from the actual tracks";
+        t.reason =
+            files.first.empty() ? "not in the expected tracks" : "missing from the actual tracks";
         tracks.push_back(t);
       }
     }
@@ -216,80 +204,6 @@ render::Verdict run_diff(const DiffOptions& o, const GlobalOptions& global) {
                           (files.html.empty() ? "" : " (see " + files.html + ")"));
   }
   return verdict;
-}
-
-namespace {
-
-const char* const kCheckKeys[] = {
-    "expected", "fail",         "failpercent", "hardfail", "allowfailures", "warn", "warnpercent",
-    "hardwarn", "fail_missing", "tolerance",   "images",   "report",        "junit"};
-
-}  // namespace
-
-void collect_check_problems(const JobSpec& job, std::vector<std::string>& problems) {
-  if (job.check.is_null()) return;
-  const json& c = job.check;
-  if (!c.is_object()) {
-    problems.push_back("check: expected {\"expected\": PATH, thresholds...}");
-    return;
-  }
-  for (auto it = c.begin(); it != c.end(); ++it) {
-    bool known = false;
-    for (const char* k : kCheckKeys) known = known || it.key() == k;
-    if (!known) problems.push_back("check." + it.key() + ": unknown key");
-  }
-  if (!c.contains("expected") || !c["expected"].is_string()) {
-    problems.push_back(
-        "check.expected: missing (the reference frames: a folder, a pattern, a "
-        "video or a job's output folder)");
-  } else if (!fs::exists(resolve(job, c["expected"].get<std::string>()))) {
-    problems.push_back("check.expected '" + resolve(job, c["expected"].get<std::string>()) +
-                       "' does not exist (make it once with: rigmap diff REFERENCE OUTPUT "
-                       "--update)");
-  }
-  for (const char* k :
-       {"fail", "failpercent", "hardfail", "warn", "warnpercent", "hardwarn", "tolerance"}) {
-    if (c.contains(k) && (!c[k].is_number() || c[k].get<double>() < 0)) {
-      problems.push_back(std::string("check.") + k + ": expected a number >= 0, found " +
-                         c[k].dump());
-    }
-  }
-  for (const char* k : {"allowfailures", "images"}) {
-    if (c.contains(k) && (!c[k].is_number_integer() || c[k].get<int64_t>() < 0)) {
-      problems.push_back(std::string("check.") + k + ": expected an integer >= 0");
-    }
-  }
-  if (c.contains("fail_missing") && !c["fail_missing"].is_boolean()) {
-    problems.push_back("check.fail_missing: expected true or false");
-  }
-  for (const char* k : {"report", "junit"}) {
-    if (c.contains(k) && !c[k].is_string())
-      problems.push_back(std::string("check.") + k + ": expected a path");
-  }
-}
-
-void run_job_check(const JobSpec& job, const std::string& out_dir, const GlobalOptions& global) {
-  if (job.check.is_null()) return;
-  const json& c = job.check;
-  DiffOptions o;
-  o.expected = resolve(job, c.at("expected").get<std::string>());
-  o.actual = out_dir;
-  render::DiffThresholds& t = o.thresholds;
-  t.fail = c.value("fail", t.fail);
-  t.fail_percent = c.value("failpercent", t.fail_percent);
-  t.hard_fail = c.value("hardfail", t.hard_fail);
-  t.allow_failures = c.value("allowfailures", t.allow_failures);
-  t.warn = c.value("warn", t.warn);
-  t.warn_percent = c.value("warnpercent", t.warn_percent);
-  t.hard_warn = c.value("hardwarn", t.hard_warn);
-  o.fail_missing = c.value("fail_missing", false);
-  o.tolerance = c.value("tolerance", o.tolerance);
-  o.image_frames = c.value("images", o.image_frames);
-  o.report_dir = (fs::path(out_dir) / c.value("report", std::string("diff"))).string();
-  if (c.contains("junit")) o.junit = (fs::path(out_dir) / c["junit"].get<std::string>()).string();
-  o.rebless = "rigmap diff " + o.expected + " " + out_dir + " --update";
-  if (!global.quiet) std::printf("check: %s against %s\n", out_dir.c_str(), o.expected.c_str());
-  run_diff(o, global);
 }
 
 }  // namespace cli
