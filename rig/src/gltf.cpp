@@ -167,11 +167,35 @@ Eigen::Matrix4d node_matrix(const tinygltf::Node& n) {
 
 }  // namespace
 
+namespace {
+
+bool checked_read(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                  void* check) {
+  try {
+    (*static_cast<const std::function<void(const std::string&)>*>(check))(path);
+  } catch (const std::exception& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+  return tinygltf::ReadWholeFile(out, err, path, nullptr);
+}
+
+}  // namespace
+
 Rig import_gltf(const std::string& path, const LoadOptions& options) {
   if (!fs::is_regular_file(path)) throw InputError(path, "", "no such glTF file");
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image, nullptr);
+  if (options.check_read) {
+    options.check_read(path);
+    // Every file tinygltf opens besides this one (external buffers and images) passes the check
+    // first; a refusal becomes tinygltf's error.
+    tinygltf::FsCallbacks fs_callbacks{
+        &tinygltf::FileExists, &tinygltf::ExpandFilePath, &checked_read, &tinygltf::WriteWholeFile,
+        const_cast<std::function<void(const std::string&)>*>(&options.check_read)};
+    loader.SetFsCallbacks(fs_callbacks);
+  }
   std::string err, warn;
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -218,16 +218,20 @@ void compute_normals(TriMesh& mesh) {
   }
 }
 
-Mesh read_mesh(const std::string& path) {
+Mesh read_mesh(const std::string& path, const std::function<void(const std::string&)>& check_read) {
+  if (check_read) check_read(path);
   if (!fs::is_regular_file(path)) throw InputError(path, "", "no such mesh file");
   const std::string ext = lower_ext(path);
   if (ext != ".obj" && ext != ".ply" && ext != ".off")
     throw InputError(path, "", "unknown mesh format '" + ext + "' (expected .obj, .ply or .off)");
   // Rigmap's own checks first (declared sizes, face indices), then OpenMesh.
   ObjGroups g;
-  if (ext == ".obj")
+  if (ext == ".obj") {
     g = scan_obj(path);
-  else
+    // OpenMesh reads the material library too: check it before OpenMesh opens anything.
+    if (check_read && !g.mtllib.empty())
+      check_read((fs::path(path).parent_path() / g.mtllib).string());
+  } else
     check_declared_vertices(path, ext);
   Mesh mesh;
   OpenMesh::IO::Options opt;

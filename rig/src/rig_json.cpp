@@ -138,10 +138,10 @@ class Reader {
     const std::string p = resolve(string(j, key), key);
     if (!fs::is_regular_file(p)) fail(key, "no such mesh file '" + p + "'");
     *resolved = p;
-    return read_mesh(p);
+    return read_mesh(p, opt_.check_read);
   }
 
-  Rig read() {
+  json parse() {
     std::ifstream in(file_);
     if (!in) throw InputError(file_, "", "cannot open the rig description");
     json root;
@@ -153,6 +153,29 @@ class Reader {
     } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
       throw InputError(file_, "", std::string("not JSON: ") + e.what());
     }
+    return root;
+  }
+
+  // The meshes the description names, resolved, without reading them.
+  std::vector<std::pair<std::string, std::string>> mesh_paths() {
+    const json root = parse();
+    std::vector<std::pair<std::string, std::string>> out;
+    auto add = [&](const json& parent, const char* name, const std::string& key) {
+      if (!parent.is_object() || !parent.contains(name) || !parent[name].is_string()) return;
+      const std::string p = parent[name].get<std::string>();
+      if (p.rfind("builtin:", 0) != 0) out.emplace_back(key, resolve(p, key));
+    };
+    add(root, "neutral", "neutral");
+    for (const char* list : {"identity", "shapes"}) {
+      if (!root.is_object() || !root.contains(list) || !root[list].is_array()) continue;
+      for (size_t i = 0; i < root[list].size(); ++i)
+        add(root[list][i], "mesh", std::string(list) + "[" + std::to_string(i) + "].mesh");
+    }
+    return out;
+  }
+
+  Rig read() {
+    const json root = parse();
     allow_keys(root, "",
                {"format", "version", "name", "neutral", "identity", "delta_tolerance", "shapes",
                 "controls", "joints", "materials", "description"});
@@ -423,8 +446,15 @@ FolderListing list_obj_folder(const std::string& dir) {
 }  // namespace
 
 Rig read_rig_json(const std::string& path, const LoadOptions& options) {
+  if (options.check_read) options.check_read(path);
   Reader r(path, options);
   return r.read();
+}
+
+std::vector<std::pair<std::string, std::string>> rig_json_mesh_paths(const std::string& path,
+                                                                     const LoadOptions& options) {
+  Reader r(path, options);
+  return r.mesh_paths();
 }
 
 Rig import_obj_folder(const std::string& dir, const LoadOptions& options) {
@@ -433,9 +463,9 @@ Rig import_obj_folder(const std::string& dir, const LoadOptions& options) {
   rig.source = dir;
   rig.name = fs::path(dir).filename().string();
   if (rig.name.empty()) rig.name = fs::path(dir).parent_path().filename().string();
-  rig.neutral_mesh = read_mesh(l.neutral);
+  rig.neutral_mesh = read_mesh(l.neutral, options.check_read);
   for (const std::string& p : l.shapes) {
-    const Mesh m = read_mesh(p);
+    const Mesh m = read_mesh(p, options.check_read);
     rig.shapes.push_back(blendshape_from_meshes(fs::path(p).stem().string(), rig.neutral_mesh, m, p,
                                                 options.delta_tolerance));
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing meshes: OBJ / PLY / OFF in (through OpenMesh), OBJ out.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,8 +13,11 @@ namespace rig {
 // For an OBJ the per-face materials come from its `usemtl` (or, without any, `g`) lines, read
 // from the text, and the colours from its `mtllib` file when it is there; other formats get one
 // material "default". Vertex normals are computed. Throws InputError (unreadable file, no faces,
-// a vertex count that OpenMesh changed because the mesh is not manifold).
-Mesh read_mesh(const std::string& path);
+// a vertex count that OpenMesh changed because the mesh is not manifold). `check_read`, when set,
+// is called with the mesh's path and with its material library's before either is opened (it
+// throws to refuse one).
+Mesh read_mesh(const std::string& path,
+               const std::function<void(const std::string&)>& check_read = {});
 
 // Writes `mesh` as OBJ (v, vn, one `usemtl` per run of faces with one material, f v//vn) under a
 // temporary name in the same folder, renamed when complete. Throws InputError for a non-finite

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,10 @@ struct LoadOptions {
   // Blendshape vertices that move by at most this (max abs coordinate, mesh units) are dropped
   // from the sparse deltas.
   double delta_tolerance = 1e-7;
+  // When set, called with every file's path before the file is read (the rig file, each mesh,
+  // an OBJ's material library, a glTF's external buffers and images); it throws to refuse the
+  // file, which is then not opened. `rigmap run --inputs-under` confines a job's rigs with it.
+  std::function<void(const std::string& path)> check_read;
 };
 
 // spec: a *.rig.json path, a folder of OBJs (neutral + one OBJ per shape, the ICT-FaceKit layout),

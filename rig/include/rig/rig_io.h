@@ -3,6 +3,8 @@
 // README, section "Rig description").
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "rig/mesh.h"
 #include "rig/rig.h"
@@ -14,6 +16,12 @@ namespace rig {
 // file and the JSON key (e.g. "controls[2].drives[0].shape") for anything wrong: unknown keys,
 // wrong types, unknown shapes or drivers, cycles among combination shapes, topology mismatches.
 Rig read_rig_json(const std::string& path, const LoadOptions& options = {});
+
+// The mesh files a rig description names (its neutral, identity meshes and shape meshes) as
+// (JSON key, path resolved as read_rig_json resolves it), without reading any mesh. Throws
+// InputError when the description is not JSON or a "data:" path has no data root.
+std::vector<std::pair<std::string, std::string>> rig_json_mesh_paths(
+    const std::string& path, const LoadOptions& options = {});
 
 // A folder of OBJs in the ICT-FaceKit layout: one neutral (the file whose name contains
 // "neutral"), one OBJ per blendshape named after the shape; identityNNN.obj files are identity
