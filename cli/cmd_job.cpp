@@ -114,7 +114,7 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
   }
   {
     struct RunArgs {
-      std::string job, out, stage = "all", frames, shard;
+      std::string job, out, stage = "all", frames, shard, inputs_under;
       int every = 1;
       bool force = false;
     };
@@ -132,8 +132,13 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     add_selection_options(cmd, args->frames, args->shard, args->every);
     cmd->add_flag("--force", args->force, "Redo frames that are already complete");
+    cmd->add_option("--inputs-under", args->inputs_under,
+                    "Refuse the job unless every input it names (sequences, rigs and their meshes, "
+                    "examples, data_root, video) resolves under this folder; nothing outside it "
+                    "is read");
     cmd->callback([args, &global] {
-      const JobSpec job = read_job(args->job);
+      JobSpec job = read_job(args->job);
+      job.inputs_under = args->inputs_under;
       const std::string out =
           args->out.empty() ? (job.base_dir.empty() ? "." : job.base_dir) : args->out;
       run_job(job, run_options(global, out, args->stage, args->frames, args->shard, args->every,

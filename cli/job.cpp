@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "frame_selection.h"
+#include "job_paths.h"
 #include "retarget/error.h"
 #include "retarget/method.h"
 
@@ -159,14 +160,19 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
       problems.push_back(std::string("render.frames: ") + e.what());
     }
   }
+  collect_input_problems(job, problems);  // --inputs-under
 }
 
 }  // namespace
 
+void throw_job_problems(const JobSpec& job, const std::vector<std::string>& problems) {
+  throw_problems(job.path.empty() ? "job: " : job.path + ": ", problems);
+}
+
 void check_job(const JobSpec& job) {
   std::vector<std::string> problems;
   collect_problems(job, problems);
-  if (!problems.empty()) throw_problems(job.path.empty() ? "job: " : job.path + ": ", problems);
+  if (!problems.empty()) throw_job_problems(job, problems);
 }
 
 JobSpec read_job(const std::string& path) {

@@ -49,6 +49,9 @@ struct JobSpec {
   std::string gl = "osmesa";
   std::string frames;  // "A-B": the clip is these source frames only ("" = all)
 
+  // Not part of the file: `rigmap run --inputs-under DIR`; every input must resolve under it.
+  std::string inputs_under;
+
   nlohmann::json to_json() const;  // the job as a file would hold it (paths as given)
 };
 
@@ -57,6 +60,8 @@ struct JobSpec {
 JobSpec read_job(const std::string& path);
 // Checks a job made in memory the same way; throws UsageError listing every problem.
 void check_job(const JobSpec& job);
+// Throws UsageError listing `problems` as the job's (the format read_job and check_job use).
+[[noreturn]] void throw_job_problems(const JobSpec& job, const std::vector<std::string>& problems);
 // Resolves a path of the job against its folder (absolute and "builtin:" specs stay as they are).
 std::string resolve(const JobSpec& job, const std::string& path);
 

@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "job_paths.h"
 #include "manifest.h"
 #include "model_json.h"
 #include "progress.h"
@@ -96,6 +97,7 @@ retarget::MethodOptions method_options(const JobMethod& m, bool& select_loo) {
 rig::LoadOptions rig_options(const JobSpec& job) {
   rig::LoadOptions o;
   o.data_root = data_root_or_default(job.data_root);  // as every other command
+  o.check_read = read_guard(job.inputs_under);        // nothing outside --inputs-under is read
   return o;
 }
 
@@ -524,6 +526,7 @@ void run_job(const JobSpec& job, const RunOptions& options) {
     throw UsageError("--stage '" + options.stage + "' (expected fit, render or all)");
   }
   check_job(job);
+  check_job_outputs(job, options.out_dir, options.stage);  // inside the folder, and writable
   fs::create_directories(options.out_dir);
   const auto t0 = std::chrono::steady_clock::now();
   Manifest manifest("run");
@@ -562,6 +565,7 @@ void run_job(const JobSpec& job, const RunOptions& options) {
 void encode_clip(const std::string& dir, const std::string& out_path,
                  const EncodeOptions& options) {
   const ClipInfo clip = read_clip_info((fs::path(dir) / "clip.json").string());
+  check_encode_paths(dir, clip.frames_dir, clip.pattern, out_path);
   const fs::path frames_dir = fs::path(dir) / clip.frames_dir;
   std::vector<int64_t> missing;
   for (int64_t f : clip.frames) {
