@@ -18,12 +18,27 @@ namespace {
 
 bool is_builtin(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 
-// The path with every symbolic link of its existing part resolved (the rest kept as written).
-fs::path real(const fs::path& p) {
+// The path with every symbolic link of its existing part resolved, a dangling one included (the
+// rest kept as written).
+fs::path real(const fs::path& p, int hops = 0) {
   std::error_code ec;
   const fs::path a = fs::absolute(p, ec).lexically_normal();
-  const fs::path r = fs::weakly_canonical(a, ec);
-  return ec ? a : r;
+  const fs::path parts = a.relative_path();
+  fs::path at = a.root_path();
+  for (auto it = parts.begin(); it != parts.end(); ++it) {
+    at /= *it;
+    const fs::file_status st = fs::symlink_status(at, ec);
+    if (!fs::exists(st)) {  // the rest does not exist yet
+      for (++it; it != parts.end(); ++it) at /= *it;
+      return at;
+    }
+    if (fs::is_symlink(st) && hops < 40) {
+      const fs::path target = fs::read_symlink(at, ec);
+      if (ec) return a;
+      at = real(target.is_absolute() ? target : at.parent_path() / target, hops + 1);
+    }
+  }
+  return at;
 }
 
 bool within(const fs::path& p, const fs::path& root) {
@@ -83,11 +98,11 @@ fs::path check_output(const std::string& key, const std::string& rel, bool folde
       return at.lexically_normal();
     }
     if (fs::is_symlink(st)) {
-      const fs::path target = fs::weakly_canonical(at, ec);
-      if (ec || !within(target, root)) {
-        problems.push_back(key + ": '" + rel + "': '" + named.string() + "' is a symbolic link " +
-                           (ec ? "that cannot be resolved (" + ec.message() + ")"
-                               : "to '" + target.string() + "', outside the output folder"));
+      const fs::path target = real(at);
+      if (!within(target, root)) {
+        problems.push_back(key + ": '" + rel + "': '" + named.string() +
+                           "' is a symbolic link to '" + target.string() +
+                           "', outside the output folder");
         return {};
       }
       at = target;
