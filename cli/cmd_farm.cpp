@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "farm.h"
 #include "job.h"
+#include "job_paths.h"
 
 namespace cli {
 namespace fs = std::filesystem;
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct FarmArgs {
-  std::string job, out, partition, rigmap;
+  std::string job, out, partition, rigmap, inputs_under;
   int shards = 0, cpus_per_task = 0;
   bool submit = false;
 };
@@ -31,11 +32,17 @@ std::string job_name(const fs::path& out_dir) {
 }
 
 FarmSpec farm_spec(const std::string& scheduler, const FarmArgs& args) {
-  const JobSpec job = read_job(args.job);  // a bad job fails here, before any script exists
+  JobSpec job = read_job(args.job);  // a bad job fails here, before any script exists
   FarmSpec spec;
   spec.scheduler = scheduler;
   spec.job = fs::absolute(args.job).lexically_normal().string();
   const std::string out = args.out.empty() ? (job.base_dir.empty() ? "." : job.base_dir) : args.out;
+  // The checks of `rigmap run`, and the scripts and logs folders too, before a script exists.
+  job.inputs_under = args.inputs_under;
+  check_job(job);
+  check_job_outputs(job, out, "all", {{"farm scripts folder", "farm"}, {"logs folder", "logs"}});
+  if (!args.inputs_under.empty())
+    spec.inputs_under = fs::absolute(args.inputs_under).lexically_normal().string();
   fs::path out_dir = fs::absolute(out).lexically_normal();
   if (out_dir.filename().empty()) out_dir = out_dir.parent_path();  // no trailing '/'
   spec.out_dir = out_dir.string();
@@ -81,6 +88,9 @@ void add_farm_subcommand(CLI::App* farm, const std::string& scheduler, const std
   cmd->add_option("-o,--output", args->out,
                   "The run's output folder (default: the job file's folder); the scripts go to "
                   "DIR/farm, the logs to DIR/logs");
+  cmd->add_option("--inputs-under", args->inputs_under,
+                  "Refuse the job unless every input resolves under this folder; the scripts run "
+                  "each step with it (see rigmap run --inputs-under)");
   cmd->add_option("--rigmap", args->rigmap,
                   "The rigmap executable the scripts run (default: this one, by absolute path)");
   if (scheduler == "slurm") {

@@ -22,7 +22,8 @@ std::string header(const FarmSpec& spec, const std::string& what) {
 }
 
 std::string rigmap_run(const FarmSpec& spec, const std::string& stage) {
-  return q(spec.rigmap) + " run " + q(spec.job) + " -o " + q(spec.out_dir) + " --stage " + stage;
+  return q(spec.rigmap) + " run " + q(spec.job) + " -o " + q(spec.out_dir) + " --stage " + stage +
+         (spec.inputs_under.empty() ? "" : " --inputs-under " + q(spec.inputs_under));
 }
 
 std::string rigmap_encode(const FarmSpec& spec) {

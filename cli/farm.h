@@ -19,9 +19,10 @@ struct FarmSpec {
   int crf = 20;                     // the job's x264 settings, passed on to `rigmap encode`
   std::string preset = "veryfast";
   int shards = 1;
-  std::string partition;  // Slurm partition ("" = the cluster's default)
-  int cpus_per_task = 0;  // Slurm --cpus-per-task (0 = the cluster's default)
-  std::string name;       // job name prefix: letters, digits, '.', '_', '-'
+  std::string partition;     // Slurm partition ("" = the cluster's default)
+  int cpus_per_task = 0;     // Slurm --cpus-per-task (0 = the cluster's default)
+  std::string name;          // job name prefix: letters, digits, '.', '_', '-'
+  std::string inputs_under;  // absolute: each `rigmap run` gets --inputs-under it ("" = none)
 };
 
 struct FarmScript {

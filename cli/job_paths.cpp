@@ -173,12 +173,18 @@ void collect_output_problems(const JobSpec& job, const std::string& out_dir,
   }
 }
 
-void check_job_outputs(const JobSpec& job, const std::string& out_dir, const std::string& stage) {
+void check_job_outputs(const JobSpec& job, const std::string& out_dir, const std::string& stage,
+                       const std::vector<std::pair<std::string, std::string>>& extra_folders) {
   std::vector<std::string> problems;
   collect_output_problems(job, out_dir, problems);
-  if (!problems.empty()) throw_job_problems(job, problems);
   const fs::path root = real(out_dir.empty() ? "." : out_dir);
+  std::vector<fs::path> extra;
+  for (const auto& [what, name] : extra_folders) {
+    extra.push_back(check_output(what, name, true, root, problems));
+  }
+  if (!problems.empty()) throw_job_problems(job, problems);
   probe_folder(root, "the output folder");
+  for (size_t i = 0; i < extra.size(); ++i) probe_folder(extra[i], extra_folders[i].first);
   std::vector<std::string> unused;
   for (const NamedOutput& o : named_outputs(job)) {
     const bool fit = o.key == "outputs.tracks" || o.key == "outputs.models";

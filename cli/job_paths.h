@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "job.h"
@@ -27,7 +28,10 @@ void collect_input_problems(const JobSpec& job, std::vector<std::string>& proble
 // listing the output problems above, then StageError (exit 3) naming the first folder that
 // cannot be created or written (the output folder, each output's folder). Creates nothing and
 // leaves nothing behind.
-void check_job_outputs(const JobSpec& job, const std::string& out_dir, const std::string& stage);
+// `extra_folders`: more folders the command writes inside the output folder, as (what, name),
+// checked the same way (`rigmap farm`: its scripts and logs folders).
+void check_job_outputs(const JobSpec& job, const std::string& out_dir, const std::string& stage,
+                       const std::vector<std::pair<std::string, std::string>>& extra_folders = {});
 
 // A check for rig::LoadOptions::check_read: refuses (InputError) a path that does not resolve
 // under `root`. Empty when root is "".

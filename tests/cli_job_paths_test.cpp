@@ -294,3 +294,29 @@ TEST_F(JobPaths, EncodeRefusesAFramesFolderOutsideTheRun) {
   EXPECT_NE(r.output.find("the video's folder '/proc' cannot be written"), std::string::npos)
       << r.output;
 }
+
+TEST_F(JobPaths, FarmScriptsAreCheckedTheSameWay) {
+  // `rigmap farm` refuses the job's escapes and a logs folder linking out before any script
+  // exists, and its scripts pass --inputs-under on to every step.
+  json job = job_;
+  job["outputs"] = {{"sheet", "../escaped_sheet.png"}};
+  const std::string bad = job_file(job);
+  fs::create_directories(dir_ / "out");
+  fs::create_directory_symlink(dir_ / "outside", dir_ / "out" / "logs");
+  const auto before = tree(dir_);
+  auto r = cli_test::rigmap("farm shell " + bad + " --shards 2 -o " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  for (const char* expected : {"outputs.sheet: '../escaped_sheet.png' leaves the",
+                               "logs folder: 'logs': 'logs' is a symbolic link to '"}) {
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << " in:\n" << r.output;
+  }
+  EXPECT_EQ(tree(dir_), before);
+  fs::remove(dir_ / "out" / "logs");
+  r = cli_test::rigmap("farm shell " + job_file(job_) + " --shards 2 -o " +
+                       (dir_ / "out").string() + " --inputs-under " + (dir_ / "jobs").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(dir_ / "out" / "farm" / "run.sh");
+  const std::string script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(script.find("--inputs-under '" + (dir_ / "jobs").string() + "'"), std::string::npos)
+      << script;
+}
