@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "job_paths.h"
 #include "manifest.h"
 #include "progress.h"
 #include "render/clip.h"
@@ -29,6 +30,7 @@ void run_job(const JobSpec& job, const RunOptions& options) {
     throw UsageError("--stage '" + options.stage + "' (expected fit, render or all)");
   }
   check_job(job);
+  check_job_outputs(job, options.out_dir, options.stage);  // inside the folder, and writable
   fs::create_directories(options.out_dir);
   const auto start = std::chrono::steady_clock::now();
   Manifest manifest("run");
@@ -67,6 +69,7 @@ void run_job(const JobSpec& job, const RunOptions& options) {
 void encode_clip(const std::string& dir, const std::string& out_path,
                  const EncodeOptions& options) {
   const ClipInfo clip = read_clip_info((fs::path(dir) / "clip.json").string());
+  check_encode_paths(dir, clip.frames_dir, clip.pattern, out_path);
   render::VideoOptions video;
   video.path = out_path;
   video.fps = render::fps_to_rational(clip.fps);
