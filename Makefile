@@ -18,7 +18,7 @@ PACKAGES := cmake g++ make pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench format clean fuzz test-asan test-farm
+.PHONY: all deps configure build demo test bench bench-fidelity format clean fuzz test-asan test-farm
 
 all: build
 
@@ -46,7 +46,15 @@ test: build
 
 # Benchmarks print their figures (and ratios against baselines run in the same process).
 bench: build
-	@for b in $(BUILD)/tests/bench_*; do echo "== $$b"; ./$$b || exit 1; done
+	@for b in $(BUILD)/tests/bench_*; do [ "$${b##*/}" = bench_fidelity ] && continue; echo "== $$b"; ./$$b || exit 1; done
+
+# The fidelity benchmark of the suggest -> pose -> fit loop on the Live Link Face takes x generated
+# artist rigs (tests/bench/bench_fidelity.cpp); prints the tuning and held-out tables.
+# FIDELITY_ARGS=--ablations adds auto's variants.
+FIDELITY_ARGS ?=
+bench-fidelity: configure
+	cmake --build $(BUILD) -j $(JOBS) --target bench_fidelity
+	./$(BUILD)/tests/bench_fidelity $(FIDELITY_ARGS)
 
 # Reliability: libFuzzer targets (clang) for every reader, FUZZ_SECONDS each (tests/fuzz/run_fuzz.sh),
 # and the whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (any report fails).
