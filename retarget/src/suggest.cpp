@@ -4,12 +4,20 @@
 #include <string>
 
 #include "retarget/error.h"
-#include "retarget/farthest_point.h"
+#include "retarget/suggest_strategies.h"
 
 namespace retarget {
 
 std::vector<int> suggest_frames(const Eigen::MatrixXd& X, int k, const std::vector<uint8_t>& valid,
                                 const std::vector<int>& existing_labels) {
+  SuggestOptions farthest;
+  farthest.strategy = SuggestStrategy::kFarthest;
+  return suggest_frames(X, k, valid, existing_labels, farthest);
+}
+
+std::vector<int> suggest_frames(const Eigen::MatrixXd& X, int k, const std::vector<uint8_t>& valid,
+                                const std::vector<int>& existing_labels,
+                                const SuggestOptions& options) {
   const Eigen::Index N = X.rows();
   if (!valid.empty() && static_cast<Eigen::Index>(valid.size()) != N) {
     throw std::invalid_argument("suggest_frames: valid has " + std::to_string(valid.size()) +
@@ -51,10 +59,7 @@ std::vector<int> suggest_frames(const Eigen::MatrixXd& X, int k, const std::vect
                          " valid frames are not labelled yet (of " + std::to_string(N) +
                          " frames)");
   }
-  const int total = static_cast<int>(existing_labels.size()) + k;
-  std::vector<int> chosen = farthest_point_sampling(X, existing_labels, total, valid);
-  return std::vector<int>(chosen.begin() + static_cast<std::ptrdiff_t>(existing_labels.size()),
-                          chosen.end());
+  return suggest_with_strategy(X, k, valid, existing_labels, options);
 }
 
 }  // namespace retarget

@@ -24,4 +24,11 @@ namespace retarget {
 std::vector<int> suggest_frames(const Eigen::MatrixXd& X, int k, const std::vector<uint8_t>& valid,
                                 const std::vector<int>& existing_labels = {});
 
+struct SuggestOptions;  // retarget/suggest_strategies.h
+// The same checks and errors, with a strategy of retarget/suggest_strategies.h (the overload
+// above is the `farthest` strategy, the one `rigmap eval`'s "suggested" selection uses).
+std::vector<int> suggest_frames(const Eigen::MatrixXd& X, int k, const std::vector<uint8_t>& valid,
+                                const std::vector<int>& existing_labels,
+                                const SuggestOptions& options);
+
 }  // namespace retarget
