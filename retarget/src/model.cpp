@@ -244,6 +244,7 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
     throw InputError("source: found " + std::to_string(X.cols()) + " channels, the model expects " +
                      std::to_string(input_dim()));
   }
+  if (input_scale.size() > 0 || is_auto() || output_lower.size() > 0) return apply_extended(X);
   Eigen::MatrixXd F(X.rows(), output_dim());
   KernelParams k = detail::kernel_params(options, options.gamma);
   // Row blocks so that an N x m kernel matrix is never held at once.
@@ -271,6 +272,36 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
     }
     F.middleRows(r0, n).rowwise() += bias;
   });
+  return F;
+}
+
+std::string Model::method() const { return is_auto() ? "auto" : method_name(options); }
+
+Eigen::MatrixXd Model::apply_extended(const Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd F(X.rows(), output_dim());
+  if (is_auto()) {
+    for (size_t p = 0; p < parts.size(); ++p) {
+      const Eigen::MatrixXd Fp = parts[p].apply(X);
+      for (size_t j = 0; j < part_outputs[p].size(); ++j) {
+        F.col(part_outputs[p][j]) = Fp.col(static_cast<long>(j));
+      }
+    }
+  } else {
+    Model plain = *this;
+    plain.input_scale.resize(0);
+    plain.output_lower.resize(0);
+    plain.output_upper.resize(0);
+    if (input_scale.size() > 0) {
+      F = plain.apply((X.array().rowwise() * input_scale.array()).matrix());
+    } else {
+      F = plain.apply(X);
+    }
+  }
+  if (output_lower.size() > 0) {
+    for (long j = 0; j < F.cols(); ++j) {
+      F.col(j) = F.col(j).cwiseMax(output_lower(j)).cwiseMin(output_upper(j));
+    }
+  }
   return F;
 }
 

@@ -35,11 +35,27 @@ struct Model {
   int num_labels = 0;                        // l
   int feature_rank = 0;                      // r: features kept after the eigenvalue cut-off
   bool svr_converged = true;                 // every SMO run reached --tol
+  // Optional pieces (empty = absent), used by method `auto` (retarget/auto_method.h):
+  Eigen::RowVectorXd input_scale;   // 1 x D: apply() multiplies X's columns by it first
+  Eigen::RowVectorXd output_lower;  // 1 x n: apply() clamps each output to [lower, upper]
+  Eigen::RowVectorXd output_upper;
+  // A composite model: part p computes the outputs part_outputs[p] (its own outputs in that
+  // order); part_labels[p] says what it is. bias then holds n zeros (for output_dim()).
+  std::vector<Model> parts;
+  std::vector<std::vector<int>> part_outputs;
+  std::vector<std::string> part_labels;
+
+  bool is_auto() const { return !parts.empty(); }
+  // "auto" for a composite model, else method_name(options).
+  std::string method() const;
 
   int input_dim() const { return static_cast<int>(input_mean.size()); }
   int output_dim() const { return static_cast<int>(bias.size()); }
   // X: N x D -> N x n.
   Eigen::MatrixXd apply(const Eigen::MatrixXd& X) const;
+
+ private:
+  Eigen::MatrixXd apply_extended(const Eigen::MatrixXd& X) const;
 };
 
 // X_all: N_all x D, every frame; labelled: l distinct row indices of X_all (l >= 2, all valid);

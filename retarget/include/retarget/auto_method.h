@@ -1,0 +1,63 @@
+#pragma once
+// Method `auto`: per output channel, the candidate with the least leave-one-out error.
+//
+// Candidates (each solved in closed form, its LOO residuals (y_i - f_i) / (1 - h_ii) per output
+// from the same factorization, retarget/rls.h):
+//   raw      rls-none-linear on the source as it is, alpha in `alphas`;
+//   scaled   rls-lle-linear on the source with every channel scaled by 1 / its range over all
+//            valid frames (retarget::range_scale; constant channels drop out), alpha in `alphas`,
+//            beta in `betas` (the grid holds beta = 0: plain ridge on the scaled channels);
+//   rbf      rls-none-rbf on the scaled source with the labelled frames as the only landmarks
+//            (exact kernel ridge on the labels), gamma = g0 x `gamma_factors`, g0 = "scale" of
+//            the scaled frames, alpha in `alphas`.
+// Every output takes the candidate of least mean squared LOO residual (ties to the earlier
+// candidate, in the order above, grids ascending). Outputs that share a candidate share one
+// part of the model. A linear part on scaled channels is stored with the scale folded into its
+// weights (an ordinary linear Model); an rbf part keeps Model::input_scale.
+// Then, with clamp_margin >= 0, each output is clamped to [lo - m s, hi + m s], lo / hi the
+// labels' min / max, s = hi - lo, m = clamp_margin: the artist never posed beyond that, and
+// rig controls saturate. An output constant over the labels is that constant everywhere.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "retarget/model.h"
+
+namespace retarget {
+
+struct AutoOptions {
+  bool raw = true;
+  bool scaled = true;
+  bool rbf = true;
+  std::vector<double> alphas = {1e-4, 1e-3, 1e-2, 1e-1, 1, 10};
+  std::vector<double> betas = {0, 0.1, 1};  // scaled candidates; {0} = no graph is built
+  std::vector<double> gamma_factors = {0.25, 1, 4};
+  int neighbors = 10;
+  double clamp_margin = 0.25;  // < 0: no clamping
+  // An output leaves the baseline (the first candidate: raw rls-none-linear at the contract's
+  // alpha = 1e-3) only for a candidate whose LOO error is below (1 - switch_margin) x the
+  // baseline's: with 6-15 labels the LOO minimum over many candidates is itself noisy.
+  double switch_margin = 0.5;
+  // false: one candidate for every output (least LOO summed over the outputs).
+  bool per_output = true;
+  // sparse: per output, forward selection of up to sparse_max source channels by LOO (plain
+  // least squares with a bias on them); 0 = not a candidate.
+  int sparse_max = 0;
+};
+
+// What auto chose for one output.
+struct AutoChoice {
+  std::string candidate;  // e.g. "scaled rls-lle-linear alpha=0.01 beta=0.1"
+  double loo_mse = 0.0;
+};
+
+// Same arguments and errors as fit() (retarget/model.h). The Model returned has parts
+// (Model::is_auto()); choices (if given) receives one entry per output.
+Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
+               const Eigen::MatrixXd& Y_L, const std::vector<uint8_t>& valid = {},
+               const AutoOptions& options = {}, std::vector<AutoChoice>* choices = nullptr,
+               const std::vector<std::string>& input_names = {});
+
+}  // namespace retarget
