@@ -132,7 +132,7 @@ Sequence parse_csv(const std::string& text, const std::string& file, const ReadO
                          "duplicate frame index " + std::to_string(f) + " (also on line " +
                              std::to_string(it->second) + "), expected each frame once");
       }
-      if (r > 0 && f <= seq.frames[r - 1]) {
+      if (!options.any_frame_order && r > 0 && f <= seq.frames[r - 1]) {
         throw InputError(file, line, cells[0].column,
                          "frame index " + std::to_string(f) + " is not greater than " +
                              std::to_string(seq.frames[r - 1]) +
@@ -170,6 +170,7 @@ Sequence parse_csv(const std::string& text, const std::string& file, const ReadO
   }
   seq.fps = options.fps > 0 ? options.fps : 30.0;
   if (options.fps <= 0) seq.notes.push_back("frame rate not in the file: 30 fps assumed (--fps)");
+  if (options.any_frame_order) sort_by_frame(seq);
   return seq;
 }
 

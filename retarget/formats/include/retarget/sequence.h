@@ -37,6 +37,9 @@ constexpr double kMaxSolverMagnitude = 1e150;
 // Throws InputError(file, ...) naming the channel and frame of the first value of a valid frame
 // that is not finite or whose magnitude exceeds `limit`: such input would overflow inside a fit
 // and surface as NaN, so it is refused as what it is, bad input.
+// Reorders the rows (values, frames, timecodes, valid) by increasing frame number (stable).
+void sort_by_frame(Sequence& s);
+
 void check_solver_range(const Sequence& s, const std::string& file,
                         double limit = kMaxSolverMagnitude);
 

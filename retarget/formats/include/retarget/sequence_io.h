@@ -23,6 +23,10 @@ struct ReadOptions {
   double fps = 0.0;
   // .anim: read only the curves of this node ("" = all nodes). See anim.h for channel names.
   std::string node;
+  // Generic CSV with a `frame` column: accept the rows in any frame order and sort them by frame
+  // (examples files, which artists list in the order they posed them). A repeated frame is still
+  // an error naming both lines. Off: frames must increase.
+  bool any_frame_order = false;
 };
 
 struct WriteOptions {
