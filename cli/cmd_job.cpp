@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // The job `rigmap demo` runs: the built-in actor's built-in performance retargeted onto the
-// built-in character by the report's three methods and rls+lle, from 10 suggested frames.
+// built-in character by the report's three methods and rigmap's default (auto), from 10 frames
+// suggested by the default strategy.
 JobSpec demo_job(const std::string& data) {
   JobSpec job;
   job.suggest_examples = 10;
@@ -21,7 +22,7 @@ JobSpec demo_job(const std::string& data) {
   job.methods = {{"svr-none-rbf", "SVR", nullptr},
                  {"svr-laplacian-rbf", "SVR + Laplacian", nullptr},
                  {"svr-lle-rbf", "SVR + LLE", nullptr},
-                 {"rls-lle-rbf", "RLS + LLE", nullptr}};
+                 {"auto", "rigmap default (auto)", nullptr}};
   job.plot = {"mouth_open"};
   job.width = 256;
   job.height = 256;

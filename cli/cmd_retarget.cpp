@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <set>
 #include <string>
@@ -10,13 +11,16 @@
 
 #include "commands.h"
 #include "model_json.h"
+#include "retarget/auto_method.h"
 #include "retarget/builtin_performance.h"
 #include "retarget/error.h"
 #include "retarget/extrapolation.h"
 #include "retarget/model.h"
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
+#include "retarget/smoothing.h"
 #include "retarget/suggest.h"
+#include "retarget/suggest_strategies.h"
 
 namespace cli {
 
@@ -25,18 +29,23 @@ namespace {
 struct RetargetOptions {
   std::string source, examples, output, model_out, select, extrapolation_out;
   std::string solver = "rls", regularizer = "lle", kernel = "rbf", gamma = "scale";
+  std::string method_name =
+      "auto";                    // or one of the 18; --solver/--regularizer/--kernel pick one too
+  bool contract_method = false;  // set when --solver, --regularizer or --kernel is given
+  double smooth = -1;            // seconds; < 0: the default (kDefaultSmoothSeconds)
   double fps = 0;
   retarget::MethodOptions method;
 };
 
 struct ApplyOptions {
   std::string model, source, output;
+  double smooth = -1;  // < 0: what the model was fitted with
   double fps = 0;
 };
 
 struct SuggestOptions {
   std::string pose_with, pose_out;
-  std::string source, examples;
+  std::string source, examples, strategy = "medoids";
   int k = 12;
   double fps = 0;
 };
@@ -169,6 +178,14 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   m.solver = retarget::parse_solver(o.solver);
   m.regularizer = retarget::parse_regularizer(o.regularizer);
   m.kernel = retarget::parse_kernel(o.kernel);
+  // --method NAME (one of the 18) or --solver/--regularizer/--kernel pick a contract method;
+  // --select loo tunes one. Otherwise: auto.
+  if (o.method_name != "auto") {
+    m = retarget::parse_method(o.method_name, m);
+  } else if (o.contract_method || !o.select.empty()) {
+    o.method_name = retarget::method_name(m);
+  }
+  const bool use_auto = o.method_name == "auto";
   if (o.gamma == "scale") {
     m.gamma = 0;
   } else {
@@ -186,7 +203,9 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
   const retarget::Sequence source = retarget::read_sequence(o.source, ro);
-  const retarget::Sequence examples = retarget::read_sequence(o.examples, {});
+  retarget::ReadOptions any_order;
+  any_order.any_frame_order = true;
+  const retarget::Sequence examples = retarget::read_sequence(o.examples, any_order);
   retarget::check_solver_range(source, o.source);
   retarget::check_solver_range(examples, o.examples);
   if (source.num_channels() < 1 || source.num_frames() < 1) {
@@ -202,7 +221,10 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   retarget::Model model;
   double loo = -1;
   int candidates = 0;
-  if (o.select == "loo") {
+  std::vector<retarget::AutoChoice> choices;
+  if (use_auto) {
+    model = retarget::fit_auto(source.values, rows, examples.values, valid, {}, &choices);
+  } else if (o.select == "loo") {
     retarget::Selection sel = retarget::select_loo(source.values, rows, examples.values, m, valid);
     model = std::move(sel.model);
     loo = sel.loo_mse;
@@ -215,6 +237,8 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
 
   Eigen::MatrixXd F = model.apply(source.values);
   retarget::fill_invalid_rows(F, valid);
+  const double smooth = o.smooth >= 0 ? o.smooth : retarget::kDefaultSmoothSeconds;
+  F = retarget::smooth_track(F, source.fps, {smooth}, source.frames);
   if (!F.allFinite()) throw StageError("the fitted mapping produced non-finite values");
   const Eigen::VectorXd e = retarget::extrapolation(source.values, rows, valid);
   const long extrapolating = (e.array() > 1.0).count();
@@ -225,6 +249,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   }
   if (!o.model_out.empty()) {
     nlohmann::json extra;
+    if (smooth > 0) extra["smooth_seconds"] = smooth;
     if (o.select == "loo") {
       extra["selection"] = {{"criterion", "loo"}, {"loo_mse", loo}, {"candidates", candidates}};
     }
@@ -239,8 +264,20 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
       std::printf("selected by leave-one-out over %d grid points (LOO mse %.6g):\n", candidates,
                   loo);
     }
-    std::printf("method: %s\n", format_options(model.options).c_str());
-    if (model.options.kernel != retarget::KernelType::kLinear) {
+    if (use_auto) {
+      std::printf("method: auto (per output, the least leave-one-out error):\n");
+      for (size_t j = 0; j < choices.size(); ++j) {
+        std::printf("  %-24s %s (LOO mse %.3g)\n", examples.channels[j].c_str(),
+                    choices[j].candidate.c_str(), choices[j].loo_mse);
+      }
+      if (model.output_lower.size() > 0) {
+        std::printf("outputs clamped to the labels' range +- 25%% of it\n");
+      }
+    } else {
+      std::printf("method: %s\n", format_options(model.options).c_str());
+    }
+    if (smooth > 0) std::printf("smoothed: RTS, tau = %g s\n", smooth);
+    if (!use_auto && model.options.kernel != retarget::KernelType::kLinear) {
       std::printf("landmarks: %d (feature rank %d)\n", static_cast<int>(model.landmarks.rows()),
                   model.feature_rank);
     }
@@ -256,6 +293,17 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     std::printf("wrote %s%s%s\n", o.output.c_str(), o.model_out.empty() ? "" : " and ",
                 o.model_out.c_str());
   }
+}
+
+// The smoothing a model was fitted with (its "smooth_seconds"; 0 when absent).
+double model_smooth_seconds(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_object() && j.contains("smooth_seconds") && j["smooth_seconds"].is_number()) {
+    const double s = j["smooth_seconds"].get<double>();
+    if (std::isfinite(s) && s >= 0) return s;
+  }
+  return 0.0;
 }
 
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
@@ -300,11 +348,13 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   const std::vector<uint8_t> valid = valid_flags(source);
   Eigen::MatrixXd F = model.apply(X);
   retarget::fill_invalid_rows(F, valid);
+  const double smooth = o.smooth >= 0 ? o.smooth : model_smooth_seconds(o.model);
+  F = retarget::smooth_track(F, source.fps, {smooth}, source.frames);
   if (!F.allFinite()) throw StageError("the model produced non-finite values");
   retarget::write_sequence(output_sequence(source, F, channels), o.output);
   if (!global.quiet) {
     std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
-                retarget::method_name(model.options).c_str(), source.num_frames(), o.output.c_str(),
+                model.method().c_str(), source.num_frames(), o.output.c_str(),
                 static_cast<int>(channels.size()));
   }
 }
@@ -317,11 +367,15 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
   retarget::check_solver_range(source, o.source);
   std::vector<int> existing;
   if (!o.examples.empty()) {
-    const retarget::Sequence ex = retarget::read_sequence(o.examples, {});
+    retarget::ReadOptions any_order;
+    any_order.any_frame_order = true;
+    const retarget::Sequence ex = retarget::read_sequence(o.examples, any_order);
     existing = labelled_rows(source, ex, o.examples, o.source, 0);
   }
+  retarget::SuggestOptions so;
+  so.strategy = retarget::parse_strategy(o.strategy);
   const std::vector<int> rows =
-      retarget::suggest_frames(source.values, o.k, valid_flags(source), existing);
+      retarget::suggest_frames(source.values, o.k, valid_flags(source), existing, so);
   for (int r : rows) {
     std::printf("%lld\n", static_cast<long long>(source.frames[static_cast<size_t>(r)]));
   }
@@ -350,14 +404,25 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         ->required();
     cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
         ->required();
-    cmd->add_option("--solver", opt->solver, "rls or svr")
+    std::vector<std::string> methods = retarget::method_names();
+    methods.insert(methods.begin(), "auto");
+    cmd->add_option("--method", opt->method_name,
+                    "auto (per output channel, the candidate of least leave-one-out error) or "
+                    "one of the 18 <solver>-<regularizer>-<kernel>")
+        ->check(CLI::IsMember(methods))
+        ->capture_default_str();
+    auto contract = [opt](const std::string&) { opt->contract_method = true; };
+    cmd->add_option("--solver", opt->solver, "rls or svr (picks a contract method, not auto)")
         ->check(CLI::IsMember({"rls", "svr"}))
+        ->each(contract)
         ->capture_default_str();
     cmd->add_option("--regularizer", opt->regularizer, "none, laplacian or lle")
         ->check(CLI::IsMember({"none", "laplacian", "lle"}))
+        ->each(contract)
         ->capture_default_str();
     cmd->add_option("--kernel", opt->kernel, "linear, rbf or poly")
         ->check(CLI::IsMember({"linear", "rbf", "poly"}))
+        ->each(contract)
         ->capture_default_str();
     retarget::MethodOptions& m = opt->method;
     cmd->add_option("--neighbors", m.neighbors, "k of the neighbour graph")->capture_default_str();
@@ -382,6 +447,10 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         "Also write, per frame, the distance to the nearest labelled frame over the "
         "labels' spread (CSV; above 1 the mapping is extrapolating: pose such a frame)");
     cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
+    cmd->add_option("--smooth", opt->smooth,
+                    "Temporal smoothing: RTS smoother time constant in seconds (0 = off, the "
+                    "default)")
+        ->check(CLI::NonNegativeNumber);
     cmd->callback([opt, &global]() { run_retarget(*opt, global); });
   }
   {
@@ -393,16 +462,23 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
         ->required();
     cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
+    cmd->add_option("--smooth", opt->smooth,
+                    "Temporal smoothing in seconds (default: the model's, as retarget used)")
+        ->check(CLI::NonNegativeNumber);
     cmd->callback([opt, &global]() { run_apply(*opt, global); });
   }
   {
     auto opt = std::make_shared<SuggestOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "suggest",
-        "Print the k frames to pose next (farthest-point sampling), one frame index a line");
+        "suggest", "Print the k frames to pose next, most useful first, one frame index a line");
     cmd->add_option("--source", opt->source, "Performance")->required();
     cmd->add_option("-k", opt->k, "How many frames")->capture_default_str();
     cmd->add_option("--examples", opt->examples, "Frames already posed: extend this set");
+    cmd->add_option("--strategy", opt->strategy,
+                    "medoids (facility location, the default), farthest (farthest-point), ted "
+                    "(transductive experimental design) or coverage (each channel's range)")
+        ->check(CLI::IsMember(retarget::strategy_names()))
+        ->capture_default_str();
     cmd->add_option("--fps", opt->fps, "Frame rate of the source (generic CSV: default 30)");
     cmd->add_option("--pose-to", opt->pose_out,
                     "Also write the suggested frames as an examples CSV, posed by --pose-with");

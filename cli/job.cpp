@@ -126,11 +126,12 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
     const auto& m = job.methods[i];
     const std::string where = "methods[" + std::to_string(i) + "]";
     try {
-      retarget::parse_method(m.name);
+      if (m.name != "auto") retarget::parse_method(m.name);
     } catch (const retarget::InputError&) {
-      problems.push_back(where + ".name: '" + m.name +
-                         "' is not a method (expected <solver>-<regularizer>-<kernel>, e.g. "
-                         "svr-lle-rbf)");
+      problems.push_back(
+          where + ".name: '" + m.name +
+          "' is not a method (expected auto or <solver>-<regularizer>-<kernel>, e.g. "
+          "svr-lle-rbf)");
     }
     if (m.options.is_object()) {
       for (auto it = m.options.begin(); it != m.options.end(); ++it) {

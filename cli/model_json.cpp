@@ -115,6 +115,51 @@ class Reader {
   std::string file_;
 };
 
+retarget::Model model_from_json_impl(const nlohmann::json& j, const std::string& file);
+
+// Version 2: input_scale, output_lower/upper and the parts of an `auto` model.
+void read_extensions(const Reader& r, const json& j, const std::string& file, retarget::Model& m) {
+  const long D = m.input_mean.size(), n = m.bias.size();
+  if (j.contains("input_scale")) m.input_scale = r.vector("input_scale", D);
+  if (j.contains("output_lower") || j.contains("output_upper")) {
+    m.output_lower = r.vector("output_lower", n);
+    m.output_upper = r.vector("output_upper", n);
+  }
+  if (!j.contains("parts")) return;
+  const json& parts = j.at("parts");
+  if (!parts.is_array() || parts.empty()) r.fail("parts", parts.dump().substr(0, 40), "an array");
+  std::vector<int> seen(static_cast<size_t>(n), 0);
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const std::string key = "parts[" + std::to_string(p) + "]";
+    const json& part = parts[p];
+    m.part_labels.push_back(r.string(part, "label", key + ".label"));
+    const json& outs = r.at(part, "outputs", key + ".outputs");
+    if (!outs.is_array()) r.fail(key + ".outputs", outs.dump(), "an array of output indices");
+    std::vector<int> o;
+    for (const json& v : outs) {
+      if (!v.is_number_integer() || v.get<long>() < 0 || v.get<long>() >= n ||
+          seen[static_cast<size_t>(v.get<long>())]++) {
+        r.fail(key + ".outputs", v.dump(),
+               "each output index 0.." + std::to_string(n - 1) + " once");
+      }
+      o.push_back(v.get<int>());
+    }
+    retarget::Model sub = model_from_json_impl(r.at(part, "model", key + ".model"), file);
+    if (sub.input_dim() != D || sub.output_dim() != static_cast<int>(o.size())) {
+      r.fail(
+          key + ".model",
+          std::to_string(sub.input_dim()) + " -> " + std::to_string(sub.output_dim()) + " channels",
+          std::to_string(D) + " -> " + std::to_string(o.size()));
+    }
+    m.part_outputs.push_back(o);
+    m.parts.push_back(std::move(sub));
+  }
+  for (long i = 0; i < n; ++i) {
+    if (!seen[static_cast<size_t>(i)])
+      r.fail("parts", "no part for output " + std::to_string(i), "one");
+  }
+}
+
 }  // namespace
 
 json model_to_json(const retarget::Model& m) {
@@ -148,16 +193,40 @@ json model_to_json(const retarget::Model& m) {
   j["num_labels"] = m.num_labels;
   j["feature_rank"] = m.feature_rank;
   j["svr_converged"] = m.svr_converged;
+  // Method auto's pieces (version 2; a version-1 reader refuses the file instead of misreading it).
+  const bool extended = m.is_auto() || m.input_scale.size() > 0 || m.output_lower.size() > 0;
+  if (extended) j["version"] = 2;
+  if (m.input_scale.size() > 0) j["input_scale"] = vector_json(m.input_scale);
+  if (m.output_lower.size() > 0) {
+    j["output_lower"] = vector_json(m.output_lower);
+    j["output_upper"] = vector_json(m.output_upper);
+  }
+  if (m.is_auto()) {
+    j["method"] = "auto";
+    json parts = json::array();
+    for (size_t p = 0; p < m.parts.size(); ++p) {
+      parts.push_back({{"label", m.part_labels[p]},
+                       {"outputs", m.part_outputs[p]},
+                       {"model", model_to_json(m.parts[p])}});
+    }
+    j["parts"] = parts;
+  }
   return j;
 }
 
 retarget::Model model_from_json(const json& j, const std::string& file) {
+  return model_from_json_impl(j, file);
+}
+
+namespace {
+retarget::Model model_from_json_impl(const json& j, const std::string& file) {
   Reader r(j, file);
   if (!j.is_object()) r.fail("(top level)", j.type_name(), "a JSON object");
   if (r.string(j, "format", "format") != "rigmap-model") {
     r.fail("format", j.at("format").dump(), "\"rigmap-model\"");
   }
-  if (r.integer(j, "version", "version") != 1) r.fail("version", j.at("version").dump(), "1");
+  const int version = r.integer(j, "version", "version");
+  if (version != 1 && version != 2) r.fail("version", j.at("version").dump(), "1 or 2");
   retarget::Model m;
   const json& o = r.at(j, "options", "options");
   try {
@@ -201,6 +270,13 @@ retarget::Model model_from_json(const json& j, const std::string& file) {
   }
   m.landmarks = r.matrix("landmarks", D);
   m.weights = r.matrix("weights", n);
+  if (version == 2) read_extensions(r, j, file, m);
+  if (m.is_auto()) {
+    m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
+    m.num_labels = r.integer(j, "num_labels", "num_labels");
+    m.feature_rank = r.integer(j, "feature_rank", "feature_rank");
+    return m;
+  }
   const long expected_rows =
       m.options.kernel == retarget::KernelType::kLinear ? D : m.landmarks.rows();
   if (m.options.kernel != retarget::KernelType::kLinear && m.landmarks.rows() < 1) {
@@ -220,6 +296,7 @@ retarget::Model model_from_json(const json& j, const std::string& file) {
   m.svr_converged = conv.get<bool>();
   return m;
 }
+}  // namespace
 
 void save_model(const retarget::Model& model, const std::string& path, const json& extra) {
   json j = model_to_json(model);

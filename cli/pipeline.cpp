@@ -19,6 +19,7 @@
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "retarget/auto_method.h"
 #include "retarget/builtin_performance.h"
 #include "retarget/channel_names.h"
 #include "retarget/error.h"
@@ -26,6 +27,7 @@
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
+#include "retarget/suggest_strategies.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
 #include "rigmap/atomic_file.h"
@@ -58,7 +60,8 @@ std::vector<std::string> method_slugs(const JobSpec& job) {
 }
 
 retarget::MethodOptions method_options(const JobMethod& m, bool& select_loo) {
-  retarget::MethodOptions o = retarget::parse_method(m.name);
+  retarget::MethodOptions o =
+      m.name == "auto" ? retarget::MethodOptions{} : retarget::parse_method(m.name);
   select_loo = false;
   if (!m.options.is_object()) return o;
   const json& j = m.options;
@@ -183,7 +186,8 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
   Examples ex;
   retarget::Sequence labels;
   if (job.suggest_examples > 0) {
-    ex.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid);
+    ex.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid, {},
+                                       retarget::SuggestOptions{});  // the default strategy
     std::sort(ex.rows.begin(), ex.rows.end());  // the artist's poses come in frame order
     labels = retarget::builtin_artist_pose(src, ex.rows);
     const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
@@ -194,21 +198,23 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
     say(options, "suggest: posed frames" + list + " (" + job.artist + ")");
   } else {
     const std::string path = resolve(job, job.examples);
-    labels = retarget::read_sequence(path);
+    retarget::ReadOptions any_order;
+    any_order.any_frame_order = true;  // as posed, in any order
+    labels = retarget::read_sequence(path, any_order);
     retarget::check_solver_range(labels, path);
     manifest.add_input("examples", path);
     for (int i = 0; i < labels.num_frames(); ++i) {
       const int64_t frame = labels.frames[i];
       const int row = src.row_of_frame(frame);
       if (row < 0) {
-        throw retarget::InputError(path, i + 2, 1,
+        throw retarget::InputError(path, 0, 0,
                                    "frame " + std::to_string(frame) +
                                        " is not a frame of the source (" +
                                        std::to_string(src.frames.front()) + ".." +
                                        std::to_string(src.frames.back()) + ")");
       }
       if (!src.valid.empty() && !src.valid[row]) {
-        throw retarget::InputError(path, i + 2, 1,
+        throw retarget::InputError(path, 0, 0,
                                    "frame " + std::to_string(frame) +
                                        " is a frame where the source lost tracking; pose another");
       }
@@ -234,7 +240,13 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     const retarget::MethodOptions mo = method_options(job.methods[i], loo);
     retarget::Model model;
     json extra = {{"caption", job.methods[i].caption}};
-    if (loo) {
+    if (job.methods[i].name == "auto") {
+      std::vector<retarget::AutoChoice> choices;
+      model = retarget::fit_auto(src.values, ex.rows, ex.values, src.valid, {}, &choices);
+      json chosen = json::array();
+      for (const auto& c : choices) chosen.push_back(c.candidate);
+      extra["auto_choices"] = chosen;
+    } else if (loo) {
       retarget::Selection sel = retarget::select_loo(src.values, ex.rows, ex.values, mo, src.valid);
       model = std::move(sel.model);
       extra["selection"] = {{"criterion", "loo"},           {"loo_mse", sel.loo_mse},

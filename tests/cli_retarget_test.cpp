@@ -81,7 +81,8 @@ std::string read(const std::string& name) {
 TEST(CliRetarget, RetargetThenApplyGivesTheSameFile) {
   std::string out;
   ASSERT_EQ(run("retarget --source " + p("source.csv") + " --examples " + p("examples.csv") +
-                    " -o " + p("fit.csv") + " --model-out " + p("model.json") + " --landmarks 40",
+                    " -o " + p("fit.csv") + " --model-out " + p("model.json") +
+                    " --method rls-lle-rbf --landmarks 40",
                 &out),
             0)
       << out;

@@ -20,11 +20,13 @@
 #include <thread>
 #include <vector>
 
+#include "retarget/auto_method.h"
 #include "retarget/graph.h"
 #include "retarget/kernels.h"
 #include "retarget/knn.h"
 #include "retarget/model.h"
 #include "retarget/suggest.h"
+#include "retarget/suggest_strategies.h"
 
 namespace {
 
@@ -196,6 +198,34 @@ int main(int argc, char** argv) {
         dense_cpu[r] = d.cpu;
         dense_mb[r] = d.peak_mb;
       }
+    }
+    // rigmap's default: method auto (fit + apply), beside the dense closed form of the old default
+    // (rls-lle-rbf) where that is computed; and each suggestion strategy at k = 15.
+    {
+      const Result r = in_child([&] {
+        const retarget::Model model = retarget::fit_auto(X, labels, Y);
+        return model.apply(X).sum();
+      });
+      const int lle = static_cast<int>(retarget::Regularizer::kLle);
+      if (dense[lle] > 0) {
+        std::printf("%-7d %-22s %9.3f %9.3f %9.1f %10.3f %10.3f %7.1fx %7.1fx  (dense: lle-rbf)\n",
+                    N, "auto (default)", r.seconds, r.cpu, r.peak_mb, dense[lle], dense_cpu[lle],
+                    dense[lle] / r.seconds, dense_cpu[lle] / r.cpu);
+      } else {
+        std::printf("%-7d %-22s %9.3f %9.3f %9.1f\n", N, "auto (default)", r.seconds, r.cpu,
+                    r.peak_mb);
+      }
+      for (const std::string& strategy : retarget::strategy_names()) {
+        retarget::SuggestOptions so;
+        so.strategy = retarget::parse_strategy(strategy);
+        const Result q = in_child([&] {
+          const std::vector<int> rows = retarget::suggest_frames(X, 15, {}, {}, so);
+          return static_cast<double>(rows.front());
+        });
+        std::printf("%-7d %-22s %9.3f %9.3f %9.1f   (suggest k = 15)\n", N,
+                    ("suggest " + strategy).c_str(), q.seconds, q.cpu, q.peak_mb);
+      }
+      std::fflush(stdout);
     }
     for (const std::string& name : retarget::method_names()) {
       const retarget::MethodOptions o = retarget::parse_method(name);

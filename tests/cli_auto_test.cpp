@@ -1,0 +1,119 @@
+// Method auto through the model JSON and the command line: the saved model round-trips, `apply`
+// reproduces `retarget`'s output bit for bit, and examples files come in any frame order.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_test_util.h"
+#include "model_json.h"
+#include "retarget/auto_method.h"
+#include "retarget/builtin_performance.h"
+#include "retarget/error.h"
+#include "retarget/sequence_io.h"
+#include "retarget/suggest.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path dir() {
+  fs::path p = fs::path(RIGMAP_TEST_OUTPUT) / "cli_auto" /
+               ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<int> lines_as_ints(const std::string& text) {
+  std::vector<int> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])))
+      out.push_back(std::stoi(line));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(CliAuto, ModelJsonRoundTripsAndAppliesTheSameBits) {
+  const retarget::Sequence perf = retarget::builtin_performance();
+  const std::vector<int> rows = retarget::suggest_frames(perf.values, 10, {});
+  const Eigen::MatrixXd T = retarget::builtin_artist_pose(perf).values;
+  Eigen::MatrixXd Y(10, T.cols());
+  for (int i = 0; i < 10; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
+  retarget::Model m = retarget::fit_auto(perf.values, rows, Y);
+  m.input_channels = perf.channels;
+  ASSERT_TRUE(m.is_auto());
+  const nlohmann::json j = cli::model_to_json(m);
+  EXPECT_EQ(j.at("method"), "auto");
+  EXPECT_EQ(j.at("version"), 2);
+  const retarget::Model back = cli::model_from_json(nlohmann::json::parse(j.dump()), "m.json");
+  ASSERT_TRUE(back.is_auto());
+  EXPECT_EQ(back.part_labels, m.part_labels);
+  EXPECT_EQ(back.part_outputs, m.part_outputs);
+  EXPECT_TRUE(back.apply(perf.values) == m.apply(perf.values));
+  EXPECT_EQ(cli::model_to_json(back).dump(), j.dump());
+  // A part naming an output twice is refused, naming the key.
+  nlohmann::json bad = j;
+  bad["parts"][0]["outputs"].push_back(bad["parts"][0]["outputs"][0]);
+  EXPECT_THROW(cli::model_from_json(bad, "m.json"), retarget::InputError);
+}
+
+TEST(CliAuto, DefaultRetargetIsAutoApplyMatchesAndExamplesInSuggestOrder) {
+  const fs::path d = dir();
+  retarget::write_sequence(retarget::builtin_performance(), (d / "take.csv").string());
+  // The frames in the order suggest prints them (most useful first), posed by the built-in
+  // artist, written in that order.
+  cli_test::RunResult r = cli_test::rigmap("suggest -k 8 --source " + (d / "take.csv").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::vector<int> frames = lines_as_ints(r.output);
+  ASSERT_EQ(frames.size(), 8u);
+  ASSERT_FALSE(std::is_sorted(frames.begin(), frames.end())) << "the test needs an unsorted order";
+  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence posed = retarget::builtin_artist_pose(perf, frames);  // sorted
+  {
+    std::ofstream ex(d / "ex.csv");
+    ex << "frame";
+    for (const auto& c : posed.channels) ex << "," << c;
+    ex << "\n";
+    for (int f : frames) {
+      const int row = posed.row_of_frame(f);
+      ex << f;
+      for (int c = 0; c < posed.num_channels(); ++c) ex << "," << posed.values(row, c);
+      ex << "\n";
+    }
+  }
+  r = cli_test::rigmap("retarget --source " + (d / "take.csv").string() + " --examples " +
+                       (d / "ex.csv").string() + " -o " + (d / "fit.csv").string() +
+                       " --model-out " + (d / "model.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("method: auto"), std::string::npos) << r.output;
+  r = cli_test::rigmap("apply --model " + (d / "model.json").string() + " --source " +
+                       (d / "take.csv").string() + " -o " + (d / "applied.csv").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(slurp(d / "fit.csv"), slurp(d / "applied.csv"));
+  // A repeated frame is still an error (exit 2) naming both lines.
+  std::string text = slurp(d / "ex.csv");
+  const std::string second_line =
+      text.substr(text.find('\n') + 1, text.find('\n', text.find('\n') + 1) - text.find('\n'));
+  std::ofstream(d / "dup.csv") << text << second_line;
+  r = cli_test::rigmap("retarget --source " + (d / "take.csv").string() + " --examples " +
+                       (d / "dup.csv").string() + " -o " + (d / "dup_fit.csv").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("dup.csv:10:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("also on line 2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "dup_fit.csv"));
+}
