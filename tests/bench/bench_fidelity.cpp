@@ -230,6 +230,7 @@ int main(int argc, char** argv) {
     std::vector<std::pair<std::string, retarget::AutoOptions>> vars;
     auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
       retarget::AutoOptions o;
+      o.switch_margin = 0;  // the ablations choose freely unless they set a margin
       f(o);
       vars.push_back({n, o});
     };
