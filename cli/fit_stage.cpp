@@ -8,12 +8,14 @@
 
 #include "manifest.h"
 #include "model_json.h"
+#include "retarget/auto_method.h"
 #include "retarget/builtin_performance.h"
 #include "retarget/error.h"
 #include "retarget/model.h"
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
+#include "retarget/suggest_strategies.h"
 #include "stages.h"
 
 namespace cli {
@@ -23,7 +25,8 @@ using nlohmann::json;
 namespace {
 
 retarget::MethodOptions method_options(const JobMethod& method, bool& select_loo) {
-  retarget::MethodOptions parsed = retarget::parse_method(method.name);
+  retarget::MethodOptions parsed =
+      method.name == "auto" ? retarget::MethodOptions{} : retarget::parse_method(method.name);
   select_loo = false;
   if (!method.options.is_object()) return parsed;
   const json& given = method.options;
@@ -70,7 +73,8 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
   Examples examples;
   retarget::Sequence labels;
   if (job.suggest_examples > 0) {
-    examples.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid);
+    examples.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid, {},
+                                             retarget::SuggestOptions{});  // the default strategy
     // The artist's poses come in frame order.
     std::sort(examples.rows.begin(), examples.rows.end());
     labels = retarget::builtin_artist_pose(src, examples.rows);
@@ -82,21 +86,23 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
     say(options, "suggest: posed frames" + list + " (" + job.artist + ")");
   } else {
     const std::string path = resolve(job, job.examples);
-    labels = retarget::read_sequence(path);
+    retarget::ReadOptions any_order;
+    any_order.any_frame_order = true;  // as posed, in any order
+    labels = retarget::read_sequence(path, any_order);
     retarget::check_solver_range(labels, path);
     manifest.add_input("examples", path);
     for (int i = 0; i < labels.num_frames(); ++i) {
       const int64_t frame = labels.frames[i];
       const int row = src.row_of_frame(frame);
       if (row < 0) {
-        throw retarget::InputError(path, i + 2, 1,
+        throw retarget::InputError(path, 0, 0,
                                    "frame " + std::to_string(frame) +
                                        " is not a frame of the source (" +
                                        std::to_string(src.frames.front()) + ".." +
                                        std::to_string(src.frames.back()) + ")");
       }
       if (!src.valid.empty() && !src.valid[row]) {
-        throw retarget::InputError(path, i + 2, 1,
+        throw retarget::InputError(path, 0, 0,
                                    "frame " + std::to_string(frame) +
                                        " is a frame where the source lost tracking; pose another");
       }
@@ -124,7 +130,13 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     const retarget::MethodOptions solver_options = method_options(job.methods[i], select_loo);
     retarget::Model model;
     json extra = {{"caption", job.methods[i].caption}};
-    if (select_loo) {
+    if (job.methods[i].name == "auto") {
+      std::vector<retarget::AutoChoice> choices;
+      model = retarget::fit_auto(src.values, examples.rows, examples.values, src.valid, {}, &choices);
+      json chosen = json::array();
+      for (const auto& choice : choices) chosen.push_back(choice.candidate);
+      extra["auto_choices"] = chosen;
+    } else if (select_loo) {
       retarget::Selection selection = retarget::select_loo(
           src.values, examples.rows, examples.values, solver_options, src.valid);
       model = std::move(selection.model);
