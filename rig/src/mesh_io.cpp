@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <string>
 
+#include "obj_subset.h"
 #include "rig/error.h"
 #include "rigmap/atomic_file.h"
 
@@ -218,11 +220,70 @@ void compute_normals(TriMesh& mesh) {
   }
 }
 
-Mesh read_mesh(const std::string& path) {
+namespace {
+
+// Checks the path and its extension; returns the lower-case extension.
+std::string checked_mesh_ext(const std::string& path) {
   if (!fs::is_regular_file(path)) throw InputError(path, "", "no such mesh file");
   const std::string ext = lower_ext(path);
   if (ext != ".obj" && ext != ".ply" && ext != ".off")
     throw InputError(path, "", "unknown mesh format '" + ext + "' (expected .obj, .ply or .off)");
+  return ext;
+}
+
+// What every reader does last: refuse non-finite coordinates, compute the vertex normals.
+void finish_mesh(Mesh& mesh, const std::string& path) {
+  for (auto v : mesh.trimesh.vertices()) {
+    const auto& p = mesh.trimesh.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw InputError(path, "vertex " + std::to_string(v.idx() + 1), "coordinate is not finite");
+  }
+  compute_normals(mesh.trimesh);
+}
+
+}  // namespace
+
+namespace detail {
+
+bool mesh_from_obj(const ObjText& text, const std::string& path, Mesh& out) {
+  Mesh mesh;
+  TriMesh& tm = mesh.trimesh;
+  tm.reserve(text.positions.size(), text.positions.size() + text.triangles(), text.triangles());
+  for (const OpenMesh::Vec3f& p : text.positions) tm.add_vertex(p);
+  std::vector<TriMesh::VertexHandle> face;
+  const uint32_t* c = text.corners.data();
+  for (const uint32_t n : text.polygon_sizes) {
+    face.clear();
+    for (uint32_t k = 0; k < n; ++k) face.emplace_back(static_cast<int>(c[k]));
+    c += n;
+    tm.add_face(face);
+  }
+  // A polygon TriMesh refused (non-manifold) leaves fewer triangles: OpenMesh's path reports it.
+  if (tm.n_faces() != text.triangles() || tm.n_vertices() != text.positions.size()) return false;
+  mesh.face_material = text.triangle_material;
+  for (const std::string& n : text.material_names) mesh.materials.push_back(Material{n});
+  if (!text.mtllib.empty())
+    read_mtl((fs::path(path).parent_path() / text.mtllib).string(), mesh.materials);
+  finish_mesh(mesh, path);
+  out = std::move(mesh);
+  return true;
+}
+
+}  // namespace detail
+
+Mesh read_mesh(const std::string& path) {
+  const std::string ext = checked_mesh_ext(path);
+  if (ext == ".obj") {
+    detail::ObjText text;
+    Mesh mesh;
+    if (detail::parse_obj_subset(path, text) && detail::mesh_from_obj(text, path, mesh))
+      return mesh;
+  }
+  return read_mesh_with_openmesh(path);
+}
+
+Mesh read_mesh_with_openmesh(const std::string& path) {
+  const std::string ext = checked_mesh_ext(path);
   // Rigmap's own checks first (declared sizes, face indices), then OpenMesh.
   ObjGroups g;
   if (ext == ".obj")
@@ -231,8 +292,15 @@ Mesh read_mesh(const std::string& path) {
     check_declared_vertices(path, ext);
   Mesh mesh;
   OpenMesh::IO::Options opt;
-  if (!OpenMesh::IO::read_mesh(mesh.trimesh, path, opt))
-    throw InputError(path, "", "OpenMesh could not read the mesh");
+  bool read = false;
+  {
+    // OpenMesh's readers are process-wide objects with per-read state (the OBJ reader keeps the
+    // folder and the materials): one read at a time, as the folder importer reads on threads.
+    static std::mutex openmesh_io;
+    const std::lock_guard<std::mutex> lock(openmesh_io);
+    read = OpenMesh::IO::read_mesh(mesh.trimesh, path, opt);
+  }
+  if (!read) throw InputError(path, "", "OpenMesh could not read the mesh");
   if (mesh.trimesh.n_faces() == 0) throw InputError(path, "", "the mesh has no faces");
   if (ext == ".obj") {
     if (g.vertex_lines != mesh.trimesh.n_vertices())
@@ -254,12 +322,7 @@ Mesh read_mesh(const std::string& path) {
     mesh.face_material.assign(mesh.trimesh.n_faces(), 0);
     mesh.materials.push_back(Material{"default"});
   }
-  for (auto v : mesh.trimesh.vertices()) {
-    const auto& p = mesh.trimesh.point(v);
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw InputError(path, "vertex " + std::to_string(v.idx() + 1), "coordinate is not finite");
-  }
-  compute_normals(mesh.trimesh);
+  finish_mesh(mesh, path);
   return mesh;
 }
 

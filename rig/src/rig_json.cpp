@@ -1,12 +1,16 @@
 // The rig description file (*.rig.json) and the OBJ-folder importer.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <thread>
 
+#include "obj_subset.h"
 #include "rig/builtin.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
@@ -17,6 +21,27 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace rig {
+
+namespace {
+
+// The vertices that move more than `tolerance` (in any coordinate) from `neutral` to `target`,
+// with their deltas, computed in float as OpenMesh's point difference.
+Blendshape blendshape_from_points(const std::string& name, const OpenMesh::Vec3f* neutral,
+                                  const OpenMesh::Vec3f* target, size_t n, double tolerance) {
+  Blendshape s;
+  s.name = name;
+  for (size_t v = 0; v < n; ++v) {
+    const OpenMesh::Vec3f d = target[v] - neutral[v];
+    const double m = std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
+    if (m > tolerance) {
+      s.vertices.push_back(static_cast<uint32_t>(v));
+      s.deltas.emplace_back(d[0], d[1], d[2]);
+    }
+  }
+  return s;
+}
+
+}  // namespace
 
 Blendshape blendshape_from_meshes(const std::string& name, const Mesh& neutral, const Mesh& target,
                                   const std::string& target_file, double tolerance) {
@@ -41,18 +66,7 @@ Blendshape blendshape_from_meshes(const std::string& name, const Mesh& neutral, 
                              " where the neutral uses vertex " + std::to_string(ia->idx() + 1) +
                              " (the face lists differ)");
   }
-  Blendshape s;
-  s.name = name;
-  for (size_t v = 0; v < a.n_vertices(); ++v) {
-    const OpenMesh::VertexHandle vh(static_cast<int>(v));
-    const auto d = b.point(vh) - a.point(vh);
-    const double m = std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
-    if (m > tolerance) {
-      s.vertices.push_back(static_cast<uint32_t>(v));
-      s.deltas.emplace_back(d[0], d[1], d[2]);
-    }
-  }
-  return s;
+  return blendshape_from_points(name, a.points(), b.points(), a.n_vertices(), tolerance);
 }
 
 namespace {
@@ -433,12 +447,48 @@ Rig import_obj_folder(const std::string& dir, const LoadOptions& options) {
   rig.source = dir;
   rig.name = fs::path(dir).filename().string();
   if (rig.name.empty()) rig.name = fs::path(dir).parent_path().filename().string();
-  rig.neutral_mesh = read_mesh(l.neutral);
-  for (const std::string& p : l.shapes) {
-    const Mesh m = read_mesh(p);
-    rig.shapes.push_back(blendshape_from_meshes(fs::path(p).stem().string(), rig.neutral_mesh, m, p,
-                                                options.delta_tolerance));
-  }
+  // rigmap's own OBJ parser when the neutral is in its subset: a shape whose polygons are the
+  // neutral's (so OpenMesh would build the same triangles) needs no mesh of its own, only its
+  // positions; any other file goes through read_mesh and blendshape_from_meshes, whose checks
+  // and messages stay. The files are parsed on a few threads, each into its own slot.
+  detail::ObjText neutral_text;
+  const bool fast = detail::parse_obj_subset(l.neutral, neutral_text) &&
+                    detail::mesh_from_obj(neutral_text, l.neutral, rig.neutral_mesh);
+  if (!fast) rig.neutral_mesh = read_mesh(l.neutral);
+  rig.shapes.resize(l.shapes.size());
+  std::vector<std::exception_ptr> errors(l.shapes.size());
+  auto load_shape = [&](size_t i) {
+    const std::string& p = l.shapes[i];
+    const std::string name = fs::path(p).stem().string();
+    try {
+      detail::ObjText t;
+      if (fast && detail::parse_obj_subset(p, t) &&
+          t.positions.size() == neutral_text.positions.size() &&
+          t.polygon_sizes == neutral_text.polygon_sizes && t.corners == neutral_text.corners) {
+        rig.shapes[i] =
+            blendshape_from_points(name, neutral_text.positions.data(), t.positions.data(),
+                                   t.positions.size(), options.delta_tolerance);
+      } else {
+        const Mesh m = read_mesh(p);
+        rig.shapes[i] =
+            blendshape_from_meshes(name, rig.neutral_mesh, m, p, options.delta_tolerance);
+      }
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  const size_t threads = std::min<size_t>(
+      l.shapes.size(), std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (size_t i; (i = next++) < l.shapes.size();) load_shape(i);
+    });
+  for (size_t i; (i = next++) < l.shapes.size();) load_shape(i);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)  // the first failing file in name order
+    if (e) std::rethrow_exception(e);
   rig.index();
   return rig;
 }

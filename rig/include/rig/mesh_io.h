@@ -8,12 +8,20 @@
 
 namespace rig {
 
-// Reads an OBJ, PLY or OFF file with OpenMesh (polygons are triangulated as fans, in file order).
+// Reads an OBJ, PLY or OFF file (polygons are triangulated as fans, in file order). An OBJ in the
+// subset that exported rigs use (v / vt / vn / f / usemtl / g / o / s / mtllib, comments) is read
+// by rigmap's own parser, which gives the same mesh as OpenMesh bit for bit (same coordinates,
+// the same polygons added in the same order) several times faster; any other file, or an OBJ
+// outside the subset, goes through read_mesh_with_openmesh, whose checks and messages it keeps.
 // For an OBJ the per-face materials come from its `usemtl` (or, without any, `g`) lines, read
 // from the text, and the colours from its `mtllib` file when it is there; other formats get one
 // material "default". Vertex normals are computed. Throws InputError (unreadable file, no faces,
 // a vertex count that OpenMesh changed because the mesh is not manifold).
 Mesh read_mesh(const std::string& path);
+
+// The same through OpenMesh's reader for every format (rigmap's OBJ checks first): the reference
+// that read_mesh's own OBJ parser is compared with in the tests and the benchmark.
+Mesh read_mesh_with_openmesh(const std::string& path);
 
 // Writes `mesh` as OBJ (v, vn, one `usemtl` per run of faces with one material, f v//vn) under a
 // temporary name in the same folder, renamed when complete. Throws InputError for a non-finite
