@@ -12,7 +12,7 @@ CMAKE_ARGS ?=
 PACKAGES := cmake g++ make pkg-config \
   libeigen3-dev libopenmesh-dev libosmesa6-dev libegl-dev libegl-mesa0 \
   libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libx264-dev \
-  libcli11-dev nlohmann-json3-dev libtinygltf-dev fonts-dejavu-core \
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-numpy python3-sklearn ffmpeg
 

@@ -1,9 +1,14 @@
 // rigmap's own OBJ parser against OpenMesh's reader: the same meshes bit for bit (coordinates,
 // triangles and their half-edge structure, normals, materials) on the test meshes, on hand-made
 // files that use every part of the subset, on files outside it (read through OpenMesh), and on
-// the ICT-FaceKit set, whose folder import is compared with one built through OpenMesh.
+// the ICT-FaceKit set, whose folder import is compared with one built through OpenMesh; and the
+// rig cache: cached and uncached rigs bit for bit, keys that follow the contents, damaged cache
+// files, eight processes loading at once.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -193,6 +198,178 @@ TEST(RigObjReader, ShapeWithOtherFacesKeepsTheFolderError) {
                 fs::copy_options::overwrite_existing);
   const std::string e = error_of([&] { rig::import_obj_folder(d.string()); });
   EXPECT_NE(e.find("uses vertex 4 where the neutral uses vertex 3"), std::string::npos) << e;
+}
+
+// Shapes compared exactly (names, vertices, delta bits).
+void expect_same_shapes(const rig::Rig& a, const rig::Rig& b) {
+  EXPECT_EQ(a.parameter_names(), b.parameter_names());
+  ASSERT_EQ(a.shapes.size(), b.shapes.size());
+  for (size_t i = 0; i < a.shapes.size(); ++i) {
+    EXPECT_EQ(a.shapes[i].name, b.shapes[i].name);
+    EXPECT_EQ(a.shapes[i].vertices, b.shapes[i].vertices) << a.shapes[i].name;
+    ASSERT_EQ(a.shapes[i].deltas.size(), b.shapes[i].deltas.size());
+    EXPECT_EQ(std::memcmp(a.shapes[i].deltas.data(), b.shapes[i].deltas.data(),
+                          a.shapes[i].deltas.size() * sizeof(Eigen::Vector3f)),
+              0)
+        << a.shapes[i].name;
+  }
+}
+
+// A fresh, empty folder under the test output.
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(RIGMAP_TEST_OUTPUT) / "obj_reader" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::vector<fs::path> files_in(const std::string& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path());
+  return out;
+}
+
+rig::Rig load_uncached(const std::string& dir) {
+  unsetenv("RIGMAP_CACHE_DIR");
+  return rig::import_obj_folder(dir);
+}
+
+rig::Rig load_cached(const std::string& dir, const std::string& cache) {
+  rig::LoadOptions o;
+  o.cache_dir = cache;
+  return rig::import_obj_folder(dir, o);
+}
+
+TEST(RigCache, CachedIctRigIsTheUncachedOneBitForBit) {
+  if (!fs::is_directory(kIct)) GTEST_SKIP() << "needs " << kIct;
+  const std::string cache = fresh_dir("cache_ict");
+  const rig::Rig plain = load_uncached(kIct);
+  EXPECT_TRUE(files_in(cache).empty());
+  const rig::Rig first = load_cached(kIct, cache);  // builds and writes the cache
+  ASSERT_EQ(files_in(cache).size(), 1u);
+  const rig::Rig second = load_cached(kIct, cache);  // reads it
+  for (const rig::Rig* r : {&first, &second}) {
+    EXPECT_EQ(r->name, plain.name);
+    expect_identical(r->neutral_mesh, plain.neutral_mesh, "cached neutral");
+    expect_same_shapes(*r, plain);
+  }
+  // The environment variable names the folder as well.
+  setenv("RIGMAP_CACHE_DIR", cache.c_str(), 1);
+  const rig::Rig third = rig::import_obj_folder(kIct);
+  unsetenv("RIGMAP_CACHE_DIR");
+  expect_same_shapes(third, plain);
+  EXPECT_EQ(files_in(cache).size(), 1u);
+}
+
+TEST(RigCache, ChangedContentsAreANewKeyWhateverTheTimes) {
+  const std::string dir = fresh_dir("cache_src");
+  for (const char* f : {"neutral.obj", "up.obj", "wide.obj", "quad.mtl"})
+    fs::copy_file(kData + "/objset/" + f, dir + "/" + f);
+  const std::string cache = fresh_dir("cache_small");
+  const rig::Rig before = load_cached(dir, cache);
+  EXPECT_EQ(before.shapes[0].deltas[0], Eigen::Vector3f(0, 0, 0.5f));
+  // Same size, same modification time, one digit changed: up.obj moves vertex 3 to z = 0.75.
+  const std::string up = dir + "/up.obj";
+  const auto when = fs::last_write_time(up);
+  std::ifstream in(up);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("1 1 0.5");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 7, "1 1 0.7");
+  std::ofstream(up, std::ios::binary) << text;
+  fs::last_write_time(up, when);
+  const rig::Rig after = load_cached(dir, cache);
+  EXPECT_EQ(after.shapes[0].deltas[0], Eigen::Vector3f(0, 0, 0.7f));
+  expect_same_shapes(after, load_uncached(dir));
+  EXPECT_EQ(files_in(cache).size(), 2u);
+  // A changed material file is a new key too (its colours are in the cached rig).
+  std::ofstream(dir + "/quad.mtl", std::ios::app) << "# edited\n";
+  (void)load_cached(dir, cache);
+  EXPECT_EQ(files_in(cache).size(), 3u);
+}
+
+TEST(RigCache, DamagedCacheFilesAreRebuilt) {
+  const std::string dir = kData + "/objset";
+  const std::string cache = fresh_dir("cache_damaged");
+  const rig::Rig plain = load_uncached(dir);
+  (void)load_cached(dir, cache);
+  const std::vector<fs::path> f = files_in(cache);
+  ASSERT_EQ(f.size(), 1u);
+  std::ifstream in(f[0], std::ios::binary);
+  const std::string whole((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const size_t keep : {size_t{0}, size_t{5}, whole.size() / 2, whole.size() - 1}) {
+    std::ofstream(f[0], std::ios::binary | std::ios::trunc) << whole.substr(0, keep);
+    const rig::Rig r = load_cached(dir, cache);
+    expect_identical(r.neutral_mesh, plain.neutral_mesh, "after damage");
+    expect_same_shapes(r, plain);
+    EXPECT_EQ(fs::file_size(f[0]), whole.size()) << "rewritten after keeping " << keep;
+  }
+  // A corner index past the vertices (bytes flipped inside the corner list) is refused, not used.
+  std::string bad = whole;
+  for (size_t k = 0; k < 4; ++k) bad[8 + 4 + 8 + 6 * 12 + 8 + 2 * 4 + 8 + k] = '\xff';
+  std::ofstream(f[0], std::ios::binary | std::ios::trunc) << bad;
+  expect_same_shapes(load_cached(dir, cache), plain);
+}
+
+// A digest of everything the tests compare, to hand from a child process to the parent.
+uint64_t digest(const rig::Rig& r) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, size_t n) {
+    for (size_t i = 0; i < n; ++i)
+      h = (h ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+  };
+  const rig::TriMesh& m = r.neutral_mesh.trimesh;
+  mix(m.points(), m.n_vertices() * sizeof(rig::TriMesh::Point));
+  mix(m.vertex_normals(), m.n_vertices() * sizeof(rig::TriMesh::Normal));
+  for (auto f : m.faces())
+    for (auto v : m.fv_range(f)) {
+      const int i = v.idx();
+      mix(&i, sizeof i);
+    }
+  mix(r.neutral_mesh.face_material.data(), r.neutral_mesh.face_material.size() * 2);
+  for (const rig::Blendshape& s : r.shapes) {
+    mix(s.name.data(), s.name.size());
+    mix(s.vertices.data(), s.vertices.size() * 4);
+    mix(s.deltas.data(), s.deltas.size() * sizeof(Eigen::Vector3f));
+  }
+  return h;
+}
+
+TEST(RigCache, EightProcessesStartingAtOnceAgree) {
+  const std::string dir = fs::is_directory(kIct) ? kIct : kData + "/objset";
+  const std::string cache = fresh_dir("cache_eight");
+  const std::string results = fresh_dir("cache_eight_results");
+  const uint64_t expected = digest(load_uncached(dir));
+  std::vector<pid_t> children;
+  for (int k = 0; k < 8; ++k) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int rc = 3;
+      try {
+        const uint64_t d = digest(load_cached(dir, cache));
+        std::ofstream(results + "/" + std::to_string(k)) << d << "\n";
+        rc = 0;
+      } catch (...) {
+      }
+      _exit(rc);
+    }
+    children.push_back(pid);
+  }
+  for (const pid_t pid : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  for (int k = 0; k < 8; ++k) {
+    std::ifstream in(results + "/" + std::to_string(k));
+    uint64_t d = 0;
+    in >> d;
+    EXPECT_EQ(d, expected) << "process " << k;
+  }
+  const std::vector<fs::path> f = files_in(cache);  // one complete file, no temporaries
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_EQ(digest(load_cached(dir, cache)), expected);
 }
 
 }  // namespace

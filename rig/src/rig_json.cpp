@@ -15,6 +15,7 @@
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig_io.h"
+#include "rig_cache.h"
 #include "rigmap/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -447,6 +448,15 @@ Rig import_obj_folder(const std::string& dir, const LoadOptions& options) {
   rig.source = dir;
   rig.name = fs::path(dir).filename().string();
   if (rig.name.empty()) rig.name = fs::path(dir).parent_path().filename().string();
+  // With a cache folder, a cached import of exactly these file contents is taken as it is.
+  const std::string cache_dir = detail::rig_cache_dir(options.cache_dir);
+  const std::string cache_file =
+      cache_dir.empty() ? std::string()
+                        : detail::rig_cache_file(cache_dir, dir, options.delta_tolerance);
+  if (!cache_file.empty() && detail::read_rig_cache(cache_file, rig)) {
+    rig.index();
+    return rig;
+  }
   // rigmap's own OBJ parser when the neutral is in its subset: a shape whose polygons are the
   // neutral's (so OpenMesh would build the same triangles) needs no mesh of its own, only its
   // positions; any other file goes through read_mesh and blendshape_from_meshes, whose checks
@@ -489,6 +499,11 @@ Rig import_obj_folder(const std::string& dir, const LoadOptions& options) {
   for (std::thread& t : pool) t.join();
   for (const std::exception_ptr& e : errors)  // the first failing file in name order
     if (e) std::rethrow_exception(e);
+  // Cached only when every input is in the folder, which the cache key covers (a material
+  // library elsewhere is not).
+  const bool mtl_in_folder = neutral_text.mtllib.find_first_of("/\\") == std::string::npos;
+  if (fast && mtl_in_folder && !cache_file.empty())
+    detail::write_rig_cache(cache_file, neutral_text, rig);
   rig.index();
   return rig;
 }

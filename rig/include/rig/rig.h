@@ -125,6 +125,9 @@ struct LoadOptions {
   // Blendshape vertices that move by at most this (max abs coordinate, mesh units) are dropped
   // from the sparse deltas.
   double delta_tolerance = 1e-7;
+  // Where a folder of OBJs keeps its cached import (see the README, "Rig cache"); empty: the
+  // environment variable RIGMAP_CACHE_DIR, and no cache when that is unset too.
+  std::string cache_dir;
 };
 
 // spec: a *.rig.json path, a folder of OBJs (neutral + one OBJ per shape, the ICT-FaceKit layout),
