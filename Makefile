@@ -18,7 +18,11 @@ PACKAGES := cmake g++ make pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench format clean fuzz test-asan test-farm
+.PHONY: all deps configure build demo test bench format format-check clean fuzz test-asan test-farm
+
+# ccache, when the machine has it, for every build (a CI machine without it builds as before).
+CCACHE := $(shell command -v ccache 2>/dev/null)
+LAUNCHER := $(if $(CCACHE),-DCMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE))
 
 all: build
 
@@ -33,7 +37,7 @@ deps:
 	else echo "rigmap: all Debian packages present"; fi
 
 configure: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) $(CMAKE_ARGS)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -58,7 +62,7 @@ ASAN_BUILD   ?= build-asan
 fuzz: PACKAGES += clang libclang-rt-14-dev
 fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release \
-	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DRIGMAP_FUZZ=ON -DRIGMAP_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DRIGMAP_FUZZ=ON -DRIGMAP_BUILD_BENCH=OFF $(LAUNCHER) $(CMAKE_ARGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
 	FUZZ_JOBS=$(FUZZ_JOBS) tests/fuzz/run_fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
@@ -69,7 +73,7 @@ SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:dete
 
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
-	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(CMAKE_ARGS)
+	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
 
@@ -81,8 +85,17 @@ test-farm: PACKAGES += slurm-wlm munge
 test-farm: build
 	tests/farm/test_farm.sh $(BUILD)
 
-format:
-	find retarget rig render cli tests -name '*.cpp' -o -name '*.h' | xargs clang-format -i
+# Formatting (.clang-format): `make format` rewrites, `make format-check` (CI) fails naming each
+# file that `make format` would change.
+FORMAT_FILES = $(shell find retarget rig render cli tests -name '*.cpp' -o -name '*.h' | sort)
+
+format format-check: PACKAGES += clang-format
+
+format: deps
+	clang-format -i $(FORMAT_FILES)
+
+format-check: deps
+	clang-format --dry-run --Werror $(FORMAT_FILES)
 
 clean:
 	rm -rf $(BUILD)
