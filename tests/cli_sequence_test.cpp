@@ -1,8 +1,6 @@
 // `rigmap info` and `rigmap convert`, run as a user would: the built binary, its exit status, its
 // messages, and the files it leaves.
 #include <gtest/gtest.h>
-
-#include "cli_test_util.h"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,7 +9,9 @@
 #include <iterator>
 #include <string>
 
+#include "cli_test_util.h"
 #include "retarget/sequence_io.h"
+#include "test_names.h"
 
 namespace fs = std::filesystem;
 
@@ -89,7 +89,23 @@ TEST(CliSequence, InfoOnSomethingElseSaysSo) {
   EXPECT_NE(r.output.find("not a sequence, mesh or rig"), std::string::npos) << r.output;
 }
 
-// Each bad-input case of the issue: exit 2, one message naming the file and the line (and column
+// `info` on a rig whose meshes are "data:" paths resolves them under --data-root, as the
+// commands that load rigs do.
+TEST(CliSequence, InfoOnARigTakesTheDataRoot) {
+  const std::string rig = out_dir() + "/data_paths.rig.json";
+  std::ofstream(rig) << R"({"neutral": "data:objset/neutral.obj",)"
+                     << R"( "shapes": [{"name": "up", "mesh": "data:objset/up.obj"}]})";
+  const std::string root = std::string(RIGMAP_TEST_DATA) + "/rig";
+  RunResult r = rigmap("info " + q(rig) + " --data-root " + q(root));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find(rig + ": rig"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("shapes     1"), std::string::npos) << r.output;
+  r = rigmap("info " + q(rig) + " --data-root " + q(out_dir() + "/no_such_root"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("objset/neutral.obj"), std::string::npos) << r.output;
+}
+
+// Each bad-input case: exit 2, one message naming the file and the line (and column
 // or channel), and no output file.
 struct BadCase {
   const char* input;
@@ -120,7 +136,7 @@ TEST_P(CliBadInput, ExitsTwoWithTheMessageAndLeavesNoFile) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Issue2, CliBadInput,
+    BadSequences, CliBadInput,
     ::testing::Values(BadCase{"empty.csv", ": ", "file is empty"},
                       BadCase{"missing_header.csv", ":1:1: ", "header row was expected"},
                       BadCase{"non_numeric.csv",
@@ -135,7 +151,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"unknown_timeunit.anim", ":2:10: ", "unknown timeUnit 'fortnight'"},
                       BadCase{"fixed_missing_fields.anim", ":11:", "has 7 fields, expected 11"},
                       BadCase{"llf_bad_value.csv", ":3:23: ", "channel 'JawOpen': found 'x'"},
-                      BadCase{"does_not_exist.csv", ": ", "file does not exist"}));
+                      BadCase{"does_not_exist.csv", ": ", "file does not exist"}),
+    test_names::by<BadCase>([](const BadCase& c) { return c.input; }));
 
 TEST(CliSequence, DirectoryGivenAsAFile) {
   const std::string dir = out_dir() + "/a_directory.csv";

@@ -8,6 +8,7 @@
 #include "retarget/anim.h"
 #include "retarget/sequence_io.h"
 #include "retarget_sequence_test_util.h"
+#include "test_names.h"
 
 namespace {
 
@@ -252,7 +253,8 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, AnimBadInput,
     ::testing::Values(BadAnim{"truncated.anim", 13, "file ends inside the keys of rig.jawOpen"},
                       BadAnim{"unknown_timeunit.anim", 2, "unknown timeUnit 'fortnight'"},
-                      BadAnim{"fixed_missing_fields.anim", 11, "has 7 fields, expected 11"}));
+                      BadAnim{"fixed_missing_fields.anim", 11, "has 7 fields, expected 11"}),
+    test_names::by<BadAnim>([](const BadAnim& c) { return c.file; }));
 
 TEST(Anim, MoreBadInput) {
   auto err = [](const std::string& text) {

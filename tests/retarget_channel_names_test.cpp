@@ -107,7 +107,7 @@ TEST(ChannelNames, LiveLinkFaceBindsEveryIctShapeWithAnArkitCounterpart) {
   EXPECT_EQ(left_over, (std::vector<std::string>{"TongueOut"}));
   EXPECT_EQ(b.unmatched_source.size(), 1u + 9u);
   EXPECT_TRUE(b.ambiguous_source.empty());
-  // Spot checks of the pairs the issue names.
+  // Spot checks of well-known pairs.
   auto driver = [&](const std::string& target) {
     const auto it = std::find(ict_shapes.begin(), ict_shapes.end(), target);
     EXPECT_NE(it, ict_shapes.end()) << target;

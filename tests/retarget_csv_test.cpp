@@ -4,6 +4,7 @@
 
 #include "retarget/csv.h"
 #include "retarget_sequence_test_util.h"
+#include "test_names.h"
 
 using retarget::parse_csv;
 using retarget::read_csv;
@@ -95,7 +96,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCsv{"decreasing_frame.csv", 4, 1, "frame index 3 is not greater than 5"},
                       BadCsv{"nan.csv", 3, 7, "channel 'mouthSmile_L': found 'NaN' (not finite)"},
                       BadCsv{"inf.csv", 3, 3, "channel 'jawOpen': found 'inf' (not finite)"},
-                      BadCsv{"duplicate_channel.csv", 1, 15, "duplicate channel name 'jawOpen'"}));
+                      BadCsv{"duplicate_channel.csv", 1, 15, "duplicate channel name 'jawOpen'"}),
+    test_names::by<BadCsv>([](const BadCsv& c) { return c.file; }));
 
 TEST(Csv, MoreBadInput) {
   CaughtError e = catch_input_error([] { parse_csv("frame,a\n", "h.csv"); });

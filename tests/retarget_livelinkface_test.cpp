@@ -8,6 +8,7 @@
 #include "retarget/livelinkface.h"
 #include "retarget/sequence_io.h"
 #include "retarget_sequence_test_util.h"
+#include "test_names.h"
 
 using retarget::parse_livelinkface_timecode;
 
@@ -153,12 +154,7 @@ INSTANTIATE_TEST_SUITE_P(SharedData, LiveLinkFaceTake,
                          ::testing::Values(Take{"S07-001", 0, 2}, Take{"S88-001", 277, 3},
                                            Take{"alex_rom_3", 0, 3}, Take{"alex_rom_4", 0, 2},
                                            Take{"apfel", 35, 2}, Take{"facial", 0, 1}),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+                         test_names::by<Take>([](const Take& t) { return t.name; }));
 
 TEST(LiveLinkFace, TakeConvertsToCsvAndBackWithItsMask) {
   const std::string path = shared_data("livelinkface/S88-001.csv");
