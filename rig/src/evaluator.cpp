@@ -5,9 +5,13 @@
 #include <cmath>
 #include <cstring>
 
+#include "rig_rules.h"
+#include "rigmap/error.h"
+
 namespace rig {
 
-Evaluator::Evaluator(const Rig& rig) : rig_(rig), mesh_(rig.neutral_mesh) {
+Evaluator::Evaluator(const Rig& rig)
+    : rig_(rig), mesh_(rig.neutral_mesh), rules_(std::make_shared<const RuleSet>(rig)) {
   const TriMesh& tm = rig.neutral_mesh.trimesh;
   triangles_.reserve(tm.n_faces());
   for (auto f : tm.faces()) {
@@ -21,26 +25,15 @@ Evaluator::Evaluator(const Rig& rig) : rig_(rig), mesh_(rig.neutral_mesh) {
   }
   const size_t nv = tm.n_vertices();
   neutral_xyz_.resize(nv * 3);
-  if (nv) std::memcpy(neutral_xyz_.data(), tm.point(OpenMesh::VertexHandle(0)).data(), nv * 3 * sizeof(float));
+  if (nv)
+    std::memcpy(neutral_xyz_.data(), tm.point(OpenMesh::VertexHandle(0)).data(),
+                nv * 3 * sizeof(float));
   delta_xyz_.assign(nv * 3, 0.0);
   const Eigen::Index np = static_cast<Eigen::Index>(rig.parameter_names().size());
   clamped_ = rig.default_parameters();
   weights_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(rig.shapes.size()));
   report_index_.assign(static_cast<size_t>(np), -1);
   reports_.reserve(static_cast<size_t>(np));
-  for (const Control& ctl : rig.controls)
-    for (const Drive& d : ctl.drives) drive_shape_.push_back(rig.shape_index(d.shape));
-  for (int s : rig.combination_order) {
-    std::vector<int> in;
-    for (const std::string& n : rig.shapes[static_cast<size_t>(s)].combination)
-      in.push_back(rig.shape_index(n));
-    combination_inputs_.push_back(in);
-  }
-  for (const Joint& j : rig.joints) {
-    std::vector<int> d;
-    for (const JointRotation& r : j.rotations) d.push_back(rig.parameter_index(r.driver));
-    rotation_driver_.push_back(d);
-  }
   if (!mesh_.trimesh.has_vertex_normals()) mesh_.trimesh.request_vertex_normals();
   if (!mesh_.trimesh.has_face_normals()) mesh_.trimesh.request_face_normals();
 }
@@ -49,14 +42,15 @@ void Evaluator::compute_weights(const Eigen::VectorXd& params) {
   const auto& names = rig_.parameter_names();
   const Eigen::Index np = static_cast<Eigen::Index>(names.size());
   if (params.size() != np)
-    throw std::invalid_argument("rig::Evaluator: " + std::to_string(params.size()) +
-                                " parameters given, the rig has " + std::to_string(np));
+    throw rigmap::InputError(
+        rig_.source, "parameters",
+        std::to_string(params.size()) + " values given, the rig has " + std::to_string(np));
   const auto& lo = rig_.parameter_min();
   const auto& hi = rig_.parameter_max();
   for (Eigen::Index i = 0; i < np; ++i) {
     double v = params[i];
     const size_t k = static_cast<size_t>(i);
-    double c = std::isnan(v) ? std::clamp(0.0, lo[k], hi[k]) : std::clamp(v, lo[k], hi[k]);
+    const double c = rules_->clamp(static_cast<int>(i), v);
     if (c != v) {
       int& r = report_index_[k];
       if (r < 0) {
@@ -67,23 +61,7 @@ void Evaluator::compute_weights(const Eigen::VectorXd& params) {
     }
     clamped_[i] = c;
   }
-  weights_.setZero();
-  if (!rig_.controls.empty()) {
-    size_t k = 0;
-    for (size_t c = 0; c < rig_.controls.size(); ++c) {
-      const double v = clamped_[static_cast<Eigen::Index>(c)];
-      for (const Drive& d : rig_.controls[c].drives) weights_[drive_shape_[k++]] += d.curve(v);
-    }
-  } else {
-    Eigen::Index p = 0;
-    for (size_t s = 0; s < rig_.shapes.size(); ++s)
-      if (rig_.shapes[s].combination.empty()) weights_[static_cast<Eigen::Index>(s)] = clamped_[p++];
-  }
-  for (size_t k = 0; k < rig_.combination_order.size(); ++k) {
-    double w = 1.0;
-    for (int in : combination_inputs_[k]) w *= weights_[in];
-    weights_[rig_.combination_order[k]] = w;
-  }
+  rules_->shape_weights(clamped_, weights_);
   ++evaluations_;
 }
 
@@ -92,15 +70,8 @@ void Evaluator::apply_joints() {
   float* P = mesh_.trimesh.point(OpenMesh::VertexHandle(0)).data();
   for (size_t ji = 0; ji < rig_.joints.size(); ++ji) {
     const Joint& j = rig_.joints[ji];
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     bool moved = false;
-    for (size_t ri = 0; ri < j.rotations.size(); ++ri) {
-      const JointRotation& r = j.rotations[ri];
-      const double deg = r.degrees(clamped_[rotation_driver_[ji][ri]]);
-      if (deg == 0.0) continue;
-      R = R * Eigen::AngleAxisd(deg * M_PI / 180.0, r.axis.normalized()).toRotationMatrix();
-      moved = true;
-    }
+    const Eigen::Matrix3d R = rules_->joint_rotation(ji, clamped_, moved);
     if (!moved) continue;
     const Eigen::Matrix3f Rf = R.cast<float>();
     const Eigen::Vector3f c = j.pivot.cast<float>();

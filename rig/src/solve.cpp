@@ -7,34 +7,17 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <stdexcept>
-#include <limits>
 #include <string>
 
 #include "rig/error.h"
+#include "rig_rules.h"
 
 namespace rig {
 
 namespace {
-
-constexpr double kDegree = M_PI / 180.0;
-
-// Slope of a piecewise-linear curve at `v` on the given side (+1: the segment to the right of v,
-// -1: to the left). Zero beyond the ends, where the curve is constant.
-double curve_slope(const Curve& c, double v, int side) {
-  const size_t n = c.x.size();
-  if (n < 2) return 0.0;
-  // The segment [x[i], x[i+1]] that the side of v falls in.
-  size_t hi;
-  if (side > 0) {
-    hi = static_cast<size_t>(std::upper_bound(c.x.begin(), c.x.end(), v) - c.x.begin());
-  } else {
-    hi = static_cast<size_t>(std::lower_bound(c.x.begin(), c.x.end(), v) - c.x.begin());
-  }
-  if (hi == 0 || hi >= n) return 0.0;
-  return (c.y[hi] - c.y[hi - 1]) / (c.x[hi] - c.x[hi - 1]);
-}
 
 // Everything about the rig that the solve needs, resolved once.
 struct Prepared {
@@ -44,56 +27,26 @@ struct Prepared {
   std::vector<int> active;  // vertex indices moved by something
   std::vector<int> slot;    // per vertex: index into active or -1
   Eigen::MatrixXd neutral;  // #V x 3
-  // Per shape: the drives that feed it, as (parameter, curve); a parameter itself (no controls)
-  // has a null curve.
-  std::vector<std::vector<std::pair<int, const Curve*>>> feeds;
-  std::vector<std::vector<int>> combo_inputs;  // per entry of rig.combination_order
-  std::vector<std::vector<int>> rotation_driver;
+  RuleSet rules;            // weights, joint rotations and their derivatives
   // Per parameter: curve breakpoints strictly inside its range, ascending.
   std::vector<std::vector<double>> breaks;
   std::vector<double> lo, hi;
 
-  explicit Prepared(const Rig& r) : rig(r) {
+  explicit Prepared(const Rig& r) : rig(r), rules(r) {
     P = static_cast<int>(r.parameter_names().size());
     S = static_cast<int>(r.shapes.size());
     neutral = mesh_positions(r.neutral());
     active = active_vertices(r);
     slot.assign(static_cast<size_t>(neutral.rows()), -1);
-    for (size_t k = 0; k < active.size(); ++k) slot[static_cast<size_t>(active[k])] = static_cast<int>(k);
+    for (size_t k = 0; k < active.size(); ++k)
+      slot[static_cast<size_t>(active[k])] = static_cast<int>(k);
     lo = r.parameter_min();
     hi = r.parameter_max();
-    feeds.resize(static_cast<size_t>(S));
     breaks.resize(static_cast<size_t>(P));
-    auto add_breaks = [&](int p, const Curve& c) {
-      for (double x : c.x)
-        if (x > lo[static_cast<size_t>(p)] && x < hi[static_cast<size_t>(p)])
-          breaks[static_cast<size_t>(p)].push_back(x);
-    };
-    if (!r.controls.empty()) {
-      for (size_t c = 0; c < r.controls.size(); ++c)
-        for (const Drive& d : r.controls[c].drives) {
-          feeds[static_cast<size_t>(r.shape_index(d.shape))].push_back({static_cast<int>(c), &d.curve});
-          add_breaks(static_cast<int>(c), d.curve);
-        }
-    } else {
-      int p = 0;
-      for (size_t s = 0; s < r.shapes.size(); ++s)
-        if (r.shapes[s].combination.empty()) feeds[s].push_back({p++, nullptr});
-    }
-    for (int s : r.combination_order) {
-      std::vector<int> in;
-      for (const std::string& n : r.shapes[static_cast<size_t>(s)].combination)
-        in.push_back(r.shape_index(n));
-      combo_inputs.push_back(in);
-    }
-    for (const Joint& j : r.joints) {
-      std::vector<int> d;
-      for (const JointRotation& rot : j.rotations) {
-        d.push_back(r.parameter_index(rot.driver));
-        add_breaks(d.back(), rot.degrees);
-      }
-      rotation_driver.push_back(d);
-    }
+    for (int q = 0; q < P; ++q)
+      for (double x : rules.curve_points()[static_cast<size_t>(q)])
+        if (x > lo[static_cast<size_t>(q)] && x < hi[static_cast<size_t>(q)])
+          breaks[static_cast<size_t>(q)].push_back(x);
     for (auto& b : breaks) {
       std::sort(b.begin(), b.end());
       b.erase(std::unique(b.begin(), b.end()), b.end());
@@ -116,38 +69,12 @@ struct Prepared {
   void evaluate(const Eigen::VectorXd& p, const std::vector<int>& side, Eigen::VectorXd& x,
                 Eigen::MatrixXd* J) const {
     const Eigen::Index A = static_cast<Eigen::Index>(active.size());
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(S);
+    Eigen::VectorXd w(S);
     Eigen::MatrixXd dw;
-    if (J) dw = Eigen::MatrixXd::Zero(S, P);
-    for (int s = 0; s < S; ++s)
-      for (const auto& [q, c] : feeds[static_cast<size_t>(s)]) {
-        const double v = p[q];
-        if (c) {
-          w[s] += (*c)(v);
-          if (J) dw(s, q) += curve_slope(*c, v, side[static_cast<size_t>(q)]);
-        } else {
-          w[s] += v;
-          if (J) dw(s, q) += 1.0;
-        }
-      }
-    for (size_t k = 0; k < rig.combination_order.size(); ++k) {
-      const auto& in = combo_inputs[k];
-      const int s = rig.combination_order[k];
-      double prod = 1.0;
-      for (int i : in) prod *= w[i];
-      w[s] = prod;
-      if (J) {
-        dw.row(s).setZero();
-        for (size_t i = 0; i < in.size(); ++i) {
-          double others = 1.0;
-          for (size_t j = 0; j < in.size(); ++j)
-            if (j != i) others *= w[in[j]];
-          dw.row(s) += others * dw.row(in[i]);
-        }
-      }
-    }
+    rules.shape_weights(p, w, &side, J ? &dw : nullptr);
     x.resize(3 * A);
-    for (Eigen::Index k = 0; k < A; ++k) x.segment<3>(3 * k) = neutral.row(active[static_cast<size_t>(k)]).transpose();
+    for (Eigen::Index k = 0; k < A; ++k)
+      x.segment<3>(3 * k) = neutral.row(active[static_cast<size_t>(k)]).transpose();
     if (J) J->setZero(3 * A, P);
     for (int s = 0; s < S; ++s) {
       const Blendshape& b = rig.shapes[static_cast<size_t>(s)];
@@ -163,33 +90,10 @@ struct Prepared {
     }
     for (size_t ji = 0; ji < rig.joints.size(); ++ji) {
       const Joint& jt = rig.joints[ji];
-      const size_t nr = jt.rotations.size();
-      std::vector<Eigen::Matrix3d> R(nr);
-      std::vector<double> slope(nr);
-      for (size_t r = 0; r < nr; ++r) {
-        const int q = rotation_driver[ji][r];
-        const JointRotation& rot = jt.rotations[r];
-        const Eigen::Vector3d axis = rot.axis.normalized();
-        R[r] = Eigen::AngleAxisd(rot.degrees(p[q]) * kDegree, axis).toRotationMatrix();
-        slope[r] = J ? curve_slope(rot.degrees, p[q], side[static_cast<size_t>(q)]) * kDegree : 0.0;
-      }
-      Eigen::Matrix3d Rall = Eigen::Matrix3d::Identity();
-      for (size_t r = 0; r < nr; ++r) Rall = Rall * R[r];
       // dR/dp_q for each parameter that drives a rotation of this joint.
       std::vector<std::pair<int, Eigen::Matrix3d>> dR;
-      if (J) {
-        for (size_t r = 0; r < nr; ++r) {
-          if (slope[r] == 0.0) continue;
-          const Eigen::Vector3d axis = jt.rotations[r].axis.normalized();
-          Eigen::Matrix3d K;
-          K << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
-          Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-          for (size_t i = 0; i < r; ++i) D = D * R[i];
-          D = D * K * R[r];
-          for (size_t i = r + 1; i < nr; ++i) D = D * R[i];
-          dR.push_back({rotation_driver[ji][r], slope[r] * D});
-        }
-      }
+      bool moved = false;
+      const Eigen::Matrix3d Rall = rules.joint_rotation(ji, p, moved, &side, J ? &dR : nullptr);
       for (size_t k = 0; k < jt.vertices.size(); ++k) {
         const Eigen::Index a = slot[jt.vertices[k]];
         const double om = jt.weights[k];
@@ -286,7 +190,8 @@ void check_target(const Rig& rig, const Eigen::MatrixXd& target, const std::stri
                      "the target mesh has " + std::to_string(target.rows()) +
                          " vertices, expected the rig's " + std::to_string(nv) +
                          " (same topology)");
-  if (!target.allFinite()) throw InputError(rig.source, where, "the target has a non-finite coordinate");
+  if (!target.allFinite())
+    throw InputError(rig.source, where, "the target has a non-finite coordinate");
 }
 
 // One frame: E(p) = |x(p) - y|^2 + lambda sum_n |p - p_n|^2 over the neighbour frames given.
@@ -295,7 +200,7 @@ SolveResult solve_one(const Prepared& pr, const Eigen::VectorXd& y, const Eigen:
                       const SolveOptions& o) {
   const int P = pr.P;
   Eigen::VectorXd p = start;
-  for (int q = 0; q < P; ++q) p[q] = std::clamp(p[q], pr.lo[static_cast<size_t>(q)], pr.hi[static_cast<size_t>(q)]);
+  for (int q = 0; q < P; ++q) p[q] = pr.rules.clamp(q, p[q]);
   auto energy = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& pp) {
     double e = (x - y).squaredNorm();
     for (const Eigen::VectorXd* n : neighbours) e += lambda * (pp - *n).squaredNorm();
@@ -308,7 +213,8 @@ SolveResult solve_one(const Prepared& pr, const Eigen::VectorXd& y, const Eigen:
   for (; it < o.max_iterations; ++it) {
     // Sides: at the top of its range a parameter can only go down (left slopes); at an interior
     // breakpoint take the side along which E decreases (the right one by default).
-    for (int q = 0; q < P; ++q) side[static_cast<size_t>(q)] = p[q] >= pr.hi[static_cast<size_t>(q)] ? -1 : 1;
+    for (int q = 0; q < P; ++q)
+      side[static_cast<size_t>(q)] = p[q] >= pr.hi[static_cast<size_t>(q)] ? -1 : 1;
     pr.evaluate(p, side, x, &J);
     Eigen::VectorXd r = x - y;
     Eigen::VectorXd g = J.transpose() * r;
@@ -363,7 +269,7 @@ SolveResult solve_one(const Prepared& pr, const Eigen::VectorXd& y, const Eigen:
         // Land exactly on the piece ends so that breakpoints are recognised.
         if (t == 1.0 && d[q] != 0.0 && d[q] == u[q]) pt[q] = piece_hi[q];
         if (t == 1.0 && d[q] != 0.0 && d[q] == l[q]) pt[q] = piece_lo[q];
-        pt[q] = std::clamp(pt[q], pr.lo[static_cast<size_t>(q)], pr.hi[static_cast<size_t>(q)]);
+        pt[q] = pr.rules.clamp(q, pt[q]);
       }
       pr.evaluate(pt, side, xt, nullptr);
       if (energy(xt, pt) <= e0) {
@@ -443,11 +349,11 @@ const std::vector<int>& RigSolver::active() const { return impl_->pr.active; }
 Eigen::MatrixXd RigSolver::pose_active(const Eigen::VectorXd& params) const {
   const Prepared& pr = impl_->pr;
   if (params.size() != pr.P)
-    throw std::invalid_argument("rig::RigSolver::pose_active: " + std::to_string(params.size()) +
-                                " parameters given, the rig has " + std::to_string(pr.P));
+    throw rigmap::InputError(
+        "", "parameters",
+        std::to_string(params.size()) + " values given, the rig has " + std::to_string(pr.P));
   Eigen::VectorXd p = params;
-  for (int q = 0; q < pr.P; ++q)
-    p[q] = std::clamp(p[q], pr.lo[static_cast<size_t>(q)], pr.hi[static_cast<size_t>(q)]);
+  for (int q = 0; q < pr.P; ++q) p[q] = pr.rules.clamp(q, p[q]);
   Eigen::VectorXd x;
   pr.evaluate(p, std::vector<int>(static_cast<size_t>(pr.P), 1), x, nullptr);
   const Eigen::Index A = static_cast<Eigen::Index>(pr.active.size());
@@ -460,7 +366,8 @@ Eigen::MatrixXd RigSolver::pose(const Eigen::VectorXd& params) const {
   const Prepared& pr = impl_->pr;
   const Eigen::MatrixXd Xa = pose_active(params);
   Eigen::MatrixXd X = pr.neutral;
-  for (size_t k = 0; k < pr.active.size(); ++k) X.row(pr.active[k]) = Xa.row(static_cast<Eigen::Index>(k));
+  for (size_t k = 0; k < pr.active.size(); ++k)
+    X.row(pr.active[k]) = Xa.row(static_cast<Eigen::Index>(k));
   return X;
 }
 
@@ -471,8 +378,9 @@ SolveResult RigSolver::solve(const Eigen::MatrixXd& target, const SolveOptions& 
   check_target(rig, target, "solve target");
   Eigen::VectorXd start = initial.size() ? initial : rig.default_parameters();
   if (start.size() != pr.P || !start.allFinite())
-    throw InputError(rig.source, "solve", "the initial values are " + std::to_string(start.size()) +
-                                              " finite numbers? expected " + std::to_string(pr.P));
+    throw InputError(rig.source, "solve",
+                     "the initial values are " + std::to_string(start.size()) +
+                         " finite numbers? expected " + std::to_string(pr.P));
   SolveResult res = solve_one(pr, flatten_active(pr, target), start, {}, 0.0, options);
   finish_result(pr, target, res);
   return res;
@@ -490,9 +398,11 @@ Eigen::MatrixXd solve_rig_sequence(const Rig& rig, const std::vector<Eigen::Matr
     throw InputError(rig.source, "--smoothness", "expected a finite value >= 0");
   const Prepared pr(rig);
   const int T = static_cast<int>(targets.size());
-  for (int t = 0; t < T; ++t) check_target(rig, targets[static_cast<size_t>(t)], "frame " + std::to_string(t));
+  for (int t = 0; t < T; ++t)
+    check_target(rig, targets[static_cast<size_t>(t)], "frame " + std::to_string(t));
   std::vector<Eigen::VectorXd> y(static_cast<size_t>(T));
-  for (int t = 0; t < T; ++t) y[static_cast<size_t>(t)] = flatten_active(pr, targets[static_cast<size_t>(t)]);
+  for (int t = 0; t < T; ++t)
+    y[static_cast<size_t>(t)] = flatten_active(pr, targets[static_cast<size_t>(t)]);
   std::vector<Eigen::VectorXd> p(static_cast<size_t>(T));
   std::vector<SolveResult> res(static_cast<size_t>(T));
   Eigen::VectorXd start = rig.default_parameters();
@@ -508,7 +418,8 @@ Eigen::MatrixXd solve_rig_sequence(const Rig& rig, const std::vector<Eigen::Matr
         if (t > 0) nb.push_back(&p[static_cast<size_t>(t - 1)]);
         if (t + 1 < T) nb.push_back(&p[static_cast<size_t>(t + 1)]);
         res[static_cast<size_t>(t)] =
-            solve_one(pr, y[static_cast<size_t>(t)], p[static_cast<size_t>(t)], nb, options.smoothness, options);
+            solve_one(pr, y[static_cast<size_t>(t)], p[static_cast<size_t>(t)], nb,
+                      options.smoothness, options);
         p[static_cast<size_t>(t)] = res[static_cast<size_t>(t)].parameters;
       }
     }
@@ -525,8 +436,9 @@ Eigen::MatrixXd solve_rig_sequence(const Rig& rig, const std::vector<Eigen::Matr
 Eigen::MatrixXd transfer_expression(const Eigen::MatrixXd& actor_neutral,
                                     const Eigen::MatrixXd& actor_posed,
                                     const Eigen::MatrixXd& character_neutral) {
-  if (actor_neutral.rows() != actor_posed.rows() || actor_neutral.rows() != character_neutral.rows() ||
-      actor_neutral.cols() != 3 || actor_posed.cols() != 3 || character_neutral.cols() != 3)
+  if (actor_neutral.rows() != actor_posed.rows() ||
+      actor_neutral.rows() != character_neutral.rows() || actor_neutral.cols() != 3 ||
+      actor_posed.cols() != 3 || character_neutral.cols() != 3)
     throw InputError("", "transfer",
                      "actor neutral " + std::to_string(actor_neutral.rows()) + ", actor pose " +
                          std::to_string(actor_posed.rows()) + " and character neutral " +

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,15 +13,17 @@
 
 namespace rig {
 
+class RuleSet;  // the evaluation rules, shared with the rig-space solve (src/rig_rules.h)
+
 // A parameter that was outside its range and was clamped. Reported once per parameter: the
 // first offending value and evaluation; count says how many evaluations clamped it.
 struct ClampReport {
   std::string parameter;
-  double value = 0.0;       // the first value found outside [min, max]
+  double value = 0.0;  // the first value found outside [min, max]
   double min = 0.0;
   double max = 0.0;
-  int64_t evaluation = 0;   // 0-based index of the evaluate() call that first clamped it
-  int64_t count = 0;        // evaluations that clamped it so far
+  int64_t evaluation = 0;  // 0-based index of the evaluate() call that first clamped it
+  int64_t count = 0;       // evaluations that clamped it so far
 };
 
 class Evaluator {
@@ -51,20 +54,17 @@ class Evaluator {
   const Rig& rig_;
   Mesh mesh_;
   std::vector<std::array<uint32_t, 3>> triangles_;
-  std::vector<float> neutral_xyz_;   // #V*3
-  std::vector<double> delta_xyz_;    // #V*3: sum of weighted deltas, added to the neutral last
+  std::vector<float> neutral_xyz_;  // #V*3
+  std::vector<double> delta_xyz_;   // #V*3: sum of weighted deltas, added to the neutral last
   void add_neutral();
   Eigen::VectorXd clamped_;
   Eigen::VectorXd weights_;
-  std::vector<int> report_index_;    // per parameter: index into reports_ or -1
+  std::vector<int> report_index_;  // per parameter: index into reports_ or -1
   std::vector<ClampReport> reports_;
   int64_t evaluations_ = 0;
-  std::vector<float> dense_;         // #S * #V * 3, built by evaluate_dense
-  // Name lookups resolved once: the shape of each drive (controls' drives in order), the inputs
-  // of each combination (rig.combination_order order), the parameter of each joint rotation.
-  std::vector<int> drive_shape_;
-  std::vector<std::vector<int>> combination_inputs_;
-  std::vector<std::vector<int>> rotation_driver_;
+  std::vector<float> dense_;  // #S * #V * 3, built by evaluate_dense
+  // Clamping, shape weights and joint rotations (names resolved once).
+  std::shared_ptr<const RuleSet> rules_;
 };
 
 }  // namespace rig
