@@ -97,7 +97,7 @@ render::CameraOptions camera_options(const ViewOptions& v) {
   render::CameraOptions co;
   try {
     co.view = render::parse_view_preset(v.view);
-  } catch (const std::invalid_argument& e) {
+  } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--view: ") + e.what());
   }
   co.perspective = !v.orthographic;
@@ -107,7 +107,7 @@ render::CameraOptions camera_options(const ViewOptions& v) {
 render::GlBackend gl_backend(const std::string& name) {
   try {
     return render::parse_gl_backend(name);
-  } catch (const std::invalid_argument& e) {
+  } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--gl: ") + e.what());
   }
 }

@@ -332,6 +332,32 @@ TEST(HostileSizes, ImageOver16384PixelsIsRefused) {
   EXPECT_FALSE(fs::exists(d + "/out/frames"));
 }
 
+// Options the libraries refuse (an x264 preset libx264 does not know) are bad input, exit 2
+// naming the output and the option, not a failed stage (exit 3); no video is left behind.
+TEST(BadOptions, UnknownVideoPresetIsExit2) {
+  const std::string d = out_dir("preset");
+  const std::string params = d + "/params.csv";
+  std::ofstream(params) << "frame,jawOpen\n0,0.2\n1,0.6\n";
+  const ChildResult render =
+      run_child({RIGMAP_EXE, "render", "--rig", "builtin:actor", "--params", params, "--size",
+                 "32x32", "-o", d + "/frames", "--video", d + "/clip.mp4", "--preset", "bogus"},
+                d + "/log.txt");
+  EXPECT_EQ(render.exit_code, 2) << render.output;
+  EXPECT_NE(render.output.find(d + "/clip.mp4: preset: unknown x264 preset 'bogus'"),
+            std::string::npos)
+      << render.output;
+  EXPECT_FALSE(fs::exists(d + "/clip.mp4"));
+  write_small_job(d);
+  nlohmann::json job = nlohmann::json::parse(read_all(d + "/job.json"));
+  job["render"]["preset"] = "bogus";
+  std::ofstream(d + "/bad_preset.json") << job.dump();
+  const ChildResult run =
+      run_child({RIGMAP_EXE, "run", d + "/bad_preset.json", "-o", d + "/out"}, d + "/log.txt");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("unknown x264 preset 'bogus'"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(d + "/out/clip.mp4"));
+}
+
 // Job and model files the fuzzers found (tests/data/regress/): refused as bad input naming the
 // file, by the readers and by the command line (exit 2).
 TEST(FuzzRegressions, JobAndModelFilesAreRefusedCleanly) {

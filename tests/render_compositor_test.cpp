@@ -5,10 +5,13 @@
 
 #include "render/compositor.h"
 #include "render/text.h"
+#include "rigmap/error.h"
 
 namespace {
 
-render::Image solid(int w, int h, float r, float g, float b) { return render::Image(w, h, {r, g, b}); }
+render::Image solid(int w, int h, float r, float g, float b) {
+  return render::Image(w, h, {r, g, b});
+}
 
 // Number of pixels in a rectangle that differ from `bg`.
 int count_non(const render::Image& image, int x0, int y0, int w, int h, const uint8_t* bg) {
@@ -56,12 +59,13 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
   EXPECT_EQ(frame.pixel(compositor.panel_x(1) + 30, compositor.panel_y(1) + 25)[1], 255);
   EXPECT_GT(compositor.panel_y(2), compositor.panel_y(0) + 50);
   EXPECT_EQ(frame.pixel(compositor.panel_x(2) + 30, compositor.panel_y(2) + 25)[2], 255);
-  EXPECT_NE(frame.pixel(compositor.panel_x(2) + 30, compositor.panel_y(2) + 2)[2], 255);  // letterbox
+  EXPECT_NE(frame.pixel(compositor.panel_x(2) + 30, compositor.panel_y(2) + 2)[2],
+            255);  // letterbox
   // Captions: text pixels in the strip above each panel.
   const uint8_t* bg = frame.pixel(frame.width - 1, 0);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_GT(count_non(frame, compositor.panel_x(i), compositor.panel_y(i) - options.font_size,
-                        40, options.font_size - 2, bg),
+    EXPECT_GT(count_non(frame, compositor.panel_x(i), compositor.panel_y(i) - options.font_size, 40,
+                        options.font_size - 2, bg),
               10)
         << "caption " << i;
   }
@@ -74,7 +78,8 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
   const int strip_top = compositor.panel_y(2) + 50 + 4;
   int diff_rows_above_strip = 0;
   for (int y = 0; y < strip_top; ++y) {
-    if (std::memcmp(frame.pixel(0, y), moved.pixel(0, y), frame.width * 4) != 0) ++diff_rows_above_strip;
+    if (std::memcmp(frame.pixel(0, y), moved.pixel(0, y), frame.width * 4) != 0)
+      ++diff_rows_above_strip;
   }
   EXPECT_EQ(diff_rows_above_strip, 0) << "the cursor must move only inside the strip";
   EXPECT_THROW(compositor.compose({&red}, {0, 0, 30}, 0, frame), std::invalid_argument);
@@ -82,8 +87,11 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
 
 TEST(RenderCompositor, RejectsBadOptions) {
   render::CompositorOptions options;
-  EXPECT_THROW(render::Compositor{options}, std::invalid_argument);  // no captions
+  EXPECT_THROW(render::Compositor{options}, rigmap::InputError);  // no captions
   options.captions = {"a"};
+  options.panel_width = 1;  // a size given on the command line or in a job
+  EXPECT_THROW(render::Compositor{options}, rigmap::InputError);
+  options.panel_width = 64;
   options.font = "/nonexistent/font.ttf";
   EXPECT_THROW(render::Compositor{options}, std::runtime_error);
 }
@@ -114,7 +122,7 @@ TEST(RenderContactSheet, TilesWithCaptions) {
     EXPECT_EQ(n, 40 * 30) << "tile " << i;
   }
   EXPECT_THROW(render::make_contact_sheet(tiles, {"one"}, options), std::invalid_argument);
-  EXPECT_THROW(render::make_contact_sheet({}, {}, options), std::invalid_argument);
+  EXPECT_THROW(render::make_contact_sheet({}, {}, options), rigmap::InputError);
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ TEST(RenderFps, Rationals) {
   EXPECT_EQ(render::fps_to_rational(59.94).num, 60000);
   EXPECT_EQ(render::fps_to_rational(12.5).num, 25);
   EXPECT_EQ(render::fps_to_rational(12.5).den, 2);
-  EXPECT_THROW(render::fps_to_rational(0.0), std::invalid_argument);
+  EXPECT_THROW(render::fps_to_rational(0.0), rigmap::InputError);
 }
 
 TEST(RenderImageIo, PngExrJpegRoundTripAndAtomicNames) {
@@ -122,9 +122,9 @@ TEST(RenderSinks, ImageSequenceUsesRealFrameNumbersOnItsThread) {
   EXPECT_FALSE(fs::exists(dir + "/frame_00013.png"));
   EXPECT_FALSE(any_temporary(dir));
   options.pattern = "frame.png";
-  EXPECT_THROW(render::make_image_sequence_sink(options), std::invalid_argument);
+  EXPECT_THROW(render::make_image_sequence_sink(options), rigmap::InputError);
   options.pattern = "frame_%05d.tif";
-  EXPECT_THROW(render::make_image_sequence_sink(options), std::invalid_argument);
+  EXPECT_THROW(render::make_image_sequence_sink(options), rigmap::InputError);
 }
 
 TEST(RenderSinks, ThreadedSinkRethrowsWorkerErrors) {

@@ -12,6 +12,7 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render_test_util.h"
+#include "rigmap/error.h"
 
 namespace {
 
@@ -77,9 +78,9 @@ TEST(RenderContext, EglSurfacelessOrClearError) {
 TEST(RenderContext, BackendNames) {
   EXPECT_EQ(render::parse_gl_backend("osmesa"), render::GlBackend::osmesa);
   EXPECT_EQ(render::parse_gl_backend("egl"), render::GlBackend::egl);
-  EXPECT_THROW(render::parse_gl_backend("glx"), std::invalid_argument);
+  EXPECT_THROW(render::parse_gl_backend("glx"), rigmap::InputError);
   EXPECT_EQ(render::parse_view_preset("three-quarter"), render::ViewPreset::three_quarter);
-  EXPECT_THROW(render::parse_view_preset("top"), std::invalid_argument);
+  EXPECT_THROW(render::parse_view_preset("top"), rigmap::InputError);
 }
 
 TEST(Renderer, DrawsCentredFramedHeadWithMaterials) {

@@ -35,7 +35,7 @@ TEST(Metrics, ErrorsOverASetOfRows) {
 
 TEST(Metrics, ErrorsRejectBadInput) {
   const Eigen::MatrixXd F = Eigen::MatrixXd::Zero(3, 2);
-  EXPECT_THROW(rmse(F, Eigen::MatrixXd::Zero(3, 3)), std::invalid_argument);
+  EXPECT_THROW(rmse(F, Eigen::MatrixXd::Zero(3, 3)), retarget::InputError);
   EXPECT_THROW(rmse(F, F, {3}), std::invalid_argument);
   Eigen::MatrixXd G = F;
   G(1, 1) = std::numeric_limits<double>::quiet_NaN();

@@ -162,7 +162,8 @@ TEST(RigEvaluator, JointRotationExact) {
   rig::Joint j;
   j.name = "hinge";
   j.pivot = Eigen::Vector3d(1, 0, 0);
-  j.rotations.push_back({Eigen::Vector3d::UnitZ(), "turn", rig::Curve::linear(0.0, 0.0, 1.0, 90.0)});
+  j.rotations.push_back(
+      {Eigen::Vector3d::UnitZ(), "turn", rig::Curve::linear(0.0, 0.0, 1.0, 90.0)});
   j.vertices = {2, 3};
   j.weights = {1.0f, 0.5f};
   r.joints.push_back(j);
@@ -256,7 +257,7 @@ TEST(RigEvaluator, WrongParameterCountThrows) {
   rig::Rig r = quad_rig();
   r.index();
   rig::Evaluator ev(r);
-  EXPECT_THROW(ev.evaluate(Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(ev.evaluate(Eigen::VectorXd::Zero(3)), rig::InputError);
 }
 
 TEST(RigCurve, PiecewiseLinearConstantBeyondEnds) {

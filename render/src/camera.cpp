@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rigmap/error.h"
+
 namespace render {
 
 ViewPreset parse_view_preset(const std::string& name) {
@@ -13,15 +15,17 @@ ViewPreset parse_view_preset(const std::string& name) {
     return ViewPreset::three_quarter;
   }
   if (name == "profile") return ViewPreset::profile;
-  throw std::invalid_argument("unknown view '" + name +
-                              "': expected front, three-quarter or profile");
+  throw rigmap::InputError("unknown view '" + name + "': expected front, three-quarter or profile");
 }
 
 const char* view_preset_name(ViewPreset view) {
   switch (view) {
-    case ViewPreset::front: return "front";
-    case ViewPreset::three_quarter: return "three-quarter";
-    case ViewPreset::profile: return "profile";
+    case ViewPreset::front:
+      return "front";
+    case ViewPreset::three_quarter:
+      return "three-quarter";
+    case ViewPreset::profile:
+      return "profile";
   }
   return "front";
 }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "render/text.h"
+#include "rigmap/error.h"
 
 namespace render {
 
@@ -43,8 +44,8 @@ void fit_image(const Image& src, int w, int h, const Color& background, Image& o
     out.pixels = src.pixels;
     return;
   }
-  const double scale = std::min(static_cast<double>(w) / src.width,
-                                static_cast<double>(h) / src.height);
+  const double scale =
+      std::min(static_cast<double>(w) / src.width, static_cast<double>(h) / src.height);
   const int fw = std::max(1, static_cast<int>(std::lround(src.width * scale)));
   const int fh = std::max(1, static_cast<int>(std::lround(src.height * scale)));
   OIIO::ImageSpec in_spec(src.width, src.height, 4, OIIO::TypeDesc::UINT8);
@@ -61,9 +62,11 @@ void fit_image(const Image& src, int w, int h, const Color& background, Image& o
 Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
     : options_(options) {
   const int n = static_cast<int>(options.captions.size());
-  if (n < 1) throw std::invalid_argument("Compositor: no panels (give one caption per panel)");
+  if (n < 1) throw rigmap::InputError("", "panels", "none given, expected at least one panel");
   if (options.panel_width < 2 || options.panel_height < 2) {
-    throw std::invalid_argument("Compositor: panel size must be at least 2x2");
+    throw rigmap::InputError("", "panel size",
+                             std::to_string(options.panel_width) + "x" +
+                                 std::to_string(options.panel_height) + ", expected at least 2x2");
   }
   if (curves) {
     if (curves->names.size() != curves->values.size()) {
@@ -145,9 +148,8 @@ int Compositor::panel_y(int i) const {
 void Compositor::compose(const std::vector<const Image*>& panels, const FrameLabel& label,
                          int curve_index, Image& out) const {
   if (panels.size() != options_.captions.size()) {
-    throw std::invalid_argument("Compositor: " + std::to_string(panels.size()) +
-                                " panels for " + std::to_string(options_.captions.size()) +
-                                " captions");
+    throw std::invalid_argument("Compositor: " + std::to_string(panels.size()) + " panels for " +
+                                std::to_string(options_.captions.size()) + " captions");
   }
   out.resize(width_, height_);
   out.pixels = template_.pixels;
@@ -163,8 +165,8 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
     }
   }
   const int fs = options_.font_size;
-  const std::string text = "frame " + std::to_string(label.frame) + "   " +
-                           format_timecode(label.seconds, label.fps);
+  const std::string text =
+      "frame " + std::to_string(label.frame) + "   " + format_timecode(label.seconds, label.fps);
   draw_text(out, margin_, margin_ + fs, text, fs, options_.text_color, font_);
   if (!options_.title.empty()) {
     draw_text(out, width_ - margin_, margin_ + fs, options_.title, fs, options_.text_color, font_,
@@ -174,11 +176,11 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
     size_t frames = 0;
     for (const auto& c : curves_.values) frames = std::max(frames, c.size());
     const float pad = 4.0f;
-    const float x = strip_x_ + pad +
-                    (frames > 1 ? static_cast<float>(std::min<size_t>(curve_index, frames - 1)) /
-                                      (frames - 1)
-                                : 0.0f) *
-                        (strip_w_ - 2 * pad);
+    const float x =
+        strip_x_ + pad +
+        (frames > 1 ? static_cast<float>(std::min<size_t>(curve_index, frames - 1)) / (frames - 1)
+                    : 0.0f) *
+            (strip_w_ - 2 * pad);
     draw_line(out, x, static_cast<float>(strip_y_), x, static_cast<float>(strip_y_ + strip_h_ - 1),
               {1.0f, 1.0f, 1.0f});
   }
@@ -186,7 +188,8 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
 
 Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
                          const ContactSheetOptions& options) {
-  if (tiles.empty()) throw std::invalid_argument("contact sheet: no tiles");
+  if (tiles.empty())
+    throw rigmap::InputError("", "contact sheet", "no frames, expected at least one");
   if (captions.size() != tiles.size()) {
     throw std::invalid_argument("contact sheet: " + std::to_string(captions.size()) +
                                 " captions for " + std::to_string(tiles.size()) + " tiles");
@@ -203,7 +206,8 @@ Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std:
   const int title = options.title.empty() ? 0 : fs + 2 * m;
   Image sheet(even_up(m + cols * (tw + m)), even_up(title + m + rows * (th + caption + m)),
               options.background);
-  if (!options.title.empty()) draw_text(sheet, m, m + fs, options.title, fs, options.text_color, font);
+  if (!options.title.empty())
+    draw_text(sheet, m, m + fs, options.title, fs, options.text_color, font);
   Image fitted;
   for (int i = 0; i < n; ++i) {
     const int x = m + (i % cols) * (tw + m);

@@ -11,11 +11,13 @@
 #include <thread>
 #include <vector>
 
+#include "rigmap/error.h"
+
 namespace render {
 
 Rational fps_to_rational(double fps) {
   if (!(fps > 0.0) || !std::isfinite(fps)) {
-    throw std::invalid_argument("frame rate must be > 0, got " + std::to_string(fps));
+    throw rigmap::InputError("", "frame rate", "found " + std::to_string(fps) + ", expected > 0");
   }
   for (int base : {24, 30, 48, 60, 120, 240}) {
     const double ntsc = base * 1000.0 / 1001.0;
@@ -40,7 +42,7 @@ std::string format_frame_name(const std::string& pattern, int64_t frame) {
   char name[1024];
   const int n = std::snprintf(name, sizeof name, pattern.c_str(), static_cast<long long>(frame));
   if (n < 0 || n >= static_cast<int>(sizeof name)) {
-    throw std::invalid_argument("bad frame name pattern '" + pattern + "'");
+    throw rigmap::InputError("", "frame name pattern", "'" + pattern + "' gives no file name");
   }
   return name;
 }
@@ -64,19 +66,19 @@ std::string checked_pattern(const std::string& pattern) {
     size_t j = i + 1;
     while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
     if (j >= pattern.size() || pattern[j] != 'd') {
-      throw std::invalid_argument("frame name pattern '" + pattern +
-                                  "': expected one %d or %05d conversion");
+      throw rigmap::InputError("", "frame name pattern",
+                               "'" + pattern + "': expected one %d or %05d conversion");
     }
     out += pattern.substr(i, j - i) + "lld";
     ++conversions;
     i = j;
   }
   if (conversions != 1) {
-    throw std::invalid_argument("frame name pattern '" + pattern +
-                                "': expected exactly one %d or %05d conversion");
+    throw rigmap::InputError("", "frame name pattern",
+                             "'" + pattern + "': expected exactly one %d or %05d conversion");
   }
   if (pattern.find('/') != std::string::npos) {
-    throw std::invalid_argument("frame name pattern '" + pattern + "' must be a file name");
+    throw rigmap::InputError("", "frame name pattern", "'" + pattern + "' must be a file name");
   }
   return out;
 }
@@ -89,8 +91,8 @@ class ImageSequenceSink : public FrameSink {
     const std::string probe = format_frame_name(pattern_, 0);
     const std::string ext = std::filesystem::path(probe).extension().string();
     if (ext != ".png" && ext != ".exr" && ext != ".jpg" && ext != ".jpeg") {
-      throw std::invalid_argument("frame name pattern '" + options.pattern +
-                                  "': extension must be .png, .exr or .jpg");
+      throw rigmap::InputError("", "frame name pattern",
+                               "'" + options.pattern + "': extension must be .png, .exr or .jpg");
     }
     std::error_code ec;
     std::filesystem::create_directories(options.directory.empty() ? "." : options.directory, ec);
@@ -103,8 +105,9 @@ class ImageSequenceSink : public FrameSink {
   void write(const Image& image, int64_t frame) override {
     if (finished_) throw std::logic_error("image sequence: write after finish");
     const std::string name = format_frame_name(pattern_, frame);
-    const std::string path =
-        options_.directory.empty() ? name : (std::filesystem::path(options_.directory) / name).string();
+    const std::string path = options_.directory.empty()
+                                 ? name
+                                 : (std::filesystem::path(options_.directory) / name).string();
     write_image(image, path, options_.write);
   }
   void finish() override { finished_ = true; }

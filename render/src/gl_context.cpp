@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "rigmap/error.h"
+
 namespace render {
 
 namespace {
@@ -22,18 +24,30 @@ using GetStringFn = const GLubyte* (*)(GLenum);
 
 const char* egl_error_name(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
-    default: return "EGL error";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE:
+      return "EGL_BAD_SURFACE";
+    default:
+      return "EGL error";
   }
 }
 
@@ -44,15 +58,16 @@ const char* egl_error_name(EGLint e) {
 constexpr const char* kEglHint =
     "EGL needs Mesa's EGL driver: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri; "
     "or use --gl osmesa";
-constexpr const char* kOsmesaHint = "OSMesa needs apt-get install libosmesa6 (Mesa < 25.1); "
-                                    "or use --gl egl";
+constexpr const char* kOsmesaHint =
+    "OSMesa needs apt-get install libosmesa6 (Mesa < 25.1); "
+    "or use --gl egl";
 
 }  // namespace
 
 GlBackend parse_gl_backend(const std::string& name) {
   if (name == "osmesa") return GlBackend::osmesa;
   if (name == "egl") return GlBackend::egl;
-  throw std::invalid_argument("unknown GL back end '" + name + "': expected osmesa or egl");
+  throw rigmap::InputError("unknown GL back end '" + name + "': expected osmesa or egl");
 }
 
 const char* gl_backend_name(GlBackend backend) {
@@ -102,8 +117,8 @@ struct GlContext::Impl {
     auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
         eglGetProcAddress("eglGetPlatformDisplayEXT"));
     const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (!client_ext || std::string(client_ext).find("EGL_MESA_platform_surfaceless") ==
-                           std::string::npos) {
+    if (!client_ext ||
+        std::string(client_ext).find("EGL_MESA_platform_surfaceless") == std::string::npos) {
       fail("EGL client extension EGL_MESA_platform_surfaceless is not available", kEglHint);
     }
     if (!get_platform_display) fail("eglGetPlatformDisplayEXT is not available", kEglHint);

@@ -14,6 +14,7 @@
 
 #include "rig/error.h"
 #include "rigmap/atomic_file.h"
+#include "rigmap/error.h"
 
 namespace render {
 
@@ -38,7 +39,7 @@ bool is_opaque(const Image& image) {
 }  // namespace
 
 void write_image(const Image& image, const std::string& path, const ImageWriteOptions& options) {
-  if (image.empty()) throw std::invalid_argument("write_image: empty image for " + path);
+  if (image.empty()) throw rigmap::InputError(path, "", "cannot write an image without pixels");
   const std::string ext = lower_extension(path);
   const bool exr = ext == ".exr";
   const bool jpeg = ext == ".jpg" || ext == ".jpeg";

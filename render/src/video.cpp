@@ -32,6 +32,19 @@ std::string av_error(int code) {
                            (code ? " (" + av_error(code) + ")" : std::string()));
 }
 
+// libx264's presets; any other name makes avcodec_open2 fail with "Invalid argument".
+void check_preset(const VideoOptions& options) {
+  static const char* const kPresets[] = {"ultrafast", "superfast", "veryfast", "faster",
+                                         "fast",      "medium",    "slow",     "slower",
+                                         "veryslow",  "placebo"};
+  for (const char* preset : kPresets)
+    if (options.preset == preset) return;
+  throw rigmap::InputError(options.path, "preset",
+                           "unknown x264 preset '" + options.preset +
+                               "', expected ultrafast, superfast, veryfast, faster, fast, medium, "
+                               "slow, slower, veryslow or placebo");
+}
+
 class VideoSink : public FrameSink {
  public:
   VideoSink(int width, int height, const VideoOptions& options)
@@ -42,6 +55,7 @@ class VideoSink : public FrameSink {
         height_(height) {
     if (width < 1 || height < 1) fail(options.path, "frame size must be positive");
     if (options.fps.num < 1 || options.fps.den < 1) fail(options.path, "frame rate must be > 0");
+    check_preset(options);
     enc_width_ = width + (width & 1);
     enc_height_ = height + (height & 1);
     try {

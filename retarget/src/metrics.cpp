@@ -21,9 +21,10 @@ std::vector<int> all_rows(Eigen::Index n) {
 ErrorStats compare_rows(const Eigen::MatrixXd& F, const Eigen::MatrixXd& F_ref,
                         const std::vector<int>& rows) {
   if (F.rows() != F_ref.rows() || F.cols() != F_ref.cols()) {
-    throw std::invalid_argument(
-        "compare_rows: F is " + std::to_string(F.rows()) + " x " + std::to_string(F.cols()) +
-        ", F_ref " + std::to_string(F_ref.rows()) + " x " + std::to_string(F_ref.cols()));
+    throw InputError("metrics", 0, 0,
+                     "the two tracks differ in shape: one is " + std::to_string(F.rows()) + " x " +
+                         std::to_string(F.cols()) + ", the other " + std::to_string(F_ref.rows()) +
+                         " x " + std::to_string(F_ref.cols()));
   }
   ErrorStats s;
   double sum = 0.0;
