@@ -1,6 +1,6 @@
 // Agreement with an independent NumPy / scikit-learn reference (tests/reference/
 // retarget_reference.py) for every one of the 18 methods, to the tolerances of
-// docs/retarget-math.md. Skips loudly when python3, NumPy or scikit-learn is missing.
+// retarget/README.md. Skips loudly when python3, NumPy or scikit-learn is missing.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

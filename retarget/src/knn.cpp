@@ -1,3 +1,13 @@
+// How the exact neighbours of retarget/knn.h are found quickly.
+//
+// A k-d tree built on the (up to 16) principal axes of X (median splits on the widest axis; a
+// box's distance there is a lower bound on the true distance, and a box is skipped only when it
+// exceeds the current k-th distance by a margin of 1e-9 x the data's squared extent, far above any
+// rounding) and partial-distance early exit; the distances themselves are always the exact sums
+// on X. Each query first offers the k frames on either side of it in time (a take is a time
+// series, so these are usually close and give a tight bound at once); every row is offered
+// exactly once, so the order changes nothing but the work. Queries run on worker threads and are
+// independent of each other.
 #include "retarget/knn.h"
 
 #include <Eigen/Eigenvalues>

@@ -1,6 +1,6 @@
 // Speed and memory of the 18 retargeting methods (fit + apply) on a generated N x 52 source with
 // 12 labels and 12 outputs, N = 1,000, 4,000, 20,000, against the dense N x N closed form of
-// docs/retarget-math.md (Eigen, same run) for N <= 4,000. Every case runs in a forked child so
+// retarget/README.md (Eigen, same run) for N <= 4,000. Every case runs in a forked child so
 // that its peak memory (VmHWM) is its own. Prints figures; asserts nothing.
 //
 //   bench_retarget [N ...]        (default: 1000 4000 20000)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Independent NumPy / scikit-learn reference for the retargeting math (docs/retarget-math.md).
+"""Independent NumPy / scikit-learn reference for the retargeting math (retarget/README.md).
 
 Usage: retarget_reference.py IN_DIR OUT_DIR
 IN_DIR holds X.txt (N x D), labelled.txt (l 0-based rows), Y.txt (l x n) and params.txt

@@ -1,5 +1,5 @@
 #pragma once
-// Feature maps phi(x) with K ~= Phi Phi^T (docs/retarget-math.md, "Kernels and features").
+// Feature maps phi(x) with K ~= Phi Phi^T (retarget/README.md, "Kernels and features").
 //   linear: phi(x) = x (exact).
 //   rbf / poly: Nystroem features on landmarks S. The contract's phi(x) = K_SS^{-1/2} k_S(x) with
 //     K_SS^{-1/2} = U_r diag(lam_r^-1/2) U_r^T (eigenvalues lam_r > cutoff * max kept). We use

@@ -1,5 +1,5 @@
 #pragma once
-// The two graph regularizers of docs/retarget-math.md, as sparse N x N matrices built from the
+// The two graph regularizers of retarget/README.md ("Neighbourhood graph"), as sparse N x N matrices built from the
 // exact k nearest neighbours (retarget/knn.h). Nothing here is dense in N x N.
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// Kernels of the retargeting math (docs/retarget-math.md, "Kernels and features"):
+// Kernels of the retargeting math (retarget/README.md, "Kernels and features"):
 //   linear  k(x,z) = x.z
 //   rbf     k(x,z) = exp(-gamma |x-z|^2)
 //   poly    k(x,z) = (gamma x.z + coef0)^degree

@@ -1,7 +1,7 @@
 #pragma once
 // The 18 retargeting methods {rls, svr} x {none, laplacian, lle} x {linear, rbf, poly}, named
 // `<solver>-<regularizer>-<kernel>` (e.g. `rls-lle-rbf`, the default), and every hyperparameter
-// with the defaults of docs/retarget-math.md.
+// with the defaults of retarget/README.md.
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Regularized least squares in feature form (docs/retarget-math.md, "Solver 1"): with
+// Regularized least squares in feature form (retarget/README.md, "Solver 1"): with
 // f(x) = phi(x)^T w + b, minimize
 //   sum_{i in L} |f(x_i) - y_i|^2 + alpha |w|_F^2 + beta_eff tr(F^T M F),  F = Phi w + 1 b,
 // beta_eff = beta l / N. Because M 1 = 0 the graph term only touches w: with G = Phi^T M Phi the
