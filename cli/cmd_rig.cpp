@@ -184,7 +184,7 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   });
 }
 
-bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global) {
+bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global, const std::string& data_root) {
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::error_code ec;
@@ -201,7 +201,7 @@ bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global
     return true;
   }
   rig::LoadOptions lo;
-  lo.data_root = data_root_or_default("");
+  lo.data_root = data_root_or_default(data_root);
   const rig::Rig r = rig::load_rig(path, lo);
   if (!global.quiet) print_rig(path, r);
   return true;

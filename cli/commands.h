@@ -32,9 +32,11 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global);       // demo
 void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval, solve
 void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
 
-// `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary.
+// `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary; a rig's
+// "data:" paths resolve under data_root_or_default(data_root).
 // Returns false when the file is not of a kind that rig/ reads.
-bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global);
+bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global,
+                            const std::string& data_root = "");
 
 // The data root for "data:" paths in rig descriptions: `given` (--data-root), else
 // $RIGMAP_DATA_ROOT, else ../shared/data when it exists, else "".

@@ -12,9 +12,9 @@ namespace cli {
 struct FrameSelection {
   int64_t first = INT64_MIN;  // inclusive frame numbers (not rows)
   int64_t last = INT64_MAX;
-  int every = 1;              // every Nth selected frame, counted from the first selected
-  int shard = 0;              // this shard, 0-based
-  int shards = 1;             // how many shards
+  int every = 1;   // every Nth selected frame, counted from the first selected
+  int shard = 0;   // this shard, 0-based
+  int shards = 1;  // how many shards
 };
 
 // "A-B" (or "A" alone) into selection.first / last; throws UsageError on bad text.

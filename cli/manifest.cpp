@@ -19,22 +19,22 @@ Manifest::Manifest(std::string command) {
 void Manifest::add_input(const std::string& role, const std::string& path) {
   nlohmann::json entry = {{"role", role}, {"path", path}};
   if (path.rfind("builtin:", 0) != 0) {
-    std::error_code ec;
-    if (fs::is_regular_file(path, ec)) {
-      entry["bytes"] = fs::file_size(path, ec);
+    std::error_code error;
+    if (fs::is_regular_file(path, error)) {
+      entry["bytes"] = fs::file_size(path, error);
       entry["sha256"] = sha256_file(path);
-    } else if (fs::is_directory(path, ec)) {
+    } else if (fs::is_directory(path, error)) {
       // A folder input (an OBJ blendshape set): every file in it, in name order.
       std::vector<fs::path> files;
-      for (const auto& e : fs::directory_iterator(path)) {
-        if (e.is_regular_file()) files.push_back(e.path());
+      for (const auto& item : fs::directory_iterator(path)) {
+        if (item.is_regular_file()) files.push_back(item.path());
       }
       std::sort(files.begin(), files.end());
       nlohmann::json list = nlohmann::json::array();
-      for (const auto& f : files) {
-        list.push_back({{"name", f.filename().string()},
-                        {"bytes", fs::file_size(f, ec)},
-                        {"sha256", sha256_file(f.string())}});
+      for (const auto& file : files) {
+        list.push_back({{"name", file.filename().string()},
+                        {"bytes", fs::file_size(file, error)},
+                        {"sha256", sha256_file(file.string())}});
       }
       entry["files"] = std::move(list);
     }
@@ -43,11 +43,11 @@ void Manifest::add_input(const std::string& role, const std::string& path) {
 }
 
 void Manifest::add_output(const std::string& path, const std::string& relative_to) {
-  std::error_code ec;
+  std::error_code error;
   const std::string shown =
-      relative_to.empty() ? path : fs::relative(path, relative_to, ec).generic_string();
+      relative_to.empty() ? path : fs::relative(path, relative_to, error).generic_string();
   json_["outputs"].push_back(
-      {{"path", shown}, {"bytes", fs::file_size(path, ec)}, {"sha256", sha256_file(path)}});
+      {{"path", shown}, {"bytes", fs::file_size(path, error)}, {"sha256", sha256_file(path)}});
 }
 
 void Manifest::set(const std::string& key, nlohmann::json value) { json_[key] = std::move(value); }

@@ -8,19 +8,20 @@
 namespace cli {
 
 std::string format_duration(double seconds) {
-  char buf[32];
+  char text[32];
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   if (seconds < 60.0) {
-    std::snprintf(buf, sizeof buf, "%.1f s", seconds);
+    std::snprintf(text, sizeof text, "%.1f s", seconds);
   } else {
-    const long s = std::lround(seconds);
-    if (s >= 3600) {
-      std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+    const long whole = std::lround(seconds);
+    if (whole >= 3600) {
+      std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", whole / 3600, (whole / 60) % 60,
+                    whole % 60);
     } else {
-      std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+      std::snprintf(text, sizeof text, "%ld:%02ld", whole / 60, whole % 60);
     }
   }
-  return buf;
+  return text;
 }
 
 Progress::Progress(std::string label, int64_t total, bool quiet, std::FILE* out)
@@ -61,13 +62,13 @@ void Progress::update(int64_t done) {
 }
 
 void Progress::print(bool final_line) {
-  const double t = elapsed_seconds();
-  const double rate = t > 0 ? done_ / t : 0.0;
+  const double elapsed = elapsed_seconds();
+  const double rate = elapsed > 0 ? done_ / elapsed : 0.0;
   const double left = rate > 0 ? (total_ - done_) / rate : NAN;
   if (final_line) {
     if (interactive_) std::fputs("\r\033[K", out_);
     std::fprintf(out_, "%s: %lld frames in %s, %.1f frames/s\n", label_.c_str(),
-                 static_cast<long long>(done_), format_duration(t).c_str(), rate);
+                 static_cast<long long>(done_), format_duration(elapsed).c_str(), rate);
   } else if (interactive_) {
     const int width = 30;
     const int filled = total_ > 0 ? static_cast<int>(width * done_ / total_) : width;

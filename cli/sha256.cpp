@@ -63,13 +63,13 @@ void Sha256::block(const uint8_t* p) {
 }
 
 void Sha256::update(const void* data, size_t size) {
-  const uint8_t* p = static_cast<const uint8_t*>(data);
+  const uint8_t* bytes = static_cast<const uint8_t*>(data);
   length_ += size;
   while (size > 0) {
     const size_t take = std::min(size, sizeof buffer_ - buffered_);
-    std::memcpy(buffer_ + buffered_, p, take);
+    std::memcpy(buffer_ + buffered_, bytes, take);
     buffered_ += take;
-    p += take;
+    bytes += take;
     size -= take;
     if (buffered_ == sizeof buffer_) {
       block(buffer_);
@@ -83,25 +83,26 @@ std::string Sha256::hex_digest() {
   const uint8_t one = 0x80, zero = 0;
   update(&one, 1);
   while (buffered_ != 56) update(&zero, 1);
-  uint8_t len[8];
-  for (int i = 0; i < 8; ++i) len[i] = uint8_t(bits >> (56 - 8 * i));
-  update(len, 8);
+  uint8_t length_bytes[8];
+  for (int i = 0; i < 8; ++i) length_bytes[i] = uint8_t(bits >> (56 - 8 * i));
+  update(length_bytes, 8);
   static const char* digits = "0123456789abcdef";
   std::string out;
-  for (uint32_t v : h_) {
-    for (int shift = 28; shift >= 0; shift -= 4) out += digits[(v >> shift) & 0xf];
+  for (uint32_t word : h_) {
+    for (int shift = 28; shift >= 0; shift -= 4) out += digits[(word >> shift) & 0xf];
   }
   return out;
 }
 
 std::string sha256_file(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw std::runtime_error(path + ": cannot be read for its checksum");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                       &std::fclose);
+  if (!file) throw std::runtime_error(path + ": cannot be read for its checksum");
   Sha256 hash;
-  char buf[1 << 16];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) hash.update(buf, n);
-  if (std::ferror(f.get())) throw std::runtime_error(path + ": read error while hashing");
+  char chunk[1 << 16];
+  size_t count;
+  while ((count = std::fread(chunk, 1, sizeof chunk, file.get())) > 0) hash.update(chunk, count);
+  if (std::ferror(file.get())) throw std::runtime_error(path + ": read error while hashing");
   return hash.hex_digest();
 }
 
