@@ -1,8 +1,6 @@
 // `rigmap eval` and `rigmap solve` run as a user would (RIGMAP_EXE): a reduced evaluation on the
 // built-in faces (2 label counts, 2 seeds, 4 methods), its files parsed; solve recovering a pose.
 #include <gtest/gtest.h>
-
-#include "cli_test_util.h"
 #include <sys/wait.h>
 
 #include <cmath>
@@ -15,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_test_util.h"
 #include "render/image_io.h"
 #include "retarget/sequence_io.h"
 #include "rig/builtin.h"
@@ -64,8 +63,9 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
   ASSERT_EQ(r.status, 0) << r.output;
   const auto csv = read_csv(dir + "/results.csv");
   ASSERT_FALSE(csv.empty());
-  const std::vector<std::string> header = {"method", "selection", "labels",    "seed",       "rmse",
-                                           "max_error", "roughness", "crosstalk", "fit_seconds"};
+  const std::vector<std::string> header = {"method",    "selection", "labels",
+                                           "seed",      "rmse",      "max_error",
+                                           "roughness", "crosstalk", "fit_seconds"};
   EXPECT_EQ(csv[0], header);
   // 2 label counts x (suggested once + random x 2 seeds) x 4 methods.
   ASSERT_EQ(csv.size(), 1u + 2 * 3 * 4);
@@ -108,7 +108,8 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
   const auto again = read_csv(dir2 + "/results.csv");
   ASSERT_EQ(again.size(), csv.size());
   for (size_t i = 0; i < csv.size(); ++i)
-    for (size_t c = 0; c + 1 < header.size(); ++c) EXPECT_EQ(again[i][c], csv[i][c]) << i << "," << c;
+    for (size_t c = 0; c + 1 < header.size(); ++c)
+      EXPECT_EQ(again[i][c], csv[i][c]) << i << "," << c;
 }
 
 TEST(CliEval, BadInvocationsFailWithoutFiles) {
@@ -121,7 +122,8 @@ TEST(CliEval, BadInvocationsFailWithoutFiles) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("rls-foo-rbf"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/y/results.csv"));
-  r = rigmap("eval --source builtin:performance --truth builtin:artist --labels 1 -o '" + dir + "/z'");
+  r = rigmap("eval --source builtin:performance --truth builtin:artist --labels 1 -o '" + dir +
+             "/z'");
   EXPECT_EQ(r.status, 2) << r.output;
 }
 
@@ -143,14 +145,17 @@ TEST(CliEval, SolveRecoversTheControlsOfAPosedMesh) {
   const retarget::Sequence one = retarget::read_sequence(dir + "/one.csv");
   ASSERT_EQ(one.num_frames(), 1);
   ASSERT_EQ(one.channels, c.parameter_names());
-  for (int i = 0; i < truth.size(); ++i) EXPECT_NEAR(one.values(0, i), truth[i], 1e-3) << one.channels[i];
-  r = rigmap("solve --rig builtin:character --meshes '" + dir + "/meshes' -o '" + dir + "/seq.csv'");
+  for (int i = 0; i < truth.size(); ++i)
+    EXPECT_NEAR(one.values(0, i), truth[i], 1e-3) << one.channels[i];
+  r = rigmap("solve --rig builtin:character --meshes '" + dir + "/meshes' -o '" + dir +
+             "/seq.csv'");
   ASSERT_EQ(r.status, 0) << r.output;
   const retarget::Sequence seq = retarget::read_sequence(dir + "/seq.csv");
   ASSERT_EQ(seq.num_frames(), 2);
   for (int i = 0; i < truth.size(); ++i) EXPECT_NEAR(seq.values(1, i), 0.0, 1e-3);
   // Another topology: exit 2, nothing written.
-  r = rigmap("solve --rig builtin:actor --mesh '" + dir + "/meshes/f000.obj' -o '" + dir + "/bad.csv'");
+  r = rigmap("solve --rig builtin:actor --mesh '" + dir + "/meshes/f000.obj' -o '" + dir +
+             "/bad.csv'");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/bad.csv"));
 }

@@ -26,7 +26,8 @@ TEST(Sha256, MatchesTheStandardsVectors) {
 TEST(Sha256, ChunkingDoesNotMatter) {
   const std::string s(1000, 'x');
   cli::Sha256 h;
-  for (size_t i = 0; i < s.size(); i += 7) h.update(s.data() + i, std::min<size_t>(7, s.size() - i));
+  for (size_t i = 0; i < s.size(); i += 7)
+    h.update(s.data() + i, std::min<size_t>(7, s.size() - i));
   EXPECT_EQ(h.hex_digest(), sha(s));
 }
 

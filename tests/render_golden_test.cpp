@@ -74,7 +74,8 @@ render::Image render_face(const std::string& rig_name, const Params& params,
   return gl().renderer.render(evaluator.evaluate(p), camera, look);
 }
 
-void expect_golden(const render::Image& image, const std::string& name, const std::string& made_by) {
+void expect_golden(const render::Image& image, const std::string& name,
+                   const std::string& made_by) {
   render::GoldenOptions options;
   options.golden_dir = RIGMAP_GOLDEN_DIR;
   options.output_dir = render_test::output_dir("golden");
@@ -99,7 +100,8 @@ class RenderGoldenFace : public ::testing::TestWithParam<FaceCase> {};
 TEST_P(RenderGoldenFace, MatchesGolden) {
   const FaceCase& c = GetParam();
   const render::Image image = render_face(c.rig, c.params, c.view, c.wireframe);
-  expect_golden(image, c.golden, describe(c.rig, c.params, c.view) + (c.wireframe ? ", wireframe" : ""));
+  expect_golden(image, c.golden,
+                describe(c.rig, c.params, c.view) + (c.wireframe ? ", wireframe" : ""));
 }
 
 using V = render::ViewPreset;
@@ -109,19 +111,26 @@ INSTANTIATE_TEST_SUITE_P(
         FaceCase{"actor_neutral_front", "actor", {}, V::front},
         FaceCase{"actor_neutral_three_quarter", "actor", {}, V::three_quarter},
         FaceCase{"actor_neutral_profile", "actor", {}, V::profile},
-        FaceCase{"actor_jaw_open_smile", "actor",
-                 {{"jawOpen", 0.7}, {"mouthSmileLeft", 0.8}, {"mouthSmileRight", 0.8}}, V::front},
-        FaceCase{"actor_blink_brows_up", "actor",
+        FaceCase{"actor_jaw_open_smile",
+                 "actor",
+                 {{"jawOpen", 0.7}, {"mouthSmileLeft", 0.8}, {"mouthSmileRight", 0.8}},
+                 V::front},
+        FaceCase{"actor_blink_brows_up",
+                 "actor",
                  {{"eyeBlinkLeft", 1.0}, {"eyeBlinkRight", 1.0}, {"browInnerUp", 1.0}},
                  V::three_quarter},
         FaceCase{"actor_wireframe_front", "actor", {}, V::front, true},
         FaceCase{"character_neutral_front", "character", {}, V::front},
         FaceCase{"character_neutral_three_quarter", "character", {}, V::three_quarter},
         FaceCase{"character_neutral_profile", "character", {}, V::profile},
-        FaceCase{"character_mouth_open_smile", "character", {{"mouth_open", 0.8}, {"smile", 0.7}},
+        FaceCase{"character_mouth_open_smile",
+                 "character",
+                 {{"mouth_open", 0.8}, {"smile", 0.7}},
                  V::front},
-        FaceCase{"character_pucker_eyes_left", "character",
-                 {{"pucker", 1.0}, {"eyes_x", 1.0}, {"brows", -0.6}}, V::three_quarter}),
+        FaceCase{"character_pucker_eyes_left",
+                 "character",
+                 {{"pucker", 1.0}, {"eyes_x", 1.0}, {"brows", -0.6}},
+                 V::three_quarter}),
     [](const ::testing::TestParamInfo<FaceCase>& info) { return info.param.golden; });
 
 TEST(RenderGolden, ComparisonFrameWithCaptionsAndCurves) {
@@ -138,14 +147,16 @@ TEST(RenderGolden, ComparisonFrameWithCaptionsAndCurves) {
   curves.names = {"jawOpen", "mouth_open"};
   for (int k = 0; k < 2; ++k) {
     curves.values.emplace_back();
-    for (int i = 0; i < 60; ++i) curves.values.back().push_back(0.6f * std::sin(i * 0.1f + k) * std::sin(i * 0.1f + k));
+    for (int i = 0; i < 60; ++i)
+      curves.values.back().push_back(0.6f * std::sin(i * 0.1f + k) * std::sin(i * 0.1f + k));
   }
   const render::Compositor compositor(options, &curves);
   render::Image frame;
   compositor.compose({&actor, &character}, {42, 42 / 30.0, 30.0}, 42, frame);
-  expect_golden(frame, "comparison_frame",
-                "tests/render_golden_test.cpp: compositor, actor jawOpen 0.6 + smile 0.5 | character "
-                "mouth_open 0.6 smile 0.5, frame 42 at 30 fps, curve cursor 42/60");
+  expect_golden(
+      frame, "comparison_frame",
+      "tests/render_golden_test.cpp: compositor, actor jawOpen 0.6 + smile 0.5 | character "
+      "mouth_open 0.6 smile 0.5, frame 42 at 30 fps, curve cursor 42/60");
 }
 
 TEST(RenderGolden, ContactSheet) {
@@ -153,7 +164,8 @@ TEST(RenderGolden, ContactSheet) {
   std::vector<std::string> captions;
   const double opens[] = {0.0, 0.3, 0.6, 0.9};
   for (int i = 0; i < 4; ++i) {
-    render::Image full = render_face("character", {{"mouth_open", opens[i]}, {"smile", 0.25 * i}}, V::front);
+    render::Image full =
+        render_face("character", {{"mouth_open", opens[i]}, {"smile", 0.25 * i}}, V::front);
     render::Image small;
     render::fit_image(full, 128, 128, {0, 0, 0}, small);
     tiles.push_back(small);
@@ -171,9 +183,8 @@ class RenderGoldenHelper : public ::testing::Test {
  protected:
   void SetUp() override {
     // ctest runs tests in parallel processes: each test gets its own folder.
-    dir_ = render_test::output_dir(
-        std::string("golden_helper/") +
-        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = render_test::output_dir(std::string("golden_helper/") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     options_.golden_dir = dir_ + "/golden";

@@ -13,7 +13,9 @@ int count_color(const render::Image& im, const render::Color& c, int x0, int x1)
   for (int y = 0; y < im.height; ++y)
     for (int x = x0; x < x1; ++x) {
       const uint8_t* p = im.pixel(x, y);
-      if (p[0] == render::to_byte(c[0]) && p[1] == render::to_byte(c[1]) && p[2] == render::to_byte(c[2])) ++n;
+      if (p[0] == render::to_byte(c[0]) && p[1] == render::to_byte(c[1]) &&
+          p[2] == render::to_byte(c[2]))
+        ++n;
     }
   return n;
 }
@@ -63,7 +65,9 @@ TEST(RenderPlot, BarLengthsFollowTheValues) {
     for (int x = 0; x < im.width; ++x) {
       const uint8_t* p = im.pixel(x, row_y);
       const auto c = render::plot_color(0);
-      if (p[0] == render::to_byte(c[0]) && p[1] == render::to_byte(c[1]) && p[2] == render::to_byte(c[2])) ++n;
+      if (p[0] == render::to_byte(c[0]) && p[1] == render::to_byte(c[1]) &&
+          p[2] == render::to_byte(c[2]))
+        ++n;
     }
     return n;
   };

@@ -37,10 +37,13 @@ std::string seen_from_front(const rig::Mesh& m, float x, float y) {
       const auto& q = m.trimesh.point(v);
       p[k++] = Eigen::Vector3f(q[0], q[1], q[2]);
     }
-    const float d = (p[1].x() - p[0].x()) * (p[2].y() - p[0].y()) - (p[2].x() - p[0].x()) * (p[1].y() - p[0].y());
+    const float d = (p[1].x() - p[0].x()) * (p[2].y() - p[0].y()) -
+                    (p[2].x() - p[0].x()) * (p[1].y() - p[0].y());
     if (std::abs(d) < 1e-12f) continue;
-    const float u = ((x - p[0].x()) * (p[2].y() - p[0].y()) - (p[2].x() - p[0].x()) * (y - p[0].y())) / d;
-    const float v = ((p[1].x() - p[0].x()) * (y - p[0].y()) - (x - p[0].x()) * (p[1].y() - p[0].y())) / d;
+    const float u =
+        ((x - p[0].x()) * (p[2].y() - p[0].y()) - (p[2].x() - p[0].x()) * (y - p[0].y())) / d;
+    const float v =
+        ((p[1].x() - p[0].x()) * (y - p[0].y()) - (x - p[0].x()) * (p[1].y() - p[0].y())) / d;
     if (u < 0 || v < 0 || u + v > 1) continue;
     const float z = p[0].z() + u * (p[1].z() - p[0].z()) + v * (p[2].z() - p[0].z());
     if (z > best) {
@@ -54,11 +57,11 @@ std::string seen_from_front(const rig::Mesh& m, float x, float y) {
 TEST(RigBuiltin, ActorHasArkitNamedShapesAndNoControls) {
   const rig::Rig r = rig::load_rig("builtin:actor");
   EXPECT_TRUE(r.controls.empty());
-  for (const char* n : {"jawOpen", "mouthSmileLeft", "mouthSmileRight", "mouthFrownLeft",
-                        "mouthFrownRight", "mouthPucker", "mouthFunnel", "browInnerUp",
-                        "browDownLeft", "browOuterUpRight", "eyeBlinkLeft", "eyeBlinkRight",
-                        "eyeLookInLeft", "eyeLookOutRight", "eyeLookUpLeft", "eyeLookDownRight",
-                        "cheekPuff", "jawLeft", "noseSneerLeft"})
+  for (const char* n :
+       {"jawOpen", "mouthSmileLeft", "mouthSmileRight", "mouthFrownLeft", "mouthFrownRight",
+        "mouthPucker", "mouthFunnel", "browInnerUp", "browDownLeft", "browOuterUpRight",
+        "eyeBlinkLeft", "eyeBlinkRight", "eyeLookInLeft", "eyeLookOutRight", "eyeLookUpLeft",
+        "eyeLookDownRight", "cheekPuff", "jawLeft", "noseSneerLeft"})
     EXPECT_GE(r.parameter_index(n), 0) << n;
   const size_t nv = r.neutral().trimesh.n_vertices();
   EXPECT_GE(nv, 5000u);
@@ -88,7 +91,8 @@ TEST(RigBuiltin, Deterministic) {
   for (auto v : a.neutral().trimesh.vertices())
     ASSERT_EQ(a.neutral().trimesh.point(v), b.neutral().trimesh.point(v));
   ASSERT_EQ(a.shapes.size(), b.shapes.size());
-  for (size_t s = 0; s < a.shapes.size(); ++s) ASSERT_EQ(a.shapes[s].vertices, b.shapes[s].vertices);
+  for (size_t s = 0; s < a.shapes.size(); ++s)
+    ASSERT_EQ(a.shapes[s].vertices, b.shapes[s].vertices);
 }
 
 TEST(RigBuiltin, OutwardUnitNormals) {
@@ -127,7 +131,8 @@ TEST(RigBuiltin, MouthOpensEyesTurnLidsClose) {
       if (mesh.materials[i].name == mat) mi = static_cast<int>(i);
     double a = 0.0;
     for (auto f : mesh.trimesh.faces())
-      if (mesh.face_material[static_cast<size_t>(f.idx())] == mi) a += mesh.trimesh.calc_face_area(f);
+      if (mesh.face_material[static_cast<size_t>(f.idx())] == mi)
+        a += mesh.trimesh.calc_face_area(f);
     return a;
   };
   const double closed = area(n, "mouth");

@@ -58,14 +58,18 @@ std::string triangle_gltf(const std::string& extra_top, int byte_length = 72,
   // 3 positions + 3 target deltas, 36 bytes each, base64 of little-endian floats.
   // positions (0,0,0) (1,0,0) (0,1,0); deltas (0,0,0) (0,0,0) (0,0,1)
   const std::string b64 =
-      "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAIA/";
+      "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA"
+      "AIA/";
   return R"({"asset": {"version": "2.0"}, )" + extra_top + R"(
-  "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" + b64 + R"("}],
-  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" + std::to_string(byte_length) + R"(}],
+  "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" +
+         b64 + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )" +
+         std::to_string(byte_length) + R"(}],
   "accessors": [
     {"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
     {"bufferView": 0, "byteOffset": 36, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [0,0,1]}],
-  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}])" + prim_extra + R"(}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}])" +
+         prim_extra + R"(}],
               "weights": [0.25], "extras": {"targetNames": ["lift"]}}],
   "nodes": [{"mesh": 0, "translation": [10, 0, 0]}],
   "scenes": [{"nodes": [0]}], "scene": 0})";
@@ -90,7 +94,8 @@ TEST(RigGltf, MinimalTriangleWithNodeTransformAndDefaultWeight) {
 
 TEST(RigGltf, CompressionExtensionsAreNamed) {
   for (const std::string ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"}) {
-    const std::string top = R"("extensionsUsed": [")" + ext + R"("], "extensionsRequired": [")" + ext + R"("],)";
+    const std::string top =
+        R"("extensionsUsed": [")" + ext + R"("], "extensionsRequired": [")" + ext + R"("],)";
     try {
       rig::import_gltf(write("compressed.gltf", triangle_gltf(top)));
       FAIL() << ext;
@@ -100,12 +105,15 @@ TEST(RigGltf, CompressionExtensionsAreNamed) {
   }
   // Draco on a primitive without being required.
   try {
-    rig::import_gltf(write("draco_prim.gltf",
-                           triangle_gltf(R"("extensionsUsed": ["KHR_draco_mesh_compression"],)", 72,
-                                         R"(, "extensions": {"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}})")));
+    rig::import_gltf(write(
+        "draco_prim.gltf",
+        triangle_gltf(
+            R"("extensionsUsed": ["KHR_draco_mesh_compression"],)", 72,
+            R"(, "extensions": {"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}})")));
     FAIL();
   } catch (const rig::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -114,7 +122,8 @@ TEST(RigGltf, AccessorPastItsBufferViewIsAnError) {
     rig::import_gltf(write("short.gltf", triangle_gltf("", 48)));
     FAIL();
   } catch (const rig::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("runs past its bufferView"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("runs past its bufferView"), std::string::npos)
+        << e.what();
     EXPECT_NE(e.where().find("targets[0]"), std::string::npos) << e.where();
   }
 }

@@ -49,13 +49,15 @@ TEST(RigIct, JawOpenReproducesItsObj) {
   double worst = 0.0;
   for (auto v : target.trimesh.vertices()) {
     const auto d = m.trimesh.point(v) - target.trimesh.point(v);
-    worst = std::max({worst, double(std::abs(d[0])), double(std::abs(d[1])), double(std::abs(d[2]))});
+    worst =
+        std::max({worst, double(std::abs(d[0])), double(std::abs(d[1])), double(std::abs(d[2]))});
   }
   EXPECT_LT(worst, 1e-5);
   // It moved: the jaw opens by centimetres.
   double moved = 0.0;
   for (auto v : target.trimesh.vertices())
-    moved = std::max(moved, double((target.trimesh.point(v) - r.neutral().trimesh.point(v)).norm()));
+    moved =
+        std::max(moved, double((target.trimesh.point(v) - r.neutral().trimesh.point(v)).norm()));
   EXPECT_GT(moved, 0.5);
 }
 
@@ -101,7 +103,8 @@ TEST(RigIct, ShippedCharacterRigLoadsWithADataRoot) {
   rig::LoadOptions o;
   o.data_root = RIGMAP_SHARED_DATA;
   const rig::Rig c = rig::load_rig(std::string(RIGMAP_RIG_DATA) + "/ict-character.rig.json", o);
-  for (const char* name : {"mouth_open", "smile", "brows", "blink_L", "blink_R", "eyes_x", "eyes_y"})
+  for (const char* name :
+       {"mouth_open", "smile", "brows", "blink_L", "blink_R", "eyes_x", "eyes_y"})
     EXPECT_GE(c.parameter_index(name), 0) << name;
   EXPECT_LT(c.parameter_index("jawOpen"), 0);  // an ARKit name binds to nothing here
   EXPECT_EQ(c.shapes.size(), 57u);
@@ -109,7 +112,8 @@ TEST(RigIct, ShippedCharacterRigLoadsWithADataRoot) {
   const rig::Rig& a = ict();
   double moved = 0.0;
   for (auto v : c.neutral().trimesh.vertices())
-    moved = std::max(moved, double((c.neutral().trimesh.point(v) - a.neutral().trimesh.point(v)).norm()));
+    moved = std::max(moved,
+                     double((c.neutral().trimesh.point(v) - a.neutral().trimesh.point(v)).norm()));
   EXPECT_GT(moved, 0.1);
   // smile = -1 drives the frown shapes, +1 the smile shapes.
   rig::Evaluator ev(c);

@@ -1,4 +1,6 @@
 // Mesh reading/writing, the rig description (JSON) and the OBJ-folder importer, with their errors.
+#include "rig/rig_io.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,7 +9,6 @@
 #include "rig/error.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
-#include "rig/rig_io.h"
 
 namespace fs = std::filesystem;
 
@@ -109,7 +110,8 @@ TEST(RigObjFolder, VertexCountMismatchNamesTheFile) {
     FAIL();
   } catch (const rig::InputError& e) {
     EXPECT_EQ(e.file(), bad);
-    EXPECT_NE(std::string(e.what()).find("5 vertices, the neutral has 6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("5 vertices, the neutral has 6"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -124,7 +126,8 @@ TEST(RigObjFolder, FaceMismatchNamesTheFirstTriangle) {
     EXPECT_EQ(e.file(), bad);
     EXPECT_EQ(e.where(), "triangle 3");
     EXPECT_NE(std::string(e.what()).find("uses vertex 4 where the neutral uses vertex 3"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -142,17 +145,21 @@ std::string quad_json(const std::string& extra_controls = "") {
   const std::string d = kData + "/objset/";
   return R"({
   "format": "rigmap-rig", "version": 1, "name": "quad",
-  "neutral": ")" + d + R"(neutral.obj",
+  "neutral": ")" +
+         d + R"(neutral.obj",
   "shapes": [
-    {"name": "up", "mesh": ")" + d + R"(up.obj"},
-    {"name": "wide", "mesh": ")" + d + R"(wide.obj"},
+    {"name": "up", "mesh": ")" +
+         d + R"(up.obj"},
+    {"name": "wide", "mesh": ")" +
+         d + R"(wide.obj"},
     {"name": "fix", "combination": ["up", "wide"], "vertices": [0], "deltas": [[0, 0, -1]]}
   ],
   "controls": [
     {"name": "lift", "group": "g", "min": -1, "max": 1,
      "drives": [{"shape": "up", "keys": [[0, 0], [1, 1]]}, {"shape": "wide", "keys": [[-1, 1], [0, 0]]}]},
     {"name": "spread", "drives": [{"shape": "wide"}]},
-    {"name": "turn", "min": 0, "max": 1})" + extra_controls + R"(
+    {"name": "turn", "min": 0, "max": 1})" +
+         extra_controls + R"(
   ],
   "joints": [
     {"name": "hinge", "pivot": [0, 0, 0], "materials": ["right"],
@@ -232,7 +239,8 @@ TEST(RigJson, UnknownKeyWrongTypeAndMissingFileNameTheKey) {
 }
 
 TEST(RigJson, DataPathsNeedADataRoot) {
-  const std::string t = R"({"neutral": "data:objset/neutral.obj", "shapes": [{"name": "up", "mesh": "data:objset/up.obj"}]})";
+  const std::string t =
+      R"({"neutral": "data:objset/neutral.obj", "shapes": [{"name": "up", "mesh": "data:objset/up.obj"}]})";
   const std::string p = write_text("data.rig.json", t);
   try {
     rig::read_rig_json(p);

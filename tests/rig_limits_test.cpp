@@ -61,9 +61,12 @@ std::string gltf_with_position(const nlohmann::json& position) {
 
 TEST(RigLimits, SmallGltfIsRead) {
   // The control case: the same file with an honest accessor imports.
-  const std::string p = write_text(
-      "ok.gltf", gltf_with_position({{"bufferView", 0}, {"componentType", 5126}, {"count", 3},
-                                     {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}));
+  const std::string p = write_text("ok.gltf", gltf_with_position({{"bufferView", 0},
+                                                                  {"componentType", 5126},
+                                                                  {"count", 3},
+                                                                  {"type", "VEC3"},
+                                                                  {"min", {0, 0, 0}},
+                                                                  {"max", {1, 1, 0}}}));
   const rig::Rig r = rig::import_gltf(p);
   EXPECT_EQ(r.neutral().trimesh.n_vertices(), 3u);
 }
@@ -72,9 +75,11 @@ TEST(RigLimits, GltfDeclaringMoreThan50MillionVerticesIsRefused) {
   // No bufferView: glTF says the elements are zeros, so only the count is needed to ask for
   // 60 million vertices (720 MB) from a file of a few hundred bytes.
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string p = write_text(
-      "huge.gltf", gltf_with_position({{"componentType", 5126}, {"count", 60000000},
-                                       {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {0, 0, 0}}}));
+  const std::string p = write_text("huge.gltf", gltf_with_position({{"componentType", 5126},
+                                                                    {"count", 60000000},
+                                                                    {"type", "VEC3"},
+                                                                    {"min", {0, 0, 0}},
+                                                                    {"max", {0, 0, 0}}}));
   const std::string e = input_error([&] { rig::import_gltf(p); });
   EXPECT_NE(e.find("50,000,000"), std::string::npos) << e;
   EXPECT_NE(e.find("60000000"), std::string::npos) << "names the count found: " << e;
@@ -84,11 +89,17 @@ TEST(RigLimits, GltfDeclaringMoreThan50MillionVerticesIsRefused) {
 TEST(RigLimits, GltfAccessorRangesThatOverflowAreRefused) {
   // count * stride wraps around 2^64: a check written as offset + stride * (count - 1) passes.
   for (const nlohmann::json& acc :
-       {nlohmann::json{{"bufferView", 0}, {"componentType", 5126}, {"count", 1537228672809129302ull},
+       {nlohmann::json{{"bufferView", 0},
+                       {"componentType", 5126},
+                       {"count", 1537228672809129302ull},
                        {"type", "VEC3"}},
-        nlohmann::json{{"bufferView", 0}, {"byteOffset", 18446744073709551600ull},
-                       {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
-        nlohmann::json{{"bufferView", 7}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}) {
+        nlohmann::json{{"bufferView", 0},
+                       {"byteOffset", 18446744073709551600ull},
+                       {"componentType", 5126},
+                       {"count", 3},
+                       {"type", "VEC3"}},
+        nlohmann::json{
+            {"bufferView", 7}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}) {
     const std::string p = write_text("overflow.gltf", gltf_with_position(acc));
     const std::string e = input_error([&] { rig::import_gltf(p); });
     EXPECT_NE(e, "") << acc.dump();
@@ -96,7 +107,8 @@ TEST(RigLimits, GltfAccessorRangesThatOverflowAreRefused) {
 }
 
 TEST(RigLimits, OffAndPlyDeclaringMoreThan50MillionVerticesAreRefused) {
-  const std::string off = write_text("huge.off", "OFF\n60000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const std::string off =
+      write_text("huge.off", "OFF\n60000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   std::string e = input_error([&] { rig::read_mesh(off); });
   EXPECT_NE(e.find("60000000"), std::string::npos) << e;
   const std::string ply = write_text(

@@ -62,8 +62,8 @@ rig::Rig quad_rig(bool with_controls, bool with_combo, bool with_joint) {
     rig::Joint j;
     j.name = "jaw";
     j.pivot = Eigen::Vector3d(1, 0, 0);
-    j.rotations.push_back({Eigen::Vector3d::UnitX(), with_controls ? "far" : "far",
-                           rig::Curve::linear(0, 0, 1, 30)});
+    j.rotations.push_back(
+        {Eigen::Vector3d::UnitX(), with_controls ? "far" : "far", rig::Curve::linear(0, 0, 1, 30)});
     j.vertices = {0, 1, 3};
     j.weights = {1.0f, 0.5f, 0.8f};
     r.joints.push_back(j);
@@ -119,8 +119,8 @@ TEST(RigSolve, RecoversControlsAcrossKinksCombinationsAndAJoint) {
     Eigen::VectorXd truth(3);
     truth << c[0], c[1], c[2];
     const rig::SolveResult s = rig::solve_rig(r, rig::pose_positions(r, truth));
-    EXPECT_LT(max_abs(s.parameters, truth), 1e-6) << "truth " << truth.transpose() << " got "
-                                                 << s.parameters.transpose();
+    EXPECT_LT(max_abs(s.parameters, truth), 1e-6)
+        << "truth " << truth.transpose() << " got " << s.parameters.transpose();
     EXPECT_LT(s.residual_max, 1e-6);
   }
 }
@@ -150,7 +150,8 @@ TEST(RigSolve, RecoversTheBuiltinCharactersControls) {
     }
     const rig::SolveResult s = solver.solve(solver.pose(truth));
     EXPECT_LT(max_abs(s.parameters, truth), 1e-6)
-        << "trial " << trial << ": truth " << truth.transpose() << "\n got " << s.parameters.transpose();
+        << "trial " << trial << ": truth " << truth.transpose() << "\n got "
+        << s.parameters.transpose();
     // The float mesh of rig::Evaluator: recovered to its precision.
     const rig::SolveResult f = solver.solve(float_pose(c, truth));
     EXPECT_LT(max_abs(f.parameters, truth), 1e-4) << "trial " << trial;
@@ -170,7 +171,8 @@ TEST(RigSolve, SequenceSmoothnessPullsNeighboursTogether) {
   std::vector<rig::SolveResult> res;
   const Eigen::MatrixXd exact = rig::solve_rig_sequence(r, targets, {}, &res);
   ASSERT_EQ(res.size(), 6u);
-  for (int t = 0; t < 6; ++t) EXPECT_LT(max_abs(exact.row(t).transpose(), truth[static_cast<size_t>(t)]), 1e-9);
+  for (int t = 0; t < 6; ++t)
+    EXPECT_LT(max_abs(exact.row(t).transpose(), truth[static_cast<size_t>(t)]), 1e-9);
   rig::SolveOptions o;
   o.smoothness = 1.0;
   const Eigen::MatrixXd smooth = rig::solve_rig_sequence(r, targets, o);

@@ -47,10 +47,18 @@ void marker(Image& im, double cx, double cy, int shape, const Color& c, int r) {
     for (int dx = -r; dx <= r; ++dx) {
       bool in = false;
       switch (shape % 4) {
-        case 0: in = dx * dx + dy * dy <= r * r; break;                           // circle
-        case 1: in = true; break;                                                  // square
-        case 2: in = dy >= -r && 2 * std::abs(dx) <= (dy + r); break;              // triangle
-        default: in = std::abs(dx) + std::abs(dy) <= r; break;                     // diamond
+        case 0:
+          in = dx * dx + dy * dy <= r * r;
+          break;  // circle
+        case 1:
+          in = true;
+          break;  // square
+        case 2:
+          in = dy >= -r && 2 * std::abs(dx) <= (dy + r);
+          break;  // triangle
+        default:
+          in = std::abs(dx) + std::abs(dy) <= r;
+          break;  // diamond
       }
       if (in) put(im, x0 + dx, y0 + dy, c);
     }
@@ -103,7 +111,8 @@ std::string format_tick(double value, double step) {
     std::snprintf(s, sizeof s, "%.0e", value);
     return s;
   }
-  const int digits = step >= 1.0 ? 0 : std::min(6, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  const int digits =
+      step >= 1.0 ? 0 : std::min(6, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
   std::snprintf(s, sizeof s, "%.*f", digits, value);
   return s;
 }
@@ -160,7 +169,8 @@ Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   const int right = legend_w + 30;
   Image im(o.width, o.height, kWhite);
   const int pw = o.width - left - right, ph = o.height - top - bottom;
-  if (pw < 50 || ph < 50) throw std::invalid_argument("line_plot: the image is too small for the legend");
+  if (pw < 50 || ph < 50)
+    throw std::invalid_argument("line_plot: the image is too small for the legend");
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0 == 0 ? 1 : x1 - x0) * pw; };
   auto py = [&](double y) { return top + ph - (ty(y) - y0) / (y1 - y0 == 0 ? 1 : y1 - y0) * ph; };
   auto pyt = [&](double t) { return top + ph - (t - y0) / (y1 - y0 == 0 ? 1 : y1 - y0) * ph; };
@@ -171,7 +181,8 @@ Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
     const double y = pyt(t);
     line(im, left, y, left + pw, y, kGrid, 1);
     const double v = o.log_y ? std::pow(10.0, t) : t;
-    const std::string lab = o.log_y ? format_tick(v, std::pow(10.0, std::floor(t + 1e-9))) : format_tick(t, ystep);
+    const std::string lab =
+        o.log_y ? format_tick(v, std::pow(10.0, std::floor(t + 1e-9))) : format_tick(t, ystep);
     draw_text(im, left - 8, static_cast<int>(y) + fs / 3, lab, fs, kInk, font, TextAlign::right);
   }
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
@@ -203,7 +214,8 @@ Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
       const double cx = px(s.x[i]), cy = py(s.y[i]);
       if (have_prev) line(im, qx, qy, cx, cy, c, 2);
       if (!s.spread.empty() && s.spread[i] > 0.0) {
-        const double lo = o.log_y ? std::max(s.y[i] - s.spread[i], std::pow(10.0, y0)) : s.y[i] - s.spread[i];
+        const double lo =
+            o.log_y ? std::max(s.y[i] - s.spread[i], std::pow(10.0, y0)) : s.y[i] - s.spread[i];
         line(im, cx, py(lo), cx, py(s.y[i] + s.spread[i]), c, 1);
       }
       qx = cx, qy = cy, have_prev = true;
@@ -227,7 +239,8 @@ Image bar_chart(const std::vector<PlotBar>& bars, const PlotOptions& o) {
   double vmax = 0.0;
   for (const PlotBar& b : bars) {
     label_w = std::max(label_w, text_width(b.label, fs, font));
-    if (std::isfinite(b.value)) vmax = std::max(vmax, b.value + (std::isfinite(b.spread) ? b.spread : 0.0));
+    if (std::isfinite(b.value))
+      vmax = std::max(vmax, b.value + (std::isfinite(b.spread) ? b.spread : 0.0));
   }
   const int row = fs + 12;
   const int left = label_w + 30, top = 70, bottom = 70, right = 110;

@@ -95,7 +95,8 @@ struct Renderer::Impl {
 
   GLuint compile(GLenum stage, const char* source, const char* name) {
     GLuint shader = gl.CreateShader(stage);
-    if (!shader) throw std::runtime_error(std::string("offscreen GL: glCreateShader failed for ") + name);
+    if (!shader)
+      throw std::runtime_error(std::string("offscreen GL: glCreateShader failed for ") + name);
     gl.ShaderSource(shader, 1, &source, nullptr);
     gl.CompileShader(shader);
     GLint ok = 0;
@@ -130,7 +131,8 @@ struct Renderer::Impl {
     if (!ok) {
       char log[4096] = {0};
       gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
-      throw std::runtime_error(std::string("offscreen GL: the shader program did not link: ") + log);
+      throw std::runtime_error(std::string("offscreen GL: the shader program did not link: ") +
+                               log);
     }
     u_view = gl.GetUniformLocation(program, "u_view");
     u_projection = gl.GetUniformLocation(program, "u_projection");
@@ -162,8 +164,7 @@ struct Renderer::Impl {
     gl.BindRenderbuffer(GL_RENDERBUFFER, rb_depth_msaa);
     gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width,
                                       height);
-    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                               rb_depth_msaa);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth_msaa);
     gl.check("creating the multisampled framebuffer");
     if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw std::runtime_error("offscreen GL: the multisampled framebuffer (" +
@@ -212,8 +213,7 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const GlContext& context, const RendererOptions& options)
     : impl_(std::make_unique<Impl>(context)) {
-  if (options.width < 1 || options.height < 1 || options.width > 16384 ||
-      options.height > 16384) {
+  if (options.width < 1 || options.height < 1 || options.width > 16384 || options.height > 16384) {
     throw std::invalid_argument("Renderer: size " + std::to_string(options.width) + "x" +
                                 std::to_string(options.height) + " is outside 1..16384");
   }
@@ -276,7 +276,8 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
       if (k < 3) indices[slot * 3 + k] = static_cast<uint32_t>(vh.idx());
       ++k;
     }
-    if (k != 3) throw std::invalid_argument("Renderer: face " + std::to_string(f) + " is not a triangle");
+    if (k != 3)
+      throw std::invalid_argument("Renderer: face " + std::to_string(f) + " is not a triangle");
   }
   r.ranges.clear();
   for (size_t m = 0; m < num_materials; ++m) {
@@ -312,7 +313,8 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
                                 std::to_string(r.num_vertices) + " and " +
                                 std::to_string(r.num_faces) + " (call set_topology)");
   }
-  if (!tm.has_vertex_normals()) throw std::invalid_argument("Renderer: the mesh has no vertex normals");
+  if (!tm.has_vertex_normals())
+    throw std::invalid_argument("Renderer: the mesh has no vertex normals");
   GlApi& gl = r.gl;
   const auto bytes = static_cast<GLsizeiptr>(r.num_vertices * 3 * sizeof(float));
   gl.BindVertexArray(r.vao);

@@ -40,8 +40,8 @@ void draw_text(Image& image, int x, int y, const std::string& text, int font_siz
   if (!OIIO::ImageBufAlgo::render_text(buf, x, y, text, font_size, font_path, rgba, align_x,
                                        OIIO::ImageBufAlgo::TextAlignY::Baseline, 0, {}, 1)) {
     check_font(font_path);
-    throw std::runtime_error("could not draw text with font '" + font_path + "': " +
-                             buf.geterror());
+    throw std::runtime_error("could not draw text with font '" + font_path +
+                             "': " + buf.geterror());
   }
 }
 

@@ -18,9 +18,9 @@ struct Problem {
   std::vector<int> labelled;  // l rows of X
   Eigen::MatrixXd Y;          // l x n
   Regularizer regularizer = Regularizer::kNone;
-  SparseRowMatrix laplacian;  // N x N (laplacian)
-  SparseRowMatrix i_minus_w;  // N x N (lle)
-  std::vector<int> landmarks; // rows of X (kernel methods)
+  SparseRowMatrix laplacian;   // N x N (laplacian)
+  SparseRowMatrix i_minus_w;   // N x N (lle)
+  std::vector<int> landmarks;  // rows of X (kernel methods)
   double scale_gamma = 1.0;
   double beta_factor() const { return static_cast<double>(labelled.size()) / X.rows(); }
 };

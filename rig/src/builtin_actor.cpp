@@ -76,9 +76,8 @@ V3 pucker_delta(const Face& f, int v, double funnel) {
   const auto& p = f.params;
   const double x = vi.base.x(), y = vi.base.y();
   if (vi.part == Part::kHead && std::cos(vi.azimuth) < 0.0) return V3::Zero();
-  const double g = gauss(x * x / (p.mouth_w * p.mouth_w) * 1.4 +
-                             (y - p.mouth_y) * (y - p.mouth_y) / 1.2,
-                         0.6);
+  const double g =
+      gauss(x * x / (p.mouth_w * p.mouth_w) * 1.4 + (y - p.mouth_y) * (y - p.mouth_y) / 1.2, 0.6);
   V3 d(-0.45 * x * g, 0.0, 0.7 * g);
   if (funnel > 0.0 && vi.part == Part::kHead) {
     const double prof = f.mouth_profile(x * 1.2);
@@ -103,7 +102,8 @@ Rig builtin_actor() {
   const V3 ux = V3::UnitX(), uy = V3::UnitY();
   auto head = [&](int v) -> bool { return f.info[v].part == Part::kHead; };
 
-  add_shape(rig, f, "jawOpen", [&](int v) -> V3 { return f.jaw_rotation_delta(v, jd) + cavity_delta(f, v); });
+  add_shape(rig, f, "jawOpen",
+            [&](int v) -> V3 { return f.jaw_rotation_delta(v, jd) + cavity_delta(f, v); });
   add_shape(rig, f, "jawForward", [&](int v) -> V3 { return f.jaw_weight[v] * V3(0, 0, 0.55); });
   add_shape(rig, f, "jawLeft", [&](int v) -> V3 { return f.jaw_weight[v] * V3(0.7, 0, 0); });
   add_shape(rig, f, "jawRight", [&](int v) -> V3 { return f.jaw_weight[v] * V3(-0.7, 0, 0); });
@@ -121,7 +121,8 @@ Rig builtin_actor() {
     add_shape(rig, f, "mouth" + lr, [&](int v) -> V3 {
       if (!head(v) && f.info[v].part != Part::kTeethLower) return V3::Zero();
       const double x = f.info[v].base.x(), y = f.info[v].base.y();
-      const double g = gauss(x * x / (p.mouth_w * p.mouth_w) + (y - p.mouth_y) * (y - p.mouth_y) / 1.5, 0.7);
+      const double g =
+          gauss(x * x / (p.mouth_w * p.mouth_w) + (y - p.mouth_y) * (y - p.mouth_y) / 1.5, 0.7);
       return V3(side * 0.7 * g, 0, 0);
     });
     add_shape(rig, f, "mouthSmile" + lr, [&](int v) -> V3 { return smile_delta(f, v, side); });
@@ -150,8 +151,10 @@ Rig builtin_actor() {
                        gauss((y - p.mouth_y + 0.4) * (y - p.mouth_y + 0.4), 0.8);
       return V3(0, -0.45 * g * (1.0 - f.info[v].upper) * f.mouth_profile(x), 0.05 * g);
     });
-    add_shape(rig, f, "browDown" + lr, [&](int v) -> V3 { return brow_delta(f, v, side, 0, 0, 1); });
-    add_shape(rig, f, "browOuterUp" + lr, [&](int v) -> V3 { return brow_delta(f, v, side, 0, 1, 0); });
+    add_shape(rig, f, "browDown" + lr,
+              [&](int v) -> V3 { return brow_delta(f, v, side, 0, 0, 1); });
+    add_shape(rig, f, "browOuterUp" + lr,
+              [&](int v) -> V3 { return brow_delta(f, v, side, 0, 1, 0); });
     add_shape(rig, f, "cheekSquint" + lr, [&](int v) -> V3 {
       if (!head(v)) return V3::Zero();
       const double cx = f.info[v].base.x() - side * (p.eye_x + 0.3);
@@ -170,7 +173,10 @@ Rig builtin_actor() {
     add_shape(rig, f, "eyeBlink" + lr, [&](int v) -> V3 { return f.blink_delta(v, eye); });
     add_shape(rig, f, "eyeSquint" + lr, [&](int v) -> V3 {
       V3 d = f.blink_delta(v, eye);
-      if (f.positions[v].y() > f.eye_center[eye].y() + 0.1) d *= 0.15; else d *= 0.45;
+      if (f.positions[v].y() > f.eye_center[eye].y() + 0.1)
+        d *= 0.15;
+      else
+        d *= 0.45;
       return d;
     });
     add_shape(rig, f, "eyeWide" + lr, [&](int v) -> V3 {
@@ -183,10 +189,14 @@ Rig builtin_actor() {
     });
     // Look directions: "in" turns towards the nose (-x for the left eye), up is +y.
     const double in_sign = -side;
-    add_shape(rig, f, "eyeLookIn" + lr, [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, uy, 24.0 * in_sign); });
-    add_shape(rig, f, "eyeLookOut" + lr, [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, uy, -24.0 * in_sign); });
-    add_shape(rig, f, "eyeLookUp" + lr, [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, ux, -18.0); });
-    add_shape(rig, f, "eyeLookDown" + lr, [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, ux, 18.0); });
+    add_shape(rig, f, "eyeLookIn" + lr,
+              [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, uy, 24.0 * in_sign); });
+    add_shape(rig, f, "eyeLookOut" + lr,
+              [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, uy, -24.0 * in_sign); });
+    add_shape(rig, f, "eyeLookUp" + lr,
+              [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, ux, -18.0); });
+    add_shape(rig, f, "eyeLookDown" + lr,
+              [&](int v) -> V3 { return f.eye_rotation_delta(v, eye, ux, 18.0); });
   }
   add_shape(rig, f, "browInnerUp", [&](int v) -> V3 {
     return brow_delta(f, v, 1.0, 1, 0, 0) + brow_delta(f, v, -1.0, 1, 0, 0);
@@ -205,7 +215,8 @@ Rig builtin_actor() {
 Rig builtin_rig(const std::string& name) {
   if (name == "actor") return builtin_actor();
   if (name == "character") return builtin_character();
-  throw InputError("builtin:" + name, "", "unknown built-in face (expected builtin:actor or builtin:character)");
+  throw InputError("builtin:" + name, "",
+                   "unknown built-in face (expected builtin:actor or builtin:character)");
 }
 
 }  // namespace rig

@@ -74,8 +74,7 @@ Rig builtin_character() {
   for (int s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;
     add_shape(rig, f, s == 0 ? "smile_open_L" : "smile_open_R", [&](int v) -> V3 {
-      return V3(0.25 * side, 0.25, -0.15).cwiseProduct(V3::Ones()) *
-             smile_delta(f, v, side).norm();
+      return V3(0.25 * side, 0.25, -0.15).cwiseProduct(V3::Ones()) * smile_delta(f, v, side).norm();
     });
     rig.shapes.back().combination = {s == 0 ? "smile_L" : "smile_R", "jaw_cavity"};
   }
@@ -116,7 +115,8 @@ Rig builtin_character() {
   Joint jaw;
   jaw.name = "jaw";
   jaw.pivot = f.jaw_pivot;
-  jaw.rotations.push_back(JointRotation{V3::UnitX(), "mouth_open", Curve::linear(0.0, 0.0, 1.0, p.jaw_degrees)});
+  jaw.rotations.push_back(
+      JointRotation{V3::UnitX(), "mouth_open", Curve::linear(0.0, 0.0, 1.0, p.jaw_degrees)});
   for (size_t v = 0; v < f.positions.size(); ++v)
     if (f.jaw_weight[v] > 0.0) {
       jaw.vertices.push_back(static_cast<uint32_t>(v));
@@ -128,8 +128,10 @@ Rig builtin_character() {
     eye.name = e == 0 ? "eye_L" : "eye_R";
     eye.pivot = f.eye_center[e];
     // +eyes_x looks towards the character's left (+x), +eyes_y looks up.
-    eye.rotations.push_back(JointRotation{V3::UnitY(), "eyes_x", Curve::linear(-1.0, -25.0, 1.0, 25.0)});
-    eye.rotations.push_back(JointRotation{V3::UnitX(), "eyes_y", Curve::linear(-1.0, 20.0, 1.0, -20.0)});
+    eye.rotations.push_back(
+        JointRotation{V3::UnitY(), "eyes_x", Curve::linear(-1.0, -25.0, 1.0, 25.0)});
+    eye.rotations.push_back(
+        JointRotation{V3::UnitX(), "eyes_y", Curve::linear(-1.0, 20.0, 1.0, -20.0)});
     const Part part = e == 0 ? Part::kEyeLeft : Part::kEyeRight;
     for (size_t v = 0; v < f.positions.size(); ++v)
       if (f.info[v].part == part) {

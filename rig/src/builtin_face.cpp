@@ -72,8 +72,8 @@ Eigen::Vector3d Face::jaw_rotation_delta(int v, double degrees) const {
 
 namespace {
 
-constexpr double kLidOpenSlope = 0.3;   // how fast the lid rises off the eyeball outside the opening
-constexpr double kLidClosed = 0.2;      // closed lid thickness over the eyeball
+constexpr double kLidOpenSlope = 0.3;  // how fast the lid rises off the eyeball outside the opening
+constexpr double kLidClosed = 0.2;     // closed lid thickness over the eyeball
 constexpr double kBlendIn = 1.15, kBlendOut = 1.85;
 
 // Where the skin of the socket of `eye` sits (z) at (x, y) for a lid offset function; returns
@@ -91,7 +91,8 @@ struct Socket {
     // Almond: a little narrower towards the outer corner and flatter below.
     const double hy = dy > 0 ? h : h * 0.9;
     *ell = (dx / w) * (dx / w) + (dy / hy) * (dy / hy);
-    *blend = std::max(smoothstep(kBlendIn, kBlendOut, *ell), smoothstep(0.55 * r * r, 0.9 * r * r, d2));
+    *blend =
+        std::max(smoothstep(kBlendIn, kBlendOut, *ell), smoothstep(0.55 * r * r, 0.9 * r * r, d2));
     return true;
   }
 };
@@ -112,8 +113,8 @@ Eigen::Vector3d Face::blink_delta(int v, int eye) const {
   const double dz = std::max(0.0, target - q.z());
   // The upper lid comes down more than the lower one comes up.
   const double dy = q.y() - s.c.y();
-  const double sweep = -0.25 * p.eye_open_h * (1.0 - b) * (dy > 0 ? 1.0 : -0.3) *
-                       std::max(0.0, 1.0 - ell);
+  const double sweep =
+      -0.25 * p.eye_open_h * (1.0 - b) * (dy > 0 ? 1.0 : -0.3) * std::max(0.0, 1.0 - ell);
   return Eigen::Vector3d(0.0, sweep, dz);
 }
 
@@ -132,13 +133,14 @@ Face build_face(const FaceParams& p) {
   std::vector<double> top = warp_samples(p.rows_top, theta0, theta_m, false, row_density);
   std::vector<double> bottom =
       warp_samples(p.rows_bottom + 1, theta_m, theta_max, false, row_density);
-  const double eps = 1e-4;  // collapsed band spacing (radians)
+  const double eps = 1e-4;         // collapsed band spacing (radians)
   std::vector<double> rows = top;  // last = theta_m: the upper lip row
   const int upper_row = static_cast<int>(rows.size()) - 1;
   for (int k = 1; k <= p.band_rows; ++k) rows.push_back(theta_m + eps * k);
   const int lower_row = static_cast<int>(rows.size()) - 1;
   const double shift = eps * p.band_rows;
-  for (size_t k = 1; k < bottom.size(); ++k) rows.push_back(bottom[k] + shift * (1.0 - (bottom[k] - theta_m) / (theta_max - theta_m)));
+  for (size_t k = 1; k < bottom.size(); ++k)
+    rows.push_back(bottom[k] + shift * (1.0 - (bottom[k] - theta_m) / (theta_max - theta_m)));
   const int nrows = static_cast<int>(rows.size());
   std::vector<double> cols = warp_samples(p.columns, -M_PI, M_PI, true, [&](double a) {
     return 1.0 + p.face_density * gauss(a * a, 0.55);
@@ -146,7 +148,8 @@ Face build_face(const FaceParams& p) {
   // Make the columns exactly symmetric about the front (a = 0).
   const int nc = p.columns;
   for (int i = 1; i < nc / 2; ++i) {
-    const double m = 0.5 * (cols[static_cast<size_t>(nc / 2 + i)] - cols[static_cast<size_t>(nc / 2 - i)]);
+    const double m =
+        0.5 * (cols[static_cast<size_t>(nc / 2 + i)] - cols[static_cast<size_t>(nc / 2 - i)]);
     cols[static_cast<size_t>(nc / 2 + i)] = m;
     cols[static_cast<size_t>(nc / 2 - i)] = -m;
   }
@@ -170,7 +173,7 @@ Face build_face(const FaceParams& p) {
     // Nose: bridge, tip, alae.
     const double bridge_c = 0.5 * (p.eye_y + p.nose_y), bridge_h = 0.5 * (p.eye_y - p.nose_y);
     dz += 0.55 * p.nose_len * gauss(x * x, 0.55 * p.nose_w) *
-          gauss((y - bridge_c) * (y - bridge_c), 0.65 * bridge_h) ;
+          gauss((y - bridge_c) * (y - bridge_c), 0.65 * bridge_h);
     dz += p.nose_len * gauss(x * x + (y - p.nose_y) * (y - p.nose_y) * 1.4, 0.8 * p.nose_w);
     for (double sgn : {-1.0, 1.0}) {
       const double ax = x - sgn * 1.15 * p.nose_w, ay = y - (p.nose_y - 0.25);
@@ -259,7 +262,8 @@ Face build_face(const FaceParams& p) {
   }
   const int crown = static_cast<int>(face.positions.size());
   face.positions.push_back(Eigen::Vector3d(0.0, p.ry, 0.0));
-  face.info.push_back(VertexInfo{Part::kHead, Eigen::Vector3d(0.0, p.ry, 0.0), 0.0, 1.0, false, 0.0});
+  face.info.push_back(
+      VertexInfo{Part::kHead, Eigen::Vector3d(0.0, p.ry, 0.0), 0.0, 1.0, false, 0.0});
   const int bottom_v = static_cast<int>(face.positions.size());
   {
     Eigen::Vector3d b = base_point(0.0, theta_max);
@@ -320,7 +324,8 @@ Face build_face(const FaceParams& p) {
       const double phi = M_PI * (0.75 * t * t + 0.25 * t);
       for (int j = 0; j < eye_segs; ++j) {
         const double ang = 2.0 * M_PI * j / eye_segs;
-        Eigen::Vector3d d(std::sin(phi) * std::cos(ang), std::sin(phi) * std::sin(ang), std::cos(phi));
+        Eigen::Vector3d d(std::sin(phi) * std::cos(ang), std::sin(phi) * std::sin(ang),
+                          std::cos(phi));
         face.positions.push_back(c + p.eye_radius * d);
         face.info.push_back(VertexInfo{part, c, 0.0, 1.0, false, 0.0});
       }
@@ -363,7 +368,8 @@ Face build_face(const FaceParams& p) {
         const double x = 0.82 * p.mouth_w * u;
         const double z = lip_front_z(x) - back - 0.9 * u * u;
         face.positions.push_back(Eigen::Vector3d(x, y, z));
-        face.info.push_back(VertexInfo{part, Eigen::Vector3d(x, y, z), 0.0, upper ? 1.0 : 0.0, false, 0.0});
+        face.info.push_back(
+            VertexInfo{part, Eigen::Vector3d(x, y, z), 0.0, upper ? 1.0 : 0.0, false, 0.0});
       }
     }
     for (int r = 0; r < 2; ++r)

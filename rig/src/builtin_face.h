@@ -20,26 +20,26 @@ namespace rig::builtin_detail {
 
 struct FaceParams {
   std::string name;
-  int columns = 160;      // around the head
-  int rows_top = 80;      // crown to mouth line
-  int rows_bottom = 28;   // mouth line to neck
-  int band_rows = 6;      // collapsed rows at the mouth line
-  double rx = 7.6, ry = 11.5, rz = 9.8;   // ellipsoid radii (cm)
-  double jaw_narrow = 0.18;               // lower face narrowing
+  int columns = 160;                     // around the head
+  int rows_top = 80;                     // crown to mouth line
+  int rows_bottom = 28;                  // mouth line to neck
+  int band_rows = 6;                     // collapsed rows at the mouth line
+  double rx = 7.6, ry = 11.5, rz = 9.8;  // ellipsoid radii (cm)
+  double jaw_narrow = 0.18;              // lower face narrowing
   double eye_x = 3.1, eye_y = 1.6, eye_radius = 1.25;
   double eye_open_w = 0.95, eye_open_h = 0.48;  // almond opening half axes
   double brow_y = 3.1;
   double nose_y = -1.6, nose_len = 2.1, nose_w = 0.75;
-  double mouth_y = -4.6, mouth_w = 2.3;   // mouth line height, half width
+  double mouth_y = -4.6, mouth_w = 2.3;  // mouth line height, half width
   double lip_full = 0.45;
   double chin_y = -7.6, chin = 0.55;
   double cheek = 0.6, brow_ridge = 0.45, ears = 1.2;
-  double face_density = 2.2;              // extra grid density on the face
+  double face_density = 2.2;  // extra grid density on the face
   std::array<float, 3> skin{0.80f, 0.60f, 0.50f};
   std::array<float, 3> lips{0.70f, 0.38f, 0.38f};
   std::array<float, 3> brow{0.22f, 0.15f, 0.10f};
   std::array<float, 3> iris{0.25f, 0.42f, 0.62f};
-  double jaw_degrees = 14.0;              // rotation of a full jaw open
+  double jaw_degrees = 14.0;  // rotation of a full jaw open
 };
 
 enum class Part { kHead, kEyeLeft, kEyeRight, kTeethUpper, kTeethLower };
@@ -48,10 +48,10 @@ enum class Part { kHead, kEyeLeft, kEyeRight, kTeethUpper, kTeethLower };
 struct VertexInfo {
   Part part = Part::kHead;
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // head: ellipsoid point before features
-  double azimuth = 0.0;  // head: 0 = front
-  double upper = 1.0;    // head: 1 at and above the upper lip row, 0 at and below the lower lip
-  bool band = false;     // head: a row of the mouth band, strictly between the lips
-  double band_t = 0.0;   // head band rows: 0 at the upper lip .. 1 at the lower lip
+  double azimuth = 0.0;                            // head: 0 = front
+  double upper = 1.0;   // head: 1 at and above the upper lip row, 0 at and below the lower lip
+  bool band = false;    // head: a row of the mouth band, strictly between the lips
+  double band_t = 0.0;  // head band rows: 0 at the upper lip .. 1 at the lower lip
 };
 
 struct Face {

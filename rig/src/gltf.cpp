@@ -56,8 +56,9 @@ class GltfReader {
                       std::to_string(bv.byteOffset + bv.byteLength) + " > " +
                       std::to_string(buf.data.size()) + " bytes)");
     // In this order so that nothing overflows: offset, then the last element's end.
-    if (count > 0 && (byte_offset > bv.byteLength || elem_size > bv.byteLength - byte_offset ||
-                      (stride > 0 && count - 1 > (bv.byteLength - byte_offset - elem_size) / stride)))
+    if (count > 0 &&
+        (byte_offset > bv.byteLength || elem_size > bv.byteLength - byte_offset ||
+         (stride > 0 && count - 1 > (bv.byteLength - byte_offset - elem_size) / stride)))
       fail(where, "accessor runs past its bufferView (" + std::to_string(count) + " elements of " +
                       std::to_string(elem_size) + " bytes, stride " + std::to_string(stride) +
                       ", from byte " + std::to_string(byte_offset) + " of " +
@@ -79,10 +80,12 @@ class GltfReader {
       fail(w, "componentType " + std::to_string(a.componentType) +
                   " is not FLOAT (quantized positions, KHR_mesh_quantization, are not read)");
     if (a.count > kMaxVertices)
-      fail(w, "count " + std::to_string(a.count) + " is more than the 50,000,000 vertices rigmap reads");
+      fail(w, "count " + std::to_string(a.count) +
+                  " is more than the 50,000,000 vertices rigmap reads");
     std::vector<Eigen::Vector3f> out(a.count, Eigen::Vector3f::Zero());
     if (a.bufferView >= 0) {
-      const size_t stride = a.bufferView >= 0 && static_cast<size_t>(a.bufferView) < m_.bufferViews.size() &&
+      const size_t stride = a.bufferView >= 0 &&
+                                    static_cast<size_t>(a.bufferView) < m_.bufferViews.size() &&
                                     m_.bufferViews[static_cast<size_t>(a.bufferView)].byteStride
                                 ? m_.bufferViews[static_cast<size_t>(a.bufferView)].byteStride
                                 : 12;
@@ -93,22 +96,28 @@ class GltfReader {
     if (a.sparse.isSparse) {
       const size_t n = static_cast<size_t>(std::max(a.sparse.count, 0));
       const int ct = a.sparse.indices.componentType;
-      const size_t isz = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1
+      const size_t isz = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
                          : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+                         : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                        : 0;
       if (isz == 0) fail(w + ".sparse.indices", "bad componentType");
-      const unsigned char* ip = view_bytes(a.sparse.indices.bufferView,
-                                           static_cast<size_t>(a.sparse.indices.byteOffset), isz,
-                                           isz, n, w + ".sparse.indices");
-      const unsigned char* vp = view_bytes(a.sparse.values.bufferView,
-                                           static_cast<size_t>(a.sparse.values.byteOffset), 12, 12,
-                                           n, w + ".sparse.values");
+      const unsigned char* ip =
+          view_bytes(a.sparse.indices.bufferView, static_cast<size_t>(a.sparse.indices.byteOffset),
+                     isz, isz, n, w + ".sparse.indices");
+      const unsigned char* vp =
+          view_bytes(a.sparse.values.bufferView, static_cast<size_t>(a.sparse.values.byteOffset),
+                     12, 12, n, w + ".sparse.values");
       for (size_t k = 0; k < n; ++k) {
         uint32_t idx = 0;
         if (isz == 1) idx = ip[k];
-        if (isz == 2) { uint16_t s; std::memcpy(&s, ip + 2 * k, 2); idx = s; }
+        if (isz == 2) {
+          uint16_t s;
+          std::memcpy(&s, ip + 2 * k, 2);
+          idx = s;
+        }
         if (isz == 4) std::memcpy(&idx, ip + 4 * k, 4);
-        if (idx >= a.count) fail(w + ".sparse.indices", "index " + std::to_string(idx) + " out of range");
+        if (idx >= a.count)
+          fail(w + ".sparse.indices", "index " + std::to_string(idx) + " out of range");
         std::memcpy(out[idx].data(), vp + 12 * k, 12);
       }
     }
@@ -122,9 +131,10 @@ class GltfReader {
     const std::string w = where + " (accessor " + std::to_string(index) + ")";
     if (a.type != TINYGLTF_TYPE_SCALAR) fail(w, "indices must be SCALAR");
     const int ct = a.componentType;
-    const size_t isz = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1
+    const size_t isz = ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
                        : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                      : 0;
     if (isz == 0) fail(w, "indices must be unsigned byte, short or int");
     if (a.bufferView < 0 || a.sparse.isSparse) fail(w, "indices must be a plain buffer view");
     if (static_cast<size_t>(a.bufferView) >= m_.bufferViews.size())
@@ -136,10 +146,15 @@ class GltfReader {
     for (size_t k = 0; k < a.count; ++k) {
       uint32_t idx = 0;
       if (isz == 1) idx = p[k * stride];
-      if (isz == 2) { uint16_t s; std::memcpy(&s, p + k * stride, 2); idx = s; }
+      if (isz == 2) {
+        uint16_t s;
+        std::memcpy(&s, p + k * stride, 2);
+        idx = s;
+      }
       if (isz == 4) std::memcpy(&idx, p + k * stride, 4);
       if (idx >= vertex_count)
-        fail(w, "index " + std::to_string(idx) + " >= vertex count " + std::to_string(vertex_count));
+        fail(w,
+             "index " + std::to_string(idx) + " >= vertex count " + std::to_string(vertex_count));
       out[k] = idx;
     }
     return out;
@@ -158,9 +173,11 @@ Eigen::Matrix4d node_matrix(const tinygltf::Node& n) {
     return m;
   }
   Eigen::Affine3d t = Eigen::Affine3d::Identity();
-  if (n.translation.size() == 3) t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.translation.size() == 3)
+    t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
   if (n.rotation.size() == 4)
-    t.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
+    t.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])
+                 .normalized());
   if (n.scale.size() == 3) t.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
   return t.matrix();
 }
@@ -179,8 +196,13 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   for (const std::string& e : model.extensionsRequired)
     for (const char* u : kUndecodable)
-      if (e == u) throw InputError(path, "extensionsRequired", "uses " + e + ", which rigmap cannot decode (re-export without compression)");
-  if (!ok) throw InputError(path, "", "tinygltf: " + (err.empty() ? std::string("cannot read the file") : err));
+      if (e == u)
+        throw InputError(
+            path, "extensionsRequired",
+            "uses " + e + ", which rigmap cannot decode (re-export without compression)");
+  if (!ok)
+    throw InputError(path, "",
+                     "tinygltf: " + (err.empty() ? std::string("cannot read the file") : err));
   GltfReader rd(path, model);
 
   // Which meshes: those with morph targets, else all.
@@ -190,17 +212,25 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
     for (const auto& prim : model.meshes[i].primitives)
       if (!prim.targets.empty()) has_targets[i] = 1, any = true;
   // Instances: nodes reaching a mesh, with world transforms (identity for skinned meshes).
-  struct Instance { int mesh; Eigen::Matrix4d world; };
+  struct Instance {
+    int mesh;
+    Eigen::Matrix4d world;
+  };
   std::vector<Instance> instances;
   std::vector<int> roots;
   if (!model.scenes.empty()) {
-    const int s = model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
+    const int s =
+        model.defaultScene >= 0 && static_cast<size_t>(model.defaultScene) < model.scenes.size()
+            ? model.defaultScene
+            : 0;
     roots = model.scenes[static_cast<size_t>(s)].nodes;
   } else {
     std::vector<char> child(model.nodes.size(), 0);
     for (const auto& n : model.nodes)
-      for (int c : n.children) if (c >= 0 && static_cast<size_t>(c) < child.size()) child[static_cast<size_t>(c)] = 1;
-    for (size_t i = 0; i < model.nodes.size(); ++i) if (!child[i]) roots.push_back(static_cast<int>(i));
+      for (int c : n.children)
+        if (c >= 0 && static_cast<size_t>(c) < child.size()) child[static_cast<size_t>(c)] = 1;
+    for (size_t i = 0; i < model.nodes.size(); ++i)
+      if (!child[i]) roots.push_back(static_cast<int>(i));
   }
   std::vector<std::pair<int, Eigen::Matrix4d>> stack;
   for (int r : roots) stack.emplace_back(r, Eigen::Matrix4d::Identity());
@@ -239,7 +269,9 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
     if (mesh.extras.Has("targetNames")) {
       const tinygltf::Value& tn = mesh.extras.Get("targetNames");
       for (size_t k = 0; tn.IsArray() && k < tn.ArrayLen(); ++k)
-        names.push_back(tn.Get(static_cast<int>(k)).IsString() ? tn.Get(static_cast<int>(k)).Get<std::string>() : "");
+        names.push_back(tn.Get(static_cast<int>(k)).IsString()
+                            ? tn.Get(static_cast<int>(k)).Get<std::string>()
+                            : "");
     }
     const Eigen::Matrix3d lin = inst.world.topLeftCorner<3, 3>();
     const Eigen::Vector3d off = inst.world.topRightCorner<3, 1>();
@@ -248,15 +280,19 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
       const std::string pkey = mkey + ".primitives[" + std::to_string(pi) + "]";
       for (const char* u : kUndecodable)
         if (prim.extensions.count(u))
-          throw InputError(path, pkey + ".extensions", std::string("uses ") + u + ", which rigmap cannot decode");
+          throw InputError(path, pkey + ".extensions",
+                           std::string("uses ") + u + ", which rigmap cannot decode");
       if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
-        throw InputError(path, pkey + ".mode", "only TRIANGLES (4) are read, found " + std::to_string(prim.mode));
+        throw InputError(path, pkey + ".mode",
+                         "only TRIANGLES (4) are read, found " + std::to_string(prim.mode));
       auto pos_it = prim.attributes.find("POSITION");
-      if (pos_it == prim.attributes.end()) throw InputError(path, pkey + ".attributes", "no POSITION");
+      if (pos_it == prim.attributes.end())
+        throw InputError(path, pkey + ".attributes", "no POSITION");
       const std::vector<Eigen::Vector3f> p = rd.vec3(pos_it->second, pkey + ".attributes.POSITION");
       if (p.size() > kMaxVertices - positions.size())
-        throw InputError(path, pkey + ".attributes.POSITION",
-                         "the scene's meshes add up to more than the 50,000,000 vertices rigmap reads");
+        throw InputError(
+            path, pkey + ".attributes.POSITION",
+            "the scene's meshes add up to more than the 50,000,000 vertices rigmap reads");
       const uint32_t base = static_cast<uint32_t>(positions.size());
       for (const auto& q : p) {
         positions.push_back((lin * q.cast<double>() + off).cast<float>());
@@ -297,7 +333,8 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
       }
       for (size_t t = 0; t < prim.targets.size(); ++t) {
         const std::string tkey = pkey + ".targets[" + std::to_string(t) + "]";
-        std::string name = t < names.size() && !names[t].empty() ? names[t] : "target" + std::to_string(t);
+        std::string name =
+            t < names.size() && !names[t].empty() ? names[t] : "target" + std::to_string(t);
         auto sit = shape_of.find(name);
         if (sit == shape_of.end()) {
           sit = shape_of.emplace(name, shape_names.size()).first;
@@ -309,8 +346,9 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
         if (ait == prim.targets[t].end()) continue;
         const std::vector<Eigen::Vector3f> d = rd.vec3(ait->second, tkey + ".POSITION");
         if (d.size() != p.size())
-          throw InputError(path, tkey + ".POSITION", "has " + std::to_string(d.size()) +
-                                                         " elements, the primitive " + std::to_string(p.size()));
+          throw InputError(path, tkey + ".POSITION",
+                           "has " + std::to_string(d.size()) + " elements, the primitive " +
+                               std::to_string(p.size()));
         for (size_t k = 0; k < d.size(); ++k) {
           const Eigen::Vector3f w = (lin * d[k].cast<double>()).cast<float>();
           if (w.cwiseAbs().maxCoeff() > options.delta_tolerance)
@@ -336,17 +374,21 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
     const auto& t = tris[f];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // degenerate index triple
     std::array<OpenMesh::VertexHandle, 3> vh;
-    for (int k = 0; k < 3; ++k) vh[static_cast<size_t>(k)] = OpenMesh::VertexHandle(static_cast<int>(t[static_cast<size_t>(k)]));
+    for (int k = 0; k < 3; ++k)
+      vh[static_cast<size_t>(k)] =
+          OpenMesh::VertexHandle(static_cast<int>(t[static_cast<size_t>(k)]));
     OpenMesh::FaceHandle fh = tm.add_face(vh[0], vh[1], vh[2]);
     if (!fh.is_valid()) {
       for (int k = 0; k < 3; ++k) {
         const uint32_t s = t[static_cast<size_t>(k)];
-        vh[static_cast<size_t>(k)] = tm.add_vertex(tm.point(OpenMesh::VertexHandle(static_cast<int>(s))));
+        vh[static_cast<size_t>(k)] =
+            tm.add_vertex(tm.point(OpenMesh::VertexHandle(static_cast<int>(s))));
         copies[s].push_back(static_cast<uint32_t>(vh[static_cast<size_t>(k)].idx()));
         source.push_back(s);
       }
       fh = tm.add_face(vh[0], vh[1], vh[2]);
-      if (!fh.is_valid()) throw InputError(path, "triangle " + std::to_string(f), "cannot be added");
+      if (!fh.is_valid())
+        throw InputError(path, "triangle " + std::to_string(f), "cannot be added");
     }
     rig.neutral_mesh.face_material.push_back(tri_mat[f]);
   }

@@ -34,7 +34,8 @@ int Rig::shape_index(const std::string& n) const {
 
 Eigen::VectorXd Rig::default_parameters() const {
   Eigen::VectorXd p(static_cast<Eigen::Index>(parameter_default_.size()));
-  for (size_t i = 0; i < parameter_default_.size(); ++i) p[static_cast<Eigen::Index>(i)] = parameter_default_[i];
+  for (size_t i = 0; i < parameter_default_.size(); ++i)
+    p[static_cast<Eigen::Index>(i)] = parameter_default_[i];
   return p;
 }
 
@@ -64,10 +65,10 @@ void Rig::index() {
     neutral_mesh.face_material.assign(neutral_mesh.trimesh.n_faces(), 0);
   for (size_t f = 0; f < neutral_mesh.face_material.size(); ++f)
     if (neutral_mesh.face_material[f] >= neutral_mesh.materials.size())
-      throw InputError(src, "neutral", "face " + std::to_string(f) + " has material index " +
-                                           std::to_string(neutral_mesh.face_material[f]) +
-                                           " but there are " +
-                                           std::to_string(neutral_mesh.materials.size()));
+      throw InputError(src, "neutral",
+                       "face " + std::to_string(f) + " has material index " +
+                           std::to_string(neutral_mesh.face_material[f]) + " but there are " +
+                           std::to_string(neutral_mesh.materials.size()));
 
   std::unordered_map<std::string, int> shape_of;
   for (size_t s = 0; s < shapes.size(); ++s) {
@@ -80,8 +81,9 @@ void Rig::index() {
       throw InputError(src, key, "vertex and delta counts differ");
     for (uint32_t v : b.vertices)
       if (v >= nv)
-        throw InputError(src, key, "shape '" + b.name + "' moves vertex " + std::to_string(v) +
-                                       " but the neutral has " + std::to_string(nv));
+        throw InputError(src, key,
+                         "shape '" + b.name + "' moves vertex " + std::to_string(v) +
+                             " but the neutral has " + std::to_string(nv));
     if (!(b.min <= b.max)) throw InputError(src, key, "min must not exceed max");
   }
   // Combination shapes: known inputs, topological order, no cycles.
@@ -90,12 +92,12 @@ void Rig::index() {
   std::function<void(int, const std::string&)> visit = [&](int s, const std::string& key) {
     if (state[s] == 2) return;
     if (state[s] == 1)
-      throw InputError(src, key,
-                       "cycle in combination shapes through '" + shapes[s].name + "'");
+      throw InputError(src, key, "cycle in combination shapes through '" + shapes[s].name + "'");
     state[s] = 1;
     const Blendshape& b = shapes[s];
     for (size_t i = 0; i < b.combination.size(); ++i) {
-      const std::string k = "shapes[" + std::to_string(s) + "].combination[" + std::to_string(i) + "]";
+      const std::string k =
+          "shapes[" + std::to_string(s) + "].combination[" + std::to_string(i) + "]";
       auto it = shape_of.find(b.combination[i]);
       if (it == shape_of.end())
         throw InputError(src, k, "unknown shape '" + b.combination[i] + "'");
@@ -104,7 +106,8 @@ void Rig::index() {
     state[s] = 2;
     if (!b.combination.empty()) combination_order.push_back(s);
   };
-  for (size_t s = 0; s < shapes.size(); ++s) visit(static_cast<int>(s), "shapes[" + std::to_string(s) + "]");
+  for (size_t s = 0; s < shapes.size(); ++s)
+    visit(static_cast<int>(s), "shapes[" + std::to_string(s) + "]");
 
   parameter_names_.clear();
   parameter_min_.clear();
@@ -158,16 +161,17 @@ void Rig::index() {
       throw InputError(src, key, "vertex and weight counts differ");
     for (uint32_t v : jt.vertices)
       if (v >= nv)
-        throw InputError(src, key + ".vertices", "vertex " + std::to_string(v) +
-                                                     " out of range (the neutral has " +
-                                                     std::to_string(nv) + ")");
+        throw InputError(src, key + ".vertices",
+                         "vertex " + std::to_string(v) + " out of range (the neutral has " +
+                             std::to_string(nv) + ")");
     for (size_t r = 0; r < jt.rotations.size(); ++r) {
       const JointRotation& rot = jt.rotations[r];
       const std::string rk = key + ".rotations[" + std::to_string(r) + "]";
       if (parameter_index(rot.driver) < 0)
-        throw InputError(src, rk + ".driver", "unknown parameter '" + rot.driver + "'" +
-                                                  (controls.empty() ? " (no shape of that name)"
-                                                                    : " (no control of that name)"));
+        throw InputError(
+            src, rk + ".driver",
+            "unknown parameter '" + rot.driver + "'" +
+                (controls.empty() ? " (no shape of that name)" : " (no control of that name)"));
       if (!(rot.axis.norm() > 1e-12) || !rot.axis.allFinite())
         throw InputError(src, rk + ".axis", "axis must be a non-zero vector");
       check_curve(rot.degrees, src, rk + ".keys");

@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
   std::vector<Eigen::VectorXd> params(n, rig.default_parameters());
   for (int r = 0; r < n; ++r) {
     for (size_t p = 0; p < names.size(); ++p) {
-      if (binding.source_of_target[p] >= 0) params[r][p] = seq.values(r, binding.source_of_target[p]);
+      if (binding.source_of_target[p] >= 0)
+        params[r][p] = seq.values(r, binding.source_of_target[p]);
     }
   }
   std::printf("take %s: %d frames used, %d of %zu parameters bound, %.3f fps\n", take.c_str(), n,
@@ -132,8 +133,9 @@ int main(int argc, char** argv) {
   std::printf("| encode x264 veryfast crf 18 | %.2f | %.1f |\n", 1e3 * t_encode, 1 / t_encode);
   std::printf("| sum of stages, two panels | %.2f | %.1f |\n", 1e3 * sum, 1 / sum);
   std::printf("| two-panel clip end to end | %.2f | %.1f |\n", 1e3 * t_total, 1 / t_total);
-  std::printf("\nend to end / sum of stages: %.2f (target <= 1.5); targets: render+readback >= 25 "
-              "frames/s, clip >= 10 frames/s\n",
-              t_total / sum);
+  std::printf(
+      "\nend to end / sum of stages: %.2f (target <= 1.5); targets: render+readback >= 25 "
+      "frames/s, clip >= 10 frames/s\n",
+      t_total / sum);
   return 0;
 }

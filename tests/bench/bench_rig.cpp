@@ -57,25 +57,33 @@ int main(int argc, char** argv) {
     if (!s.is_valid(row)) continue;
     Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(names.size()));
     for (size_t t = 0; t < names.size(); ++t)
-      if (b.source_of_target[t] >= 0) w[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
+      if (b.source_of_target[t] >= 0)
+        w[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
     active += static_cast<double>((w.array() != 0.0).count());
     frames.push_back(w);
   }
   size_t sparse_entries = 0;
   for (const rig::Blendshape& sh : r.shapes) sparse_entries += sh.vertices.size();
-  std::printf("bench_rig: %s: %zu vertices, %zu triangles, %zu shapes (%zu sparse delta entries, "
-              "%.1f%% of dense)\n",
-              ict.c_str(), r.neutral().trimesh.n_vertices(), r.neutral().trimesh.n_faces(),
-              r.shapes.size(), sparse_entries,
-              100.0 * sparse_entries / double(r.shapes.size() * r.neutral().trimesh.n_vertices()));
-  std::printf("  take %s: %zu valid frames, %d of %zu shapes bound by name, %.1f non-zero weights per frame\n",
-              take.c_str(), frames.size(), b.num_bound(), names.size(), active / frames.size());
+  std::printf(
+      "bench_rig: %s: %zu vertices, %zu triangles, %zu shapes (%zu sparse delta entries, "
+      "%.1f%% of dense)\n",
+      ict.c_str(), r.neutral().trimesh.n_vertices(), r.neutral().trimesh.n_faces(), r.shapes.size(),
+      sparse_entries,
+      100.0 * sparse_entries / double(r.shapes.size() * r.neutral().trimesh.n_vertices()));
+  std::printf(
+      "  take %s: %zu valid frames, %d of %zu shapes bound by name, %.1f non-zero weights per "
+      "frame\n",
+      take.c_str(), frames.size(), b.num_bound(), names.size(), active / frames.size());
   rig::Evaluator sparse(r), dense(r);
   std::printf("  sparse evaluate (positions + normals), one core:\n");
-  const double fs_sparse = frames_per_second(frames, 3.0, [&](const Eigen::VectorXd& w) -> const rig::Mesh& { return sparse.evaluate(w); });
+  const double fs_sparse = frames_per_second(
+      frames, 3.0,
+      [&](const Eigen::VectorXd& w) -> const rig::Mesh& { return sparse.evaluate(w); });
   std::printf("    %.0f frames/s (%.3f ms/frame)\n", fs_sparse, 1e3 / fs_sparse);
   std::printf("  dense evaluate (every vertex of every shape, positions + normals), one core:\n");
-  const double fs_dense = frames_per_second(frames, 3.0, [&](const Eigen::VectorXd& w) -> const rig::Mesh& { return dense.evaluate_dense(w); });
+  const double fs_dense = frames_per_second(
+      frames, 3.0,
+      [&](const Eigen::VectorXd& w) -> const rig::Mesh& { return dense.evaluate_dense(w); });
   std::printf("    %.0f frames/s (%.3f ms/frame)\n", fs_dense, 1e3 / fs_dense);
   std::printf("  sparse / dense speed ratio: %.2fx; goal 1000 frames/s: %s\n", fs_sparse / fs_dense,
               fs_sparse >= 1000.0 ? "met" : "NOT met");

@@ -21,9 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fs::create_directories(dir);
   const size_t cut = text.find("\n#shape");
   const std::string neutral = text.substr(0, cut);
-  const std::string n = fuzz::write_file("set/neutral.obj",
-                                         reinterpret_cast<const uint8_t*>(neutral.data()),
-                                         neutral.size());
+  const std::string n = fuzz::write_file(
+      "set/neutral.obj", reinterpret_cast<const uint8_t*>(neutral.data()), neutral.size());
   if (cut == std::string::npos) {
     fuzz::expect_clean([&] { (void)rig::read_mesh(n); });
     return 0;

@@ -25,9 +25,12 @@ inline const std::string& scratch_dir() {
   static const std::string* dir = [] {
     namespace fs = std::filesystem;
     std::string base;
-    if (const char* t = std::getenv("TMPDIR"); t && *t) base = t;
-    else if (fs::is_directory("/dev/shm")) base = "/dev/shm";
-    else base = "/tmp";
+    if (const char* t = std::getenv("TMPDIR"); t && *t)
+      base = t;
+    else if (fs::is_directory("/dev/shm"))
+      base = "/dev/shm";
+    else
+      base = "/tmp";
     auto* d = new std::string(base + "/rigmap-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(*d);
     std::atexit([] {

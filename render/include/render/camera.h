@@ -21,13 +21,13 @@ const char* view_preset_name(ViewPreset view);
 
 struct CameraOptions {
   ViewPreset view = ViewPreset::front;
-  bool perspective = true;     // false: orthographic
+  bool perspective = true;      // false: orthographic
   float fov_y_degrees = 25.0f;  // perspective only: vertical field of view
-  float margin = 1.08f;        // > 1 leaves space around the bounds
+  float margin = 1.08f;         // > 1 leaves space around the bounds
 };
 
 struct Camera {
-  Eigen::Matrix4f view = Eigen::Matrix4f::Identity();        // world -> eye (right-handed, -Z ahead)
+  Eigen::Matrix4f view = Eigen::Matrix4f::Identity();  // world -> eye (right-handed, -Z ahead)
   Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();  // eye -> clip (OpenGL conventions)
   bool perspective = true;
 };

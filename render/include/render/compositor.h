@@ -28,7 +28,7 @@ struct CompositorOptions {
   std::string title;                  // optional, right of the frame label
   std::string font;                   // empty = default_font_path()
   int font_size = 16;
-  int strip_height = 110;             // height of the curve strip when curves are given
+  int strip_height = 110;  // height of the curve strip when curves are given
   Color background{0.07f, 0.07f, 0.08f};
   Color text_color{0.92f, 0.92f, 0.92f};
 };

@@ -73,7 +73,7 @@ class VideoReader {
 
   int width() const;
   int height() const;
-  Rational fps() const;        // the stream's average frame rate
+  Rational fps() const;         // the stream's average frame rate
   int64_t frame_count() const;  // from the container, 0 when unknown
 
   // The next frame into `out`; false at the end of the stream.

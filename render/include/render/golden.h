@@ -17,11 +17,11 @@
 namespace render {
 
 struct GoldenOptions {
-  std::string golden_dir;     // where NAME.png / NAME.json live
-  std::string output_dir;     // where failures write actual / expected / diff
-  std::string renderer;       // the renderer string of `actual`
-  std::string made_by;        // recorded on update: the test and inputs that made it
-  bool update = false;        // rewrite failing or missing goldens
+  std::string golden_dir;         // where NAME.png / NAME.json live
+  std::string output_dir;         // where failures write actual / expected / diff
+  std::string renderer;           // the renderer string of `actual`
+  std::string made_by;            // recorded on update: the test and inputs that made it
+  bool update = false;            // rewrite failing or missing goldens
   float fail_threshold = 0.016f;  // loose tier, per channel, in [0, 1]
   double fail_percent = 1.0;      // loose tier, share of pixels in percent
 };
@@ -31,12 +31,12 @@ bool golden_update_requested();
 
 struct GoldenResult {
   bool passed = false;
-  bool updated = false;     // the golden was (re)written
-  bool exact_tier = false;  // compared with the exact tier
-  double max_error = 0.0;   // largest channel difference, in [0, 1]
-  int max_x = 0, max_y = 0; // where it is
-  double fail_share = 0.0;  // share of pixels over the threshold, in [0, 1]
-  std::string message;      // what happened, for the test log
+  bool updated = false;      // the golden was (re)written
+  bool exact_tier = false;   // compared with the exact tier
+  double max_error = 0.0;    // largest channel difference, in [0, 1]
+  int max_x = 0, max_y = 0;  // where it is
+  double fail_share = 0.0;   // share of pixels over the threshold, in [0, 1]
+  std::string message;       // what happened, for the test log
 };
 
 GoldenResult check_golden(const Image& actual, const std::string& name,

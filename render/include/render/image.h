@@ -22,7 +22,9 @@ struct Image {
   Image(int width, int height, const Color& fill = {0.0f, 0.0f, 0.0f});
 
   bool empty() const { return width == 0 || height == 0; }
-  uint8_t* pixel(int x, int y) { return pixels.data() + (static_cast<std::size_t>(y) * width + x) * 4; }
+  uint8_t* pixel(int x, int y) {
+    return pixels.data() + (static_cast<std::size_t>(y) * width + x) * 4;
+  }
   const uint8_t* pixel(int x, int y) const {
     return pixels.data() + (static_cast<std::size_t>(y) * width + x) * 4;
   }

@@ -21,10 +21,10 @@ struct Look {
   Light key{Eigen::Vector3f(-0.55f, 0.55f, 0.65f), Eigen::Vector3f(0.95f, 0.90f, 0.84f)};
   Light fill{Eigen::Vector3f(0.70f, 0.05f, 0.55f), Eigen::Vector3f(0.30f, 0.33f, 0.38f)};
   Light rim{Eigen::Vector3f(0.20f, 0.60f, -0.80f), Eigen::Vector3f(0.45f, 0.45f, 0.50f)};
-  float ambient = 0.10f;    // times the material colour
-  float rim_power = 2.5f;   // sharpness of the rim band at grazing angles
+  float ambient = 0.10f;   // times the material colour
+  float rim_power = 2.5f;  // sharpness of the rim band at grazing angles
   Color background{0.16f, 0.17f, 0.19f};
-  bool wireframe = false;   // draw the triangle edges over the shaded surface
+  bool wireframe = false;  // draw the triangle edges over the shaded surface
   Color wire_color{0.05f, 0.05f, 0.05f};
   float wire_opacity = 0.25f;
 };

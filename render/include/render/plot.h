@@ -12,9 +12,9 @@
 namespace render {
 
 struct PlotSeries {
-  std::string name;        // legend entry
-  std::vector<double> x;   // increasing
-  std::vector<double> y;   // same size as x; non-finite points are skipped
+  std::string name;            // legend entry
+  std::vector<double> x;       // increasing
+  std::vector<double> y;       // same size as x; non-finite points are skipped
   std::vector<double> spread;  // empty, or same size: a vertical bar of +- spread at each point
 };
 
@@ -25,9 +25,9 @@ struct PlotOptions {
   int width = 1100;
   int height = 700;
   int font_size = 16;
-  bool log_y = false;          // logarithmic y axis (values <= 0 are skipped)
-  bool y_from_zero = true;     // linear axis: start at 0 unless a value is negative
-  std::string font_path;       // empty = default_font_path()
+  bool log_y = false;       // logarithmic y axis (values <= 0 are skipped)
+  bool y_from_zero = true;  // linear axis: start at 0 unless a value is negative
+  std::string font_path;    // empty = default_font_path()
 };
 
 // Distinct colours for series i (cycled after 12); the marker shape also cycles (circle, square,

@@ -20,8 +20,7 @@ enum class TextAlign { left, center, right };
 // Draws `text` with its baseline at y, starting at / centred on / ending at x. Clipped to the
 // image. Throws std::runtime_error when the font cannot be used.
 void draw_text(Image& image, int x, int y, const std::string& text, int font_size,
-               const Color& color, const std::string& font_path,
-               TextAlign align = TextAlign::left);
+               const Color& color, const std::string& font_path, TextAlign align = TextAlign::left);
 
 // Width in pixels of `text` at `font_size`.
 int text_width(const std::string& text, int font_size, const std::string& font_path);

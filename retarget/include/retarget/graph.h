@@ -1,6 +1,7 @@
 #pragma once
-// The two graph regularizers of retarget/README.md ("Neighbourhood graph"), as sparse N x N matrices built from the
-// exact k nearest neighbours (retarget/knn.h). Nothing here is dense in N x N.
+// The two graph regularizers of retarget/README.md ("Neighbourhood graph"), as sparse N x N
+// matrices built from the exact k nearest neighbours (retarget/knn.h). Nothing here is dense in N x
+// N.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

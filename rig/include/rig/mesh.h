@@ -24,16 +24,16 @@ using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 
 // How a part of the face looks. Colours are linear RGB in [0, 1].
 struct Material {
-  std::string name;                          // OBJ group / material name ("skin", "sclera", ...)
+  std::string name;  // OBJ group / material name ("skin", "sclera", ...)
   std::array<float, 3> color{0.8f, 0.8f, 0.8f};
-  float specular = 0.25f;                    // Blinn-Phong specular strength
-  float shininess = 32.0f;                   // Blinn-Phong exponent
+  float specular = 0.25f;   // Blinn-Phong specular strength
+  float shininess = 32.0f;  // Blinn-Phong exponent
 };
 
 struct Mesh {
-  TriMesh trimesh;                       // #V positions and vertex normals, #F triangles
-  std::vector<uint16_t> face_material;   // #F indices into materials
-  std::vector<Material> materials;       // at least one
+  TriMesh trimesh;                      // #V positions and vertex normals, #F triangles
+  std::vector<uint16_t> face_material;  // #F indices into materials
+  std::vector<Material> materials;      // at least one
 };
 
 }  // namespace rig

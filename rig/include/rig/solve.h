@@ -34,10 +34,10 @@
 namespace rig {
 
 struct SolveOptions {
-  int max_iterations = 50;     // Gauss-Newton iterations per frame (per sweep for a sequence)
+  int max_iterations = 50;        // Gauss-Newton iterations per frame (per sweep for a sequence)
   double step_tolerance = 1e-12;  // stop when max |step| of an iteration is below this
-  double smoothness = 0.0;     // lambda of the sequence term (solve_rig_sequence), >= 0
-  int sweeps = 4;              // Gauss-Seidel sweeps over the frames when smoothness > 0
+  double smoothness = 0.0;        // lambda of the sequence term (solve_rig_sequence), >= 0
+  int sweeps = 4;                 // Gauss-Seidel sweeps over the frames when smoothness > 0
 };
 
 struct SolveResult {
