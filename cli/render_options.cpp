@@ -49,7 +49,7 @@ render::ClipOptions clip_options(const ViewOptions& view) {
   options.panel_height = size.second;
   try {
     options.camera.view = render::parse_view_preset(view.view);
-  } catch (const std::invalid_argument& e) {
+  } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--view: ") + e.what());
   }
   options.camera.perspective = !view.orthographic;
@@ -60,7 +60,7 @@ render::ClipOptions clip_options(const ViewOptions& view) {
 render::GlBackend gl_backend(const std::string& name) {
   try {
     return render::parse_gl_backend(name);
-  } catch (const std::invalid_argument& e) {
+  } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--gl: ") + e.what());
   }
 }
