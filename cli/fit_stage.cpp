@@ -132,7 +132,8 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     json extra = {{"caption", job.methods[i].caption}};
     if (job.methods[i].name == "auto") {
       std::vector<retarget::AutoChoice> choices;
-      model = retarget::fit_auto(src.values, examples.rows, examples.values, src.valid, {}, &choices);
+      model =
+          retarget::fit_auto(src.values, examples.rows, examples.values, src.valid, {}, &choices);
       json chosen = json::array();
       for (const auto& choice : choices) chosen.push_back(choice.candidate);
       extra["auto_choices"] = chosen;

@@ -32,7 +32,7 @@ std::vector<std::string> method_slugs(const JobSpec& job) {
 rig::LoadOptions rig_options(const JobSpec& job) {
   rig::LoadOptions load;
   load.data_root = data_root_or_default(job.data_root);  // as every other command
-  load.check_read = read_guard(job.inputs_under);         // nothing outside --inputs-under is read
+  load.check_read = read_guard(job.inputs_under);        // nothing outside --inputs-under is read
   return load;
 }
 
