@@ -25,14 +25,15 @@
 #include "progress.h"
 #include "render/image_io.h"
 #include "render/plot.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/channel_names.h"
 #include "retarget/error.h"
 #include "retarget/evaluation.h"
 #include "retarget/sequence_io.h"
+#include "rig/builtin_performance.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig.h"
+#include "rig/sequence_source.h"
 #include "rig/solve.h"
 #include "rigmap/atomic_file.h"
 
@@ -84,8 +85,7 @@ std::vector<int> columns_where(const std::vector<std::string>& names, bool brow)
 retarget::Sequence read_source(const EvalOptions& o) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
-  retarget::Sequence s = o.source == "builtin:performance" ? retarget::builtin_performance()
-                                                           : retarget::read_sequence(o.source, ro);
+  retarget::Sequence s = rig::load_sequence(o.source, ro);
   retarget::check_solver_range(s, o.source);
   if (o.every > 1) {
     retarget::Sequence t = s;
@@ -283,9 +283,9 @@ EvalData load_parameter_protocol(const EvalOptions& o, const GlobalOptions& g) {
   d.source = read_source(o);
   retarget::Sequence truth;
   if (o.truth == "builtin:artist") {
-    truth = retarget::builtin_artist_pose(d.source);
+    truth = rig::builtin_artist_pose(d.source);
   } else {
-    truth = retarget::read_sequence(o.truth);
+    truth = rig::load_sequence(o.truth);
   }
   d.T = align_truth(d.source, truth, o.truth);
   d.X = d.source.values;

@@ -22,6 +22,7 @@
 #include "retarget/sequence_io.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
+#include "rig/sequence_source.h"
 
 namespace fs = std::filesystem;
 
@@ -71,7 +72,7 @@ DrivenRig load_driven(const std::string& rig_spec, const std::string& params_pat
   rig::LoadOptions lo;
   lo.data_root = data_root_or_default(view.data_root);
   d.rig = std::make_unique<rig::Rig>(rig::load_rig(rig_spec, lo));
-  d.track = retarget::read_sequence(params_path);
+  d.track = rig::load_sequence(params_path);
   const auto& names = d.rig->parameter_names();
   const retarget::ChannelBinding b = retarget::bind_channels(d.track.channels, names);
   if (b.num_bound() == 0) {

@@ -4,19 +4,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "commands.h"
-#include "model_json.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/error.h"
 #include "retarget/extrapolation.h"
+#include "retarget/labelled_frames.h"
 #include "retarget/model.h"
+#include "retarget/model_io.h"
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
+#include "rig/builtin_performance.h"
+#include "rig/sequence_source.h"
 
 namespace cli {
 
@@ -62,55 +63,6 @@ void check_output(const std::string& path, const std::vector<std::string>& input
       throw UsageError(path + ": the output is an input file; inputs are never overwritten");
     }
   }
-}
-
-// Rows of `source` that the examples label, validated: every frame exists in the source and is
-// valid there, no example row is marked invalid, frames are distinct, values finite, >= 2 rows.
-std::vector<int> labelled_rows(const retarget::Sequence& source, const retarget::Sequence& ex,
-                               const std::string& ex_path, const std::string& source_path,
-                               size_t min_labels) {
-  std::vector<int> rows;
-  std::set<int64_t> seen;
-  for (int i = 0; i < ex.num_frames(); ++i) {
-    const int64_t frame = ex.frames[static_cast<size_t>(i)];
-    const std::string where =
-        "example " + std::to_string(i + 1) + " (frame " + std::to_string(frame) + ")";
-    if (!seen.insert(frame).second) {
-      throw retarget::InputError(ex_path, 0, 0,
-                                 where +
-                                     ": found the frame twice, expected each "
-                                     "labelled frame once");
-    }
-    if (!ex.is_valid(i)) {
-      throw retarget::InputError(ex_path, 0, 0, where + ": marked invalid, expected a posed frame");
-    }
-    if (!ex.values.row(i).allFinite()) {
-      throw retarget::InputError(ex_path, 0, 0,
-                                 where + ": found NaN or infinity, expected numbers");
-    }
-    const int row = source.row_of_frame(frame);
-    if (row < 0) {
-      throw retarget::InputError(
-          ex_path, 0, 0,
-          where + ": not a frame of " + source_path + ", expected a frame in " +
-              (source.frames.empty() ? std::string("(none)")
-                                     : std::to_string(source.frames.front()) + ".." +
-                                           std::to_string(source.frames.back())));
-    }
-    if (!source.is_valid(row)) {
-      throw retarget::InputError(ex_path, 0, 0,
-                                 where + ": tracking is lost (invalid) on that frame of " +
-                                     source_path + ", expected a valid frame");
-    }
-    rows.push_back(row);
-  }
-  if (rows.size() < min_labels) {
-    throw retarget::InputError(ex_path, 0, 0,
-                               "found " + std::to_string(rows.size()) +
-                                   " labelled frame(s), expected at least " +
-                                   std::to_string(min_labels));
-  }
-  return rows;
 }
 
 std::vector<uint8_t> valid_flags(const retarget::Sequence& s) {
@@ -185,18 +137,14 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
 
   retarget::ReadOptions ro;
   ro.fps = o.fps;
-  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
-  const retarget::Sequence examples = retarget::read_sequence(o.examples, {});
+  const retarget::Sequence source = rig::load_sequence(o.source, ro);
+  const retarget::Sequence examples = rig::load_sequence(o.examples);
   retarget::check_solver_range(source, o.source);
   retarget::check_solver_range(examples, o.examples);
   if (source.num_channels() < 1 || source.num_frames() < 1) {
     throw retarget::InputError(o.source, 0, 0, "found no frames or no channels");
   }
-  if (examples.num_channels() < 1) {
-    throw retarget::InputError(o.examples, 0, 0,
-                               "found no rig parameter columns, expected frame,<param>,...");
-  }
-  const std::vector<int> rows = labelled_rows(source, examples, o.examples, o.source, 2);
+  const std::vector<int> rows = retarget::labelled_rows(source, examples, o.examples, o.source);
   const std::vector<uint8_t> valid = valid_flags(source);
 
   retarget::Model model;
@@ -224,11 +172,9 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     retarget::write_sequence(output_sequence(source, e, {"extrapolation"}), o.extrapolation_out);
   }
   if (!o.model_out.empty()) {
-    nlohmann::json extra;
-    if (o.select == "loo") {
-      extra["selection"] = {{"criterion", "loo"}, {"loo_mse", loo}, {"candidates", candidates}};
-    }
-    save_model(model, o.model_out, extra);
+    retarget::ModelFileNotes notes;
+    if (o.select == "loo") notes.selection = retarget::SelectionRecord{loo, candidates, {}};
+    retarget::save_model(model, o.model_out, notes);
   }
   if (!global.quiet) {
     const int invalid = source.num_frames() - source.num_valid();
@@ -260,10 +206,10 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
 
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_output(o.output, {o.source, o.model}, "-o");
-  const retarget::Model model = load_model(o.model);
+  const retarget::Model model = retarget::load_model(o.model);
   retarget::ReadOptions ro;
   ro.fps = o.fps;
-  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  const retarget::Sequence source = rig::load_sequence(o.source, ro);
   retarget::check_solver_range(source, o.source);
   // The model's input channels, by name, in the model's order.
   Eigen::MatrixXd X(source.num_frames(), model.input_dim());
@@ -313,12 +259,12 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
   (void)global;
   retarget::ReadOptions ro;
   ro.fps = o.fps;
-  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  const retarget::Sequence source = rig::load_sequence(o.source, ro);
   retarget::check_solver_range(source, o.source);
   std::vector<int> existing;
   if (!o.examples.empty()) {
-    const retarget::Sequence ex = retarget::read_sequence(o.examples, {});
-    existing = labelled_rows(source, ex, o.examples, o.source, 0);
+    const retarget::Sequence ex = rig::load_sequence(o.examples);
+    existing = retarget::labelled_rows(source, ex, o.examples, o.source, 0);
   }
   const std::vector<int> rows =
       retarget::suggest_frames(source.values, o.k, valid_flags(source), existing);
@@ -330,7 +276,7 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
     if (o.pose_with != "builtin:artist") {
       throw UsageError("--pose-with '" + o.pose_with + "': rigmap's only artist is builtin:artist");
     }
-    retarget::write_sequence(retarget::builtin_artist_pose(source, rows), o.pose_out);
+    retarget::write_sequence(rig::builtin_artist_pose(source, rows), o.pose_out);
   }
 }
 

@@ -14,6 +14,7 @@
 #include "rig/mesh_io.h"
 #include "rig/rig.h"
 #include "rig/rig_io.h"
+#include "rig/sequence_source.h"
 
 namespace fs = std::filesystem;
 
@@ -37,26 +38,31 @@ void run_pose(const PoseOptions& o, const GlobalOptions& global) {
   const auto& names = r.parameter_names();
   Eigen::VectorXd p = r.default_parameters();
   if (!o.params.empty()) {
-    const retarget::Sequence s = retarget::read_sequence(o.params);
+    const retarget::Sequence s = rig::load_sequence(o.params);
     const int row = s.row_of_frame(o.frame);
     if (row < 0)
-      throw UsageError("--frame " + std::to_string(o.frame) + ": " + o.params + " has no such frame (" +
-                       std::to_string(s.num_frames()) + " frames" +
-                       (s.frames.empty() ? "" : ", " + std::to_string(s.frames.front()) + ".." +
-                                                    std::to_string(s.frames.back())) + ")");
+      throw UsageError("--frame " + std::to_string(o.frame) + ": " + o.params +
+                       " has no such frame (" + std::to_string(s.num_frames()) + " frames" +
+                       (s.frames.empty() ? ""
+                                         : ", " + std::to_string(s.frames.front()) + ".." +
+                                               std::to_string(s.frames.back())) +
+                       ")");
     const retarget::ChannelBinding b = retarget::bind_channels(s.channels, names);
     if (b.num_bound() == 0)
       throw UsageError("no channel of " + o.params + " names a parameter of " + o.rig +
                        " (the rig's parameters: " + names.front() + ", ...)");
     if (!s.is_valid(row) && !global.quiet)
-      std::fprintf(stderr, "rigmap: note: frame %lld of %s is marked invalid; posing it as stored\n",
+      std::fprintf(stderr,
+                   "rigmap: note: frame %lld of %s is marked invalid; posing it as stored\n",
                    static_cast<long long>(o.frame), o.params.c_str());
     for (size_t t = 0; t < names.size(); ++t)
-      if (b.source_of_target[t] >= 0) p[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
+      if (b.source_of_target[t] >= 0)
+        p[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
     if (global.verbose) {
       std::fprintf(stderr, "rigmap: bound %d of %zu rig parameters from %s\n", b.num_bound(),
                    names.size(), o.params.c_str());
-      for (const auto& n : b.unmatched_target) std::fprintf(stderr, "  not driven: %s\n", n.c_str());
+      for (const auto& n : b.unmatched_target)
+        std::fprintf(stderr, "  not driven: %s\n", n.c_str());
     }
   }
   for (const std::string& kv : o.set) {
@@ -153,8 +159,9 @@ void print_rig(const std::string& spec, const rig::Rig& r) {
 void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   auto pose_opts = std::make_shared<PoseOptions>();
   CLI::App* pose = app.add_subcommand(
-      "pose", "Pose a rig with one frame of a parameter sequence (or --set values) and write the "
-              "mesh with normals as OBJ");
+      "pose",
+      "Pose a rig with one frame of a parameter sequence (or --set values) and write the "
+      "mesh with normals as OBJ");
   pose->add_option("--rig", pose_opts->rig,
                    "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:actor or "
                    "builtin:character")
@@ -163,7 +170,8 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
                    "Parameter sequence (CSV, Live Link Face CSV, .anim), bound to the rig's "
                    "parameters by channel name");
   pose->add_option("--frame", pose_opts->frame, "Frame index in --params (default 0)");
-  pose->add_option("--set", pose_opts->set, "name=value: set one parameter (repeatable; after --params)");
+  pose->add_option("--set", pose_opts->set,
+                   "name=value: set one parameter (repeatable; after --params)");
   pose->add_option("-o,--output", pose_opts->output, "Output .obj")->required();
   pose->add_option("--data-root", pose_opts->data_root,
                    "Folder that \"data:\" paths in a rig description refer to (default "

@@ -11,6 +11,7 @@
 #include "retarget/error.h"
 #include "retarget/livelinkface.h"
 #include "retarget/sequence_io.h"
+#include "rig/sequence_source.h"
 
 namespace cli {
 
@@ -90,6 +91,11 @@ void print_sequence_info(const std::string& path, const retarget::Sequence& s) {
 }
 
 void run_info(const InfoOptions& o, const GlobalOptions& global) {
+  if (rig::is_builtin_sequence(o.path)) {
+    const retarget::Sequence s = rig::load_sequence(o.path);
+    if (!global.quiet) print_sequence_info(o.path, s);
+    return;
+  }
   // Built-in rigs and OBJ folders are not files: rig/ describes them.
   std::error_code ec;
   if ((o.path.rfind("builtin:", 0) == 0 || std::filesystem::is_directory(o.path, ec)) &&
@@ -106,7 +112,7 @@ void run_info(const InfoOptions& o, const GlobalOptions& global) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
   ro.node = o.node;
-  const retarget::Sequence s = retarget::read_sequence(o.path, ro);
+  const retarget::Sequence s = rig::load_sequence(o.path, ro);
   if (!global.quiet) print_sequence_info(o.path, s);
 }
 
@@ -119,7 +125,7 @@ void run_convert(const ConvertOptions& o, const GlobalOptions& global) {
   retarget::ReadOptions ro;
   ro.fps = o.fps;
   ro.node = o.from_node;
-  const retarget::Sequence s = retarget::read_sequence(o.input, ro);
+  const retarget::Sequence s = rig::load_sequence(o.input, ro);
   retarget::WriteOptions wo;
   wo.node = o.node;
   wo.drop_invalid = o.drop_invalid;
@@ -150,7 +156,8 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
         "Describe a file. For a sequence (generic CSV, Live Link Face CSV, Maya .anim): format, "
         "frames, valid frames, channels, frame rate, duration and each channel's min / max / "
         "mean over the valid frames. For a mesh or a rig: its summary.");
-    info->add_option("FILE", opt->path, "The file to describe")->required();
+    info->add_option("FILE", opt->path, "The file to describe (or builtin:performance)")
+        ->required();
     info->add_option("--fps", opt->fps,
                      "Frame rate of the sequence: generic CSV carries none (default 30); for Live "
                      "Link Face and .anim it overrides the inferred / declared rate")

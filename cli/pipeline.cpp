@@ -11,7 +11,6 @@
 #include <sstream>
 
 #include "manifest.h"
-#include "model_json.h"
 #include "progress.h"
 #include "render/camera.h"
 #include "render/compositor.h"
@@ -19,15 +18,18 @@
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/channel_names.h"
 #include "retarget/error.h"
+#include "retarget/labelled_frames.h"
 #include "retarget/model.h"
+#include "retarget/model_io.h"
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
+#include "rig/builtin_performance.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
+#include "rig/sequence_source.h"
 #include "rigmap/atomic_file.h"
 
 namespace cli {
@@ -185,7 +187,7 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
   if (job.suggest_examples > 0) {
     ex.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid);
     std::sort(ex.rows.begin(), ex.rows.end());  // the artist's poses come in frame order
-    labels = retarget::builtin_artist_pose(src, ex.rows);
+    labels = rig::builtin_artist_pose(src, ex.rows);
     const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
     retarget::write_sequence(labels, path);
     manifest.add_output(path, options.out_dir);
@@ -194,26 +196,10 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
     say(options, "suggest: posed frames" + list + " (" + job.artist + ")");
   } else {
     const std::string path = resolve(job, job.examples);
-    labels = retarget::read_sequence(path);
+    labels = rig::load_sequence(path);
     retarget::check_solver_range(labels, path);
     manifest.add_input("examples", path);
-    for (int i = 0; i < labels.num_frames(); ++i) {
-      const int64_t frame = labels.frames[i];
-      const int row = src.row_of_frame(frame);
-      if (row < 0) {
-        throw retarget::InputError(path, i + 2, 1,
-                                   "frame " + std::to_string(frame) +
-                                       " is not a frame of the source (" +
-                                       std::to_string(src.frames.front()) + ".." +
-                                       std::to_string(src.frames.back()) + ")");
-      }
-      if (!src.valid.empty() && !src.valid[row]) {
-        throw retarget::InputError(path, i + 2, 1,
-                                   "frame " + std::to_string(frame) +
-                                       " is a frame where the source lost tracking; pose another");
-      }
-      ex.rows.push_back(row);
-    }
+    ex.rows = retarget::labelled_rows(src, labels, path, resolve(job, job.source));
   }
   ex.values = labels.values;
   ex.channels = labels.channels;
@@ -233,14 +219,12 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     bool loo = false;
     const retarget::MethodOptions mo = method_options(job.methods[i], loo);
     retarget::Model model;
-    json extra = {{"caption", job.methods[i].caption}};
+    retarget::ModelFileNotes notes;
+    notes.caption = job.methods[i].caption;
     if (loo) {
       retarget::Selection sel = retarget::select_loo(src.values, ex.rows, ex.values, mo, src.valid);
       model = std::move(sel.model);
-      extra["selection"] = {{"criterion", "loo"},           {"loo_mse", sel.loo_mse},
-                            {"candidates", sel.candidates}, {"alpha", sel.options.alpha},
-                            {"beta", sel.options.beta},     {"gamma", sel.options.gamma},
-                            {"C", sel.options.C},           {"epsilon", sel.options.epsilon}};
+      notes.selection = retarget::SelectionRecord{sel.loo_mse, sel.candidates, sel.options};
     } else {
       model = retarget::fit(src.values, ex.rows, ex.values, mo, src.valid);
     }
@@ -261,7 +245,7 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
     const std::string csv_path = (base / job.tracks_dir / (slugs[i] + ".csv")).string();
     const std::string anim_path = (base / job.tracks_dir / (slugs[i] + ".anim")).string();
-    save_model(model, model_path, extra);
+    retarget::save_model(model, model_path, notes);
     retarget::write_sequence(track, csv_path);
     retarget::WriteOptions anim;
     anim.node = "rig";
@@ -350,7 +334,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   render::CurveSet curves;
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
-    const retarget::Model model = load_model(model_path);
+    const retarget::Model model = retarget::load_model(model_path);
     if (model.input_dim() != src.num_channels()) {
       throw UsageError(model_path + ": fitted on " + std::to_string(model.input_dim()) +
                        " source channels, the source has " + std::to_string(src.num_channels()));
@@ -512,9 +496,8 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
 }  // namespace
 
 retarget::Sequence load_source(const JobSpec& job) {
-  if (job.source == "builtin:performance") return retarget::builtin_performance();
   const std::string path = resolve(job, job.source);
-  retarget::Sequence s = retarget::read_sequence(path);
+  retarget::Sequence s = rig::load_sequence(path);
   retarget::check_solver_range(s, path);
   return s;
 }

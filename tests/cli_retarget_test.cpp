@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "cli_test_util.h"
-#include "model_json.h"
 #include "retarget/error.h"
+#include "retarget/model_io.h"
 #include "retarget/sequence_io.h"
 
 namespace fs = std::filesystem;
@@ -104,13 +104,13 @@ TEST(CliRetarget, RetargetThenApplyGivesTheSameFile) {
       << out;
   EXPECT_EQ(read("fit.csv"), read("applied.csv"));
   // The model file holds what the brief says, and loads back to the same numbers.
-  const retarget::Model m = cli::load_model(p("model.json"));
+  const retarget::Model m = retarget::load_model(p("model.json"));
   EXPECT_EQ(m.output_channels, fit.channels);
   EXPECT_EQ(m.input_channels.size(), 4u);
   EXPECT_EQ(m.landmarks.rows(), 40);
   EXPECT_EQ(m.fit_frames, 85);
   const std::string again = p("model2.json");
-  cli::save_model(m, again);
+  retarget::save_model(m, again);
   EXPECT_EQ(read("model.json"), read("model2.json"));
 }
 
@@ -219,4 +219,30 @@ TEST(CliRetarget, BadOptionsAndModels) {
       << out;
   EXPECT_NE(out.find("jawOpen"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir() / "bad_applied.csv"));
+}
+
+TEST(CliRetarget, TakesTheBuiltinPerformanceAsSource) {
+  std::string out;
+  ASSERT_EQ(run("suggest --source builtin:performance -k 8 --pose-to " + p("builtin_ex.csv"), &out),
+            0)
+      << out;
+  ASSERT_EQ(run("retarget --source builtin:performance --examples " + p("builtin_ex.csv") + " -o " +
+                    p("builtin_fit.csv"),
+                &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("builtin:performance: 240 frames (240 valid), 8 labels"), std::string::npos)
+      << out;
+  const retarget::Sequence fit = retarget::read_sequence(p("builtin_fit.csv"));
+  EXPECT_EQ(fit.num_frames(), 240);
+  const retarget::Sequence examples = retarget::read_sequence(p("builtin_ex.csv"));
+  EXPECT_EQ(fit.channels, examples.channels);
+  // An unknown built-in name is bad input.
+  EXPECT_EQ(run("retarget --source builtin:take --examples " + p("builtin_ex.csv") + " -o " +
+                    p("never.csv"),
+                &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("builtin:take"), std::string::npos) << out;
+  expect_nothing_written("never");
 }

@@ -1,8 +1,6 @@
 // `rigmap info` and `rigmap convert`, run as a user would: the built binary, its exit status, its
 // messages, and the files it leaves.
 #include <gtest/gtest.h>
-
-#include "cli_test_util.h"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <iterator>
 #include <string>
 
+#include "cli_test_util.h"
 #include "retarget/sequence_io.h"
 
 namespace fs = std::filesystem;
@@ -231,4 +230,19 @@ TEST(CliSequence, ConvertRoundTrips) {
   EXPECT_NEAR(anim.values(2, anim.channel_index("JawOpen")), 0.3 + 0.2 / 3, 1e-12);
   // Nothing but the outputs in the folder.
   EXPECT_EQ(files_in(dir), 5);
+}
+
+TEST(CliSequence, InfoDescribesTheBuiltinPerformance) {
+  RunResult r = rigmap("info builtin:performance");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("format:       built-in (generated in code)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("frames:       240 (frame 0 to 239)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("channels:     22"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("jawOpen"), std::string::npos) << r.output;
+  // It converts like a file.
+  const std::string out = out_dir() + "/builtin_performance.csv";
+  r = rigmap("convert builtin:performance " + q(out));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(retarget::read_sequence(out).num_frames(), 240);
 }

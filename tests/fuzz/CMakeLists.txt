@@ -16,12 +16,11 @@ foreach(lib rigmap_retarget rigmap_rig)
   target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
 endforeach()
 
-# The cli/ readers (job files, model JSON) are compiled into a small library of their own so the
+# The cli/ readers (job files) are compiled into a small library of their own so the
 # fuzz build does not need render/.
 add_library(rigmap_fuzz_cli STATIC
   ${PROJECT_SOURCE_DIR}/cli/job.cpp
-  ${PROJECT_SOURCE_DIR}/cli/frame_selection.cpp
-  ${PROJECT_SOURCE_DIR}/cli/model_json.cpp)
+  ${PROJECT_SOURCE_DIR}/cli/frame_selection.cpp)
 target_include_directories(rigmap_fuzz_cli PUBLIC ${PROJECT_SOURCE_DIR}/cli)
 target_link_libraries(rigmap_fuzz_cli PUBLIC rigmap::retarget rigmap::rig CLI11::CLI11
   nlohmann_json::nlohmann_json)

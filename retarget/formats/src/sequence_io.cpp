@@ -174,6 +174,7 @@ std::string describe_format(const std::string& format) {
   if (format == "livelinkface") return "Live Link Face CSV";
   if (format == "csv") return "generic CSV";
   if (format == "anim") return "Maya .anim";
+  if (format == "builtin") return "built-in (generated in code)";
   return format;
 }
 

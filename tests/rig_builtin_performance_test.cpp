@@ -2,11 +2,13 @@
 
 #include <cctype>
 
-#include "retarget/builtin_performance.h"
 #include "retarget/error.h"
+#include "rig/builtin_performance.h"
+#include "rig/error.h"
+#include "rig/sequence_source.h"
 
-using retarget::builtin_artist_pose;
-using retarget::builtin_performance;
+using rig::builtin_artist_pose;
+using rig::builtin_performance;
 
 TEST(BuiltinPerformance, IsDeterministicBoundedAndMovesEveryChannel) {
   const auto a = builtin_performance();
@@ -18,7 +20,7 @@ TEST(BuiltinPerformance, IsDeterministicBoundedAndMovesEveryChannel) {
   for (int j = 0; j < a.num_channels(); ++j) {
     EXPECT_GT(a.values.col(j).maxCoeff(), 0.3) << a.channels[j] << " never moves";
   }
-  retarget::BuiltinPerformanceOptions other;
+  rig::BuiltinPerformanceOptions other;
   other.seed = 2;
   EXPECT_NE(builtin_performance(other).values, a.values) << "the seed must change the noise";
   other.noise = 0.0;
@@ -29,7 +31,7 @@ TEST(BuiltinPerformance, IsDeterministicBoundedAndMovesEveryChannel) {
 }
 
 TEST(BuiltinArtist, MapsCoefficientsToTheCharactersControls) {
-  retarget::BuiltinPerformanceOptions quiet;
+  rig::BuiltinPerformanceOptions quiet;
   quiet.noise = 0.0;
   auto perf = builtin_performance(quiet);
   const int row = 3;
@@ -75,4 +77,22 @@ TEST(BuiltinArtist, RejectsATakeWithoutItsChannels) {
   s.channels = {"jawOpen"};
   s.values = Eigen::MatrixXd::Zero(2, 1);
   EXPECT_THROW(builtin_artist_pose(s), retarget::InputError);
+}
+
+TEST(SequenceSource, NamesTheBuiltinTakeAndReadsFilesOtherwise) {
+  const retarget::Sequence take = rig::load_sequence("builtin:performance");
+  const retarget::Sequence direct = builtin_performance();
+  EXPECT_EQ(take.channels, direct.channels);
+  EXPECT_TRUE(take.values == direct.values);
+  EXPECT_TRUE(rig::is_builtin_sequence("builtin:performance"));
+  EXPECT_FALSE(rig::is_builtin_sequence("builtin:actor"));
+  try {
+    rig::load_sequence("builtin:take");
+    ADD_FAILURE() << "an unknown built-in name was accepted";
+  } catch (const rig::InputError& e) {
+    EXPECT_EQ(e.file(), "builtin:take");
+    EXPECT_NE(std::string(e.what()).find("expected builtin:performance"), std::string::npos);
+  }
+  // A file goes to the sequence readers, which name it.
+  EXPECT_THROW(rig::load_sequence("/nonexistent/take.csv"), rig::InputError);
 }

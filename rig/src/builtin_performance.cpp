@@ -1,4 +1,4 @@
-#include "retarget/builtin_performance.h"
+#include "rig/builtin_performance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,13 @@
 #include <string>
 
 #include "retarget/channel_names.h"
-#include "retarget/error.h"
+#include "rig/error.h"
 
-namespace retarget {
+namespace rig {
+
+using retarget::canonical_channel_name;
+using retarget::Sequence;
+
 namespace {
 
 // The channels of the built-in take, in ARKit's camelCase spelling.
@@ -179,4 +183,4 @@ Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>
   return out;
 }
 
-}  // namespace retarget
+}  // namespace rig

@@ -10,12 +10,17 @@
 // (mouth_open, smile, brows, blink_L, blink_R, eyes_x, eyes_y, pucker). Channels are looked up
 // by canonical name (retarget/channel_names.h), so a Live Link Face take works as well. It is also
 // a ground-truth track for every frame, which `rigmap eval` can score methods against.
+//
+// Both live beside the built-in faces (rig/builtin.h) because they are written for them: the take
+// drives builtin_actor() by name, the artist poses builtin_character()'s controls. Commands reach
+// the take as "builtin:performance" through rig::load_sequence() (rig/sequence_source.h).
 
 #include <cstdint>
+#include <vector>
 
 #include "retarget/sequence.h"
 
-namespace retarget {
+namespace rig {
 
 struct BuiltinPerformanceOptions {
   double seconds = 8.0;  // duration
@@ -25,12 +30,13 @@ struct BuiltinPerformanceOptions {
 };
 
 // N x C ARKit coefficients in [0, 1], N = round(seconds * fps), every frame valid.
-Sequence builtin_performance(const BuiltinPerformanceOptions& options = {});
+retarget::Sequence builtin_performance(const BuiltinPerformanceOptions& options = {});
 
 // The character's control values for the given rows of `performance` (which must hold the
 // channels of builtin_performance()): a sequence with a `frame` index per row, the
 // performance's frame indices of those rows, in increasing order (rows are sorted and repeats
 // dropped). rows empty = every frame.
-Sequence builtin_artist_pose(const Sequence& performance, const std::vector<int>& rows = {});
+retarget::Sequence builtin_artist_pose(const retarget::Sequence& performance,
+                                       const std::vector<int>& rows = {});
 
-}  // namespace retarget
+}  // namespace rig

@@ -1,14 +1,15 @@
-#include "model_json.h"
+#include "retarget/model_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "retarget/error.h"
 #include "rigmap/atomic_file.h"
 
-namespace cli {
+namespace retarget {
 namespace {
 
 using nlohmann::json;
@@ -35,8 +36,7 @@ class Reader {
 
   [[noreturn]] void fail(const std::string& key, const std::string& found,
                          const std::string& expected) const {
-    throw retarget::InputError(file_, 0, 0,
-                               "key '" + key + "': found " + found + ", expected " + expected);
+    throw InputError(file_, 0, 0, "key '" + key + "': found " + found + ", expected " + expected);
   }
 
   const json& at(const json& parent, const std::string& key, const std::string& path) const {
@@ -115,17 +115,15 @@ class Reader {
   std::string file_;
 };
 
-}  // namespace
-
-json model_to_json(const retarget::Model& m) {
-  const retarget::MethodOptions& o = m.options;
+json model_to_json(const Model& m) {
+  const MethodOptions& o = m.options;
   json j;
   j["format"] = "rigmap-model";
   j["version"] = 1;
-  j["method"] = retarget::method_name(o);
-  j["options"] = {{"solver", retarget::solver_name(o.solver)},
-                  {"regularizer", retarget::regularizer_name(o.regularizer)},
-                  {"kernel", retarget::kernel_name(o.kernel)},
+  j["method"] = method_name(o);
+  j["options"] = {{"solver", solver_name(o.solver)},
+                  {"regularizer", regularizer_name(o.regularizer)},
+                  {"kernel", kernel_name(o.kernel)},
                   {"neighbors", o.neighbors},
                   {"alpha", o.alpha},
                   {"beta", o.beta},
@@ -151,22 +149,21 @@ json model_to_json(const retarget::Model& m) {
   return j;
 }
 
-retarget::Model model_from_json(const json& j, const std::string& file) {
+Model model_from_json(const json& j, const std::string& file) {
   Reader r(j, file);
   if (!j.is_object()) r.fail("(top level)", j.type_name(), "a JSON object");
   if (r.string(j, "format", "format") != "rigmap-model") {
     r.fail("format", j.at("format").dump(), "\"rigmap-model\"");
   }
   if (r.integer(j, "version", "version") != 1) r.fail("version", j.at("version").dump(), "1");
-  retarget::Model m;
+  Model m;
   const json& o = r.at(j, "options", "options");
   try {
-    m.options.solver = retarget::parse_solver(r.string(o, "solver", "options.solver"));
-    m.options.regularizer =
-        retarget::parse_regularizer(r.string(o, "regularizer", "options.regularizer"));
-    m.options.kernel = retarget::parse_kernel(r.string(o, "kernel", "options.kernel"));
-  } catch (const retarget::InputError& e) {
-    throw retarget::InputError(file, 0, 0, std::string("key 'options': ") + e.what());
+    m.options.solver = parse_solver(r.string(o, "solver", "options.solver"));
+    m.options.regularizer = parse_regularizer(r.string(o, "regularizer", "options.regularizer"));
+    m.options.kernel = parse_kernel(r.string(o, "kernel", "options.kernel"));
+  } catch (const InputError& e) {
+    throw InputError(file, 0, 0, std::string("key 'options': ") + e.what());
   }
   m.options.neighbors = r.integer(o, "neighbors", "options.neighbors");
   m.options.alpha = r.number(o, "alpha", "options.alpha");
@@ -179,7 +176,7 @@ retarget::Model model_from_json(const json& j, const std::string& file) {
   m.options.tol = r.number(o, "tol", "options.tol");
   m.options.landmarks = r.integer(o, "landmarks", "options.landmarks");
   m.options.lle_reg = r.number(o, "lle_reg", "options.lle_reg");
-  if (m.options.kernel != retarget::KernelType::kLinear && !(m.options.gamma > 0)) {
+  if (m.options.kernel != KernelType::kLinear && !(m.options.gamma > 0)) {
     r.fail("options.gamma", o.at("gamma").dump(), "a number > 0 (resolved at fit time)");
   }
   m.input_channels = r.strings("input_channels");
@@ -201,14 +198,13 @@ retarget::Model model_from_json(const json& j, const std::string& file) {
   }
   m.landmarks = r.matrix("landmarks", D);
   m.weights = r.matrix("weights", n);
-  const long expected_rows =
-      m.options.kernel == retarget::KernelType::kLinear ? D : m.landmarks.rows();
-  if (m.options.kernel != retarget::KernelType::kLinear && m.landmarks.rows() < 1) {
+  const long expected_rows = m.options.kernel == KernelType::kLinear ? D : m.landmarks.rows();
+  if (m.options.kernel != KernelType::kLinear && m.landmarks.rows() < 1) {
     r.fail("landmarks", "no rows", "the landmarks of a kernel model");
   }
   if (m.weights.rows() != expected_rows) {
     r.fail("weights", std::to_string(m.weights.rows()) + " rows",
-           std::to_string(expected_rows) + (m.options.kernel == retarget::KernelType::kLinear
+           std::to_string(expected_rows) + (m.options.kernel == KernelType::kLinear
                                                 ? " (one per input channel)"
                                                 : " (one per landmark)"));
   }
@@ -221,20 +217,34 @@ retarget::Model model_from_json(const json& j, const std::string& file) {
   return m;
 }
 
-void save_model(const retarget::Model& model, const std::string& path, const json& extra) {
-  json j = model_to_json(model);
-  if (extra.is_object()) j.update(extra);
-  // dump() writes doubles with the shortest text that reads back exactly.
-  const std::string text = j.dump(1) + "\n";
-  rigmap::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+json notes_json(const ModelFileNotes& notes) {
+  json j = json::object();
+  if (!notes.caption.empty()) j["caption"] = notes.caption;
+  if (notes.selection) {
+    const SelectionRecord& s = *notes.selection;
+    json sel = {{"criterion", "loo"}, {"loo_mse", s.loo_mse}, {"candidates", s.candidates}};
+    if (s.chosen) {
+      sel["alpha"] = s.chosen->alpha;
+      sel["beta"] = s.chosen->beta;
+      sel["gamma"] = s.chosen->gamma;
+      sel["C"] = s.chosen->C;
+      sel["epsilon"] = s.chosen->epsilon;
+    }
+    j["selection"] = sel;
+  }
+  return j;
 }
 
-retarget::Model load_model(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw retarget::InputError(path, 0, 0, "cannot open the model file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+}  // namespace
+
+std::string model_to_json_text(const Model& model, const ModelFileNotes& notes) {
+  json j = model_to_json(model);
+  j.update(notes_json(notes));
+  // dump() writes doubles with the shortest text that reads back exactly.
+  return j.dump(1) + "\n";
+}
+
+Model model_from_json_text(const std::string& text, const std::string& file) {
   json j;
   try {
     j = json::parse(text);
@@ -250,14 +260,26 @@ retarget::Model load_model(const std::string& path) {
         ++column;
       }
     }
-    throw retarget::InputError(
-        path, line, column,
-        "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
+    throw InputError(file, line, column,
+                     "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
   } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
-    throw retarget::InputError(
-        path, 0, 0, "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
+    throw InputError(file, 0, 0,
+                     "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
   }
-  return model_from_json(j, path);
+  return model_from_json(j, file);
 }
 
-}  // namespace cli
+void save_model(const Model& model, const std::string& path, const ModelFileNotes& notes) {
+  const std::string text = model_to_json_text(model, notes);
+  rigmap::write_file_atomically(path, [&](std::ostream& out) { out << text; });
+}
+
+Model load_model(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open the model file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return model_from_json_text(ss.str(), path);
+}
+
+}  // namespace retarget
