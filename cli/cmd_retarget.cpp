@@ -16,6 +16,7 @@
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
+#include "retarget/tracks.h"
 #include "rig/builtin_performance.h"
 #include "rig/sequence_source.h"
 
@@ -65,50 +66,6 @@ void check_output(const std::string& path, const std::vector<std::string>& input
   }
 }
 
-std::vector<uint8_t> valid_flags(const retarget::Sequence& s) {
-  if (!s.valid.empty()) return s.valid;
-  return std::vector<uint8_t>(static_cast<size_t>(s.num_frames()), 1);
-}
-
-retarget::Sequence output_sequence(const retarget::Sequence& source, const Eigen::MatrixXd& F,
-                                   const std::vector<std::string>& channels) {
-  retarget::Sequence out;
-  out.channels = channels;
-  out.values = F;
-  out.fps = source.fps;
-  out.frames = source.frames;
-  out.timecodes = source.timecodes;
-  // Invalid source frames hold the nearest valid frame's result (fill_invalid_rows): a value for
-  // every frame, so the output marks none invalid.
-  out.valid.assign(static_cast<size_t>(F.rows()), 1);
-  out.format = "csv";
-  return out;
-}
-
-std::string format_options(const retarget::MethodOptions& o) {
-  char buf[512];
-  std::string s = retarget::method_name(o);
-  if (o.kernel != retarget::KernelType::kLinear) {
-    std::snprintf(buf, sizeof buf, " gamma=%.6g", o.gamma);
-    s += buf;
-    if (o.kernel == retarget::KernelType::kPoly) {
-      std::snprintf(buf, sizeof buf, " degree=%d coef0=%g", o.degree, o.coef0);
-      s += buf;
-    }
-  }
-  std::snprintf(buf, sizeof buf, " alpha=%.6g", o.alpha);
-  s += buf;
-  if (o.regularizer != retarget::Regularizer::kNone) {
-    std::snprintf(buf, sizeof buf, " beta=%.6g neighbors=%d", o.beta, o.neighbors);
-    s += buf;
-  }
-  if (o.solver == retarget::Solver::kSvr) {
-    std::snprintf(buf, sizeof buf, " C=%.6g epsilon=%.6g tol=%g", o.C, o.epsilon, o.tol);
-    s += buf;
-  }
-  return s;
-}
-
 void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   check_output(o.output, {o.source, o.examples}, "-o");
   if (!o.model_out.empty()) {
@@ -117,27 +74,16 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     }
     if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
   }
-  retarget::MethodOptions& m = o.method;
-  m.solver = retarget::parse_solver(o.solver);
-  m.regularizer = retarget::parse_regularizer(o.regularizer);
-  m.kernel = retarget::parse_kernel(o.kernel);
-  if (o.gamma == "scale") {
-    m.gamma = 0;
-  } else {
-    try {
-      size_t used = 0;
-      m.gamma = std::stod(o.gamma, &used);
-      if (used != o.gamma.size() || !(m.gamma > 0) || !std::isfinite(m.gamma)) throw 1;
-    } catch (...) {
-      throw retarget::InputError("--gamma", 0, 0,
-                                 "found '" + o.gamma + "', expected a number > 0 or \"scale\"");
-    }
-  }
-  retarget::check_method_options(m);
+  retarget::MethodOptions& method = o.method;
+  method.solver = retarget::parse_solver(o.solver);
+  method.regularizer = retarget::parse_regularizer(o.regularizer);
+  method.kernel = retarget::parse_kernel(o.kernel);
+  method.gamma = retarget::parse_gamma(o.gamma);
+  retarget::check_method_options(method);
 
-  retarget::ReadOptions ro;
-  ro.fps = o.fps;
-  const retarget::Sequence source = rig::load_sequence(o.source, ro);
+  retarget::ReadOptions read_options;
+  read_options.fps = o.fps;
+  const retarget::Sequence source = rig::load_sequence(o.source, read_options);
   const retarget::Sequence examples = rig::load_sequence(o.examples);
   retarget::check_solver_range(source, o.source);
   retarget::check_solver_range(examples, o.examples);
@@ -145,18 +91,19 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     throw retarget::InputError(o.source, 0, 0, "found no frames or no channels");
   }
   const std::vector<int> rows = retarget::labelled_rows(source, examples, o.examples, o.source);
-  const std::vector<uint8_t> valid = valid_flags(source);
+  const std::vector<uint8_t> valid = retarget::valid_flags(source);
 
   retarget::Model model;
   double loo = -1;
   int candidates = 0;
   if (o.select == "loo") {
-    retarget::Selection sel = retarget::select_loo(source.values, rows, examples.values, m, valid);
+    retarget::Selection sel =
+        retarget::select_loo(source.values, rows, examples.values, method, valid);
     model = std::move(sel.model);
     loo = sel.loo_mse;
     candidates = sel.candidates;
   } else {
-    model = retarget::fit(source.values, rows, examples.values, m, valid);
+    model = retarget::fit(source.values, rows, examples.values, method, valid);
   }
   model.input_channels = source.channels;
   model.output_channels = examples.channels;
@@ -164,12 +111,13 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   Eigen::MatrixXd F = model.apply(source.values);
   retarget::fill_invalid_rows(F, valid);
   if (!F.allFinite()) throw StageError("the fitted mapping produced non-finite values");
-  const Eigen::VectorXd e = retarget::extrapolation(source.values, rows, valid);
-  const long extrapolating = (e.array() > 1.0).count();
+  const Eigen::VectorXd distance = retarget::extrapolation(source.values, rows, valid);
+  const long extrapolating = (distance.array() > 1.0).count();
 
-  retarget::write_sequence(output_sequence(source, F, examples.channels), o.output);
+  retarget::write_sequence(retarget::output_track(source, F, examples.channels), o.output);
   if (!o.extrapolation_out.empty()) {
-    retarget::write_sequence(output_sequence(source, e, {"extrapolation"}), o.extrapolation_out);
+    retarget::write_sequence(retarget::output_track(source, distance, {"extrapolation"}),
+                             o.extrapolation_out);
   }
   if (!o.model_out.empty()) {
     retarget::ModelFileNotes notes;
@@ -185,7 +133,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
       std::printf("selected by leave-one-out over %d grid points (LOO mse %.6g):\n", candidates,
                   loo);
     }
-    std::printf("method: %s\n", format_options(model.options).c_str());
+    std::printf("method: %s\n", retarget::describe_method_options(model.options).c_str());
     if (model.options.kernel != retarget::KernelType::kLinear) {
       std::printf("landmarks: %d (feature rank %d)\n", static_cast<int>(model.landmarks.rows()),
                   model.feature_rank);
@@ -207,47 +155,20 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_output(o.output, {o.source, o.model}, "-o");
   const retarget::Model model = retarget::load_model(o.model);
-  retarget::ReadOptions ro;
-  ro.fps = o.fps;
-  const retarget::Sequence source = rig::load_sequence(o.source, ro);
+  retarget::ReadOptions read_options;
+  read_options.fps = o.fps;
+  const retarget::Sequence source = rig::load_sequence(o.source, read_options);
   retarget::check_solver_range(source, o.source);
-  // The model's input channels, by name, in the model's order.
-  Eigen::MatrixXd X(source.num_frames(), model.input_dim());
-  if (!model.input_channels.empty()) {
-    std::vector<std::string> missing;
-    for (int j = 0; j < model.input_dim(); ++j) {
-      const int c = source.channel_index(model.input_channels[static_cast<size_t>(j)]);
-      if (c < 0) {
-        missing.push_back(model.input_channels[static_cast<size_t>(j)]);
-      } else {
-        X.col(j) = source.values.col(c);
-      }
-    }
-    if (!missing.empty()) {
-      std::string list;
-      for (size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
-      if (missing.size() > 5) list += ", ...";
-      throw retarget::InputError(o.source, 0, 0,
-                                 "lacks " + std::to_string(missing.size()) +
-                                     " channel(s) the model was fitted on: " + list);
-    }
-  } else if (source.num_channels() != model.input_dim()) {
-    throw retarget::InputError(o.source, 0, 0,
-                               "found " + std::to_string(source.num_channels()) +
-                                   " channels, expected the model's " +
-                                   std::to_string(model.input_dim()));
-  } else {
-    X = source.values;
-  }
+  const Eigen::MatrixXd X = retarget::model_inputs(model, source, o.source);
   std::vector<std::string> channels = model.output_channels;
   if (channels.empty()) {
     for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
   }
-  const std::vector<uint8_t> valid = valid_flags(source);
+  const std::vector<uint8_t> valid = retarget::valid_flags(source);
   Eigen::MatrixXd F = model.apply(X);
   retarget::fill_invalid_rows(F, valid);
   if (!F.allFinite()) throw StageError("the model produced non-finite values");
-  retarget::write_sequence(output_sequence(source, F, channels), o.output);
+  retarget::write_sequence(retarget::output_track(source, F, channels), o.output);
   if (!global.quiet) {
     std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
                 retarget::method_name(model.options).c_str(), source.num_frames(), o.output.c_str(),
@@ -257,9 +178,9 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
 
 void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
   (void)global;
-  retarget::ReadOptions ro;
-  ro.fps = o.fps;
-  const retarget::Sequence source = rig::load_sequence(o.source, ro);
+  retarget::ReadOptions read_options;
+  read_options.fps = o.fps;
+  const retarget::Sequence source = rig::load_sequence(o.source, read_options);
   retarget::check_solver_range(source, o.source);
   std::vector<int> existing;
   if (!o.examples.empty()) {
@@ -267,7 +188,7 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
     existing = retarget::labelled_rows(source, ex, o.examples, o.source, 0);
   }
   const std::vector<int> rows =
-      retarget::suggest_frames(source.values, o.k, valid_flags(source), existing);
+      retarget::suggest_frames(source.values, o.k, retarget::valid_flags(source), existing);
   for (int r : rows) {
     std::printf("%lld\n", static_cast<long long>(source.frames[static_cast<size_t>(r)]));
   }
@@ -305,19 +226,21 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--kernel", opt->kernel, "linear, rbf or poly")
         ->check(CLI::IsMember({"linear", "rbf", "poly"}))
         ->capture_default_str();
-    retarget::MethodOptions& m = opt->method;
-    cmd->add_option("--neighbors", m.neighbors, "k of the neighbour graph")->capture_default_str();
-    cmd->add_option("--alpha", m.alpha, "Weight of |w|^2 (> 0)")->capture_default_str();
-    cmd->add_option("--beta", m.beta, "Weight of the graph term (times labels / frames)")
+    retarget::MethodOptions& method = opt->method;
+    cmd->add_option("--neighbors", method.neighbors, "k of the neighbour graph")
+        ->capture_default_str();
+    cmd->add_option("--alpha", method.alpha, "Weight of |w|^2 (> 0)")->capture_default_str();
+    cmd->add_option("--beta", method.beta, "Weight of the graph term (times labels / frames)")
         ->capture_default_str();
     cmd->add_option("--gamma", opt->gamma, "rbf/poly gamma, or \"scale\" = 1 / (D var(X))")
         ->capture_default_str();
-    cmd->add_option("--degree", m.degree, "poly degree")->capture_default_str();
-    cmd->add_option("--coef0", m.coef0, "poly coef0")->capture_default_str();
-    cmd->add_option("--C", m.C, "svr box constraint")->capture_default_str();
-    cmd->add_option("--epsilon", m.epsilon, "svr tube width")->capture_default_str();
-    cmd->add_option("--tol", m.tol, "svr stopping tolerance on the KKT gap")->capture_default_str();
-    cmd->add_option("--landmarks", m.landmarks, "Nystroem landmarks for rbf/poly")
+    cmd->add_option("--degree", method.degree, "poly degree")->capture_default_str();
+    cmd->add_option("--coef0", method.coef0, "poly coef0")->capture_default_str();
+    cmd->add_option("--C", method.C, "svr box constraint")->capture_default_str();
+    cmd->add_option("--epsilon", method.epsilon, "svr tube width")->capture_default_str();
+    cmd->add_option("--tol", method.tol, "svr stopping tolerance on the KKT gap")
+        ->capture_default_str();
+    cmd->add_option("--landmarks", method.landmarks, "Nystroem landmarks for rbf/poly")
         ->capture_default_str();
     cmd->add_option("--select", opt->select,
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")

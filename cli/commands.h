@@ -29,7 +29,8 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global);  // reta
 void add_rig_commands(CLI::App& app, const GlobalOptions& global);       // pose, rig
 void add_render_commands(CLI::App& app, const GlobalOptions& global);    // render, compare, sheet
 void add_job_commands(CLI::App& app, const GlobalOptions& global);       // demo, run, encode
-void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval, solve
+void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval
+void add_solve_command(CLI::App& app, const GlobalOptions& global);      // solve
 void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary.

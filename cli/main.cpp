@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli::add_render_commands(app, global);
   cli::add_job_commands(app, global);
   cli::add_eval_commands(app, global);
+  cli::add_solve_command(app, global);
   cli::add_farm_commands(app, global);
 
   try {

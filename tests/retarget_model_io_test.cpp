@@ -12,6 +12,7 @@
 #include "retarget/error.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
+#include "retarget/tracks.h"
 
 namespace {
 
@@ -125,4 +126,26 @@ TEST(ModelFile, BadFilesNameTheFileAndTheKey) {
   EXPECT_NE(message(missing).find("m.json: key 'bias': found nothing"), std::string::npos)
       << message(missing);
   EXPECT_THROW(retarget::load_model(scratch("absent.json")), retarget::InputError);
+}
+
+TEST(ModelFile, ALoadedModelTakesItsInputsByChannelName) {
+  const retarget::Model model = fitted_model(retarget::KernelType::kLinear);
+  retarget::Sequence take;
+  take.channels = {"c", "extra", "a", "b"};
+  const Eigen::MatrixXd X = smooth_take(10);
+  take.values.resize(10, 4);
+  take.values << X.col(2), Eigen::VectorXd::Ones(10), X.col(0), X.col(1);
+  EXPECT_TRUE(retarget::model_inputs(model, take, "take.csv") == X);
+  take.channels = {"c", "extra", "a", "z"};
+  try {
+    retarget::model_inputs(model, take, "take.csv");
+    ADD_FAILURE() << "a missing channel was accepted";
+  } catch (const retarget::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("take.csv: lacks 1 channel(s) the model was fitted on: b"),
+              std::string::npos)
+        << e.what();
+  }
+  const retarget::Sequence track = retarget::output_track(take, X.leftCols(2), {"p", "q"});
+  EXPECT_EQ(track.channels, (std::vector<std::string>{"p", "q"}));
+  EXPECT_EQ(track.num_valid(), 10);
 }

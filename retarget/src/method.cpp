@@ -1,6 +1,7 @@
 #include "retarget/method.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "retarget/error.h"
@@ -89,6 +90,41 @@ void check_method_options(const MethodOptions& o) {
   require(std::isfinite(o.tol) && o.tol > 0, "--tol", o.tol, "a number > 0");
   require(o.landmarks >= 1, "--landmarks", o.landmarks, "an integer >= 1");
   require(std::isfinite(o.lle_reg) && o.lle_reg >= 0, "lle_reg", o.lle_reg, "a number >= 0");
+}
+
+std::string describe_method_options(const MethodOptions& o) {
+  char buf[512];
+  std::string s = method_name(o);
+  if (o.kernel != KernelType::kLinear) {
+    std::snprintf(buf, sizeof buf, " gamma=%.6g", o.gamma);
+    s += buf;
+    if (o.kernel == KernelType::kPoly) {
+      std::snprintf(buf, sizeof buf, " degree=%d coef0=%g", o.degree, o.coef0);
+      s += buf;
+    }
+  }
+  std::snprintf(buf, sizeof buf, " alpha=%.6g", o.alpha);
+  s += buf;
+  if (o.regularizer != Regularizer::kNone) {
+    std::snprintf(buf, sizeof buf, " beta=%.6g neighbors=%d", o.beta, o.neighbors);
+    s += buf;
+  }
+  if (o.solver == Solver::kSvr) {
+    std::snprintf(buf, sizeof buf, " C=%.6g epsilon=%.6g tol=%g", o.C, o.epsilon, o.tol);
+    s += buf;
+  }
+  return s;
+}
+
+double parse_gamma(const std::string& text) {
+  if (text == "scale") return 0.0;
+  try {
+    size_t used = 0;
+    const double gamma = std::stod(text, &used);
+    if (used == text.size() && gamma > 0 && std::isfinite(gamma)) return gamma;
+  } catch (const std::exception&) {
+  }
+  throw InputError("--gamma", 0, 0, "found '" + text + "', expected a number > 0 or \"scale\"");
 }
 
 }  // namespace retarget

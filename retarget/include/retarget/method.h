@@ -47,4 +47,12 @@ std::vector<std::string> method_names();
 // lle_reg >= 0, all finite.
 void check_method_options(const MethodOptions& options);
 
+// "rls-lle-rbf gamma=0.25 alpha=1e-05 beta=1 neighbors=10": the method and the values that apply
+// to it (kernel, regularizer and solver parameters), as `rigmap retarget` prints them.
+std::string describe_method_options(const MethodOptions& options);
+
+// --gamma: "scale" -> 0 (resolved at fit time to 1 / (D var(X))), else a finite number > 0.
+// Throws InputError naming --gamma otherwise.
+double parse_gamma(const std::string& text);
+
 }  // namespace retarget
