@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "diff.h"
 #include "frame_selection.h"
 #include "job.h"
 #include "pipeline.h"
@@ -13,7 +14,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // The job `rigmap demo` runs: the built-in actor's built-in performance retargeted onto the
-// built-in character by the report's three methods and rls+lle, from 10 suggested frames.
+// built-in character by the report's three methods and rigmap's default (auto), from 10 frames
+// suggested by the default strategy.
 JobSpec demo_job(const std::string& data) {
   JobSpec job;
   job.suggest_examples = 10;
@@ -21,7 +23,7 @@ JobSpec demo_job(const std::string& data) {
   job.methods = {{"svr-none-rbf", "SVR", nullptr},
                  {"svr-laplacian-rbf", "SVR + Laplacian", nullptr},
                  {"svr-lle-rbf", "SVR + LLE", nullptr},
-                 {"rls-lle-rbf", "RLS + LLE", nullptr}};
+                 {"auto", "rigmap default (auto)", nullptr}};
   job.plot = {"mouth_open"};
   job.width = 256;
   job.height = 256;
@@ -54,15 +56,15 @@ void add_selection_options(CLI::App* cmd, std::string& frames, std::string& shar
 RunOptions run_options(const GlobalOptions& global, const std::string& out,
                        const std::string& stage, const std::string& frames,
                        const std::string& shard, int every, bool force) {
-  RunOptions o;
-  o.out_dir = out;
-  o.stage = stage;
-  o.force = force;
-  o.global = global;
-  if (!frames.empty()) parse_frame_range(frames, o.selection);
-  if (!shard.empty()) parse_shard(shard, o.selection);
-  o.selection.every = every;
-  return o;
+  RunOptions run;
+  run.out_dir = out;
+  run.stage = stage;
+  run.force = force;
+  run.global = global;
+  if (!frames.empty()) parse_frame_range(frames, run.selection);
+  if (!shard.empty()) parse_shard(shard, run.selection);
+  run.selection.every = every;
+  return run;
 }
 
 }  // namespace
@@ -99,10 +101,10 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         f.commit();
       }
       job = read_job(job_path);  // what `rigmap run` will read: the same checks, the same job
-      RunOptions o;
-      o.out_dir = args->out;
-      o.global = global;
-      run_job(job, o);
+      RunOptions run;
+      run.out_dir = args->out;
+      run.global = global;
+      run_job(job, run);
       if (!global.quiet) {
         std::printf(
             "demo: %s/comparison.mp4 (frames in %s/frames, tracks in %s/tracks, sheet %s/"
@@ -114,7 +116,7 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
   }
   {
     struct RunArgs {
-      std::string job, out, stage = "all", frames, shard;
+      std::string job, out, stage = "all", frames, shard, inputs_under;
       int every = 1;
       bool force = false;
     };
@@ -132,12 +134,19 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     add_selection_options(cmd, args->frames, args->shard, args->every);
     cmd->add_flag("--force", args->force, "Redo frames that are already complete");
+    cmd->add_option("--inputs-under", args->inputs_under,
+                    "Refuse the job unless every input it names (sequences, rigs and their meshes, "
+                    "examples, data_root, video) resolves under this folder; nothing outside it "
+                    "is read");
     cmd->callback([args, &global] {
-      const JobSpec job = read_job(args->job);
+      JobSpec job = read_job(args->job);
+      job.inputs_under = args->inputs_under;
       const std::string out =
           args->out.empty() ? (job.base_dir.empty() ? "." : job.base_dir) : args->out;
       run_job(job, run_options(global, out, args->stage, args->frames, args->shard, args->every,
                                args->force));
+      // The job's "check" compares a whole rendered clip with its reference (exit 4 on a fail).
+      if (args->stage != "fit" && args->shard.empty()) run_job_check(job, out, global);
     });
   }
   {

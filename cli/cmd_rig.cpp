@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "commands.h"
-#include "retarget/channel_names.h"
 #include "retarget/sequence_io.h"
+#include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
@@ -31,93 +31,96 @@ struct PoseOptions {
   std::string data_root;
 };
 
-void run_pose(const PoseOptions& o, const GlobalOptions& global) {
-  rig::LoadOptions lo;
-  lo.data_root = data_root_or_default(o.data_root);
-  const rig::Rig r = rig::load_rig(o.rig, lo);
-  const auto& names = r.parameter_names();
-  Eigen::VectorXd p = r.default_parameters();
-  if (!o.params.empty()) {
-    const retarget::Sequence s = rig::load_sequence(o.params);
-    const int row = s.row_of_frame(o.frame);
-    if (row < 0)
-      throw UsageError("--frame " + std::to_string(o.frame) + ": " + o.params +
-                       " has no such frame (" + std::to_string(s.num_frames()) + " frames" +
-                       (s.frames.empty() ? ""
-                                         : ", " + std::to_string(s.frames.front()) + ".." +
-                                               std::to_string(s.frames.back())) +
+void run_pose(const PoseOptions& options, const GlobalOptions& global) {
+  rig::LoadOptions load;
+  load.data_root = data_root_or_default(options.data_root);
+  const rig::Rig target_rig = rig::load_rig(options.rig, load);
+  const auto& names = target_rig.parameter_names();
+  Eigen::VectorXd parameters = target_rig.default_parameters();
+  if (!options.params.empty()) {
+    const retarget::Sequence track = rig::load_sequence(options.params);
+    const int row = track.row_of_frame(options.frame);
+    if (row < 0) {
+      throw UsageError("--frame " + std::to_string(options.frame) + ": " + options.params +
+                       " has no such frame (" + std::to_string(track.num_frames()) + " frames" +
+                       (track.frames.empty() ? ""
+                                             : ", " + std::to_string(track.frames.front()) + ".." +
+                                                   std::to_string(track.frames.back())) +
                        ")");
-    const retarget::ChannelBinding b = retarget::bind_channels(s.channels, names);
-    if (b.num_bound() == 0)
-      throw UsageError("no channel of " + o.params + " names a parameter of " + o.rig +
-                       " (the rig's parameters: " + names.front() + ", ...)");
-    if (!s.is_valid(row) && !global.quiet)
+    }
+    const rig::BoundTrack bound = rig::bind_track(track, target_rig, options.params);
+    if (!track.is_valid(row) && !global.quiet) {
       std::fprintf(stderr,
                    "rigmap: note: frame %lld of %s is marked invalid; posing it as stored\n",
-                   static_cast<long long>(o.frame), o.params.c_str());
-    for (size_t t = 0; t < names.size(); ++t)
-      if (b.source_of_target[t] >= 0)
-        p[static_cast<Eigen::Index>(t)] = s.values(row, b.source_of_target[t]);
+                   static_cast<long long>(options.frame), options.params.c_str());
+    }
+    parameters = bound.parameters.row(row).transpose();
     if (global.verbose) {
-      std::fprintf(stderr, "rigmap: bound %d of %zu rig parameters from %s\n", b.num_bound(),
-                   names.size(), o.params.c_str());
-      for (const auto& n : b.unmatched_target)
-        std::fprintf(stderr, "  not driven: %s\n", n.c_str());
-    }
-  }
-  for (const std::string& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError("--set " + kv + ": expected name=value");
-    const std::string name = kv.substr(0, eq);
-    const int k = r.parameter_index(name);
-    if (k < 0) {
-      std::string list;
-      for (size_t i = 0; i < names.size() && i < 12; ++i) list += (i ? ", " : "") + names[i];
-      throw UsageError("--set " + kv + ": the rig has no parameter '" + name + "' (it has " + list +
-                       (names.size() > 12 ? ", ..." : "") + ")");
-    }
-    char* end = nullptr;
-    const double v = std::strtod(kv.c_str() + eq + 1, &end);
-    if (end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v))
-      throw UsageError("--set " + kv + ": the value is not a finite number");
-    p[k] = v;
-  }
-  rig::Evaluator ev(r);
-  const rig::Mesh& m = ev.evaluate(p);
-  for (const rig::ClampReport& c : ev.clamp_reports())
-    if (!global.quiet)
-      std::fprintf(stderr, "rigmap: warning: %s = %g clamped to [%g, %g]\n", c.parameter.c_str(),
-                   c.value, c.min, c.max);
-  rig::write_obj(m, o.output);
-  if (!global.quiet)
-    std::printf("wrote %s (%zu vertices, %zu triangles)\n", o.output.c_str(),
-                m.trimesh.n_vertices(), m.trimesh.n_faces());
-}
-
-void print_mesh_summary(const rig::Mesh& m) {
-  const rig::TriMesh& tm = m.trimesh;
-  std::printf("  vertices   %zu\n  triangles  %zu\n", tm.n_vertices(), tm.n_faces());
-  if (tm.n_vertices()) {
-    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
-    for (auto v : tm.vertices()) {
-      const auto& q = tm.point(v);
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], q[k]);
-        hi[k] = std::max(hi[k], q[k]);
+      std::fprintf(stderr, "rigmap: %s %s\n", options.params.c_str(),
+                   bound.summary(target_rig).c_str());
+      for (const auto& name : bound.undriven_parameters()) {
+        std::fprintf(stderr, "  not driven: %s\n", name.c_str());
       }
     }
-    std::printf("  bounds     [%g, %g, %g] .. [%g, %g, %g]\n", lo.x(), lo.y(), lo.z(), hi.x(),
-                hi.y(), hi.z());
   }
-  std::vector<size_t> count(m.materials.size(), 0);
-  for (uint16_t f : m.face_material)
-    if (f < count.size()) ++count[f];
-  std::printf("  groups     %zu\n", m.materials.size());
-  for (size_t i = 0; i < m.materials.size(); ++i) {
-    const auto& c = m.materials[i].color;
-    std::printf("    %-20s %8zu triangles  colour %.2f %.2f %.2f\n", m.materials[i].name.c_str(),
-                count[i], c[0], c[1], c[2]);
+  for (const std::string& assignment : options.set) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--set " + assignment + ": expected name=value");
+    }
+    const std::string name = assignment.substr(0, eq);
+    const int index = target_rig.parameter_index(name);
+    if (index < 0) {
+      std::string list;
+      for (size_t i = 0; i < names.size() && i < 12; ++i) list += (i ? ", " : "") + names[i];
+      throw UsageError("--set " + assignment + ": the rig has no parameter '" + name +
+                       "' (it has " + list + (names.size() > 12 ? ", ..." : "") + ")");
+    }
+    char* end = nullptr;
+    const double value = std::strtod(assignment.c_str() + eq + 1, &end);
+    if (end == assignment.c_str() + eq + 1 || *end != '\0' || !std::isfinite(value)) {
+      throw UsageError("--set " + assignment + ": the value is not a finite number");
+    }
+    parameters[index] = value;
+  }
+  rig::Evaluator evaluator(target_rig);
+  const rig::Mesh& mesh = evaluator.evaluate(parameters);
+  for (const rig::ClampReport& clamp : evaluator.clamp_reports()) {
+    if (!global.quiet) {
+      std::fprintf(stderr, "rigmap: warning: %s = %g clamped to [%g, %g]\n",
+                   clamp.parameter.c_str(), clamp.value, clamp.min, clamp.max);
+    }
+  }
+  rig::write_obj(mesh, options.output);
+  if (!global.quiet) {
+    std::printf("wrote %s (%zu vertices, %zu triangles)\n", options.output.c_str(),
+                mesh.trimesh.n_vertices(), mesh.trimesh.n_faces());
+  }
+}
+
+void print_mesh_summary(const rig::Mesh& mesh) {
+  const rig::TriMesh& trimesh = mesh.trimesh;
+  std::printf("  vertices   %zu\n  triangles  %zu\n", trimesh.n_vertices(), trimesh.n_faces());
+  if (trimesh.n_vertices()) {
+    Eigen::Vector3f low = Eigen::Vector3f::Constant(1e30f), high = -low;
+    for (auto vertex : trimesh.vertices()) {
+      const auto& point = trimesh.point(vertex);
+      for (int k = 0; k < 3; ++k) {
+        low[k] = std::min(low[k], point[k]);
+        high[k] = std::max(high[k], point[k]);
+      }
+    }
+    std::printf("  bounds     [%g, %g, %g] .. [%g, %g, %g]\n", low.x(), low.y(), low.z(), high.x(),
+                high.y(), high.z());
+  }
+  std::vector<size_t> count(mesh.materials.size(), 0);
+  for (uint16_t material : mesh.face_material)
+    if (material < count.size()) ++count[material];
+  std::printf("  groups     %zu\n", mesh.materials.size());
+  for (size_t i = 0; i < mesh.materials.size(); ++i) {
+    const auto& color = mesh.materials[i].color;
+    std::printf("    %-20s %8zu triangles  colour %.2f %.2f %.2f\n", mesh.materials[i].name.c_str(),
+                count[i], color[0], color[1], color[2]);
   }
 }
 
@@ -201,17 +204,17 @@ bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global
   const bool is_mesh = ext == ".obj" || ext == ".ply" || ext == ".off";
   if (!is_rig && !is_mesh) return false;
   if (is_mesh) {
-    const rig::Mesh m = rig::read_mesh(path);
+    const rig::Mesh mesh = rig::read_mesh(path);
     if (!global.quiet) {
       std::printf("%s: mesh\n", path.c_str());
-      print_mesh_summary(m);
+      print_mesh_summary(mesh);
     }
     return true;
   }
-  rig::LoadOptions lo;
-  lo.data_root = data_root_or_default("");
-  const rig::Rig r = rig::load_rig(path, lo);
-  if (!global.quiet) print_rig(path, r);
+  rig::LoadOptions load;
+  load.data_root = data_root_or_default("");
+  const rig::Rig loaded = rig::load_rig(path, load);
+  if (!global.quiet) print_rig(path, loaded);
   return true;
 }
 

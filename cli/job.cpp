@@ -5,7 +5,9 @@
 #include <sstream>
 
 #include "commands.h"
+#include "diff.h"
 #include "frame_selection.h"
+#include "job_paths.h"
 #include "retarget/error.h"
 #include "retarget/method.h"
 
@@ -78,6 +80,7 @@ json JobSpec::to_json() const {
                  {"png_compression", png_compression},
                  {"gl", gl}};
   if (!frames.empty()) j["render"]["frames"] = frames;
+  if (!check.is_null()) j["check"] = check;
   return j;
 }
 
@@ -126,11 +129,12 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
     const auto& m = job.methods[i];
     const std::string where = "methods[" + std::to_string(i) + "]";
     try {
-      retarget::parse_method(m.name);
+      if (m.name != "auto") retarget::parse_method(m.name);
     } catch (const retarget::InputError&) {
-      problems.push_back(where + ".name: '" + m.name +
-                         "' is not a method (expected <solver>-<regularizer>-<kernel>, e.g. "
-                         "svr-lle-rbf)");
+      problems.push_back(
+          where + ".name: '" + m.name +
+          "' is not a method (expected auto or <solver>-<regularizer>-<kernel>, e.g. "
+          "svr-lle-rbf)");
     }
     if (m.options.is_object()) {
       for (auto it = m.options.begin(); it != m.options.end(); ++it) {
@@ -159,14 +163,20 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
       problems.push_back(std::string("render.frames: ") + e.what());
     }
   }
+  collect_check_problems(job, problems);
+  collect_input_problems(job, problems);  // --inputs-under
 }
 
 }  // namespace
 
+void throw_job_problems(const JobSpec& job, const std::vector<std::string>& problems) {
+  throw_problems(job.path.empty() ? "job: " : job.path + ": ", problems);
+}
+
 void check_job(const JobSpec& job) {
   std::vector<std::string> problems;
   collect_problems(job, problems);
-  if (!problems.empty()) throw_problems(job.path.empty() ? "job: " : job.path + ": ", problems);
+  if (!problems.empty()) throw_job_problems(job, problems);
 }
 
 JobSpec read_job(const std::string& path) {
@@ -191,8 +201,8 @@ JobSpec read_job(const std::string& path) {
   job.base_dir = fs::path(path).parent_path().string();
   std::vector<std::string> problems;
   for (auto it = j.begin(); it != j.end(); ++it) {
-    static const char* const known[] = {"version",  "source",  "data_root", "character",
-                                        "examples", "methods", "outputs",   "render"};
+    static const char* const known[] = {"version", "source",  "data_root", "character", "examples",
+                                        "methods", "outputs", "render",    "check"};
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
     if (!ok) problems.push_back(it.key() + ": unknown key");
@@ -275,6 +285,7 @@ JobSpec read_job(const std::string& path) {
     get(r, "gl", job.gl, "render.", problems);
     get(r, "frames", job.frames, "render.", problems);
   }
+  if (j.contains("check")) job.check = j["check"];
   collect_problems(job, problems);  // every problem, structural or not, listed at once
   if (!problems.empty()) throw_problems(path + ": ", problems);
   return job;

@@ -5,7 +5,7 @@ find_package(Python3 COMPONENTS Interpreter)
 # One test executable per module area: tests/<area>_*.cpp -> rigmap_tests_<area>.
 set(_areas retarget rig render cli)
 set(_libs_retarget rigmap::retarget)
-set(_libs_rig rigmap::rig)
+set(_libs_rig rigmap::rig rigmap::retarget)
 set(_libs_render rigmap::render)
 set(_libs_cli rigmap_cli)
 foreach(area IN LISTS _areas)

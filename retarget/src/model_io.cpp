@@ -115,6 +115,51 @@ class Reader {
   std::string file_;
 };
 
+Model model_from_json_impl(const nlohmann::json& j, const std::string& file);
+
+// Version 2: input_scale, output_lower/upper and the parts of an `auto` model.
+void read_extensions(const Reader& r, const json& j, const std::string& file, Model& m) {
+  const long D = m.input_mean.size(), n = m.bias.size();
+  if (j.contains("input_scale")) m.input_scale = r.vector("input_scale", D);
+  if (j.contains("output_lower") || j.contains("output_upper")) {
+    m.output_lower = r.vector("output_lower", n);
+    m.output_upper = r.vector("output_upper", n);
+  }
+  if (!j.contains("parts")) return;
+  const json& parts = j.at("parts");
+  if (!parts.is_array() || parts.empty()) r.fail("parts", parts.dump().substr(0, 40), "an array");
+  std::vector<int> seen(static_cast<size_t>(n), 0);
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const std::string key = "parts[" + std::to_string(p) + "]";
+    const json& part = parts[p];
+    m.part_labels.push_back(r.string(part, "label", key + ".label"));
+    const json& outs = r.at(part, "outputs", key + ".outputs");
+    if (!outs.is_array()) r.fail(key + ".outputs", outs.dump(), "an array of output indices");
+    std::vector<int> o;
+    for (const json& v : outs) {
+      if (!v.is_number_integer() || v.get<long>() < 0 || v.get<long>() >= n ||
+          seen[static_cast<size_t>(v.get<long>())]++) {
+        r.fail(key + ".outputs", v.dump(),
+               "each output index 0.." + std::to_string(n - 1) + " once");
+      }
+      o.push_back(v.get<int>());
+    }
+    Model sub = model_from_json_impl(r.at(part, "model", key + ".model"), file);
+    if (sub.input_dim() != D || sub.output_dim() != static_cast<int>(o.size())) {
+      r.fail(
+          key + ".model",
+          std::to_string(sub.input_dim()) + " -> " + std::to_string(sub.output_dim()) + " channels",
+          std::to_string(D) + " -> " + std::to_string(o.size()));
+    }
+    m.part_outputs.push_back(o);
+    m.parts.push_back(std::move(sub));
+  }
+  for (long i = 0; i < n; ++i) {
+    if (!seen[static_cast<size_t>(i)])
+      r.fail("parts", "no part for output " + std::to_string(i), "one");
+  }
+}
+
 json model_to_json(const Model& m) {
   const MethodOptions& o = m.options;
   json j;
@@ -146,16 +191,35 @@ json model_to_json(const Model& m) {
   j["num_labels"] = m.num_labels;
   j["feature_rank"] = m.feature_rank;
   j["svr_converged"] = m.svr_converged;
+  // Method auto's pieces (version 2; a version-1 reader refuses the file instead of misreading it).
+  const bool extended = m.is_auto() || m.input_scale.size() > 0 || m.output_lower.size() > 0;
+  if (extended) j["version"] = 2;
+  if (m.input_scale.size() > 0) j["input_scale"] = vector_json(m.input_scale);
+  if (m.output_lower.size() > 0) {
+    j["output_lower"] = vector_json(m.output_lower);
+    j["output_upper"] = vector_json(m.output_upper);
+  }
+  if (m.is_auto()) {
+    j["method"] = "auto";
+    json parts = json::array();
+    for (size_t p = 0; p < m.parts.size(); ++p) {
+      parts.push_back({{"label", m.part_labels[p]},
+                       {"outputs", m.part_outputs[p]},
+                       {"model", model_to_json(m.parts[p])}});
+    }
+    j["parts"] = parts;
+  }
   return j;
 }
 
-Model model_from_json(const json& j, const std::string& file) {
+Model model_from_json_impl(const json& j, const std::string& file) {
   Reader r(j, file);
   if (!j.is_object()) r.fail("(top level)", j.type_name(), "a JSON object");
   if (r.string(j, "format", "format") != "rigmap-model") {
     r.fail("format", j.at("format").dump(), "\"rigmap-model\"");
   }
-  if (r.integer(j, "version", "version") != 1) r.fail("version", j.at("version").dump(), "1");
+  const int version = r.integer(j, "version", "version");
+  if (version != 1 && version != 2) r.fail("version", j.at("version").dump(), "1 or 2");
   Model m;
   const json& o = r.at(j, "options", "options");
   try {
@@ -198,6 +262,13 @@ Model model_from_json(const json& j, const std::string& file) {
   }
   m.landmarks = r.matrix("landmarks", D);
   m.weights = r.matrix("weights", n);
+  if (version == 2) read_extensions(r, j, file, m);
+  if (m.is_auto()) {
+    m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
+    m.num_labels = r.integer(j, "num_labels", "num_labels");
+    m.feature_rank = r.integer(j, "feature_rank", "feature_rank");
+    return m;
+  }
   const long expected_rows = m.options.kernel == KernelType::kLinear ? D : m.landmarks.rows();
   if (m.options.kernel != KernelType::kLinear && m.landmarks.rows() < 1) {
     r.fail("landmarks", "no rows", "the landmarks of a kernel model");
@@ -232,6 +303,8 @@ json notes_json(const ModelFileNotes& notes) {
     }
     j["selection"] = sel;
   }
+  if (!notes.auto_choices.empty()) j["auto_choices"] = notes.auto_choices;
+  if (notes.smooth_seconds > 0) j["smooth_seconds"] = notes.smooth_seconds;
   return j;
 }
 
@@ -266,7 +339,7 @@ Model model_from_json_text(const std::string& text, const std::string& file) {
     throw InputError(file, 0, 0,
                      "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
   }
-  return model_from_json(j, file);
+  return model_from_json_impl(j, file);
 }
 
 void save_model(const Model& model, const std::string& path, const ModelFileNotes& notes) {
@@ -280,6 +353,16 @@ Model load_model(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return model_from_json_text(ss.str(), path);
+}
+
+double model_smooth_seconds(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_object() && j.contains("smooth_seconds") && j["smooth_seconds"].is_number()) {
+    const double s = j["smooth_seconds"].get<double>();
+    if (std::isfinite(s) && s >= 0) return s;
+  }
+  return 0.0;
 }
 
 }  // namespace retarget

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "retarget/channel_names.h"
+#include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/solve.h"
 
@@ -10,21 +11,9 @@ namespace rig {
 
 Eigen::MatrixXd actor_parameters(const Rig& actor, const retarget::Sequence& source,
                                  const std::string& source_name, int* bound_parameters) {
-  const retarget::ChannelBinding binding =
-      retarget::bind_channels(source.channels, actor.parameter_names());
-  if (binding.num_bound() == 0) {
-    throw InputError(source_name, 0, 0,
-                     "none of its channels names a parameter of " + actor.source);
-  }
-  if (bound_parameters) *bound_parameters = binding.num_bound();
-  const Eigen::VectorXd defaults = actor.default_parameters();
-  Eigen::MatrixXd parameters = defaults.transpose().replicate(source.num_frames(), 1);
-  for (size_t target = 0; target < binding.source_of_target.size(); ++target) {
-    const int channel = binding.source_of_target[target];
-    if (channel >= 0)
-      parameters.col(static_cast<Eigen::Index>(target)) = source.values.col(channel);
-  }
-  return parameters;
+  BoundTrack bound = bind_track(source, actor, source_name);
+  if (bound_parameters) *bound_parameters = bound.num_bound();
+  return std::move(bound.parameters);
 }
 
 std::vector<int> brow_parameters(const Rig& character) {

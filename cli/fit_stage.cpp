@@ -1,0 +1,180 @@
+// The fit stage of `rigmap run`: the examples (a file, or frames suggested and posed by the
+// built-in artist), each method fitted and applied to the source, its model and track written,
+// and clip.json for the render stage.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "manifest.h"
+#include "retarget/auto_method.h"
+#include "retarget/error.h"
+#include "retarget/labelled_frames.h"
+#include "retarget/model.h"
+#include "retarget/model_io.h"
+#include "retarget/select.h"
+#include "retarget/sequence_io.h"
+#include "retarget/suggest.h"
+#include "retarget/suggest_strategies.h"
+#include "rig/builtin_performance.h"
+#include "rig/sequence_source.h"
+#include "stages.h"
+
+namespace cli {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+retarget::MethodOptions method_options(const JobMethod& method, bool& select_loo) {
+  retarget::MethodOptions parsed =
+      method.name == "auto" ? retarget::MethodOptions{} : retarget::parse_method(method.name);
+  select_loo = false;
+  if (!method.options.is_object()) return parsed;
+  const json& given = method.options;
+  auto num = [&](const char* key, double& out) {
+    if (given.contains(key)) out = given.at(key).get<double>();
+  };
+  auto integer = [&](const char* key, int& out) {
+    if (given.contains(key)) out = given.at(key).get<int>();
+  };
+  try {
+    num("alpha", parsed.alpha);
+    num("beta", parsed.beta);
+    num("gamma", parsed.gamma);
+    num("coef0", parsed.coef0);
+    num("C", parsed.C);
+    num("epsilon", parsed.epsilon);
+    num("tol", parsed.tol);
+    integer("degree", parsed.degree);
+    integer("landmarks", parsed.landmarks);
+    integer("neighbors", parsed.neighbors);
+    if (given.contains("select")) {
+      const std::string criterion = given.at("select").get<std::string>();
+      if (criterion != "loo" && criterion != "none") {
+        throw UsageError("method " + method.name + ": options.select '" + criterion +
+                         "' (expected loo)");
+      }
+      select_loo = criterion == "loo";
+    }
+  } catch (const json::exception& e) {
+    throw UsageError("method " + method.name + ": bad options: " + e.what());
+  }
+  retarget::check_method_options(parsed);
+  return parsed;
+}
+
+struct Examples {
+  std::vector<int> rows;   // rows of the source
+  Eigen::MatrixXd values;  // l x n
+  std::vector<std::string> channels;
+};
+
+Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const RunOptions& options,
+                       Manifest& manifest) {
+  Examples examples;
+  retarget::Sequence labels;
+  if (job.suggest_examples > 0) {
+    examples.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid, {},
+                                             retarget::SuggestOptions{});  // the default strategy
+    // The artist's poses come in frame order.
+    std::sort(examples.rows.begin(), examples.rows.end());
+    labels = rig::builtin_artist_pose(src, examples.rows);
+    const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
+    retarget::write_sequence(labels, path);
+    manifest.add_output(path, options.out_dir);
+    std::string list;
+    for (int r : examples.rows) list += " " + std::to_string(src.frames[r]);
+    say(options, "suggest: posed frames" + list + " (" + job.artist + ")");
+  } else {
+    const std::string path = resolve(job, job.examples);
+    retarget::ReadOptions any_order;
+    any_order.any_frame_order = true;  // as posed, in any order
+    labels = rig::load_sequence(path, any_order);
+    retarget::check_solver_range(labels, path);
+    manifest.add_input("examples", path);
+    examples.rows = retarget::labelled_rows(src, labels, path, resolve(job, job.source));
+  }
+  examples.values = labels.values;
+  examples.channels = labels.channels;
+  return examples;
+}
+
+}  // namespace
+
+void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Sequence& src,
+               Manifest& manifest) {
+  const auto start = std::chrono::steady_clock::now();
+  const Examples examples = load_examples(job, src, options, manifest);
+  const auto slugs = method_slugs(job);
+  fs::create_directories(fs::path(options.out_dir) / job.models_dir);
+  fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
+  json fitted = json::array();
+  for (size_t i = 0; i < job.methods.size(); ++i) {
+    const auto method_start = std::chrono::steady_clock::now();
+    bool select_loo = false;
+    const retarget::MethodOptions solver_options = method_options(job.methods[i], select_loo);
+    retarget::Model model;
+    retarget::ModelFileNotes notes;
+    notes.caption = job.methods[i].caption;
+    if (job.methods[i].name == "auto") {
+      std::vector<retarget::AutoChoice> choices;
+      model =
+          retarget::fit_auto(src.values, examples.rows, examples.values, src.valid, {}, &choices);
+      for (const auto& choice : choices) notes.auto_choices.push_back(choice.candidate);
+    } else if (select_loo) {
+      retarget::Selection selection = retarget::select_loo(
+          src.values, examples.rows, examples.values, solver_options, src.valid);
+      model = std::move(selection.model);
+      notes.selection =
+          retarget::SelectionRecord{selection.loo_mse, selection.candidates, selection.options};
+    } else {
+      model = retarget::fit(src.values, examples.rows, examples.values, solver_options, src.valid);
+    }
+    model.input_channels = src.channels;
+    model.output_channels = examples.channels;
+    Eigen::MatrixXd applied = model.apply(src.values);
+    retarget::fill_invalid_rows(applied, src.valid);
+
+    retarget::Sequence track;
+    track.channels = examples.channels;
+    track.values = applied;
+    track.fps = src.fps;
+    track.frames = src.frames;
+    track.timecodes = src.timecodes;
+    track.valid.assign(src.num_frames(), 1);  // invalid frames hold the nearest valid result
+    track.format = "csv";
+    const fs::path base = fs::path(options.out_dir);
+    const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
+    const std::string csv_path = (base / job.tracks_dir / (slugs[i] + ".csv")).string();
+    const std::string anim_path = (base / job.tracks_dir / (slugs[i] + ".anim")).string();
+    retarget::save_model(model, model_path, notes);
+    retarget::write_sequence(track, csv_path);
+    retarget::WriteOptions anim;
+    anim.node = "rig";
+    retarget::write_sequence(track, anim_path, anim);
+    for (const auto& path : {model_path, csv_path, anim_path}) {
+      manifest.add_output(path, options.out_dir);
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "fit: %-20s %6.2f s%s", slugs[i].c_str(),
+                  seconds_since(method_start),
+                  model.svr_converged ? "" : "  (SMO stopped before --tol)");
+    say(options, line);
+    fitted.push_back({{"method", job.methods[i].name}, {"model", model_path}, {"track", csv_path}});
+  }
+  ClipInfo clip;
+  clip.fps = src.fps;
+  for (int r : select_rows(src.frames, job_selection(job))) clip.frames.push_back(src.frames[r]);
+  clip.frames_dir = job.frames_dir.empty() ? "frames" : job.frames_dir;
+  write_clip_info(clip, (fs::path(options.out_dir) / "clip.json").string());
+  manifest.set("fit", {{"seconds", seconds_since(start)},
+                       {"methods", fitted},
+                       {"labelled_frames", [&] {
+                          std::vector<int64_t> labelled;
+                          for (int r : examples.rows) labelled.push_back(src.frames[r]);
+                          return labelled;
+                        }()}});
+}
+
+}  // namespace cli
