@@ -3,24 +3,25 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "commands.h"
-#include "model_json.h"
 #include "retarget/auto_method.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/error.h"
 #include "retarget/extrapolation.h"
+#include "retarget/labelled_frames.h"
 #include "retarget/model.h"
+#include "retarget/model_io.h"
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "retarget/tracks.h"
+#include "rig/builtin_performance.h"
+#include "rig/sequence_source.h"
 
 namespace cli {
 
@@ -73,99 +74,6 @@ void check_output(const std::string& path, const std::vector<std::string>& input
   }
 }
 
-// Rows of `source` that the examples label, validated: every frame exists in the source and is
-// valid there, no example row is marked invalid, frames are distinct, values finite, >= 2 rows.
-std::vector<int> labelled_rows(const retarget::Sequence& source, const retarget::Sequence& ex,
-                               const std::string& ex_path, const std::string& source_path,
-                               size_t min_labels) {
-  std::vector<int> rows;
-  std::set<int64_t> seen;
-  for (int i = 0; i < ex.num_frames(); ++i) {
-    const int64_t frame = ex.frames[static_cast<size_t>(i)];
-    const std::string where =
-        "example " + std::to_string(i + 1) + " (frame " + std::to_string(frame) + ")";
-    if (!seen.insert(frame).second) {
-      throw retarget::InputError(ex_path, 0, 0,
-                                 where +
-                                     ": found the frame twice, expected each "
-                                     "labelled frame once");
-    }
-    if (!ex.is_valid(i)) {
-      throw retarget::InputError(ex_path, 0, 0, where + ": marked invalid, expected a posed frame");
-    }
-    if (!ex.values.row(i).allFinite()) {
-      throw retarget::InputError(ex_path, 0, 0,
-                                 where + ": found NaN or infinity, expected numbers");
-    }
-    const int row = source.row_of_frame(frame);
-    if (row < 0) {
-      throw retarget::InputError(
-          ex_path, 0, 0,
-          where + ": not a frame of " + source_path + ", expected a frame in " +
-              (source.frames.empty() ? std::string("(none)")
-                                     : std::to_string(source.frames.front()) + ".." +
-                                           std::to_string(source.frames.back())));
-    }
-    if (!source.is_valid(row)) {
-      throw retarget::InputError(ex_path, 0, 0,
-                                 where + ": tracking is lost (invalid) on that frame of " +
-                                     source_path + ", expected a valid frame");
-    }
-    rows.push_back(row);
-  }
-  if (rows.size() < min_labels) {
-    throw retarget::InputError(ex_path, 0, 0,
-                               "found " + std::to_string(rows.size()) +
-                                   " labelled frame(s), expected at least " +
-                                   std::to_string(min_labels));
-  }
-  return rows;
-}
-
-std::vector<uint8_t> valid_flags(const retarget::Sequence& s) {
-  if (!s.valid.empty()) return s.valid;
-  return std::vector<uint8_t>(static_cast<size_t>(s.num_frames()), 1);
-}
-
-retarget::Sequence output_sequence(const retarget::Sequence& source, const Eigen::MatrixXd& F,
-                                   const std::vector<std::string>& channels) {
-  retarget::Sequence out;
-  out.channels = channels;
-  out.values = F;
-  out.fps = source.fps;
-  out.frames = source.frames;
-  out.timecodes = source.timecodes;
-  // Invalid source frames hold the nearest valid frame's result (fill_invalid_rows): a value for
-  // every frame, so the output marks none invalid.
-  out.valid.assign(static_cast<size_t>(F.rows()), 1);
-  out.format = "csv";
-  return out;
-}
-
-std::string format_options(const retarget::MethodOptions& o) {
-  char buf[512];
-  std::string s = retarget::method_name(o);
-  if (o.kernel != retarget::KernelType::kLinear) {
-    std::snprintf(buf, sizeof buf, " gamma=%.6g", o.gamma);
-    s += buf;
-    if (o.kernel == retarget::KernelType::kPoly) {
-      std::snprintf(buf, sizeof buf, " degree=%d coef0=%g", o.degree, o.coef0);
-      s += buf;
-    }
-  }
-  std::snprintf(buf, sizeof buf, " alpha=%.6g", o.alpha);
-  s += buf;
-  if (o.regularizer != retarget::Regularizer::kNone) {
-    std::snprintf(buf, sizeof buf, " beta=%.6g neighbors=%d", o.beta, o.neighbors);
-    s += buf;
-  }
-  if (o.solver == retarget::Solver::kSvr) {
-    std::snprintf(buf, sizeof buf, " C=%.6g epsilon=%.6g tol=%g", o.C, o.epsilon, o.tol);
-    s += buf;
-  }
-  return s;
-}
-
 void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   check_output(o.output, {o.source, o.examples}, "-o");
   if (!o.model_out.empty()) {
@@ -174,49 +82,34 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     }
     if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
   }
-  retarget::MethodOptions& m = o.method;
-  m.solver = retarget::parse_solver(o.solver);
-  m.regularizer = retarget::parse_regularizer(o.regularizer);
-  m.kernel = retarget::parse_kernel(o.kernel);
+  retarget::MethodOptions& method = o.method;
+  method.solver = retarget::parse_solver(o.solver);
+  method.regularizer = retarget::parse_regularizer(o.regularizer);
+  method.kernel = retarget::parse_kernel(o.kernel);
   // --method NAME (one of the 18) or --solver/--regularizer/--kernel pick a contract method;
   // --select loo tunes one. Otherwise: auto.
   if (o.method_name != "auto") {
-    m = retarget::parse_method(o.method_name, m);
+    method = retarget::parse_method(o.method_name, method);
   } else if (o.contract_method || !o.select.empty()) {
-    o.method_name = retarget::method_name(m);
+    o.method_name = retarget::method_name(method);
   }
   const bool use_auto = o.method_name == "auto";
-  if (o.gamma == "scale") {
-    m.gamma = 0;
-  } else {
-    try {
-      size_t used = 0;
-      m.gamma = std::stod(o.gamma, &used);
-      if (used != o.gamma.size() || !(m.gamma > 0) || !std::isfinite(m.gamma)) throw 1;
-    } catch (...) {
-      throw retarget::InputError("--gamma", 0, 0,
-                                 "found '" + o.gamma + "', expected a number > 0 or \"scale\"");
-    }
-  }
-  retarget::check_method_options(m);
+  method.gamma = retarget::parse_gamma(o.gamma);
+  retarget::check_method_options(method);
 
-  retarget::ReadOptions ro;
-  ro.fps = o.fps;
-  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  retarget::ReadOptions read_options;
+  read_options.fps = o.fps;
+  const retarget::Sequence source = rig::load_sequence(o.source, read_options);
   retarget::ReadOptions any_order;
   any_order.any_frame_order = true;
-  const retarget::Sequence examples = retarget::read_sequence(o.examples, any_order);
+  const retarget::Sequence examples = rig::load_sequence(o.examples, any_order);
   retarget::check_solver_range(source, o.source);
   retarget::check_solver_range(examples, o.examples);
   if (source.num_channels() < 1 || source.num_frames() < 1) {
     throw retarget::InputError(o.source, 0, 0, "found no frames or no channels");
   }
-  if (examples.num_channels() < 1) {
-    throw retarget::InputError(o.examples, 0, 0,
-                               "found no rig parameter columns, expected frame,<param>,...");
-  }
-  const std::vector<int> rows = labelled_rows(source, examples, o.examples, o.source, 2);
-  const std::vector<uint8_t> valid = valid_flags(source);
+  const std::vector<int> rows = retarget::labelled_rows(source, examples, o.examples, o.source);
+  const std::vector<uint8_t> valid = retarget::valid_flags(source);
 
   retarget::Model model;
   double loo = -1;
@@ -225,12 +118,13 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   if (use_auto) {
     model = retarget::fit_auto(source.values, rows, examples.values, valid, {}, &choices);
   } else if (o.select == "loo") {
-    retarget::Selection sel = retarget::select_loo(source.values, rows, examples.values, m, valid);
+    retarget::Selection sel =
+        retarget::select_loo(source.values, rows, examples.values, method, valid);
     model = std::move(sel.model);
     loo = sel.loo_mse;
     candidates = sel.candidates;
   } else {
-    model = retarget::fit(source.values, rows, examples.values, m, valid);
+    model = retarget::fit(source.values, rows, examples.values, method, valid);
   }
   model.input_channels = source.channels;
   model.output_channels = examples.channels;
@@ -240,20 +134,19 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   const double smooth = o.smooth >= 0 ? o.smooth : retarget::kDefaultSmoothSeconds;
   F = retarget::smooth_track(F, source.fps, {smooth}, source.frames);
   if (!F.allFinite()) throw StageError("the fitted mapping produced non-finite values");
-  const Eigen::VectorXd e = retarget::extrapolation(source.values, rows, valid);
-  const long extrapolating = (e.array() > 1.0).count();
+  const Eigen::VectorXd distance = retarget::extrapolation(source.values, rows, valid);
+  const long extrapolating = (distance.array() > 1.0).count();
 
-  retarget::write_sequence(output_sequence(source, F, examples.channels), o.output);
+  retarget::write_sequence(retarget::output_track(source, F, examples.channels), o.output);
   if (!o.extrapolation_out.empty()) {
-    retarget::write_sequence(output_sequence(source, e, {"extrapolation"}), o.extrapolation_out);
+    retarget::write_sequence(retarget::output_track(source, distance, {"extrapolation"}),
+                             o.extrapolation_out);
   }
   if (!o.model_out.empty()) {
-    nlohmann::json extra;
-    if (smooth > 0) extra["smooth_seconds"] = smooth;
-    if (o.select == "loo") {
-      extra["selection"] = {{"criterion", "loo"}, {"loo_mse", loo}, {"candidates", candidates}};
-    }
-    save_model(model, o.model_out, extra);
+    retarget::ModelFileNotes notes;
+    notes.smooth_seconds = smooth;
+    if (o.select == "loo") notes.selection = retarget::SelectionRecord{loo, candidates, {}};
+    retarget::save_model(model, o.model_out, notes);
   }
   if (!global.quiet) {
     const int invalid = source.num_frames() - source.num_valid();
@@ -274,7 +167,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
         std::printf("outputs clamped to the labels' range +- 25%% of it\n");
       }
     } else {
-      std::printf("method: %s\n", format_options(model.options).c_str());
+      std::printf("method: %s\n", retarget::describe_method_options(model.options).c_str());
     }
     if (smooth > 0) std::printf("smoothed: RTS, tau = %g s\n", smooth);
     if (!use_auto && model.options.kernel != retarget::KernelType::kLinear) {
@@ -295,63 +188,25 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   }
 }
 
-// The smoothing a model was fitted with (its "smooth_seconds"; 0 when absent).
-double model_smooth_seconds(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_object() && j.contains("smooth_seconds") && j["smooth_seconds"].is_number()) {
-    const double s = j["smooth_seconds"].get<double>();
-    if (std::isfinite(s) && s >= 0) return s;
-  }
-  return 0.0;
-}
-
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_output(o.output, {o.source, o.model}, "-o");
-  const retarget::Model model = load_model(o.model);
-  retarget::ReadOptions ro;
-  ro.fps = o.fps;
-  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  const retarget::Model model = retarget::load_model(o.model);
+  retarget::ReadOptions read_options;
+  read_options.fps = o.fps;
+  const retarget::Sequence source = rig::load_sequence(o.source, read_options);
   retarget::check_solver_range(source, o.source);
-  // The model's input channels, by name, in the model's order.
-  Eigen::MatrixXd X(source.num_frames(), model.input_dim());
-  if (!model.input_channels.empty()) {
-    std::vector<std::string> missing;
-    for (int j = 0; j < model.input_dim(); ++j) {
-      const int c = source.channel_index(model.input_channels[static_cast<size_t>(j)]);
-      if (c < 0) {
-        missing.push_back(model.input_channels[static_cast<size_t>(j)]);
-      } else {
-        X.col(j) = source.values.col(c);
-      }
-    }
-    if (!missing.empty()) {
-      std::string list;
-      for (size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
-      if (missing.size() > 5) list += ", ...";
-      throw retarget::InputError(o.source, 0, 0,
-                                 "lacks " + std::to_string(missing.size()) +
-                                     " channel(s) the model was fitted on: " + list);
-    }
-  } else if (source.num_channels() != model.input_dim()) {
-    throw retarget::InputError(o.source, 0, 0,
-                               "found " + std::to_string(source.num_channels()) +
-                                   " channels, expected the model's " +
-                                   std::to_string(model.input_dim()));
-  } else {
-    X = source.values;
-  }
+  const Eigen::MatrixXd X = retarget::model_inputs(model, source, o.source);
   std::vector<std::string> channels = model.output_channels;
   if (channels.empty()) {
     for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
   }
-  const std::vector<uint8_t> valid = valid_flags(source);
+  const std::vector<uint8_t> valid = retarget::valid_flags(source);
   Eigen::MatrixXd F = model.apply(X);
   retarget::fill_invalid_rows(F, valid);
-  const double smooth = o.smooth >= 0 ? o.smooth : model_smooth_seconds(o.model);
+  const double smooth = o.smooth >= 0 ? o.smooth : retarget::model_smooth_seconds(o.model);
   F = retarget::smooth_track(F, source.fps, {smooth}, source.frames);
   if (!F.allFinite()) throw StageError("the model produced non-finite values");
-  retarget::write_sequence(output_sequence(source, F, channels), o.output);
+  retarget::write_sequence(retarget::output_track(source, F, channels), o.output);
   if (!global.quiet) {
     std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
                 model.method().c_str(), source.num_frames(), o.output.c_str(),
@@ -361,21 +216,21 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
 
 void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
   (void)global;
-  retarget::ReadOptions ro;
-  ro.fps = o.fps;
-  const retarget::Sequence source = retarget::read_sequence(o.source, ro);
+  retarget::ReadOptions read_options;
+  read_options.fps = o.fps;
+  const retarget::Sequence source = rig::load_sequence(o.source, read_options);
   retarget::check_solver_range(source, o.source);
   std::vector<int> existing;
   if (!o.examples.empty()) {
     retarget::ReadOptions any_order;
     any_order.any_frame_order = true;
-    const retarget::Sequence ex = retarget::read_sequence(o.examples, any_order);
-    existing = labelled_rows(source, ex, o.examples, o.source, 0);
+    const retarget::Sequence ex = rig::load_sequence(o.examples, any_order);
+    existing = retarget::labelled_rows(source, ex, o.examples, o.source, 0);
   }
   retarget::SuggestOptions so;
   so.strategy = retarget::parse_strategy(o.strategy);
   const std::vector<int> rows =
-      retarget::suggest_frames(source.values, o.k, valid_flags(source), existing, so);
+      retarget::suggest_frames(source.values, o.k, retarget::valid_flags(source), existing, so);
   for (int r : rows) {
     std::printf("%lld\n", static_cast<long long>(source.frames[static_cast<size_t>(r)]));
   }
@@ -384,7 +239,7 @@ void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
     if (o.pose_with != "builtin:artist") {
       throw UsageError("--pose-with '" + o.pose_with + "': rigmap's only artist is builtin:artist");
     }
-    retarget::write_sequence(retarget::builtin_artist_pose(source, rows), o.pose_out);
+    retarget::write_sequence(rig::builtin_artist_pose(source, rows), o.pose_out);
   }
 }
 
@@ -424,19 +279,21 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         ->check(CLI::IsMember({"linear", "rbf", "poly"}))
         ->each(contract)
         ->capture_default_str();
-    retarget::MethodOptions& m = opt->method;
-    cmd->add_option("--neighbors", m.neighbors, "k of the neighbour graph")->capture_default_str();
-    cmd->add_option("--alpha", m.alpha, "Weight of |w|^2 (> 0)")->capture_default_str();
-    cmd->add_option("--beta", m.beta, "Weight of the graph term (times labels / frames)")
+    retarget::MethodOptions& method = opt->method;
+    cmd->add_option("--neighbors", method.neighbors, "k of the neighbour graph")
+        ->capture_default_str();
+    cmd->add_option("--alpha", method.alpha, "Weight of |w|^2 (> 0)")->capture_default_str();
+    cmd->add_option("--beta", method.beta, "Weight of the graph term (times labels / frames)")
         ->capture_default_str();
     cmd->add_option("--gamma", opt->gamma, "rbf/poly gamma, or \"scale\" = 1 / (D var(X))")
         ->capture_default_str();
-    cmd->add_option("--degree", m.degree, "poly degree")->capture_default_str();
-    cmd->add_option("--coef0", m.coef0, "poly coef0")->capture_default_str();
-    cmd->add_option("--C", m.C, "svr box constraint")->capture_default_str();
-    cmd->add_option("--epsilon", m.epsilon, "svr tube width")->capture_default_str();
-    cmd->add_option("--tol", m.tol, "svr stopping tolerance on the KKT gap")->capture_default_str();
-    cmd->add_option("--landmarks", m.landmarks, "Nystroem landmarks for rbf/poly")
+    cmd->add_option("--degree", method.degree, "poly degree")->capture_default_str();
+    cmd->add_option("--coef0", method.coef0, "poly coef0")->capture_default_str();
+    cmd->add_option("--C", method.C, "svr box constraint")->capture_default_str();
+    cmd->add_option("--epsilon", method.epsilon, "svr tube width")->capture_default_str();
+    cmd->add_option("--tol", method.tol, "svr stopping tolerance on the KKT gap")
+        ->capture_default_str();
+    cmd->add_option("--landmarks", method.landmarks, "Nystroem landmarks for rbf/poly")
         ->capture_default_str();
     cmd->add_option("--select", opt->select,
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")

@@ -14,6 +14,7 @@
 #include "rig/mesh_io.h"
 #include "rig/rig.h"
 #include "rig/rig_io.h"
+#include "rig/sequence_source.h"
 
 namespace fs = std::filesystem;
 
@@ -37,7 +38,7 @@ void run_pose(const PoseOptions& options, const GlobalOptions& global) {
   const auto& names = target_rig.parameter_names();
   Eigen::VectorXd parameters = target_rig.default_parameters();
   if (!options.params.empty()) {
-    const retarget::Sequence track = retarget::read_sequence(options.params);
+    const retarget::Sequence track = rig::load_sequence(options.params);
     const int row = track.row_of_frame(options.frame);
     if (row < 0) {
       throw UsageError("--frame " + std::to_string(options.frame) + ": " + options.params +

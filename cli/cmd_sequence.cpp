@@ -11,6 +11,7 @@
 #include "retarget/error.h"
 #include "retarget/livelinkface.h"
 #include "retarget/sequence_io.h"
+#include "rig/sequence_source.h"
 
 namespace cli {
 
@@ -93,6 +94,11 @@ void print_sequence_info(const std::string& path, const retarget::Sequence& sequ
 }
 
 void run_info(const InfoOptions& options, const GlobalOptions& global) {
+  if (rig::is_builtin_sequence(options.path)) {
+    const retarget::Sequence sequence = rig::load_sequence(options.path);
+    if (!global.quiet) print_sequence_info(options.path, sequence);
+    return;
+  }
   // Built-in rigs and OBJ folders are not files: rig/ describes them.
   std::error_code error;
   if ((options.path.rfind("builtin:", 0) == 0 ||
@@ -110,7 +116,7 @@ void run_info(const InfoOptions& options, const GlobalOptions& global) {
   retarget::ReadOptions read_options;
   read_options.fps = options.fps;
   read_options.node = options.node;
-  const retarget::Sequence sequence = retarget::read_sequence(options.path, read_options);
+  const retarget::Sequence sequence = rig::load_sequence(options.path, read_options);
   if (!global.quiet) print_sequence_info(options.path, sequence);
 }
 
@@ -124,7 +130,7 @@ void run_convert(const ConvertOptions& options, const GlobalOptions& global) {
   retarget::ReadOptions read_options;
   read_options.fps = options.fps;
   read_options.node = options.from_node;
-  const retarget::Sequence sequence = retarget::read_sequence(options.input, read_options);
+  const retarget::Sequence sequence = rig::load_sequence(options.input, read_options);
   retarget::WriteOptions write_options;
   write_options.node = options.node;
   write_options.drop_invalid = options.drop_invalid;
@@ -156,7 +162,8 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
         "Describe a file. For a sequence (generic CSV, Live Link Face CSV, Maya .anim): format, "
         "frames, valid frames, channels, frame rate, duration and each channel's min / max / "
         "mean over the valid frames. For a mesh or a rig: its summary.");
-    info->add_option("FILE", info_options->path, "The file to describe")->required();
+    info->add_option("FILE", info_options->path, "The file to describe (or builtin:performance)")
+        ->required();
     info->add_option("--fps", info_options->fps,
                      "Frame rate of the sequence: generic CSV carries none (default 30); for Live "
                      "Link Face and .anim it overrides the inferred / declared rate")

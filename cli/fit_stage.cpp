@@ -7,15 +7,17 @@
 #include <filesystem>
 
 #include "manifest.h"
-#include "model_json.h"
 #include "retarget/auto_method.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/error.h"
+#include "retarget/labelled_frames.h"
 #include "retarget/model.h"
+#include "retarget/model_io.h"
 #include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "rig/builtin_performance.h"
+#include "rig/sequence_source.h"
 #include "stages.h"
 
 namespace cli {
@@ -77,7 +79,7 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
                                              retarget::SuggestOptions{});  // the default strategy
     // The artist's poses come in frame order.
     std::sort(examples.rows.begin(), examples.rows.end());
-    labels = retarget::builtin_artist_pose(src, examples.rows);
+    labels = rig::builtin_artist_pose(src, examples.rows);
     const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
     retarget::write_sequence(labels, path);
     manifest.add_output(path, options.out_dir);
@@ -88,26 +90,10 @@ Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const 
     const std::string path = resolve(job, job.examples);
     retarget::ReadOptions any_order;
     any_order.any_frame_order = true;  // as posed, in any order
-    labels = retarget::read_sequence(path, any_order);
+    labels = rig::load_sequence(path, any_order);
     retarget::check_solver_range(labels, path);
     manifest.add_input("examples", path);
-    for (int i = 0; i < labels.num_frames(); ++i) {
-      const int64_t frame = labels.frames[i];
-      const int row = src.row_of_frame(frame);
-      if (row < 0) {
-        throw retarget::InputError(path, 0, 0,
-                                   "frame " + std::to_string(frame) +
-                                       " is not a frame of the source (" +
-                                       std::to_string(src.frames.front()) + ".." +
-                                       std::to_string(src.frames.back()) + ")");
-      }
-      if (!src.valid.empty() && !src.valid[row]) {
-        throw retarget::InputError(path, 0, 0,
-                                   "frame " + std::to_string(frame) +
-                                       " is a frame where the source lost tracking; pose another");
-      }
-      examples.rows.push_back(row);
-    }
+    examples.rows = retarget::labelled_rows(src, labels, path, resolve(job, job.source));
   }
   examples.values = labels.values;
   examples.channels = labels.channels;
@@ -129,26 +115,19 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     bool select_loo = false;
     const retarget::MethodOptions solver_options = method_options(job.methods[i], select_loo);
     retarget::Model model;
-    json extra = {{"caption", job.methods[i].caption}};
+    retarget::ModelFileNotes notes;
+    notes.caption = job.methods[i].caption;
     if (job.methods[i].name == "auto") {
       std::vector<retarget::AutoChoice> choices;
       model =
           retarget::fit_auto(src.values, examples.rows, examples.values, src.valid, {}, &choices);
-      json chosen = json::array();
-      for (const auto& choice : choices) chosen.push_back(choice.candidate);
-      extra["auto_choices"] = chosen;
+      for (const auto& choice : choices) notes.auto_choices.push_back(choice.candidate);
     } else if (select_loo) {
       retarget::Selection selection = retarget::select_loo(
           src.values, examples.rows, examples.values, solver_options, src.valid);
       model = std::move(selection.model);
-      extra["selection"] = {{"criterion", "loo"},
-                            {"loo_mse", selection.loo_mse},
-                            {"candidates", selection.candidates},
-                            {"alpha", selection.options.alpha},
-                            {"beta", selection.options.beta},
-                            {"gamma", selection.options.gamma},
-                            {"C", selection.options.C},
-                            {"epsilon", selection.options.epsilon}};
+      notes.selection =
+          retarget::SelectionRecord{selection.loo_mse, selection.candidates, selection.options};
     } else {
       model = retarget::fit(src.values, examples.rows, examples.values, solver_options, src.valid);
     }
@@ -169,7 +148,7 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
     const std::string csv_path = (base / job.tracks_dir / (slugs[i] + ".csv")).string();
     const std::string anim_path = (base / job.tracks_dir / (slugs[i] + ".anim")).string();
-    save_model(model, model_path, extra);
+    retarget::save_model(model, model_path, notes);
     retarget::write_sequence(track, csv_path);
     retarget::WriteOptions anim;
     anim.node = "rig";

@@ -10,17 +10,16 @@
 #include "manifest.h"
 #include "progress.h"
 #include "render/clip.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/sequence_io.h"
+#include "rig/sequence_source.h"
 #include "stages.h"
 
 namespace cli {
 namespace fs = std::filesystem;
 
 retarget::Sequence load_source(const JobSpec& job) {
-  if (job.source == "builtin:performance") return retarget::builtin_performance();
   const std::string path = resolve(job, job.source);
-  retarget::Sequence source = retarget::read_sequence(path);
+  retarget::Sequence source = rig::load_sequence(path);
   retarget::check_solver_range(source, path);
   return source;
 }

@@ -5,6 +5,7 @@
 
 #include "render/camera.h"
 #include "retarget/sequence_io.h"
+#include "rig/sequence_source.h"
 
 namespace cli {
 
@@ -82,7 +83,7 @@ DrivenRig load_driven(const std::string& rig_spec, const std::string& params_pat
   rig::LoadOptions load;
   load.data_root = data_root_or_default(view.data_root);
   driven.rig = std::make_unique<rig::Rig>(rig::load_rig(rig_spec, load));
-  driven.track = retarget::read_sequence(params_path);
+  driven.track = rig::load_sequence(params_path);
   driven.bound = rig::bind_track(driven.track, *driven.rig, params_path);
   if (global.verbose) {
     std::fprintf(stderr, "rigmap: %s %s\n", params_path.c_str(),

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "model_json.h"
 #include "progress.h"
 #include "render/clip.h"
 #include "retarget/model.h"
+#include "retarget/model_io.h"
 #include "rig/bind.h"
 #include "stages.h"
 
@@ -31,7 +31,7 @@ rig::BoundTrack bind_for_panel(const retarget::Sequence& track, const rig::Rig& 
 
 // The track a method's saved model makes of the source.
 retarget::Sequence method_track(const std::string& model_path, const retarget::Sequence& src) {
-  const retarget::Model model = load_model(model_path);
+  const retarget::Model model = retarget::load_model(model_path);
   if (model.input_dim() != src.num_channels()) {
     throw UsageError(model_path + ": fitted on " + std::to_string(model.input_dim()) +
                      " source channels, the source has " + std::to_string(src.num_channels()));

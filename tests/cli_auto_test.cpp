@@ -4,17 +4,18 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli_test_util.h"
-#include "model_json.h"
 #include "retarget/auto_method.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/error.h"
+#include "retarget/model_io.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
+#include "rig/builtin_performance.h"
 
 namespace fs = std::filesystem;
 
@@ -49,32 +50,33 @@ std::vector<int> lines_as_ints(const std::string& text) {
 }  // namespace
 
 TEST(CliAuto, ModelJsonRoundTripsAndAppliesTheSameBits) {
-  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
   const std::vector<int> rows = retarget::suggest_frames(perf.values, 10, {});
-  const Eigen::MatrixXd T = retarget::builtin_artist_pose(perf).values;
+  const Eigen::MatrixXd T = rig::builtin_artist_pose(perf).values;
   Eigen::MatrixXd Y(10, T.cols());
   for (int i = 0; i < 10; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
   retarget::Model m = retarget::fit_auto(perf.values, rows, Y);
   m.input_channels = perf.channels;
   ASSERT_TRUE(m.is_auto());
-  const nlohmann::json j = cli::model_to_json(m);
+  const std::string text = retarget::model_to_json_text(m);
+  const nlohmann::json j = nlohmann::json::parse(text);
   EXPECT_EQ(j.at("method"), "auto");
   EXPECT_EQ(j.at("version"), 2);
-  const retarget::Model back = cli::model_from_json(nlohmann::json::parse(j.dump()), "m.json");
+  const retarget::Model back = retarget::model_from_json_text(text, "m.json");
   ASSERT_TRUE(back.is_auto());
   EXPECT_EQ(back.part_labels, m.part_labels);
   EXPECT_EQ(back.part_outputs, m.part_outputs);
   EXPECT_TRUE(back.apply(perf.values) == m.apply(perf.values));
-  EXPECT_EQ(cli::model_to_json(back).dump(), j.dump());
+  EXPECT_EQ(retarget::model_to_json_text(back), text);
   // A part naming an output twice is refused, naming the key.
   nlohmann::json bad = j;
   bad["parts"][0]["outputs"].push_back(bad["parts"][0]["outputs"][0]);
-  EXPECT_THROW(cli::model_from_json(bad, "m.json"), retarget::InputError);
+  EXPECT_THROW(retarget::model_from_json_text(bad.dump(), "m.json"), retarget::InputError);
 }
 
 TEST(CliAuto, DefaultRetargetIsAutoApplyMatchesAndExamplesInSuggestOrder) {
   const fs::path d = dir();
-  retarget::write_sequence(retarget::builtin_performance(), (d / "take.csv").string());
+  retarget::write_sequence(rig::builtin_performance(), (d / "take.csv").string());
   // The frames in the order suggest prints them (most useful first), posed by the built-in
   // artist, written in that order.
   cli_test::RunResult r = cli_test::rigmap("suggest -k 8 --source " + (d / "take.csv").string());
@@ -82,8 +84,8 @@ TEST(CliAuto, DefaultRetargetIsAutoApplyMatchesAndExamplesInSuggestOrder) {
   const std::vector<int> frames = lines_as_ints(r.output);
   ASSERT_EQ(frames.size(), 8u);
   ASSERT_FALSE(std::is_sorted(frames.begin(), frames.end())) << "the test needs an unsorted order";
-  const retarget::Sequence perf = retarget::builtin_performance();
-  const retarget::Sequence posed = retarget::builtin_artist_pose(perf, frames);  // sorted
+  const retarget::Sequence perf = rig::builtin_performance();
+  const retarget::Sequence posed = rig::builtin_artist_pose(perf, frames);  // sorted
   {
     std::ofstream ex(d / "ex.csv");
     ex << "frame";

@@ -249,3 +249,18 @@ TEST(CliSequence, ConvertRoundTrips) {
   // Nothing but the outputs in the folder.
   EXPECT_EQ(files_in(dir), 5);
 }
+
+TEST(CliSequence, InfoDescribesTheBuiltinPerformance) {
+  RunResult r = rigmap("info builtin:performance");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("format:       built-in (generated in code)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("frames:       240 (frame 0 to 239)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("channels:     22"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("jawOpen"), std::string::npos) << r.output;
+  // It converts like a file.
+  const std::string out = out_dir() + "/builtin_performance.csv";
+  r = rigmap("convert builtin:performance " + q(out));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(retarget::read_sequence(out).num_frames(), 240);
+}

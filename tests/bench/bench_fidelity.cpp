@@ -27,7 +27,6 @@
 
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/evaluation.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
@@ -35,6 +34,7 @@
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "rig/builtin_performance.h"
 
 namespace {
 
@@ -186,9 +186,9 @@ int main(int argc, char** argv) {
     }
   }
   {
-    const retarget::Sequence perf = retarget::builtin_performance();
+    const retarget::Sequence perf = rig::builtin_performance();
     Case a = make_case("builtin", 7, perf, 1);
-    a.truth = retarget::builtin_artist_pose(perf).values;
+    a.truth = rig::builtin_artist_pose(perf).values;
     cases.push_back(std::move(a));
     Case g = make_case("builtin", 8, perf, 1);
     g.truth = retarget::generate_artist_rig(perf.channels, 8).evaluate(perf.values);

@@ -8,7 +8,6 @@
 
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
-#include "retarget/builtin_performance.h"
 #include "retarget/csv.h"
 #include "retarget/error.h"
 #include "retarget/metrics.h"
@@ -16,6 +15,7 @@
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "rig/builtin_performance.h"
 
 namespace {
 
@@ -70,7 +70,7 @@ TEST(SuggestStrategies, OneDimensionalAnswers) {
 }
 
 TEST(SuggestStrategies, NeverInvalidNeverLabelledAndExtendTheExamples) {
-  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
   std::vector<uint8_t> valid(static_cast<size_t>(perf.num_frames()), 1);
   for (int i = 100; i < 160; ++i) valid[static_cast<size_t>(i)] = 0;
   const std::vector<int> existing = {3, 40, 200};
@@ -93,7 +93,7 @@ TEST(SuggestStrategies, NeverInvalidNeverLabelledAndExtendTheExamples) {
 }
 
 TEST(AutoMethod, RecoversLinearAndConstantOutputsAndClamps) {
-  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
   const Eigen::MatrixXd& X = perf.values;
   const long N = X.rows();
   // Output 0: exactly linear in two channels; 1: constant; 2: a saturating response of jawOpen.
@@ -141,9 +141,9 @@ TEST(AutoMethod, RecoversLinearAndConstantOutputsAndClamps) {
 
 TEST(AutoMethod, BaselineKeptUnlessAnotherIsClearlyBetter) {
   // With switch_margin 1 nothing can beat the baseline: auto is exactly rls-none-linear.
-  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
   const std::vector<int> rows = retarget::suggest_frames(perf.values, 8, {});
-  const Eigen::MatrixXd T = retarget::builtin_artist_pose(perf).values;
+  const Eigen::MatrixXd T = rig::builtin_artist_pose(perf).values;
   Eigen::MatrixXd Y(8, T.cols());
   for (int i = 0; i < 8; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
   retarget::AutoOptions o;
@@ -158,9 +158,9 @@ TEST(AutoMethod, BaselineKeptUnlessAnotherIsClearlyBetter) {
 }
 
 TEST(AutoMethod, SameBitsWhateverTheThreadCount) {
-  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
   const std::vector<int> rows = retarget::suggest_frames(perf.values, 12, {});
-  const Eigen::MatrixXd T = retarget::builtin_artist_pose(perf).values;
+  const Eigen::MatrixXd T = rig::builtin_artist_pose(perf).values;
   Eigen::MatrixXd Y(12, T.cols());
   for (int i = 0; i < 12; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
   retarget::set_worker_threads(1);
@@ -196,7 +196,7 @@ TEST(Smoothing, KnownAnswers) {
 }
 
 TEST(ArtistRigs, SeededSparseAndVaried) {
-  const retarget::Sequence perf = retarget::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
   const retarget::ArtistRig a = retarget::generate_artist_rig(perf.channels, 3);
   const retarget::ArtistRig b = retarget::generate_artist_rig(perf.channels, 3);
   EXPECT_EQ(a.names(), b.names());
