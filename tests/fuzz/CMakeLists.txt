@@ -16,16 +16,12 @@ foreach(lib rigmap_retarget rigmap_rig)
   target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
 endforeach()
 
-# The cli/ readers (job files) are compiled into a small library of their own so the
-# fuzz build does not need render/.
-add_library(rigmap_fuzz_cli STATIC
-  ${PROJECT_SOURCE_DIR}/cli/job.cpp
-  ${PROJECT_SOURCE_DIR}/cli/frame_selection.cpp)
-target_include_directories(rigmap_fuzz_cli PUBLIC ${PROJECT_SOURCE_DIR}/cli)
-target_link_libraries(rigmap_fuzz_cli PUBLIC rigmap::retarget rigmap::rig CLI11::CLI11
-  nlohmann_json::nlohmann_json)
-target_compile_options(rigmap_fuzz_cli PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_sanitizers})
-target_compile_definitions(rigmap_fuzz_cli PUBLIC RIGMAP_VERSION="${PROJECT_VERSION}")
+# The cli/ readers (job files, which check a job's "check" block and its paths too) come from
+# the cli library itself, instrumented like the readers.
+foreach(lib rigmap_sequence rigmap_cli)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_sanitizers})
+  target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+endforeach()
 
 file(GLOB _fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 set(_fuzz_targets)
@@ -38,7 +34,7 @@ foreach(src IN LISTS _fuzzers)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/rig/include
       ${PROJECT_SOURCE_DIR}/cli)
   else()
-    target_link_libraries(${name} PRIVATE rigmap_fuzz_cli)
+    target_link_libraries(${name} PRIVATE rigmap_cli)
   endif()
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${_fuzz_sanitizers})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${_fuzz_sanitizers})
