@@ -10,22 +10,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "eval_inputs.h"
 #include "progress.h"
 #include "render/image_io.h"
 #include "render/plot.h"
 #include "retarget/evaluation.h"
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
-#include "retarget/sequence_io.h"
-#include "rig/builtin_performance.h"
 #include "rig/mesh_protocol.h"
-#include "rig/rig.h"
-#include "rig/sequence_source.h"
 #include "rigmap/atomic_file.h"
 
 namespace cli {
@@ -34,119 +30,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct EvalOptions {
-  std::string source, truth, actor, character, data_root, out_dir;
-  std::vector<int> labels = {4, 6, 8, 10, 12, 15, 20, 30};
-  std::vector<std::string> selection = {"suggested", "random"};
-  int seeds = 10;
-  std::vector<std::string> methods;
-  int every = 1;          // use every k-th source frame
-  int vertex_every = 1;   // mesh protocol: vertex errors on every k-th frame
-  double unit_mm = 10.0;  // mesh units in mm (ICT-FaceKit and the built-in faces: cm)
-  double smoothness = 0.0;
-  double fps = 0.0;
-  int lag = 5;
-  std::vector<std::string> argv;  // for the report
-};
-
-void say(const GlobalOptions& global, const std::string& message) {
-  if (!global.quiet) std::fprintf(stderr, "rigmap: %s\n", message.c_str());
-}
-
-std::string short_number(double v) {
-  char s[64];
-  std::snprintf(s, sizeof s, "%.4g", v);
-  return s;
-}
-
-// As an ostream writes it (6 significant digits).
-std::string stream_number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 void write_text_file(const fs::path& dir, const std::string& name, const std::string& text) {
   rigmap::write_file_atomically((dir / name).string(), [&](std::ostream& f) { f << text; });
-}
-
-// What both protocols give the evaluation: the source's channels X, the truth T, the names of
-// T's columns and which of them are brows, and the report's lines about them.
-struct EvaluationInputs {
-  retarget::Sequence source;
-  Eigen::MatrixXd truth;
-  std::vector<std::string> outputs;
-  std::vector<int> brow_outputs;
-  std::vector<std::string> setup_lines, notes;
-  std::unique_ptr<rig::MeshProtocol> mesh;  // the mesh protocol only
-};
-
-retarget::Sequence read_source(const EvalOptions& o) {
-  retarget::ReadOptions read_options;
-  read_options.fps = o.fps;
-  const retarget::Sequence take = rig::load_sequence(o.source, read_options);
-  retarget::check_solver_range(take, o.source);
-  return retarget::every_kth_frame(take, o.every);
-}
-
-std::string source_line(const EvalOptions& o, const retarget::Sequence& source) {
-  return "source: " + o.source + " (" + std::to_string(source.num_frames()) + " frames" +
-         (o.every > 1 ? ", every " + std::to_string(o.every) + "th frame of the take" : "") + ", " +
-         std::to_string(source.num_channels()) + " channels)";
-}
-
-EvaluationInputs parameter_protocol(const EvalOptions& o, const GlobalOptions& global) {
-  EvaluationInputs in;
-  in.source = read_source(o);
-  const retarget::Sequence truth = o.truth == "builtin:artist" ? rig::builtin_artist_pose(in.source)
-                                                               : rig::load_sequence(o.truth);
-  in.truth = retarget::truth_for_frames(in.source, truth, o.truth);
-  in.outputs = truth.channels;
-  in.brow_outputs = retarget::mouth_or_brow_channels(in.outputs, true);
-  in.setup_lines = {source_line(o, in.source),
-                    "truth: " + o.truth + " (" + std::to_string(in.truth.cols()) + " channels)"};
-  say(global, "eval: parameter protocol, " + std::to_string(in.source.num_frames()) + " frames, " +
-                  std::to_string(in.source.num_channels()) + " source channels, " +
-                  std::to_string(in.truth.cols()) + " truth channels");
-  return in;
-}
-
-EvaluationInputs mesh_protocol(const EvalOptions& o, const GlobalOptions& global) {
-  EvaluationInputs in;
-  in.source = read_source(o);
-  rig::LoadOptions load_options;
-  load_options.data_root = data_root_or_default(o.data_root);
-  const rig::Rig actor = rig::load_rig(o.actor, load_options);
-  const rig::Rig character = rig::load_rig(o.character, load_options);
-  int bound = 0;
-  const Eigen::MatrixXd actor_parameters =
-      rig::actor_parameters(actor, in.source, "--source " + o.source, &bound);
-  say(global, "eval: mesh protocol, " + std::to_string(bound) + " of " +
-                  std::to_string(actor.parameter_names().size()) + " actor parameters bound");
-  rig::MeshProtocolOptions protocol_options;
-  protocol_options.vertex_every = o.vertex_every;
-  protocol_options.unit_mm = o.unit_mm;
-  Progress progress("solve ground truth", in.source.num_frames(), global.quiet);
-  protocol_options.progress = [&](int done) { progress.update(done); };
-  in.mesh = std::make_unique<rig::MeshProtocol>(actor, character, actor_parameters, in.source.valid,
-                                                protocol_options);
-  progress.finish();
-  in.truth = in.mesh->truth();
-  in.outputs = character.parameter_names();
-  in.brow_outputs = rig::brow_parameters(character);
-  const rig::VertexErrors floor = in.mesh->fit_floor();
-  in.setup_lines = {
-      source_line(o, in.source),
-      "actor: " + o.actor + "; character: " + o.character + " (" + std::to_string(in.truth.cols()) +
-          " controls; truth = rig-space solve of the transferred actor mesh)",
-      "vertex errors over the character's " + std::to_string(in.mesh->scored_vertices()) +
-          " face-region vertices on " + std::to_string(in.mesh->scored_frames()) +
-          " frames (every " + std::to_string(o.vertex_every) +
-          "), in mm (1 mesh unit = " + stream_number(o.unit_mm) + " mm)",
-      "fit floor (the character's best pose vs the true mesh): mean " +
-          short_number(floor.mean_mm) + " mm, max " + short_number(floor.max_mm) + " mm"};
-  if (o.smoothness > 0.0) in.notes.push_back("--smoothness is used by `rigmap solve` only");
-  return in;
 }
 
 void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationPlot>& plots) {
@@ -279,7 +164,8 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
                    "Millimetres per mesh unit (default 10: centimetres)");
   eval->add_option("--crosstalk-lag", options->lag,
                    "Frames between the two frames of a cross-talk pair (default 5)");
-  eval->add_option("--fps", options->fps, "Override the source frame rate");
+  eval->add_option("--fps", options->fps, "Override the source frame rate (0: the file's)")
+      ->check(CLI::NonNegativeNumber);
   eval->callback([options, &global, eval]() {
     options->argv = {"rigmap", "eval"};
     for (const CLI::Option* opt : eval->get_options()) {

@@ -28,10 +28,6 @@ struct SolveCommandOptions {
   double fps = 30.0;
 };
 
-void say(const GlobalOptions& g, const std::string& s) {
-  if (!g.quiet) std::fprintf(stderr, "rigmap: %s\n", s.c_str());
-}
-
 std::string short_number(double v) {
   if (!std::isfinite(v)) return "-";
   char s[64];

@@ -31,7 +31,8 @@ struct DifferenceFound : std::runtime_error {
 constexpr int kExitDifferent = 4;
 
 void add_sequence_commands(CLI::App& app, const GlobalOptions& global);  // info, convert
-void add_retarget_commands(CLI::App& app, const GlobalOptions& global);  // retarget, apply, suggest
+void add_retarget_commands(CLI::App& app, const GlobalOptions& global);  // retarget
+void add_apply_commands(CLI::App& app, const GlobalOptions& global);     // apply, suggest
 void add_rig_commands(CLI::App& app, const GlobalOptions& global);       // pose, rig
 void add_render_commands(CLI::App& app, const GlobalOptions& global);    // render, compare, sheet
 void add_job_commands(CLI::App& app, const GlobalOptions& global);       // demo, run, encode

@@ -7,15 +7,14 @@
 #include <filesystem>
 
 #include "manifest.h"
-#include "retarget/auto_method.h"
 #include "retarget/error.h"
+#include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
-#include "retarget/model.h"
 #include "retarget/model_io.h"
-#include "retarget/select.h"
 #include "retarget/sequence_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "retarget/tracks.h"
 #include "rig/builtin_performance.h"
 #include "rig/sequence_source.h"
 #include "stages.h"
@@ -26,12 +25,15 @@ using nlohmann::json;
 
 namespace {
 
-retarget::MethodOptions method_options(const JobMethod& method, bool& select_loo) {
-  retarget::MethodOptions parsed =
-      method.name == "auto" ? retarget::MethodOptions{} : retarget::parse_method(method.name);
-  select_loo = false;
-  if (!method.options.is_object()) return parsed;
+// A job method as the library fits it: its name and "options" (hyperparameters, "select": "loo",
+// "smooth": seconds).
+retarget::FitSpec fit_spec(const JobMethod& method, double& smooth_seconds) {
+  retarget::FitSpec spec;
+  spec.method = method.name;
+  smooth_seconds = 0;
+  if (!method.options.is_object()) return spec;
   const json& given = method.options;
+  retarget::MethodOptions& parsed = spec.options;
   auto num = [&](const char* key, double& out) {
     if (given.contains(key)) out = given.at(key).get<double>();
   };
@@ -39,6 +41,7 @@ retarget::MethodOptions method_options(const JobMethod& method, bool& select_loo
     if (given.contains(key)) out = given.at(key).get<int>();
   };
   try {
+    if (method.name != "auto") parsed = retarget::parse_method(method.name);
     num("alpha", parsed.alpha);
     num("beta", parsed.beta);
     num("gamma", parsed.gamma);
@@ -49,19 +52,23 @@ retarget::MethodOptions method_options(const JobMethod& method, bool& select_loo
     integer("degree", parsed.degree);
     integer("landmarks", parsed.landmarks);
     integer("neighbors", parsed.neighbors);
+    num("smooth", smooth_seconds);
     if (given.contains("select")) {
       const std::string criterion = given.at("select").get<std::string>();
       if (criterion != "loo" && criterion != "none") {
         throw UsageError("method " + method.name + ": options.select '" + criterion +
                          "' (expected loo)");
       }
-      select_loo = criterion == "loo";
+      spec.select_loo = criterion == "loo";
     }
   } catch (const json::exception& e) {
     throw UsageError("method " + method.name + ": bad options: " + e.what());
   }
-  retarget::check_method_options(parsed);
-  return parsed;
+  if (!(smooth_seconds >= 0)) {
+    throw UsageError("method " + method.name + ": options.smooth must be >= 0 seconds");
+  }
+  if (method.name != "auto") retarget::check_method_options(parsed);
+  return spec;
 }
 
 struct Examples {
@@ -112,38 +119,18 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
   json fitted = json::array();
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const auto method_start = std::chrono::steady_clock::now();
-    bool select_loo = false;
-    const retarget::MethodOptions solver_options = method_options(job.methods[i], select_loo);
-    retarget::Model model;
-    retarget::ModelFileNotes notes;
-    notes.caption = job.methods[i].caption;
-    if (job.methods[i].name == "auto") {
-      std::vector<retarget::AutoChoice> choices;
-      model =
-          retarget::fit_auto(src.values, examples.rows, examples.values, src.valid, {}, &choices);
-      for (const auto& choice : choices) notes.auto_choices.push_back(choice.candidate);
-    } else if (select_loo) {
-      retarget::Selection selection = retarget::select_loo(
-          src.values, examples.rows, examples.values, solver_options, src.valid);
-      model = std::move(selection.model);
-      notes.selection =
-          retarget::SelectionRecord{selection.loo_mse, selection.candidates, selection.options};
-    } else {
-      model = retarget::fit(src.values, examples.rows, examples.values, solver_options, src.valid);
-    }
-    model.input_channels = src.channels;
-    model.output_channels = examples.channels;
-    Eigen::MatrixXd applied = model.apply(src.values);
-    retarget::fill_invalid_rows(applied, src.valid);
+    double smooth_seconds = 0;
+    const retarget::FitSpec spec = fit_spec(job.methods[i], smooth_seconds);
+    const retarget::FittedMethod result =
+        retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec);
+    const retarget::Model& model = result.model;
+    const Eigen::MatrixXd applied =
+        retarget::apply_to_track(model, src.values, src, smooth_seconds);
+    const retarget::ModelFileNotes notes =
+        retarget::model_notes(result, smooth_seconds, job.methods[i].caption);
 
-    retarget::Sequence track;
-    track.channels = examples.channels;
-    track.values = applied;
-    track.fps = src.fps;
-    track.frames = src.frames;
-    track.timecodes = src.timecodes;
-    track.valid.assign(src.num_frames(), 1);  // invalid frames hold the nearest valid result
-    track.format = "csv";
+    // Invalid frames hold the nearest valid frame's result.
+    const retarget::Sequence track = retarget::output_track(src, applied, examples.channels);
     const fs::path base = fs::path(options.out_dir);
     const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
     const std::string csv_path = (base / job.tracks_dir / (slugs[i] + ".csv")).string();

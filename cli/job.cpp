@@ -17,8 +17,9 @@ using nlohmann::json;
 
 namespace {
 
-const char* const kMethodOptionKeys[] = {"alpha",   "beta", "gamma",     "degree",    "coef0", "C",
-                                         "epsilon", "tol",  "landmarks", "neighbors", "select"};
+const char* const kMethodOptionKeys[] = {"alpha",     "beta",      "gamma",   "degree",
+                                         "coef0",     "C",         "epsilon", "tol",
+                                         "landmarks", "neighbors", "select",  "smooth"};
 
 bool is_builtin(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 
@@ -141,6 +142,11 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
         bool known = false;
         for (const char* k : kMethodOptionKeys) known = known || it.key() == k;
         if (!known) problems.push_back(where + ".options." + it.key() + ": unknown option");
+      }
+      if (m.options.contains("smooth") &&
+          !(m.options["smooth"].is_number() && m.options["smooth"].get<double>() >= 0)) {
+        problems.push_back(where + ".options.smooth: expected seconds >= 0, found " +
+                           m.options["smooth"].dump());
       }
     }
   }

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
 
   cli::add_sequence_commands(app, global);
   cli::add_retarget_commands(app, global);
+  cli::add_apply_commands(app, global);
   cli::add_rig_commands(app, global);
   cli::add_render_commands(app, global);
   cli::add_job_commands(app, global);

@@ -5,7 +5,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "commands.h"
+
 namespace cli {
+
+void say(const GlobalOptions& global, const std::string& message) {
+  if (!global.quiet) std::fprintf(stderr, "rigmap: %s\n", message.c_str());
+}
 
 std::string format_duration(double seconds) {
   char text[32];

@@ -9,6 +9,11 @@
 
 namespace cli {
 
+struct GlobalOptions;
+
+// A line of what a command is doing, "rigmap: <message>" on stderr; nothing with --quiet.
+void say(const GlobalOptions& global, const std::string& message);
+
 class Progress {
  public:
   // label: what is being done ("render"); total: frames to do; quiet: print nothing.

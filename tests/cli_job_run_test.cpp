@@ -2,12 +2,15 @@
 // whole run, encode joins shards into the same video, reruns resume, missing frames are listed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_test_util.h"
 
@@ -128,4 +131,38 @@ TEST_F(JobRun, ABadJobFailsBeforeAnyWork) {
   EXPECT_NE(r.output.find("2 problems"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad-out")) << "nothing is written for a bad job";
   EXPECT_EQ(rigmap("encode " + (dir_ / "nowhere").string() + " -o x.mp4").status, 2);
+}
+
+TEST_F(JobRun, AMethodSmoothsItsTrackWhenItsOptionsSaySo) {
+  nlohmann::json job = {
+      {"source", "builtin:performance"},
+      {"character", "builtin:character"},
+      {"examples", {{"suggest", 8}, {"artist", "builtin:artist"}}},
+      {"methods",
+       {{{"name", "rls-none-linear"}, {"caption", "plain"}},
+        {{"name", "rls-none-linear"}, {"caption", "smoothed"}, {"options", {{"smooth", 0.2}}}}}}};
+  const std::string path = (dir_ / "smooth.json").string();
+  std::ofstream(path) << job.dump(2);
+  const fs::path out = dir_ / "out";
+  const cli_test::RunResult r = rigmap("run " + path + " -o " + out.string() + " --stage fit");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // The two models, told apart by their captions.
+  std::map<std::string, fs::path> models;
+  for (const auto& e : fs::directory_iterator(out / "models")) {
+    models[nlohmann::json::parse(slurp(e.path())).value("caption", "")] = e.path();
+  }
+  ASSERT_EQ(models.size(), 2u);
+  ASSERT_EQ(models.count("plain"), 1u);
+  ASSERT_EQ(models.count("smoothed"), 1u);
+  EXPECT_FALSE(nlohmann::json::parse(slurp(models["plain"])).contains("smooth_seconds"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(models["smoothed"])).value("smooth_seconds", 0.0), 0.2);
+  const fs::path tracks = out / "tracks";
+  EXPECT_NE(slurp(tracks / (models["plain"].stem().string() + ".csv")),
+            slurp(tracks / (models["smoothed"].stem().string() + ".csv")));
+
+  job["methods"][1]["options"]["smooth"] = -1;
+  std::ofstream(path) << job.dump(2);
+  const cli_test::RunResult bad = rigmap("run " + path + " -o " + (dir_ / "bad").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("smooth"), std::string::npos) << bad.output;
 }

@@ -4,8 +4,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -138,4 +140,51 @@ TEST(AtomicFile, WithoutTheHandlerATerminatedWriterLeavesItsTemporaries) {
     if (e.path().filename().string().rfind(".terminated-unhandled.tmp-", 0) == 0)
       fs::remove(e.path());
   }
+}
+
+namespace {
+
+std::vector<std::string> folder_entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+}  // namespace
+
+TEST(ReplaceFolder, TheNewFolderTakesTheNameAndTheOldOneIsGone) {
+  const fs::path parent = fs::path(test_output("replace-folder")) / "ok";
+  fs::remove_all(parent);
+  fs::create_directories(parent / "frames");
+  write_text(parent / "frames" / "old.png", "old");
+  rigmap::replace_folder_atomically((parent / "frames").string(), [](const std::string& fresh) {
+    EXPECT_TRUE(fs::is_directory(fresh));
+    EXPECT_NE(fs::path(fresh).filename().string(), "frames");
+    write_text(fs::path(fresh) / "new.png", "new");
+  });
+  EXPECT_EQ(folder_entries(parent / "frames"), std::vector<std::string>{"new.png"});
+  EXPECT_EQ(folder_entries(parent), std::vector<std::string>{"frames"}) << "nothing left beside it";
+  // A target that does not exist yet is created by the same step.
+  rigmap::replace_folder_atomically((parent / "fresh").string(), [](const std::string& fresh) {
+    write_text(fs::path(fresh) / "a.png", "a");
+  });
+  EXPECT_EQ(folder_entries(parent / "fresh"), std::vector<std::string>{"a.png"});
+}
+
+TEST(ReplaceFolder, AFailingFillLeavesTheOldFolderUntouchedAndNoTemporary) {
+  const fs::path parent = fs::path(test_output("replace-folder")) / "failing";
+  fs::remove_all(parent);
+  fs::create_directories(parent / "frames");
+  write_text(parent / "frames" / "old.png", "old");
+  EXPECT_THROW(rigmap::replace_folder_atomically((parent / "frames").string(),
+                                                 [](const std::string& fresh) {
+                                                   write_text(fs::path(fresh) / "half.png", "half");
+                                                   throw rigmap::StageError("the writer failed");
+                                                 }),
+               rigmap::StageError);
+  EXPECT_EQ(folder_entries(parent / "frames"), std::vector<std::string>{"old.png"});
+  EXPECT_EQ(folder_entries(parent), std::vector<std::string>{"frames"});
 }

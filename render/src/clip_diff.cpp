@@ -1,12 +1,8 @@
 #include "render/clip_diff.h"
 
-#include <fcntl.h>
-#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc)
-
 #include <algorithm>
 #include <atomic>
 #include <cctype>
-#include <cerrno>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -14,7 +10,6 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <thread>
 
 #include "render/frame_sink.h"
@@ -396,16 +391,6 @@ void copy_file_to(const std::string& from, const std::string& to) {
   file.commit();
 }
 
-std::string unique_sibling(const fs::path& target, const char* tag) {
-  std::random_device rd;
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const fs::path p = target.parent_path() /
-                       ("." + target.filename().string() + "." + tag + "-" + std::to_string(rd()));
-    if (!fs::exists(p)) return p.string();
-  }
-  throw std::runtime_error("cannot find a free temporary name beside " + target.string());
-}
-
 }  // namespace
 
 void bless_frames(const FrameSet& actual, const std::string& reference) {
@@ -440,9 +425,7 @@ void bless_frames(const FrameSet& actual, const std::string& reference) {
   const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
   fs::create_directories(parent);
   const fs::path target = parent / dir.filename();
-  const std::string fresh = unique_sibling(target, "new");
-  fs::create_directory(fresh);
-  try {
+  rigmap::replace_folder_atomically(target.string(), [&](const std::string& fresh) {
     // The old folder's other files (not frames of the reference) are kept.
     if (fs::is_directory(target, ec)) {
       FrameSet old;
@@ -470,32 +453,7 @@ void bless_frames(const FrameSet& actual, const std::string& reference) {
         write_image(read_image(actual.files.at(n)), to);
       }
     }
-  } catch (...) {
-    fs::remove_all(fresh, ec);
-    throw;
-  }
-  if (!fs::exists(target, ec)) {
-    if (std::rename(fresh.c_str(), target.c_str()) != 0) {
-      const std::string why = std::strerror(errno);
-      fs::remove_all(fresh, ec);
-      throw std::runtime_error("cannot rename " + fresh + " to " + target.string() + ": " + why);
-    }
-    return;
-  }
-  if (renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
-    fs::remove_all(fresh, ec);  // now the old frames
-    return;
-  }
-  // No exchange on this file system: the old folder steps aside, the new one takes its name.
-  const std::string aside = unique_sibling(target, "old");
-  if (std::rename(target.c_str(), aside.c_str()) != 0 ||
-      std::rename(fresh.c_str(), target.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    if (!fs::exists(target, ec)) std::rename(aside.c_str(), target.c_str());
-    fs::remove_all(fresh, ec);
-    throw std::runtime_error("cannot replace " + target.string() + ": " + why);
-  }
-  fs::remove_all(aside, ec);
+  });
 }
 
 }  // namespace render

@@ -1,6 +1,7 @@
 #include "rigmap/atomic_file.h"
 
 #include <fcntl.h>
+#include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc)
 #include <unistd.h>
 
 #include <atomic>
@@ -160,6 +161,69 @@ void write_file_atomically(const std::string& path,
   AtomicFile file(path);
   write(file.stream());
   file.commit();
+}
+
+namespace {
+
+// ".<name>.<tag>-<random>" beside `target`.
+std::string sibling_name(const fs::path& target, const char* tag) {
+  static thread_local std::random_device random;
+  return (target.parent_path() /
+          ("." + target.filename().string() + "." + tag + "-" + std::to_string(random())))
+      .string();
+}
+
+// A fresh hidden folder beside `target`, created here (exclusively).
+std::string create_sibling_folder(const fs::path& target) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const std::string path = sibling_name(target, "new");
+    std::error_code error;
+    if (fs::create_directory(path, error)) return path;
+    if (error) {
+      throw StageError(target.string() + ": cannot create a folder beside it: " + error.message());
+    }
+  }
+  throw StageError(target.string() + ": cannot find a free temporary name beside it");
+}
+
+}  // namespace
+
+void replace_folder_atomically(const std::string& target_path,
+                               const std::function<void(const std::string& fresh)>& fill) {
+  fs::path target(target_path);
+  if (target.filename().empty()) target = target.parent_path();  // "dir/" names "dir"
+  const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  target = parent / target.filename();
+  const std::string fresh = create_sibling_folder(target);
+  std::error_code error;
+  try {
+    fill(fresh);
+  } catch (...) {
+    fs::remove_all(fresh, error);
+    throw;
+  }
+  if (!fs::exists(target, error)) {
+    if (std::rename(fresh.c_str(), target.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      fs::remove_all(fresh, error);
+      throw StageError("cannot rename " + fresh + " to " + target.string() + ": " + why);
+    }
+    return;
+  }
+  if (renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(fresh, error);  // now the old folder
+    return;
+  }
+  // No exchange on this file system: the old folder steps aside, the new one takes its name.
+  const std::string aside = sibling_name(target, "old");
+  if (std::rename(target.c_str(), aside.c_str()) != 0 ||
+      std::rename(fresh.c_str(), target.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    if (!fs::exists(target, error)) std::rename(aside.c_str(), target.c_str());
+    fs::remove_all(fresh, error);
+    throw StageError("cannot replace " + target.string() + ": " + why);
+  }
+  fs::remove_all(aside, error);
 }
 
 }  // namespace rigmap

@@ -56,4 +56,14 @@ void remove_temporaries_on_termination();
 void write_file_atomically(const std::string& path,
                            const std::function<void(std::ostream&)>& write);
 
+// The one way rigmap replaces a folder (a blessed reference, a folder of frames): `fill` writes
+// the new content into a fresh folder beside `target` (a unique hidden name, created exclusively),
+// which then takes target's name in one step: an exchange (renameat2 RENAME_EXCHANGE) where the
+// file system has one, else the old folder steps aside for a moment. The old folder is removed
+// afterwards. If `fill` throws, the fresh folder is removed, the exception propagates and
+// `target` is untouched; a failed rename is a StageError naming target. A reader sees the old
+// folder or the new one, never a mixture.
+void replace_folder_atomically(const std::string& target,
+                               const std::function<void(const std::string& fresh)>& fill);
+
 }  // namespace rigmap

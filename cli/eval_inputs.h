@@ -1,0 +1,47 @@
+#pragma once
+// What `rigmap eval` scores against: the source, the truth and the report's lines about them, by
+// the parameter protocol (a truth track) or the mesh protocol (rig/mesh_protocol.h).
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "retarget/sequence.h"
+#include "rig/mesh_protocol.h"
+
+namespace cli {
+
+struct EvalOptions {
+  std::string source, truth, actor, character, data_root, out_dir;
+  std::vector<int> labels = {4, 6, 8, 10, 12, 15, 20, 30};
+  std::vector<std::string> selection = {"suggested", "random"};
+  int seeds = 10;
+  std::vector<std::string> methods;
+  int every = 1;          // use every k-th source frame
+  int vertex_every = 1;   // mesh protocol: vertex errors on every k-th frame
+  double unit_mm = 10.0;  // mesh units in mm (ICT-FaceKit and the built-in faces: cm)
+  double smoothness = 0.0;
+  double fps = 0.0;
+  int lag = 5;
+  std::vector<std::string> argv;  // for the report
+};
+
+// What both protocols give the evaluation: the source's channels X, the truth T, the names of
+// T's columns and which of them are brows, and the report's lines about them.
+struct EvaluationInputs {
+  retarget::Sequence source;
+  Eigen::MatrixXd truth;
+  std::vector<std::string> outputs;
+  std::vector<int> brow_outputs;
+  std::vector<std::string> setup_lines, notes;
+  std::unique_ptr<rig::MeshProtocol> mesh;  // the mesh protocol only
+};
+
+// --truth: the truth track gives the labels and the reference for every frame.
+EvaluationInputs parameter_protocol(const EvalOptions& o, const GlobalOptions& global);
+// --actor/--character: the truth is the rig-space solve of the transferred actor mesh.
+EvaluationInputs mesh_protocol(const EvalOptions& o, const GlobalOptions& global);
+
+}  // namespace cli

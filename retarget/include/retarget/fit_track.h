@@ -1,0 +1,53 @@
+#pragma once
+// The user's loop in one call, as `rigmap retarget`, a job's fit stage and library users run it:
+// fit a method (auto, one of the contract's 18, or one tuned by leave-one-out) on the labelled
+// frames of a performance, then apply it to every frame, fill the invalid frames with the nearest
+// valid frame's result and smooth the track when asked.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "retarget/auto_method.h"
+#include "retarget/method.h"
+#include "retarget/model.h"
+#include "retarget/model_io.h"
+#include "retarget/sequence.h"
+
+namespace retarget {
+
+// Which method, and how it is chosen.
+struct FitSpec {
+  std::string method = "auto";  // "auto" or a name of method_names() (retarget/method.h)
+  MethodOptions options;        // a contract method's options (auto ignores them)
+  bool select_loo = false;      // tune the contract method's options by leave-one-out (select.h)
+  AutoOptions auto_options;     // auto's candidates
+};
+
+struct FittedMethod {
+  Model model;                               // input/output channel names set
+  std::vector<AutoChoice> choices;           // auto: one per output
+  std::optional<SelectionRecord> selection;  // select_loo: what was chosen
+};
+
+// `rows` are the labelled rows of `source` (labelled_frames.h), `labels` their values (rows x
+// outputs) named by `output_channels`. Throws InputError / std::invalid_argument as fit() does.
+FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
+                        const Eigen::MatrixXd& labels,
+                        const std::vector<std::string>& output_channels, const FitSpec& spec);
+
+// The notes saved beside a fitted model (save_model): what auto or the selection chose, the
+// smoothing applied, the caption.
+ModelFileNotes model_notes(const FittedMethod& fitted, double smooth_seconds,
+                           const std::string& caption = {});
+
+// N x outputs: the model applied to `inputs` (the performance's columns in the model's order,
+// tracks.h model_inputs()), invalid frames filled with the nearest valid frame's result, then
+// smoothed over `smooth_seconds` (0: not smoothed; smoothing.h) at the performance's rate. Throws
+// StageError when the result is not finite.
+Eigen::MatrixXd apply_to_track(const Model& model, const Eigen::MatrixXd& inputs,
+                               const Sequence& performance, double smooth_seconds);
+
+}  // namespace retarget
