@@ -19,6 +19,8 @@
 
 namespace fs = std::filesystem;
 
+using cli_test::slurp;
+
 namespace {
 
 fs::path dir() {
@@ -27,13 +29,6 @@ fs::path dir() {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::vector<int> lines_as_ints(const std::string& text) {

@@ -17,16 +17,10 @@
 namespace fs = std::filesystem;
 using cli_test::rigmap;
 using cli_test::shell;
+using cli_test::slurp;
 using nlohmann::json;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 size_t count(const std::string& text, const std::string& what) {
   size_t n = 0;

@@ -26,17 +26,13 @@ namespace {
 
 using cli_test::rigmap;
 using cli_test::RunResult;
+using cli_test::slurp;
 
 std::string out_dir(const std::string& name) {
   const fs::path d = fs::path(RIGMAP_TEST_OUTPUT) / "cli_eval" / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d.string();
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 std::vector<std::vector<std::string>> read_csv(const std::string& path) {

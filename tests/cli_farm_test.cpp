@@ -15,14 +15,9 @@
 
 namespace fs = std::filesystem;
 
-namespace {
+using cli_test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+namespace {
 
 fs::path test_dir() {
   const fs::path d = fs::path(RIGMAP_TEST_OUTPUT) / "farm" /

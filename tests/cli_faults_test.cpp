@@ -31,17 +31,12 @@
 
 namespace fs = std::filesystem;
 
+using cli_test::slurp;
+
 namespace {
 
 using cli_test::ChildResult;
 using cli_test::run_child;
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string out_dir(const std::string& name) {
   const std::string d = std::string(RIGMAP_TEST_OUTPUT) + "/faults/" + name;
@@ -100,7 +95,7 @@ std::string after(const std::string& text, const std::string& marker) {
 TEST(WriteFailure, ReadOnlyFolderIsExit3WithNothingWritten) {
   const std::string d = out_dir("readonly");
   const std::string in = write_take(d + "/take.csv", 50, 3);
-  const std::string before = read_all(in);
+  const std::string before = slurp(in);
   if (have_unshare()) {
     const std::string m = d + "/mnt";
     fs::create_directories(m);
@@ -123,7 +118,7 @@ TEST(WriteFailure, ReadOnlyFolderIsExit3WithNothingWritten) {
   } else {
     GTEST_SKIP() << "running as root without mount namespaces: no way to make a read-only folder";
   }
-  EXPECT_EQ(read_all(in), before) << "the input is untouched";
+  EXPECT_EQ(slurp(in), before) << "the input is untouched";
 }
 
 TEST(WriteFailure, FullFolderIsExit3WithNoPartialFile) {
@@ -133,7 +128,7 @@ TEST(WriteFailure, FullFolderIsExit3WithNoPartialFile) {
   const std::string d = out_dir("full");
   // About 300 KB of CSV: far more than the 16 KiB the folder holds.
   const std::string in = write_take(d + "/take.csv", 3000, 6);
-  const std::string before = read_all(in);
+  const std::string before = slurp(in);
   const std::string m = d + "/mnt";
   fs::create_directories(m);
   for (const char* out : {"/out.csv", "/out.anim"}) {
@@ -144,15 +139,15 @@ TEST(WriteFailure, FullFolderIsExit3WithNoPartialFile) {
   }
   // A retarget whose output does not fit: same outcome, and its inputs untouched.
   std::ofstream(d + "/ex.csv") << "frame,p\n0,0\n500,0.5\n1000,1\n2000,0.25\n";
-  const std::string ex_before = read_all(d + "/ex.csv");
+  const std::string ex_before = slurp(d + "/ex.csv");
   const ChildResult r = run_on_tmpfs(m, "size=16k",
                                      {"retarget", "--source", in, "--examples", d + "/ex.csv", "-o",
                                       m + "/p.csv", "--kernel", "linear", "--regularizer", "none"},
                                      d + "/log.txt");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_EQ(after(r.output, "LEFT:"), "\n") << r.output;
-  EXPECT_EQ(read_all(in), before);
-  EXPECT_EQ(read_all(d + "/ex.csv"), ex_before);
+  EXPECT_EQ(slurp(in), before);
+  EXPECT_EQ(slurp(d + "/ex.csv"), ex_before);
 }
 
 TEST(OutputIsInput, Refused) {
@@ -160,7 +155,7 @@ TEST(OutputIsInput, Refused) {
   const std::string in = write_take(d + "/take.csv", 20, 2);
   std::ofstream(d + "/ex.csv") << "frame,p\n0,0\n5,0.5\n10,1\n";
   fs::create_symlink(in, d + "/link.csv");
-  const std::string before = read_all(in), ex_before = read_all(d + "/ex.csv");
+  const std::string before = slurp(in), ex_before = slurp(d + "/ex.csv");
   const std::vector<std::vector<std::string>> cases = {
       {RIGMAP_EXE, "convert", in, in},
       {RIGMAP_EXE, "convert", in, d + "/./take.csv"},
@@ -172,15 +167,15 @@ TEST(OutputIsInput, Refused) {
     const ChildResult r = run_child(argv, d + "/log.txt");
     EXPECT_EQ(r.exit_code, 2) << argv.back() << "\n" << r.output;
     EXPECT_NE(r.output.find("input"), std::string::npos) << r.output;
-    EXPECT_EQ(read_all(in), before) << argv.back();
-    EXPECT_EQ(read_all(d + "/ex.csv"), ex_before) << argv.back();
+    EXPECT_EQ(slurp(in), before) << argv.back();
+    EXPECT_EQ(slurp(d + "/ex.csv"), ex_before) << argv.back();
   }
   // A model file named like an input.
   const ChildResult r = run_child({RIGMAP_EXE, "retarget", "--source", in, "--examples",
                                    d + "/ex.csv", "-o", d + "/p.csv", "--model-out", d + "/ex.csv"},
                                   d + "/log.txt");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_EQ(read_all(d + "/ex.csv"), ex_before);
+  EXPECT_EQ(slurp(d + "/ex.csv"), ex_before);
 }
 
 namespace {
@@ -204,7 +199,7 @@ std::map<std::string, std::string> outputs(const std::string& dir,
     }
     if (e.path().filename().string().rfind("manifest", 0) == 0) continue;
     if (rel == "log.txt") continue;
-    out[rel] = read_all(e.path().string());
+    out[rel] = slurp(e.path().string());
   }
   return out;
 }
@@ -322,7 +317,7 @@ TEST(HostileSizes, ImageOver16384PixelsIsRefused) {
   EXPECT_NE(demo.output.find("16384"), std::string::npos) << demo.output;
   EXPECT_FALSE(fs::exists(d + "/demo/frames")) << "nothing rendered";
   write_small_job(d);
-  nlohmann::json job = nlohmann::json::parse(read_all(d + "/job.json"));
+  nlohmann::json job = nlohmann::json::parse(slurp(d + "/job.json"));
   job["render"]["size"] = {64, 20000};
   std::ofstream(d + "/big.json") << job.dump();
   const ChildResult run =
@@ -348,7 +343,7 @@ TEST(BadOptions, UnknownVideoPresetIsExit2) {
       << render.output;
   EXPECT_FALSE(fs::exists(d + "/clip.mp4"));
   write_small_job(d);
-  nlohmann::json job = nlohmann::json::parse(read_all(d + "/job.json"));
+  nlohmann::json job = nlohmann::json::parse(slurp(d + "/job.json"));
   job["render"]["preset"] = "bogus";
   std::ofstream(d + "/bad_preset.json") << job.dump();
   const ChildResult run =

@@ -19,13 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using cli_test::rigmap;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_test::slurp;
 
 }  // namespace
 

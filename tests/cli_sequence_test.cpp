@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <string>
 
 #include "cli_test_util.h"
@@ -19,6 +20,7 @@ namespace {
 
 using cli_test::rigmap;
 using cli_test::RunResult;
+using cli_test::slurp;
 
 std::string data(const std::string& name) {
   return std::string(RIGMAP_TEST_DATA) + "/sequence/" + name;
@@ -29,10 +31,6 @@ std::string out_dir() {
   return d.string();
 }
 std::string q(const std::string& s) { return "'" + s + "'"; }
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 int files_in(const std::string& dir) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir)) n += e.is_regular_file() ? 1 : 0;
@@ -112,6 +110,8 @@ struct BadCase {
   const char* where;  // what must follow the file name in the message
   const char* says;
 };
+// ctest lists each case by this (not a dump of the struct's bytes).
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.input; }
 
 class CliBadInput : public ::testing::TestWithParam<BadCase> {};
 

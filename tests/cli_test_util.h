@@ -35,6 +35,14 @@ struct RunResult {
   std::string output;  // stdout and stderr
 };
 
+// The whole content of a file (empty when it cannot be read).
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 // Runs a shell command line and returns its exit status and output (stdout and stderr).
 inline RunResult shell(const std::string& command_line) {
   RunResult r;

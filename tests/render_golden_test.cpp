@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <ostream>
 #include <sstream>
 
 #include "render/camera.h"
@@ -94,6 +95,8 @@ struct FaceCase {
   render::ViewPreset view;
   bool wireframe = false;
 };
+// ctest lists each case by this (not a dump of the struct's bytes).
+void PrintTo(const FaceCase& c, std::ostream* os) { *os << c.golden; }
 
 class RenderGoldenFace : public ::testing::TestWithParam<FaceCase> {};
 

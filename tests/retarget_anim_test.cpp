@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <ostream>
 #include <sstream>
 
 #include "retarget/anim.h"
@@ -238,6 +239,8 @@ struct BadAnim {
   int line;
   const char* says;
 };
+// ctest lists each case by this (not a dump of the struct's bytes).
+void PrintTo(const BadAnim& c, std::ostream* os) { *os << c.file; }
 class AnimBadInput : public ::testing::TestWithParam<BadAnim> {};
 
 TEST_P(AnimBadInput, NamesFileLineAndWhat) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <sstream>
 
 #include "retarget/csv.h"
@@ -70,6 +71,8 @@ struct BadCsv {
   int column;  // 0: the message needs none
   const char* says;
 };
+// ctest lists each case by this (not a dump of the struct's bytes).
+void PrintTo(const BadCsv& c, std::ostream* os) { *os << c.file; }
 
 class CsvBadInput : public ::testing::TestWithParam<BadCsv> {};
 

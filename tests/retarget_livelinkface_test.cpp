@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 
 #include "retarget/channel_names.h"
 #include "retarget/livelinkface.h"
@@ -103,6 +104,8 @@ struct Take {
   int lost;
   int gaps;  // dropped frames: timecode steps of 2/30 s, counted with awk over the files
 };
+// ctest lists each case by this (not a dump of the struct's bytes).
+void PrintTo(const Take& c, std::ostream* os) { *os << c.name; }
 
 class LiveLinkFaceTake : public ::testing::TestWithParam<Take> {};
 
