@@ -8,6 +8,7 @@
 #include "diff.h"
 #include "frame_selection.h"
 #include "job_paths.h"
+#include "render/frame_sink.h"
 #include "retarget/error.h"
 #include "retarget/method.h"
 
@@ -125,6 +126,10 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
   }
   must_exist("examples.file", job.examples);
   if (!job.data_root.empty()) must_exist("data_root", job.data_root);
+  if (!job.video.empty()) {
+    const std::string preset = render::x264_preset_problem(job.preset);
+    if (!preset.empty()) problems.push_back("render.preset: " + preset);
+  }
   if (job.methods.empty()) problems.push_back("methods: at least one method");
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const auto& m = job.methods[i];

@@ -349,8 +349,10 @@ TEST(BadOptions, UnknownVideoPresetIsExit2) {
   const ChildResult run =
       run_child({RIGMAP_EXE, "run", d + "/bad_preset.json", "-o", d + "/out"}, d + "/log.txt");
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find("unknown x264 preset 'bogus'"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("render.preset: unknown x264 preset 'bogus'"), std::string::npos)
+      << run.output;
   EXPECT_FALSE(fs::exists(d + "/out/clip.mp4"));
+  EXPECT_FALSE(fs::exists(d + "/out/models")) << "refused before any work (the fit stage)";
 }
 
 // Job and model files the fuzzers found (tests/data/regress/): refused as bad input naming the

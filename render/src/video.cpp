@@ -34,15 +34,8 @@ std::string av_error(int code) {
 
 // libx264's presets; any other name makes avcodec_open2 fail with "Invalid argument".
 void check_preset(const VideoOptions& options) {
-  static const char* const kPresets[] = {"ultrafast", "superfast", "veryfast", "faster",
-                                         "fast",      "medium",    "slow",     "slower",
-                                         "veryslow",  "placebo"};
-  for (const char* preset : kPresets)
-    if (options.preset == preset) return;
-  throw rigmap::InputError(options.path, "preset",
-                           "unknown x264 preset '" + options.preset +
-                               "', expected ultrafast, superfast, veryfast, faster, fast, medium, "
-                               "slow, slower, veryslow or placebo");
+  const std::string problem = x264_preset_problem(options.preset);
+  if (!problem.empty()) throw rigmap::InputError(options.path, "preset", problem);
 }
 
 class VideoSink : public FrameSink {
@@ -350,6 +343,17 @@ bool VideoReader::read_frame(int64_t index, Image& out) {
     ++impl_->next_index;
   }
   return read(out);
+}
+
+std::string x264_preset_problem(const std::string& preset) {
+  static const char* const kPresets[] = {"ultrafast", "superfast", "veryfast", "faster",
+                                         "fast",      "medium",    "slow",     "slower",
+                                         "veryslow",  "placebo"};
+  for (const char* known : kPresets)
+    if (preset == known) return {};
+  return "unknown x264 preset '" + preset +
+         "', expected ultrafast, superfast, veryfast, faster, fast, medium, slow, slower, "
+         "veryslow or placebo";
 }
 
 }  // namespace render

@@ -52,6 +52,9 @@ struct VideoOptions {
   std::string preset = "veryfast";  // x264 preset (ultrafast .. veryslow)
   int threads = 0;                  // encoder threads; 0 = FFmpeg's choice
 };
+// Empty when `preset` is one of libx264's presets, else the message that refuses it ("unknown x264
+// preset 'x', expected ultrafast, ..."): jobs check their preset before any work with it.
+std::string x264_preset_problem(const std::string& preset);
 // An H.264 (libx264) yuv420p MP4 of width x height frames at a constant rate: frame i (in write
 // order) has pts i and lasts one frame. Odd sizes are padded to even by repeating the last
 // column / row. Throws std::runtime_error naming the FFmpeg call that failed.
