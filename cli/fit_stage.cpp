@@ -149,6 +149,10 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
                   model.svr_converged ? "" : "  (SMO stopped before --tol)");
     say(options, line);
     fitted.push_back({{"method", job.methods[i].name}, {"model", model_path}, {"track", csv_path}});
+    if (options.progress) {
+      options.progress("fit", static_cast<int64_t>(i + 1),
+                       static_cast<int64_t>(job.methods.size()));
+    }
   }
   ClipInfo clip;
   clip.fps = src.fps;

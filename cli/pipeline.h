@@ -4,6 +4,8 @@
 // apart (`--stage fit` once, then `--stage render` on any number of shards), and a rerun skips
 // frames that are already complete.
 
+#include <cstdint>
+#include <functional>
 #include <string>
 
 #include "commands.h"
@@ -19,6 +21,9 @@ struct RunOptions {
   FrameSelection selection;   // --frames, --every, --shard (render stage)
   bool force = false;         // redo frames that exist
   GlobalOptions global;
+  // Called as work completes: ("fit", methods fitted, methods) after each method, ("render",
+  // frames done, frames) as the clip renders. Besides the progress line, not instead of it.
+  std::function<void(const std::string& stage, int64_t done, int64_t total)> progress;
 };
 
 // The job's source performance (a file, or builtin:performance).

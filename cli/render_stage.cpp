@@ -142,7 +142,10 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
     if (layout.columns > 0) run.sheet = sheet.get();
   }
   Progress progress("render", static_cast<int64_t>(run.rows.size()), options.global.quiet);
-  run.progress = [&progress](int64_t done, int64_t) { progress.update(done); };
+  run.progress = [&progress, &options](int64_t done, int64_t total) {
+    progress.update(done);
+    if (options.progress) options.progress("render", done, total);
+  };
   const render::ClipStats stats = clip.run(run);
   if (outputs.video) manifest.add_output(video_path, options.out_dir);
   progress.finish();
