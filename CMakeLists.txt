@@ -13,6 +13,7 @@ option(RIGMAP_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(RIGMAP_BUILD_TESTS "Build the tests" ON)
 option(RIGMAP_BUILD_BENCH "Build the benchmarks" ON)
 option(RIGMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIGMAP_PYTHON "Build the Python module (cli/python) when pybind11 is found" ON)
 
 # Real data beside the checkout (tests skip when it is missing).
 set(RIGMAP_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Path to shared/data")
@@ -28,6 +29,27 @@ endfunction()
 if(RIGMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The Python module `rigmap` (cli/python): built when pybind11 and Python's headers are found, for
+# Debian's interpreter by default (python3-numpy, python3-pytest and pybind11-dev are built for
+# it; a pyenv `python3` earlier on PATH is not). Not in a sanitizer build: an ASan-built extension
+# needs libasan preloaded into python, so `make test-asan` leaves the module and its tests out;
+# nor in the fuzz build, which builds only the fuzzers.
+set(RIGMAP_BUILD_PYTHON OFF)
+if(RIGMAP_PYTHON AND NOT RIGMAP_SANITIZE AND NOT RIGMAP_FUZZ)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python3_Development.Module_FOUND AND pybind11_FOUND)
+    set(RIGMAP_BUILD_PYTHON ON)
+    # The libraries are linked into the module (a shared object).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "rigmap: no Python module (needs pybind11-dev and python3-dev: make deps)")
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

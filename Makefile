@@ -7,6 +7,9 @@ BUILD_TYPE ?= Release
 WERROR     ?= OFF
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
+# The Python the module is built and tested for: Debian's, whose python3-numpy, python3-pytest
+# and pybind11-dev the packages below install (a pyenv `python3` on PATH has none of them).
+PYTHON     ?= /usr/bin/python3
 
 # Build and runtime dependencies, Debian 12 package names.
 PACKAGES := cmake g++ make pkg-config \
@@ -14,11 +17,12 @@ PACKAGES := cmake g++ make pkg-config \
   libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libx264-dev \
   libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  python3 python3-numpy python3-sklearn ffmpeg chromium
+  python3 python3-numpy python3-sklearn ffmpeg chromium \
+  python3-dev pybind11-dev python3-pytest
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench bench-fidelity format format-check clean fuzz test-asan test-farm
+.PHONY: all deps configure build demo test install-python bench bench-fidelity format format-check clean fuzz test-asan test-farm
 
 # ccache, when the machine has it, for every build (a CI machine without it builds as before).
 CCACHE := $(shell command -v ccache 2>/dev/null)
@@ -37,7 +41,8 @@ deps:
 	else echo "rigmap: all Debian packages present"; fi
 
 configure: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) \
+	  -DPython3_EXECUTABLE=$(PYTHON) $(LAUNCHER) $(CMAKE_ARGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -47,6 +52,11 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The Python module into $(PYTHON)'s site-packages (/usr/local/lib/python3.11/dist-packages on
+# Debian 12), so that `import rigmap` works without PYTHONPATH. DESTDIR=... stages it elsewhere.
+install-python: build
+	cmake --install $(BUILD) --component python
 
 # Benchmarks print their figures (and ratios against baselines run in the same process).
 bench: build

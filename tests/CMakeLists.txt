@@ -48,3 +48,23 @@ endif()
 if(RIGMAP_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The Python module's tests (tests/python/test_*.py, pytest), one ctest per file, run with the
+# interpreter the module is built for; they compare the module with the built `rigmap`.
+if(TARGET rigmap_python)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
+                  RESULT_VARIABLE _pytest_missing OUTPUT_QUIET ERROR_QUIET)
+  if(_pytest_missing)
+    message(STATUS "rigmap: the Python module's tests need python3-pytest and python3-numpy "
+                   "for ${Python3_EXECUTABLE} (make deps)")
+  else()
+    file(GLOB _pytests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    foreach(test_file IN LISTS _pytests)
+      get_filename_component(name ${test_file} NAME_WE)
+      add_test(NAME python.${name}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+      set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+        "PYTHONPATH=$<TARGET_FILE_DIR:rigmap_python>;RIGMAP_EXE=$<TARGET_FILE:rigmap>;RIGMAP_SHARED_DATA=${RIGMAP_SHARED_DATA};RIGMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    endforeach()
+  endif()
+endif()

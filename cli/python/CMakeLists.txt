@@ -1,0 +1,14 @@
+# The Python module `rigmap` (pybind11): a front-end like the command line, over the same
+# libraries. Built into build/cli/python/ (PYTHONPATH=build/cli/python python3 -c "import
+# rigmap"); `make install-python` installs it into the interpreter's site-packages.
+file(GLOB PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+pybind11_add_module(rigmap_python ${PYTHON_SOURCES})
+set_target_properties(rigmap_python PROPERTIES OUTPUT_NAME rigmap)
+target_link_libraries(rigmap_python PRIVATE rigmap_cli)
+rigmap_warnings(rigmap_python)
+if(NOT DEFINED RIGMAP_PYTHON_INSTALL_DIR)
+  set(RIGMAP_PYTHON_INSTALL_DIR "${Python3_SITEARCH}")
+endif()
+set(RIGMAP_PYTHON_INSTALL_DIR "${RIGMAP_PYTHON_INSTALL_DIR}" CACHE PATH
+    "Where `make install-python` puts the module (the interpreter's site-packages)")
+install(TARGETS rigmap_python LIBRARY DESTINATION "${RIGMAP_PYTHON_INSTALL_DIR}" COMPONENT python)

@@ -1,0 +1,60 @@
+"""Offscreen frames as arrays: the pixels `rigmap render` and `rigmap compare` write."""
+import numpy as np
+import pytest
+
+import rigmap
+
+
+@pytest.fixture(scope="module")
+def track(take, examples_csv, tmp_path_factory):
+    path = tmp_path_factory.mktemp("render") / "track.csv"
+    rigmap.fit(take, examples_csv).apply(take).write(path)
+    return path
+
+
+def test_render_is_the_frame_rigmap_render_writes(tmp_path, cli, track):
+    cli("render", "--rig", "builtin:character", "--params", track, "--frames", "30-31",
+        "--size", "96x64", "--view", "three-quarter", "-o", tmp_path / "cli")
+    for frame in (30, 31):
+        expected = rigmap.read_image(tmp_path / "cli" / f"frame_{frame:05d}.png")
+        image = rigmap.render("builtin:character", track=track, frame=frame, size=(96, 64),
+                              view="three-quarter")
+        assert image.shape == (64, 96, 3) and image.dtype == np.uint8
+        assert np.array_equal(image, expected)
+    # The same parameters given as numbers draw the same pixels.
+    character = rigmap.load_rig("builtin:character")
+    params = character.parameters_at(rigmap.read_sequence(track), 30)
+    by_value = rigmap.render(character, params, size=(96, 64), view="three-quarter")
+    assert np.array_equal(by_value, rigmap.read_image(tmp_path / "cli" / "frame_00030.png"))
+    assert not np.array_equal(by_value, rigmap.render(character, size=(96, 64),
+                                                      view="three-quarter"))
+
+
+def test_a_comparison_frame_is_rigmap_compares(tmp_path, cli, track):
+    cli("compare", "--source", "builtin:performance", "--panel", f"auto=builtin:character:{track}",
+        "--frames", "10-19", "--every", "3", "--size", "64x64", "--plot", "mouth_open,smile",
+        "-o", tmp_path / "cli")
+    comparison = rigmap.Comparison([("auto", "builtin:character", track)],
+                                   source="builtin:performance", size=64,
+                                   plot=["mouth_open", "smile"], frames=(10, 19), every=3)
+    assert comparison.frames == [10, 13, 16, 19]
+    for frame in comparison.frames:
+        expected = rigmap.read_image(tmp_path / "cli" / f"frame_{frame:05d}.png")
+        assert np.array_equal(comparison.render(frame), expected)
+    assert (comparison.height, comparison.width, 3) == expected.shape
+    done = []
+    comparison.write(tmp_path / "py", progress=lambda d, t: done.append((d, t)))
+    assert done[-1] == (4, 4)
+    for frame in comparison.frames:
+        name = f"frame_{frame:05d}.png"
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+    with pytest.raises(rigmap.InputError, match="not a frame"):
+        comparison.render(11)
+
+
+def test_images_and_plots_round_trip(tmp_path):
+    plot = rigmap.line_plot({"a": ([0, 1, 2], [0, 1, 4]), "b": ([0, 1, 2], [1, 1, 1])},
+                            title="t", width=320, height=200)
+    assert plot.shape == (200, 320, 3) and len(np.unique(plot.reshape(-1, 3), axis=0)) > 4
+    rigmap.write_image(plot, tmp_path / "plot.png")
+    assert np.array_equal(rigmap.read_image(tmp_path / "plot.png"), plot)
