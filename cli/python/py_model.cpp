@@ -138,7 +138,10 @@ frame's result, smoothed with `smooth` seconds (default: what the model was fitt
         result.smooth_seconds = retarget::model_smooth_seconds(path);
         return result;
       },
-      py::arg("path"), "Reads a model file (rigmap.InputError naming the file and key when bad).");
+      py::arg("path"),
+      "Reads a model file (rigmap.InputError naming the file and key when bad). The notes "
+      "beside the model (auto's choices, a selection record, a caption) are not read back; "
+      "its smoothing is.");
 }
 
 }  // namespace rigmap_python

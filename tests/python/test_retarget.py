@@ -61,6 +61,7 @@ def test_select_loo_and_smoothing_match_the_cli(tmp_path, cli, take, examples_cs
 def test_a_loaded_model_applies_as_rigmap_apply(tmp_path, cli, take, examples_csv):
     model = rigmap.fit(take, rigmap.read_sequence(examples_csv, any_frame_order=True))
     model.save(tmp_path / "m.json")
+    assert model.to_json() == (tmp_path / "m.json").read_text()
     cli("apply", "--model", tmp_path / "m.json", "--source", "builtin:performance",
         "-o", tmp_path / "cli.csv")
     loaded = rigmap.load_model(tmp_path / "m.json")
@@ -69,7 +70,9 @@ def test_a_loaded_model_applies_as_rigmap_apply(tmp_path, cli, take, examples_cs
     assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
     # predict() is the bare mapping: the same numbers on a take where every frame is valid.
     assert np.array_equal(loaded.predict(take.values), loaded.apply(take).values)
-    assert loaded.to_json() == (tmp_path / "m.json").read_text()
+    # The notes beside the model (auto's choices) are not read back; the model itself is.
+    assert loaded.choices == [] and "auto_choices" not in loaded.to_json()
+    assert rigmap.load_model(tmp_path / "m.json").to_json() == loaded.to_json()
 
 
 def test_fit_releases_the_gil(take, examples_csv):
