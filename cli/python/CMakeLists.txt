@@ -2,7 +2,8 @@
 # libraries. Built into build/cli/python/ (PYTHONPATH=build/cli/python python3 -c "import
 # rigmap"); `make install-python` installs it into the interpreter's site-packages.
 file(GLOB PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-pybind11_add_module(rigmap_python ${PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimisation (it made linking the module minutes long on 2 cores).
+pybind11_add_module(rigmap_python NO_EXTRAS ${PYTHON_SOURCES})
 set_target_properties(rigmap_python PROPERTIES OUTPUT_NAME rigmap)
 target_link_libraries(rigmap_python PRIVATE rigmap_cli)
 rigmap_warnings(rigmap_python)
