@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 #include "retarget/sequence.h"
@@ -93,3 +94,17 @@ TEST(RigBind, AnEmptyTrackBindsToNoRows) {
 }
 
 }  // namespace
+
+TEST(ChannelRanges, EachChannelGetsItsParametersRange) {
+  const rig::Rig rig = rig::load_rig("builtin:character");
+  const rig::ChannelRanges r = rig::channel_ranges(rig, {"smile", "Mouth_Open", "not_a_control"});
+  ASSERT_EQ(r.min.size(), 3u);
+  EXPECT_EQ(r.bound, 2);
+  EXPECT_EQ(r.min[0], -1.0);
+  EXPECT_EQ(r.max[0], 1.0);
+  EXPECT_EQ(r.min[1], 0.0);
+  EXPECT_EQ(r.max[1], 1.0);
+  // No parameter: no clamp.
+  EXPECT_EQ(r.min[2], -std::numeric_limits<double>::max());
+  EXPECT_EQ(r.max[2], std::numeric_limits<double>::max());
+}

@@ -240,3 +240,165 @@ TEST(ExamplesOrder, AnyOrderSortedRepeatsStillNamed) {
     EXPECT_NE(w.find("also on line 2"), std::string::npos) << w;
   }
 }
+
+namespace {
+
+// The built-in take, its first l suggested frames and truth T's rows at them.
+struct Labelled {
+  retarget::Sequence perf = rig::builtin_performance();
+  std::vector<int> rows;
+  Eigen::MatrixXd Y;
+  Labelled(const Eigen::MatrixXd& T, int l) {
+    rows = retarget::suggest_frames(perf.values, l, {});
+    Y.resize(l, T.cols());
+    for (int i = 0; i < l; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
+  }
+};
+
+int column_of(const retarget::Sequence& s, const std::string& name) {
+  const auto it = std::find(s.channels.begin(), s.channels.end(), name);
+  return it == s.channels.end() ? -1 : static_cast<int>(it - s.channels.begin());
+}
+
+}  // namespace
+
+TEST(AutoMethod, NameMatchedPriorIsUsedWhereTheNamesMatch) {
+  const retarget::Sequence perf = rig::builtin_performance();
+  const int jaw = column_of(perf, "jawOpen"), smile = column_of(perf, "mouthSmileLeft");
+  ASSERT_GE(jaw, 0);
+  ASSERT_GE(smile, 0);
+  // Output 0 is the source's jawOpen itself, output 1 its mouthSmileLeft scaled, output 2 a
+  // control no channel names. With 6 labels ridge cannot pin 22 weights down; the prior can.
+  const long N = perf.num_frames();
+  Eigen::MatrixXd T(N, 3);
+  T.col(0) = perf.values.col(jaw);
+  T.col(1) = 0.8 * perf.values.col(smile);
+  T.col(2) = (0.5 * perf.values.col(jaw).array() + 0.2).matrix();
+  const Labelled L(T, 6);
+  retarget::AutoOptions o;
+  o.clamp_margin = -1;
+  // Other spellings of the same curves: they bind by canonical name.
+  o.output_names = {"jaw_open", "MouthSmile_L", "mouth_open"};
+  std::vector<retarget::AutoChoice> choices;
+  const retarget::Model m =
+      retarget::fit_auto(perf.values, L.rows, L.Y, {}, o, &choices, perf.channels);
+  ASSERT_EQ(choices.size(), 3u);
+  EXPECT_EQ(choices[0].candidate, "prior: the source channel of the same name");
+  EXPECT_LT(choices[0].loo_mse, 1e-20);
+  EXPECT_EQ(choices[1].candidate.rfind("prior", 0), 0u) << choices[1].candidate;
+  EXPECT_EQ(choices[2].candidate.find("prior"), std::string::npos) << choices[2].candidate;
+  const Eigen::MatrixXd F = m.apply(perf.values);
+  EXPECT_LT((F.col(0) - T.col(0)).cwiseAbs().maxCoeff(), 1e-12);
+  // Shrinking toward the prior beats shrinking toward 0 on the scaled smile.
+  o.prior = false;
+  std::vector<retarget::AutoChoice> without;
+  const Eigen::MatrixXd G =
+      retarget::fit_auto(perf.values, L.rows, L.Y, {}, o, &without, perf.channels)
+          .apply(perf.values);
+  for (const auto& c : without) EXPECT_EQ(c.candidate.find("prior"), std::string::npos);
+  EXPECT_LT(retarget::rmse(F.col(0), T.col(0)), 0.1 * retarget::rmse(G.col(0), T.col(0)));
+  EXPECT_LT(retarget::rmse(F.col(1), T.col(1)), retarget::rmse(G.col(1), T.col(1)));
+  // Without the source's names there is no prior.
+  o.prior = true;
+  std::vector<retarget::AutoChoice> unnamed;
+  retarget::fit_auto(perf.values, L.rows, L.Y, {}, o, &unnamed);
+  for (const auto& c : unnamed) EXPECT_EQ(c.candidate.find("prior"), std::string::npos);
+}
+
+TEST(AutoMethod, OutputsClampToTheRigsRanges) {
+  const retarget::Sequence perf = rig::builtin_performance();
+  const long N = perf.num_frames();
+  // Linear outputs that leave [0, 0.5] (output 0) and [-0.2, 1] (output 1) on many frames.
+  Eigen::MatrixXd T(N, 2);
+  T.col(0) = 1.5 * perf.values.col(0);
+  T.col(1) = (2.0 * perf.values.col(1).array() - 0.5).matrix();
+  const Labelled L(T, 12);
+  retarget::AutoOptions o;
+  o.clamp_margin = -1;
+  o.rig_min = {0.0, -0.2};
+  o.rig_max = {0.5, 1.0};
+  const retarget::Model m = retarget::fit_auto(perf.values, L.rows, L.Y, {}, o);
+  const Eigen::MatrixXd F = m.apply(perf.values);
+  o.clamp_to_rig = false;
+  const Eigen::MatrixXd U = retarget::fit_auto(perf.values, L.rows, L.Y, {}, o).apply(perf.values);
+  ASSERT_GT(U.col(0).maxCoeff(), 0.5);  // unclamped, the fit leaves the range
+  ASSERT_LT(U.col(1).minCoeff(), -0.2);
+  for (long j = 0; j < 2; ++j) {
+    EXPECT_GE(F.col(j).minCoeff(), o.rig_min[static_cast<size_t>(j)]);
+    EXPECT_LE(F.col(j).maxCoeff(), o.rig_max[static_cast<size_t>(j)]);
+    // Inside the range the clamped fit is the unclamped one.
+    for (long i = 0; i < N; ++i) {
+      const double u = U(i, j);
+      const double expected =
+          std::clamp(u, o.rig_min[static_cast<size_t>(j)], o.rig_max[static_cast<size_t>(j)]);
+      EXPECT_EQ(F(i, j), expected) << i << " " << j;
+    }
+  }
+  // With the labels' margin too: the intersection of the two ranges.
+  o.clamp_to_rig = true;
+  o.clamp_margin = 0.25;
+  const retarget::Model both = retarget::fit_auto(perf.values, L.rows, L.Y, {}, o);
+  for (long j = 0; j < 2; ++j) {
+    const double lo = L.Y.col(j).minCoeff(), hi = L.Y.col(j).maxCoeff(), s = hi - lo;
+    EXPECT_EQ(both.output_lower(j), std::max(lo - 0.25 * s, o.rig_min[static_cast<size_t>(j)]));
+    EXPECT_EQ(both.output_upper(j), std::min(hi + 0.25 * s, o.rig_max[static_cast<size_t>(j)]));
+  }
+  // Ranges for the wrong number of outputs are refused.
+  o.rig_min = {0.0};
+  EXPECT_THROW(retarget::fit_auto(perf.values, L.rows, L.Y, {}, o), retarget::InputError);
+}
+
+TEST(AutoMethod, SafetyRulesKeepTheBaseline) {
+  const retarget::Sequence perf = rig::builtin_performance();
+  const Labelled L(rig::builtin_artist_pose(perf).values, 8);
+  const retarget::Model ridge =
+      retarget::fit(perf.values, L.rows, L.Y, retarget::parse_method("rls-none-linear"));
+  // A standard-error rule no candidate can pass, or a search that starts above l: ridge.
+  for (int rule = 0; rule < 2; ++rule) {
+    retarget::AutoOptions o;
+    o.clamp_margin = -1;
+    o.switch_margin = 0;
+    if (rule == 0) o.switch_se = 1e9;
+    if (rule == 1) o.min_labels_for_search = 9;
+    std::vector<retarget::AutoChoice> choices;
+    const retarget::Model m = retarget::fit_auto(perf.values, L.rows, L.Y, {}, o, &choices);
+    EXPECT_LT((m.apply(perf.values) - ridge.apply(perf.values)).cwiseAbs().maxCoeff(), 1e-12);
+    for (const auto& c : choices) EXPECT_EQ(c.candidate, "raw rls-none-linear alpha=0.001");
+  }
+  // Without the rules, some output leaves the baseline on these labels (so the rules matter).
+  retarget::AutoOptions free;
+  free.switch_margin = 0;
+  std::vector<retarget::AutoChoice> choices;
+  retarget::fit_auto(perf.values, L.rows, L.Y, {}, free, &choices);
+  bool left = false;
+  for (const auto& c : choices) left = left || c.candidate != "raw rls-none-linear alpha=0.001";
+  EXPECT_TRUE(left);
+}
+
+TEST(ArtistRigs, BrowControlsAndRangesHoldTheTruth) {
+  const retarget::Sequence perf = rig::builtin_performance();
+  size_t brows = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const retarget::ArtistRig rig = retarget::generate_artist_rig(perf.channels, seed);
+    const Eigen::MatrixXd T = rig.evaluate(perf.values);
+    std::vector<double> lo, hi;
+    rig.ranges(lo, hi);
+    ASSERT_EQ(lo.size(), rig.controls.size());
+    for (size_t j = 0; j < rig.controls.size(); ++j) {
+      EXPECT_LT(lo[j], hi[j]) << rig.controls[j].name;
+      EXPECT_GE(T.col(static_cast<long>(j)).minCoeff(), lo[j] - 1e-12) << rig.controls[j].name;
+      EXPECT_LE(T.col(static_cast<long>(j)).maxCoeff(), hi[j] + 1e-12) << rig.controls[j].name;
+    }
+    // Brow controls read brow curves only.
+    brows += rig.brow_controls().size();
+    for (int j : rig.brow_controls()) {
+      for (const auto& t : rig.controls[static_cast<size_t>(j)].terms) {
+        for (int in : t.inputs) {
+          EXPECT_NE(perf.channels[static_cast<size_t>(in)].find("brow"), std::string::npos)
+              << rig.controls[static_cast<size_t>(j)].name;
+        }
+      }
+    }
+  }
+  EXPECT_GT(brows, 0u);  // the seeds have some
+}

@@ -34,17 +34,18 @@ const char* const kRegionNames[] = {"brows", "eyes", "jaw", "mouth", "cheeks"};
 // Two-sided sliders: positive curves, negative curves ('*' = both sides).
 struct SliderSpec {
   const char* name;
+  const char* region;
   std::vector<std::string> pos, neg;
 };
 const std::vector<SliderSpec>& sliders() {
   static const std::vector<SliderSpec> s = {
-      {"smile_frown", {"mouthsmile*"}, {"mouthfrown*"}},
-      {"brow_up_down", {"browouterup*", "browinnerup"}, {"browdown*"}},
-      {"eyes_x", {"eyelookout_l", "eyelookin_r"}, {"eyelookin_l", "eyelookout_r"}},
-      {"eyes_y", {"eyelookup*"}, {"eyelookdown*"}},
-      {"jaw_x", {"jawleft"}, {"jawright"}},
-      {"mouth_x", {"mouthleft"}, {"mouthright"}},
-      {"lids_open_close", {"eyewide*"}, {"eyeblink*"}},
+      {"smile_frown", "mouth", {"mouthsmile*"}, {"mouthfrown*"}},
+      {"brow_up_down", "brows", {"browouterup*", "browinnerup"}, {"browdown*"}},
+      {"eyes_x", "eyes", {"eyelookout_l", "eyelookin_r"}, {"eyelookin_l", "eyelookout_r"}},
+      {"eyes_y", "eyes", {"eyelookup*"}, {"eyelookdown*"}},
+      {"jaw_x", "jaw", {"jawleft"}, {"jawright"}},
+      {"mouth_x", "mouth", {"mouthleft"}, {"mouthright"}},
+      {"lids_open_close", "eyes", {"eyewide*"}, {"eyeblink*"}},
   };
   return s;
 }
@@ -52,6 +53,16 @@ const std::vector<SliderSpec>& sliders() {
 const char* const kSided[] = {"eyeblink",     "eyesquint",   "mouthsmile",  "mouthfrown",
                               "browdown",     "browouterup", "cheeksquint", "nosesneer",
                               "mouthstretch", "mouthupperup"};
+
+// The region of a sided base, by the region table.
+std::string sided_region(const std::string& base) {
+  for (size_t r = 0; r < regions().size(); ++r) {
+    for (const std::string& pattern : regions()[r]) {
+      if (pattern == base + "*") return kRegionNames[r];
+    }
+  }
+  return "mixed";
+}
 
 struct Lookup {
   std::map<std::string, int> column;  // canonical name -> source column
@@ -126,6 +137,36 @@ ArtistTerm sparse_term(SplitMix64& rng, std::vector<int> pool) {
 }
 
 }  // namespace
+
+std::vector<int> ArtistRig::brow_controls() const {
+  std::vector<int> brows;
+  for (size_t j = 0; j < controls.size(); ++j) {
+    if (controls[j].region == "brows") brows.push_back(static_cast<int>(j));
+  }
+  return brows;
+}
+
+void ArtistRig::ranges(std::vector<double>& min, std::vector<double>& max) const {
+  min.clear();
+  max.clear();
+  for (const ArtistControl& c : controls) {
+    if (c.terms.empty()) {
+      min.push_back(0.0);
+      max.push_back(1.0);
+      continue;
+    }
+    double lo = c.constant, hi = c.constant;
+    for (size_t k = 0; k < c.terms.size(); ++k) {
+      const ArtistTerm& t = c.terms[k];
+      // The response's greatest value: at u = 1.5 for the saturating one (it clamps there), 1
+      // for the others.
+      const double top = respond(t, t.response == 1 ? 1.5 : 1.0);
+      (k == 0 ? hi : lo) += (k == 0 ? 1.0 : -1.0) * top;
+    }
+    min.push_back(lo);
+    max.push_back(hi);
+  }
+}
 
 std::vector<std::string> ArtistRig::names() const {
   std::vector<std::string> n;
@@ -204,6 +245,7 @@ ArtistRig generate_artist_rig(const std::vector<std::string>& source_channels, u
     if (kind == "dead" || kind == "constant") {
       ArtistControl c;
       c.kind = kind;
+      c.region = "none";
       c.name = name_of(kind);
       c.constant = kind == "dead" ? 0.0 : std::round(uniform(rng, 0.1, 0.9) * 100) / 100;
       rig.controls.push_back(c);
@@ -213,6 +255,7 @@ ArtistRig generate_artist_rig(const std::vector<std::string>& source_channels, u
       if (pool.empty()) continue;
       ArtistControl c;
       c.kind = kind;
+      c.region = kRegionNames[r];
       c.name = name_of(kRegionNames[r]);
       c.terms.push_back(sparse_term(rng, pool));
       rig.controls.push_back(c);
@@ -222,6 +265,7 @@ ArtistRig generate_artist_rig(const std::vector<std::string>& source_channels, u
       if (pos.empty() || neg.empty()) continue;
       ArtistControl c;
       c.kind = kind;
+      c.region = s.region;
       c.name = name_of(s.name);
       for (const auto* side : {&pos, &neg}) {
         ArtistTerm t;
@@ -248,6 +292,7 @@ ArtistRig generate_artist_rig(const std::vector<std::string>& source_channels, u
       if (a.empty() || b.empty()) continue;
       ArtistControl c;
       c.kind = kind;
+      c.region = "mixed";
       c.name = name_of("combo");
       ArtistTerm t;
       t.product = true;
@@ -267,6 +312,7 @@ ArtistRig generate_artist_rig(const std::vector<std::string>& source_channels, u
       for (int side = 0; side < 2; ++side) {
         ArtistControl c;
         c.kind = kind;
+        c.region = sided_region(base);
         c.name = name_of(base + (side == 0 ? "_L" : "_R"));
         ArtistTerm t = shared;
         t.inputs = {side == 0 ? l[0] : r[0]};

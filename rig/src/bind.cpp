@@ -1,5 +1,7 @@
 #include "rig/bind.h"
 
+#include <limits>
+
 #include "rigmap/error.h"
 
 namespace rig {
@@ -32,6 +34,19 @@ BoundTrack bind_track(const retarget::Sequence& track, const Rig& rig,
     }
   }
   return bound;
+}
+
+ChannelRanges channel_ranges(const Rig& rig, const std::vector<std::string>& channels) {
+  const retarget::ChannelBinding binding = retarget::bind_channels(rig.parameter_names(), channels);
+  ChannelRanges ranges;
+  const double big = std::numeric_limits<double>::max();
+  for (size_t j = 0; j < channels.size(); ++j) {
+    const int p = binding.source_of_target[j];
+    ranges.min.push_back(p >= 0 ? rig.parameter_min()[static_cast<size_t>(p)] : -big);
+    ranges.max.push_back(p >= 0 ? rig.parameter_max()[static_cast<size_t>(p)] : big);
+    ranges.bound += p >= 0 ? 1 : 0;
+  }
+  return ranges;
 }
 
 }  // namespace rig

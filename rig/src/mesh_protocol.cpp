@@ -86,7 +86,7 @@ MeshProtocol::MeshProtocol(const Rig& actor, const Rig& character,
   const int every = std::max(1, options.vertex_every);
   m.truth.resize(frames, static_cast<Eigen::Index>(m.character.parameter_names().size()));
   m.slot.assign(static_cast<size_t>(frames), -1);
-  const SolveOptions solve_options;
+  const SolveOptions& solve_options = options.solve;
   Eigen::VectorXd start = m.character.default_parameters();
   for (int r = 0; r < frames; ++r) {
     const Eigen::MatrixXd target = transfer_expression(

@@ -42,6 +42,9 @@ struct ArtistControl {
   std::string kind;               // region, slider, combo, sided, dead, constant
   std::vector<ArtistTerm> terms;  // control = sum of +terms[0] (- terms[1] for a slider)
   double constant = 0.0;          // dead: 0; constant: the held value
+  // The face region its curves come from: brows, eyes, jaw, mouth, cheeks; "mixed" (a combo of
+  // two regions) or "none" (dead, constant).
+  std::string region;
 };
 
 struct ArtistRig {
@@ -52,6 +55,12 @@ struct ArtistRig {
   Eigen::MatrixXd evaluate(const Eigen::MatrixXd& X) const;
   // One line per control: "name kind: inputs...".
   std::string describe(const std::vector<std::string>& source_channels) const;
+  // The brow controls (region "brows": what cross-talk measures, retarget/evaluation.h).
+  std::vector<int> brow_controls() const;
+  // Each control's range as a rig declares it: the least and greatest value its terms can give
+  // (a term's response times its gain, from 0), and [0, 1] for a dead or constant control (an
+  // offset slider).
+  void ranges(std::vector<double>& min, std::vector<double>& max) const;
 };
 
 ArtistRig generate_artist_rig(const std::vector<std::string>& source_channels, uint64_t seed);

@@ -14,9 +14,15 @@
 // candidate, in the order above, grids ascending). Outputs that share a candidate share one
 // part of the model. A linear part on scaled channels is stored with the scale folded into its
 // weights (an ordinary linear Model); an rbf part keeps Model::input_scale.
+//   prior    (options.prior, output_names given) for an output whose canonical name
+//            (retarget/channel_names.h) is a source channel's, x_c: the prior f = x_c itself,
+//            and raw ridge on the residual y - x_c, alpha in `alphas` (a linear Model: the
+//            ridge's weights plus 1 at (c, output)): ridge that shrinks toward x_c, not 0.
 // Then, with clamp_margin >= 0, each output is clamped to [lo - m s, hi + m s], lo / hi the
 // labels' min / max, s = hi - lo, m = clamp_margin: the artist never posed beyond that, and
 // rig controls saturate. An output constant over the labels is that constant everywhere.
+// With the rig's ranges given (rig_min / rig_max) and clamp_to_rig, each output is clamped to
+// its control's range too (intersected with the margin's, or alone when clamp_margin < 0).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -45,6 +51,21 @@ struct AutoOptions {
   // sparse: per output, forward selection of up to sparse_max source channels by LOO (plain
   // least squares with a bias on them); 0 = not a candidate.
   int sparse_max = 0;
+  // The name-matched prior candidates (see above); output_names: one per output (the
+  // examples' channels; empty = no output has a prior), matched against input_names.
+  bool prior = true;
+  std::vector<std::string> output_names;
+  // The rig, when known (retarget --rig, a job's character): each output's control range, one
+  // value per output each (empty = unknown), and whether apply() clamps to it.
+  std::vector<double> rig_min, rig_max;
+  bool clamp_to_rig = true;
+  // One-standard-error rule: an output leaves the baseline only when the mean of the paired
+  // differences of squared LOO residuals (baseline's - candidate's) exceeds switch_se of their
+  // standard errors (0 = off), on top of switch_margin.
+  double switch_se = 0.0;
+  // With fewer labels than this, only the baseline and the prior candidates are tried (the
+  // clamps still apply); 0 = always the whole set.
+  int min_labels_for_search = 0;
 };
 
 // What auto chose for one output.

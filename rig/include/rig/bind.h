@@ -37,4 +37,13 @@ struct BoundTrack {
 BoundTrack bind_track(const retarget::Sequence& track, const Rig& rig,
                       const std::string& track_name);
 
+// The rig's range of each of `channels` (a channel names a parameter as bind_track binds them),
+// for retarget::AutoOptions::rig_min / rig_max. A channel that names no parameter gets
+// [-max double, max double] (no clamp); `bound` counts the others.
+struct ChannelRanges {
+  std::vector<double> min, max;
+  int bound = 0;
+};
+ChannelRanges channel_ranges(const Rig& rig, const std::vector<std::string>& channels);
+
 }  // namespace rig

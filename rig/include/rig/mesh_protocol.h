@@ -27,6 +27,7 @@
 
 #include "retarget/sequence.h"
 #include "rig/rig.h"
+#include "rig/solve.h"
 
 namespace rig {
 
@@ -34,6 +35,7 @@ struct MeshProtocolOptions {
   int vertex_every = 1;   // keep the true mesh of every k-th (valid) frame for vertex errors
   double unit_mm = 10.0;  // millimetres per mesh unit (ICT-FaceKit and the built-in faces: cm)
   std::function<void(int frames_done)> progress;  // called after each frame's solve
+  SolveOptions solve;                             // the rig-space solve of each frame (rig/solve.h)
 };
 
 struct VertexErrors {
