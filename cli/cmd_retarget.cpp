@@ -13,6 +13,7 @@
 #include "retarget/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
+#include "rig/bind.h"
 #include "rig/sequence_source.h"
 #include "sequence_options.h"
 
@@ -21,7 +22,7 @@ namespace cli {
 namespace {
 
 struct RetargetOptions {
-  std::string source, examples, output, model_out, select, extrapolation_out;
+  std::string source, examples, output, model_out, select, extrapolation_out, rig, data_root;
   std::string solver = "rls", regularizer = "lle", kernel = "rbf", gamma = "scale";
   std::string method_name =
       "auto";                    // or one of the 18; --solver/--regularizer/--kernel pick one too
@@ -54,7 +55,7 @@ retarget::FitSpec fit_spec(RetargetOptions& o) {
 
 void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
                    const retarget::Sequence& examples, const retarget::FittedMethod& fitted,
-                   double smooth, long extrapolating) {
+                   double smooth, long extrapolating, int rig_bound) {
   const retarget::Model& model = fitted.model;
   std::printf("%s: %d frames (%d valid), %d labels, %d -> %d channels\n", o.source.c_str(),
               source.num_frames(), source.num_valid(), model.num_labels, source.num_channels(),
@@ -69,8 +70,11 @@ void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
       std::printf("  %-24s %s (LOO mse %.3g)\n", examples.channels[j].c_str(),
                   fitted.choices[j].candidate.c_str(), fitted.choices[j].loo_mse);
     }
-    if (model.output_lower.size() > 0) {
-      std::printf("outputs clamped to the labels' range +- 25%% of it\n");
+    if (rig_bound >= 0) {
+      std::printf(
+          "outputs clamped to the rig's control ranges (%d of %d channels name a "
+          "parameter of %s)\n",
+          rig_bound, examples.num_channels(), o.rig.c_str());
     }
   } else {
     std::printf("method: %s\n", retarget::describe_method_options(model.options).c_str());
@@ -102,7 +106,10 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     }
     if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
   }
-  const retarget::FitSpec spec = fit_spec(o);
+  retarget::FitSpec spec = fit_spec(o);
+  if (!o.rig.empty() && spec.method != "auto") {
+    throw UsageError("--rig is used by --method auto only");
+  }
 
   const retarget::Sequence source = rig::load_sequence(o.source, o.read);
   retarget::ReadOptions any_order;
@@ -114,6 +121,16 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     throw UsageError(o.source, 0, 0, "found no frames or no channels");
   }
   const std::vector<int> rows = retarget::labelled_rows(source, examples, o.examples, o.source);
+  int rig_bound = -1;
+  if (!o.rig.empty()) {  // auto clamps each output to its control's range
+    rig::LoadOptions load;
+    load.data_root = data_root_or_default(o.data_root);
+    const rig::ChannelRanges ranges =
+        rig::channel_ranges(rig::load_rig(o.rig, load), examples.channels);
+    spec.auto_options.rig_min = ranges.min;
+    spec.auto_options.rig_max = ranges.max;
+    rig_bound = ranges.bound;
+  }
 
   const retarget::FittedMethod fitted =
       retarget::fit_method(source, rows, examples.values, examples.channels, spec);
@@ -131,7 +148,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     retarget::save_model(fitted.model, o.model_out, retarget::model_notes(fitted, smooth));
   }
   if (!global.quiet) {
-    print_summary(o, source, examples, fitted, smooth, (distance.array() > 1.0).count());
+    print_summary(o, source, examples, fitted, smooth, (distance.array() > 1.0).count(), rig_bound);
   }
 }
 
@@ -191,6 +208,12 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")
         ->check(CLI::IsMember({"loo"}));
     cmd->add_option("--model-out", opt->model_out, "Also save the fitted model (JSON)");
+    cmd->add_option("--rig", opt->rig,
+                    "The rig the examples pose (auto: each output is clamped to its control's "
+                    "range)");
+    cmd->add_option("--data-root", opt->data_root,
+                    "Folder for data: paths in rig JSON (default $RIGMAP_DATA_ROOT or "
+                    "../shared/data)");
     cmd->add_option(
         "--extrapolation", opt->extrapolation_out,
         "Also write, per frame, the distance to the nearest labelled frame over the "

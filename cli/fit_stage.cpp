@@ -15,6 +15,7 @@
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"
+#include "rig/bind.h"
 #include "rig/builtin_performance.h"
 #include "rig/sequence_source.h"
 #include "stages.h"
@@ -117,10 +118,19 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
   fs::create_directories(fs::path(options.out_dir) / job.models_dir);
   fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
   json fitted = json::array();
+  // auto knows the character: its outputs clamp to the controls' ranges.
+  rig::ChannelRanges ranges;
+  for (const JobMethod& m : job.methods) {
+    if (m.name != "auto" || !ranges.min.empty()) continue;
+    ranges = rig::channel_ranges(rig::load_rig(resolve(job, job.character), rig_options(job)),
+                                 examples.channels);
+  }
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const auto method_start = std::chrono::steady_clock::now();
     double smooth_seconds = 0;
-    const retarget::FitSpec spec = fit_spec(job.methods[i], smooth_seconds);
+    retarget::FitSpec spec = fit_spec(job.methods[i], smooth_seconds);
+    spec.auto_options.rig_min = ranges.min;
+    spec.auto_options.rig_max = ranges.max;
     const retarget::FittedMethod result =
         retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec);
     const retarget::Model& model = result.model;

@@ -2,6 +2,7 @@
 // reproduces `retarget`'s output bit for bit, and examples files come in any frame order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -113,4 +114,63 @@ TEST(CliAuto, DefaultRetargetIsAutoApplyMatchesAndExamplesInSuggestOrder) {
   EXPECT_NE(r.output.find("dup.csv:10:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("also on line 2"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(d / "dup_fit.csv"));
+}
+
+TEST(CliAuto, RigRangesClampAndThePriorRoundTrip) {
+  const fs::path d = dir();
+  const retarget::Sequence perf = rig::builtin_performance();
+  retarget::write_sequence(perf, (d / "take.csv").string());
+  // Examples posed on builtin:character (controls smile -1..1, brows -1..1, the others 0..1).
+  const std::vector<int> rows = retarget::suggest_frames(perf.values, 8, {});
+  retarget::write_sequence(rig::builtin_artist_pose(perf, rows), (d / "ex.csv").string());
+  cli_test::RunResult r =
+      cli_test::rigmap("retarget --source " + (d / "take.csv").string() + " --examples " +
+                       (d / "ex.csv").string() + " --rig builtin:character -o " +
+                       (d / "fit.csv").string() + " --model-out " + (d / "model.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("to the rig's control ranges (8 of 8 channels"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = nlohmann::json::parse(slurp(d / "model.json"));
+  const retarget::Sequence ex = retarget::read_sequence((d / "ex.csv").string());
+  ASSERT_EQ(j.at("output_lower").size(), ex.channels.size());
+  for (size_t c = 0; c < ex.channels.size(); ++c) {
+    const bool two_sided = ex.channels[c] == "smile" || ex.channels[c] == "brows" ||
+                           ex.channels[c].rfind("eyes_", 0) == 0;
+    EXPECT_GE(j.at("output_lower")[c].get<double>(), two_sided ? -1.0 : 0.0) << ex.channels[c];
+    EXPECT_LE(j.at("output_upper")[c].get<double>(), 1.0) << ex.channels[c];
+  }
+  r = cli_test::rigmap("apply --model " + (d / "model.json").string() + " --source " +
+                       (d / "take.csv").string() + " -o " + (d / "applied.csv").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(slurp(d / "fit.csv"), slurp(d / "applied.csv"));
+  // --rig is for auto only.
+  r = cli_test::rigmap("retarget --source " + (d / "take.csv").string() + " --examples " +
+                       (d / "ex.csv").string() + " --rig builtin:character --method " +
+                       "rls-none-linear -o " + (d / "ridge.csv").string());
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("--rig is used by --method auto only"), std::string::npos) << r.output;
+
+  // A prior part (outputs named like source channels) and the rig's clamps round-trip through
+  // the model JSON and apply to the same bits.
+  Eigen::MatrixXd Y(8, 2);
+  const long jaw =
+      std::find(perf.channels.begin(), perf.channels.end(), "jawOpen") - perf.channels.begin();
+  for (int i = 0; i < 8; ++i) {
+    Y(i, 0) = perf.values(rows[static_cast<size_t>(i)], jaw);
+    Y(i, 1) = 0.3 * perf.values(rows[static_cast<size_t>(i)], 0);
+  }
+  retarget::AutoOptions o;
+  o.output_names = {"JawOpen", "mouth_open"};
+  o.rig_min = {0.0, 0.0};
+  o.rig_max = {0.9, 1.0};
+  std::vector<retarget::AutoChoice> choices;
+  retarget::Model m = retarget::fit_auto(perf.values, rows, Y, {}, o, &choices, perf.channels);
+  m.input_channels = perf.channels;
+  ASSERT_EQ(choices[0].candidate, "prior: the source channel of the same name");
+  const std::string text = retarget::model_to_json_text(m);
+  const retarget::Model back = retarget::model_from_json_text(text, "m.json");
+  EXPECT_EQ(back.part_labels, m.part_labels);
+  EXPECT_TRUE(back.apply(perf.values) == m.apply(perf.values));
+  EXPECT_LE(back.apply(perf.values).col(0).maxCoeff(), 0.9);
+  EXPECT_EQ(retarget::model_to_json_text(back), text);
 }

@@ -16,8 +16,11 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
   const std::vector<uint8_t> valid = valid_flags(source);
   FittedMethod fitted;
   if (spec.method == "auto") {
-    fitted.model = fit_auto(source.values, rows, labels, valid, spec.auto_options, &fitted.choices,
-                            source.channels);
+    AutoOptions options = spec.auto_options;
+    // The name-matched prior: output channels named like the source's.
+    if (options.output_names.empty()) options.output_names = output_channels;
+    fitted.model =
+        fit_auto(source.values, rows, labels, valid, options, &fitted.choices, source.channels);
   } else {
     const MethodOptions options = parse_method(spec.method, spec.options);
     check_method_options(options);
