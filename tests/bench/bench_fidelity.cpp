@@ -3,18 +3,29 @@
 //
 // Cases: every Live Link Face take in <data>/livelinkface/ x 6 generated artist rigs (seeds
 // 1..6, retarget/artist_rigs.h), plus the built-in take with the built-in artist (seed 7) and
-// with a generated rig (seed 8). Tuning half: odd seeds; held-out half: even seeds. Label
-// counts 6, 8, 12, 15. Per run: RMSE and max error on the unlabelled valid frames, roughness of
-// the result over the truth's (1 = as smooth as the truth), fit + apply seconds.
+// with a generated rig (seed 8); and the mesh protocol of `rigmap eval` (rig/mesh_protocol.h:
+// the truth is the rig-space solve of the transferred actor mesh): each take drives the
+// ICT-FaceKit head, whose mesh is solved onto the ICT head itself (seed 9 + 2 t + (t % 2), take
+// t) and onto rig/data/ict-character.rig.json (seed 10 + 2 t - (t % 2)); the built-in take
+// drives the built-in actor solved onto itself (seeds 21 and, with S07-001, 22). Tuning half:
+// odd seeds; held-out half: even seeds. Label counts 6, 8, 12, 15. Per run: RMSE and max error
+// on the unlabelled valid frames, roughness of the result over the truth's (1 = as smooth as
+// the truth), cross-talk (retarget/evaluation.h: brow outputs' movement over mouth-only frame
+// pairs, lag 5 frames of the subsampled take), vertex error (mean mm over the face region,
+// mesh cases, l = 8), fit + apply seconds. `auto` is given what a job or `retarget --rig`
+// gives it: the rig's control ranges and the output channels' names.
 // Pipelines (selection / method): today's loop (farthest + rls-lle-rbf), farthest, medoids,
 // ted, coverage and random (one seeded draw per case) each with label-mean, rls-none-linear and
 // auto; `--ablations` adds auto's variants on one selection (--ablation-selection, default
 // medoids).
 //
-//   bench_fidelity [--data DIR] [--every N] [--ablations] [--ablation-selection NAME]
-//                  [--smooth SECONDS]
-// --every N keeps every Nth frame of each take (default 4, so that it runs in about 3 minutes on
-// 2 cores; --every 1 uses whole takes and takes about 20).
+//   bench_fidelity [--data DIR] [--every N] [--mesh-every N] [--no-mesh] [--ablations]
+//                  [--old-ablations] [--ablation-selection NAME] [--smooth SECONDS]
+// --every N keeps every Nth frame of each take (default 4, so that it runs in a few minutes on
+// 2 cores; --every 1 uses whole takes and takes about 20); the mesh cases keep every
+// --mesh-every th frame (default 16: the rig-space solve of each frame is the cost), vertex
+// errors on at most 48 of them. --ablations: auto's clamps, prior and choice rules;
+// --old-ablations: the earlier variants (margins, candidate families, sparse).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,19 +33,25 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
 #include "retarget/evaluation.h"
+#include "retarget/evaluation_inputs.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
 #include "retarget/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "rig/bind.h"
+#include "rig/builtin.h"
 #include "rig/builtin_performance.h"
+#include "rig/mesh_protocol.h"
+#include "rig/rig.h"
 
 namespace {
 
@@ -48,10 +65,20 @@ struct Case {
   retarget::Sequence source;
   Eigen::MatrixXd truth;  // N x n
   double truth_roughness = 0;
+  // What a job or `retarget --rig` tells auto: the outputs' names and the rig's ranges.
+  std::vector<std::string> outputs;
+  std::vector<double> rig_min, rig_max;
+  // Cross-talk: the qualifying source pairs and the brow outputs (none: not measured).
+  std::vector<int> brow_outputs;
+  std::vector<std::pair<int, int>> pairs;
+  double truth_crosstalk = 0;
+  std::shared_ptr<const rig::MeshProtocol> mesh;  // mesh cases
 };
 
+bool has_crosstalk(const Case& c) { return !c.brow_outputs.empty() && !c.pairs.empty(); }
+
 struct Run {
-  double rmse = 0, max_error = 0, rough_ratio = 0, seconds = 0;
+  double rmse = 0, max_error = 0, rough_ratio = 0, seconds = 0, crosstalk = 0, vertex_mm = 0;
 };
 
 using Fitter =
@@ -73,8 +100,12 @@ Eigen::MatrixXd fit_contract(const Case& c, const std::vector<int>& rows, const 
 }
 
 Eigen::MatrixXd fit_auto(const Case& c, const std::vector<int>& rows, const Eigen::MatrixXd& Y,
-                         const retarget::AutoOptions& o, double smooth) {
-  const retarget::Model m = retarget::fit_auto(c.source.values, rows, Y, c.source.valid, o);
+                         retarget::AutoOptions o, double smooth) {
+  o.output_names = c.outputs;
+  o.rig_min = c.rig_min;
+  o.rig_max = c.rig_max;
+  const retarget::Model m =
+      retarget::fit_auto(c.source.values, rows, Y, c.source.valid, o, nullptr, c.source.channels);
   Eigen::MatrixXd F = m.apply(c.source.values);
   retarget::fill_invalid_rows(F, c.source.valid);
   if (smooth > 0) {
@@ -99,7 +130,8 @@ std::vector<int> select_rows(const Case& c, const std::string& selection, int l)
   return retarget::suggest_frames(c.source.values, l, c.source.valid, {}, o);
 }
 
-Run score(const Case& c, const std::vector<int>& rows, const Eigen::MatrixXd& F, double seconds) {
+Run score(const Case& c, const std::vector<int>& rows, const Eigen::MatrixXd& F, double seconds,
+          bool vertices) {
   std::vector<uint8_t> labelled(static_cast<size_t>(c.source.num_frames()), 0);
   for (int r : rows) labelled[static_cast<size_t>(r)] = 1;
   std::vector<int> unl;
@@ -113,7 +145,26 @@ Run score(const Case& c, const std::vector<int>& rows, const Eigen::MatrixXd& F,
   r.rough_ratio =
       retarget::roughness(F, c.source.valid, c.source.frames) / std::max(1e-12, c.truth_roughness);
   r.seconds = seconds;
+  if (has_crosstalk(c)) r.crosstalk = retarget::crosstalk(F, c.pairs, c.brow_outputs);
+  if (vertices && c.mesh) r.vertex_mm = c.mesh->vertex_errors(F, unl).mean_mm;
   return r;
+}
+
+// Cross-talk as `rigmap eval` measures it, on the case's source.
+void set_crosstalk(Case& c, std::vector<int> brow_outputs) {
+  retarget::CrosstalkOptions o;
+  o.mouth_columns = retarget::mouth_or_brow_channels(c.source.channels, false);
+  o.brow_columns = retarget::mouth_or_brow_channels(c.source.channels, true);
+  o.brow_outputs = brow_outputs;
+  c.brow_outputs = std::move(brow_outputs);
+  c.pairs = retarget::crosstalk_pairs(c.source.values, o, c.source.valid, c.source.frames);
+  c.truth_crosstalk = retarget::crosstalk(c.truth, c.pairs, c.brow_outputs);
+}
+
+void set_rig_ranges(Case& c, const rig::Rig& rig) {
+  const rig::ChannelRanges r = rig::channel_ranges(rig, c.outputs);
+  c.rig_min = r.min;
+  c.rig_max = r.max;
 }
 
 Case make_case(const std::string& name, uint64_t seed, retarget::Sequence src, int every) {
@@ -140,12 +191,45 @@ Case make_case(const std::string& name, uint64_t seed, retarget::Sequence src, i
   return c;
 }
 
+void add_artist_truth(Case& c, const retarget::ArtistRig& rig) {
+  c.truth = rig.evaluate(c.source.values);
+  c.outputs = rig.names();
+  rig.ranges(c.rig_min, c.rig_max);
+  set_crosstalk(c, rig.brow_controls());
+}
+
+// The mesh protocol of `rigmap eval` on every `every`th frame of `take`.
+Case mesh_case(const std::string& name, uint64_t seed, const retarget::Sequence& take, int every,
+               const rig::Rig& actor, const rig::Rig& character, int iterations) {
+  const double t0 = now();
+  Case c = make_case(name, seed, take, every);
+  rig::MeshProtocolOptions o;
+  o.vertex_every = std::max(1, (c.source.num_valid() + 47) / 48);
+  o.solve.max_iterations = iterations;
+  o.progress = [&](int done) {
+    if (done % 16 == 0)
+      std::fprintf(stderr, "  %s: %d frames at %.1f s\n", name.c_str(), done, now() - t0);
+  };
+  auto protocol = std::make_shared<rig::MeshProtocol>(
+      actor, character, rig::actor_parameters(actor, c.source, name), c.source.valid, o);
+  c.truth = protocol->truth();
+  c.outputs = character.parameter_names();
+  set_rig_ranges(c, character);
+  set_crosstalk(c, rig::brow_parameters(character));
+  c.mesh = std::move(protocol);
+  const rig::VertexErrors floor = c.mesh->fit_floor();
+  std::fprintf(stderr, "%s: %d frames solved in %.1f s; fit floor %.3f mm mean, %.3f max\n",
+               name.c_str(), c.source.num_frames(), now() - t0, floor.mean_mm, floor.max_mm);
+  return c;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string data = RIGMAP_SHARED_DATA;
-  int every = 4;
-  bool ablations = false;
+  int every = 4, mesh_every = 24, mesh_iterations = 50, mesh_takes = 6;
+  bool mesh_only = false;
+  bool ablations = false, old_ablations = false, mesh = true;
   std::string ablation_selection = "medoids";
   double smooth = 0;
   for (int i = 1; i < argc; ++i) {
@@ -154,16 +238,29 @@ int main(int argc, char** argv) {
       data = argv[++i];
     else if (a == "--every" && i + 1 < argc)
       every = std::atoi(argv[++i]);
+    else if (a == "--mesh-every" && i + 1 < argc)
+      mesh_every = std::atoi(argv[++i]);
+    else if (a == "--no-mesh")
+      mesh = false;
+    else if (a == "--mesh-only")
+      mesh_only = true;
+    else if (a == "--mesh-iterations" && i + 1 < argc)
+      mesh_iterations = std::atoi(argv[++i]);
+    else if (a == "--mesh-takes" && i + 1 < argc)
+      mesh_takes = std::atoi(argv[++i]);
     else if (a == "--ablations")
       ablations = true;
+    else if (a == "--old-ablations")
+      old_ablations = true;
     else if (a == "--ablation-selection" && i + 1 < argc)
       ablation_selection = argv[++i];
     else if (a == "--smooth" && i + 1 < argc)
       smooth = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
-                   "usage: bench_fidelity [--data DIR] [--every N] [--ablations] "
-                   "[--ablation-selection NAME] [--smooth SECONDS]\n");
+                   "usage: bench_fidelity [--data DIR] [--every N] [--mesh-every N] [--no-mesh] "
+                   "[--ablations] [--old-ablations] [--ablation-selection NAME] "
+                   "[--smooth SECONDS]\n");
       return 2;
     }
   }
@@ -171,7 +268,7 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   const std::vector<std::string> takes = {"S07-001",    "S88-001", "alex_rom_3",
                                           "alex_rom_4", "apfel",   "facial"};
-  for (const std::string& take : takes) {
+  for (const std::string& take : mesh_only ? std::vector<std::string>{} : takes) {
     const std::string path = data + "/livelinkface/" + take + ".csv";
     if (!std::filesystem::exists(path)) {
       std::printf("skipping %s (missing)\n", path.c_str());
@@ -180,19 +277,61 @@ int main(int argc, char** argv) {
     const retarget::Sequence src = retarget::read_sequence(path);
     for (uint64_t seed = 1; seed <= 6; ++seed) {
       Case c = make_case(take, seed, src, every);
-      const retarget::ArtistRig rig = retarget::generate_artist_rig(c.source.channels, seed);
-      c.truth = rig.evaluate(c.source.values);
+      add_artist_truth(c, retarget::generate_artist_rig(c.source.channels, seed));
       cases.push_back(std::move(c));
     }
   }
-  {
-    const retarget::Sequence perf = rig::builtin_performance();
+  const retarget::Sequence perf = rig::builtin_performance();
+  if (!mesh_only) {
     Case a = make_case("builtin", 7, perf, 1);
-    a.truth = rig::builtin_artist_pose(perf).values;
+    const retarget::Sequence posed = rig::builtin_artist_pose(perf);
+    a.truth = posed.values;
+    a.outputs = posed.channels;
+    set_rig_ranges(a, rig::builtin_character());
+    set_crosstalk(a, retarget::mouth_or_brow_channels(a.outputs, true));
     cases.push_back(std::move(a));
     Case g = make_case("builtin", 8, perf, 1);
-    g.truth = retarget::generate_artist_rig(perf.channels, 8).evaluate(perf.values);
+    add_artist_truth(g, retarget::generate_artist_rig(perf.channels, 8));
     cases.push_back(std::move(g));
+  }
+  if (mesh) {
+    // The mesh protocol: each rig loaded once.
+    rig::LoadOptions load;
+    load.data_root = data;
+    const double t0 = now();
+    const std::string ict_dir = data + "/ict-facekit";
+    const std::string ict_character =
+        std::string(RIGMAP_SOURCE_DIR) + "/rig/data/ict-character.rig.json";
+    if (std::filesystem::exists(ict_dir)) {
+      const rig::Rig ict = rig::load_rig(ict_dir, load);
+      const rig::Rig character = rig::load_rig(ict_character, load);
+      std::fprintf(stderr, "ICT rigs loaded in %.1f s\n", now() - t0);
+      // The ICT head solved onto itself (57 parameters: about 1.5 cpu s a frame) on two takes;
+      // ict-character (8 controls: about 0.1 s) on every take.
+      for (size_t t = 0; t < takes.size() && static_cast<int>(t) < mesh_takes; ++t) {
+        const std::string path = data + "/livelinkface/" + takes[t] + ".csv";
+        if (!std::filesystem::exists(path)) continue;
+        const retarget::Sequence src = retarget::read_sequence(path);
+        if (t < 2) {
+          cases.push_back(mesh_case(takes[t] + " on ICT", 9 + t, src, 2 * mesh_every, ict, ict,
+                                    mesh_iterations));
+        }
+        cases.push_back(mesh_case(takes[t] + " on ict-character", 11 + t, src, mesh_every, ict,
+                                  character, mesh_iterations));
+      }
+    } else {
+      std::printf("skipping the ICT mesh cases (%s missing)\n", ict_dir.c_str());
+    }
+    // The built-in actor solved onto itself (43 parameters): the built-in take whole, and apfel.
+    const rig::Rig actor = rig::builtin_actor();
+    cases.push_back(
+        mesh_case("builtin on builtin:actor", 21, perf, 1, actor, actor, mesh_iterations));
+    const std::string apfel = data + "/livelinkface/apfel.csv";
+    if (std::filesystem::exists(apfel) && mesh_takes > 0) {
+      cases.push_back(mesh_case("apfel on builtin:actor", 22, retarget::read_sequence(apfel),
+                                2 * mesh_every, actor, actor, mesh_iterations));
+    }
+    std::fprintf(stderr, "mesh cases ready at %.0f s\n", now() - t_start);
   }
   for (Case& c : cases) {
     c.truth_roughness = retarget::roughness(c.truth, c.source.valid, c.source.frames);
@@ -226,11 +365,51 @@ int main(int argc, char** argv) {
            return fit_auto(c, r, Y, base, smooth);
          }});
   }
+  std::vector<std::pair<std::string, retarget::AutoOptions>> vars;
   if (ablations) {
-    std::vector<std::pair<std::string, retarget::AutoOptions>> vars;
+    // Each from the default, changing what its name says.
     auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
       retarget::AutoOptions o;
-      o.switch_margin = 0;  // the ablations choose freely unless they set a margin
+      f(o);
+      vars.push_back({n, o});
+    };
+    add("auto, labels' clamp only (rig unknown)",
+        [](retarget::AutoOptions& o) { o.clamp_to_rig = false; });
+    add("auto, rig's clamp only", [](retarget::AutoOptions& o) { o.clamp_margin = -1; });
+    add("auto, no clamp", [](retarget::AutoOptions& o) {
+      o.clamp_margin = -1;
+      o.clamp_to_rig = false;
+    });
+    add("auto, no prior", [](retarget::AutoOptions& o) { o.prior = false; });
+    add("auto, no prior, rig unknown (the earlier default)", [](retarget::AutoOptions& o) {
+      o.prior = false;
+      o.clamp_to_rig = false;
+    });
+    add("auto, 1-SE rule", [](retarget::AutoOptions& o) { o.switch_se = 1; });
+    add("auto, 2-SE rule", [](retarget::AutoOptions& o) { o.switch_se = 2; });
+    add("auto, 1-SE rule, margin 0", [](retarget::AutoOptions& o) {
+      o.switch_se = 1;
+      o.switch_margin = 0;
+    });
+    add("auto, 2-SE rule, margin 0", [](retarget::AutoOptions& o) {
+      o.switch_se = 2;
+      o.switch_margin = 0;
+    });
+    add("auto, search from l = 10", [](retarget::AutoOptions& o) { o.min_labels_for_search = 10; });
+    add("auto, search from l = 13", [](retarget::AutoOptions& o) { o.min_labels_for_search = 13; });
+    add("auto, 1-SE rule, search from l = 10", [](retarget::AutoOptions& o) {
+      o.switch_se = 1;
+      o.min_labels_for_search = 10;
+    });
+    add("ridge + prior + clamps (no search)",
+        [](retarget::AutoOptions& o) { o.min_labels_for_search = 1000; });
+  }
+  if (old_ablations) {
+    auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
+      retarget::AutoOptions o;
+      o.switch_margin = 0;  // the earlier ablations choose freely unless they set a margin
+      o.prior = false;      // and knew no rig
+      o.clamp_to_rig = false;
       f(o);
       vars.push_back({n, o});
     };
@@ -294,13 +473,13 @@ int main(int argc, char** argv) {
                          return fit_contract(c, r, Y, "rls-none-linear");
                        }});
     }
-    for (const auto& [n, o] : vars) {
-      const retarget::AutoOptions oo = o;
-      pipes.push_back({ablation_selection, n,
-                       [oo](const Case& c, const std::vector<int>& r, const Eigen::MatrixXd& Y) {
-                         return fit_auto(c, r, Y, oo, 0);
-                       }});
-    }
+  }
+  for (const auto& [n, o] : vars) {
+    const retarget::AutoOptions oo = o;
+    pipes.push_back({ablation_selection, n,
+                     [oo](const Case& c, const std::vector<int>& r, const Eigen::MatrixXd& Y) {
+                       return fit_auto(c, r, Y, oo, 0);
+                     }});
   }
 
   const std::vector<int> label_counts = {6, 8, 12, 15};
@@ -327,7 +506,8 @@ int main(int argc, char** argv) {
         for (int i = 0; i < l; ++i) Y.row(i) = c.truth.row(rows[static_cast<size_t>(i)]);
         const double t0 = now();
         const Eigen::MatrixXd F = pipes[p].fit(c, rows, Y);
-        results[p][ci][li] = score(c, rows, F, now() - t0);
+        const double seconds = now() - t0;
+        results[p][ci][li] = score(c, rows, F, seconds, l == 8);
       }
     }
     std::fprintf(stderr, "case %zu/%zu %s seed %llu (%d frames, %ld controls) done at %.0f s\n",
@@ -351,13 +531,28 @@ int main(int argc, char** argv) {
     }
     std::printf("\n%s half (%s seeds): %zu cases; mean over cases\n",
                 half == 0 ? "TUNING" : "HELD-OUT", half == 0 ? "odd" : "even", in.size());
+    double truth_xt = 0;
+    int xt_cases = 0, mesh_cases = 0;
+    for (size_t ci : in) {
+      if (has_crosstalk(cases[ci])) {
+        truth_xt += cases[ci].truth_crosstalk;
+        ++xt_cases;
+      }
+      if (cases[ci].mesh) ++mesh_cases;
+    }
+    std::printf(
+        "cross-talk: mean over the %d cases with brow outputs and mouth-only pairs (the truth's "
+        "own: %.4f); vertex mm: mean over the %d mesh cases\n",
+        xt_cases, xt_cases ? truth_xt / xt_cases : 0.0, mesh_cases);
     std::printf(
         "| selection | method | RMSE l=6 | l=8 | l=12 | l=15 | max err l=8 | "
-        "roughness/truth l=8 | fit+apply s l=8 | vs today l=8 | vs ridge same frames "
-        "l=8: mean, worst |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "roughness/truth l=8 | cross-talk l=8 | vertex mm l=8 | fit+apply s l=8 | vs today "
+        "l=8 | vs ridge same frames l=8: mean, worst (case) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t p = 0; p < pipes.size(); ++p) {
       double m[4] = {0, 0, 0, 0}, mx = 0, rough = 0, secs = 0, vs_today = 0, vs_ridge = 0,
-             worst = 0;
+             worst = 0, xt = 0, mm = 0;
+      size_t worst_case = in.empty() ? 0 : in[0];
       const long ridge = find(pipes[p].selection, "rls-none-linear");
       for (size_t ci : in) {
         for (int li = 0; li < 4; ++li) m[li] += results[p][ci][static_cast<size_t>(li)].rmse;
@@ -365,16 +560,27 @@ int main(int argc, char** argv) {
         mx += r.max_error;
         rough += r.rough_ratio;
         secs += r.seconds;
+        if (has_crosstalk(cases[ci])) xt += r.crosstalk;
+        if (cases[ci].mesh) mm += r.vertex_mm;
         vs_today += r.rmse / results[static_cast<size_t>(today)][ci][1].rmse;
         const double vr = r.rmse / results[static_cast<size_t>(ridge)][ci][1].rmse;
         vs_ridge += vr;
-        worst = std::max(worst, vr);
+        if (vr > worst) {
+          worst = vr;
+          worst_case = ci;
+        }
       }
       const double k = static_cast<double>(in.size());
+      char worst_name[160];
+      std::snprintf(worst_name, sizeof worst_name, "%s seed %llu", cases[worst_case].name.c_str(),
+                    static_cast<unsigned long long>(cases[worst_case].seed));
       std::printf(
-          "| %s | %s | %.4f | %.4f | %.4f | %.4f | %.3f | %.2f | %.3f | %.3f | %.3f, %.3f |\n",
+          "| %s | %s | %.4f | %.4f | %.4f | %.4f | %.3f | %.2f | %.4f | %.3f | %.3f | %.3f | "
+          "%.3f, %.3f (%s) |\n",
           pipes[p].selection.c_str(), pipes[p].method.c_str(), m[0] / k, m[1] / k, m[2] / k,
-          m[3] / k, mx / k, rough / k, secs / k, vs_today / k, vs_ridge / k, worst);
+          m[3] / k, mx / k, rough / k, xt_cases ? xt / xt_cases : 0.0,
+          mesh_cases ? mm / mesh_cases : 0.0, secs / k, vs_today / k, vs_ridge / k, worst,
+          worst <= 1.0 ? "-" : worst_name);
     }
     (void)ridge_today;
   }
