@@ -108,7 +108,9 @@ TEST(AutoMethod, RecoversLinearAndConstantOutputsAndClamps) {
   Eigen::MatrixXd Y(30, 3);
   for (int i = 0; i < 30; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
   std::vector<retarget::AutoChoice> choices;
-  const retarget::Model m = retarget::fit_auto(X, rows, Y, {}, {}, &choices);
+  retarget::AutoOptions clamped;
+  clamped.clamp_margin = 0.25;
+  const retarget::Model m = retarget::fit_auto(X, rows, Y, {}, clamped, &choices);
   ASSERT_TRUE(m.is_auto());
   ASSERT_EQ(choices.size(), 3u);
   EXPECT_EQ(m.method(), "auto");
@@ -358,8 +360,8 @@ TEST(AutoMethod, SafetyRulesKeepTheBaseline) {
     retarget::AutoOptions o;
     o.clamp_margin = -1;
     o.switch_margin = 0;
-    if (rule == 0) o.switch_se = 1e9;
-    if (rule == 1) o.min_labels_for_search = 9;
+    o.switch_se = rule == 0 ? 1e9 : 0.0;
+    o.min_labels_for_search = rule == 1 ? 9 : 0;
     std::vector<retarget::AutoChoice> choices;
     const retarget::Model m = retarget::fit_auto(perf.values, L.rows, L.Y, {}, o, &choices);
     EXPECT_LT((m.apply(perf.values) - ridge.apply(perf.values)).cwiseAbs().maxCoeff(), 1e-12);
@@ -368,6 +370,8 @@ TEST(AutoMethod, SafetyRulesKeepTheBaseline) {
   // Without the rules, some output leaves the baseline on these labels (so the rules matter).
   retarget::AutoOptions free;
   free.switch_margin = 0;
+  free.switch_se = 0;
+  free.min_labels_for_search = 0;
   std::vector<retarget::AutoChoice> choices;
   retarget::fit_auto(perf.values, L.rows, L.Y, {}, free, &choices);
   bool left = false;

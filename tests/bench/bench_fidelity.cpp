@@ -373,43 +373,43 @@ int main(int argc, char** argv) {
       f(o);
       vars.push_back({n, o});
     };
-    add("auto, labels' clamp only (rig unknown)",
-        [](retarget::AutoOptions& o) { o.clamp_to_rig = false; });
-    add("auto, rig's clamp only", [](retarget::AutoOptions& o) { o.clamp_margin = -1; });
-    add("auto, no clamp", [](retarget::AutoOptions& o) {
-      o.clamp_margin = -1;
+    add("auto, labels' clamp +-25% too", [](retarget::AutoOptions& o) { o.clamp_margin = 0.25; });
+    add("auto, rig unknown (no clamp)", [](retarget::AutoOptions& o) { o.clamp_to_rig = false; });
+    add("auto, rig unknown, labels' clamp +-25%", [](retarget::AutoOptions& o) {
       o.clamp_to_rig = false;
+      o.clamp_margin = 0.25;
     });
     add("auto, no prior", [](retarget::AutoOptions& o) { o.prior = false; });
-    add("auto, no prior, rig unknown (the earlier default)", [](retarget::AutoOptions& o) {
-      o.prior = false;
-      o.clamp_to_rig = false;
-    });
-    add("auto, 1-SE rule", [](retarget::AutoOptions& o) { o.switch_se = 1; });
+    add("auto, no 1-SE rule", [](retarget::AutoOptions& o) { o.switch_se = 0; });
     add("auto, 2-SE rule", [](retarget::AutoOptions& o) { o.switch_se = 2; });
-    add("auto, 1-SE rule, margin 0", [](retarget::AutoOptions& o) {
-      o.switch_se = 1;
-      o.switch_margin = 0;
-    });
-    add("auto, 2-SE rule, margin 0", [](retarget::AutoOptions& o) {
-      o.switch_se = 2;
-      o.switch_margin = 0;
-    });
     add("auto, search from l = 10", [](retarget::AutoOptions& o) { o.min_labels_for_search = 10; });
-    add("auto, search from l = 13", [](retarget::AutoOptions& o) { o.min_labels_for_search = 13; });
-    add("auto, 1-SE rule, search from l = 10", [](retarget::AutoOptions& o) {
-      o.switch_se = 1;
-      o.min_labels_for_search = 10;
+    add("auto, search at every l", [](retarget::AutoOptions& o) { o.min_labels_for_search = 0; });
+    add("auto, search at every l, no 1-SE rule", [](retarget::AutoOptions& o) {
+      o.min_labels_for_search = 0;
+      o.switch_se = 0;
     });
-    add("ridge + prior + clamps (no search)",
+    add("ridge + prior + rig's clamp (no search)",
         [](retarget::AutoOptions& o) { o.min_labels_for_search = 1000; });
+    add("the earlier default (every l, labels' clamp, no prior, rig unknown, no 1-SE)",
+        [](retarget::AutoOptions& o) {
+          o.min_labels_for_search = 0;
+          o.switch_se = 0;
+          o.clamp_margin = 0.25;
+          o.prior = false;
+          o.clamp_to_rig = false;
+        });
   }
   if (old_ablations) {
     auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
       retarget::AutoOptions o;
-      o.switch_margin = 0;  // the earlier ablations choose freely unless they set a margin
-      o.prior = false;      // and knew no rig
+      // As they were run: every l, the labels' clamp, no prior, no rig, no 1-SE rule, and free
+      // choice unless they set a margin.
+      o.switch_margin = 0;
+      o.prior = false;
       o.clamp_to_rig = false;
+      o.clamp_margin = 0.25;
+      o.switch_se = 0;
+      o.min_labels_for_search = 0;
       f(o);
       vars.push_back({n, o});
     };

@@ -41,7 +41,8 @@ struct AutoOptions {
   std::vector<double> betas = {0, 0.1, 1};  // scaled candidates; {0} = no graph is built
   std::vector<double> gamma_factors = {0.25, 1, 4};
   int neighbors = 10;
-  double clamp_margin = 0.25;  // < 0: no clamping
+  // < 0 (the default): no clamp to the labels' range (the benchmark: it hurt at every l).
+  double clamp_margin = -1;
   // An output leaves the baseline (the first candidate: raw rls-none-linear at the contract's
   // alpha = 1e-3) only for a candidate whose LOO error is below (1 - switch_margin) x the
   // baseline's: with 6-15 labels the LOO minimum over many candidates is itself noisy.
@@ -62,10 +63,11 @@ struct AutoOptions {
   // One-standard-error rule: an output leaves the baseline only when the mean of the paired
   // differences of squared LOO residuals (baseline's - candidate's) exceeds switch_se of their
   // standard errors (0 = off), on top of switch_margin.
-  double switch_se = 0.0;
+  double switch_se = 1.0;
   // With fewer labels than this, only the baseline and the prior candidates are tried (the
-  // clamps still apply); 0 = always the whole set.
-  int min_labels_for_search = 0;
+  // clamps still apply); 0 = always the whole set. The default, 13: below it the search lost to
+  // the baseline on the benchmark's tuning half.
+  int min_labels_for_search = 13;
 };
 
 // What auto chose for one output.
