@@ -167,7 +167,7 @@ Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
           used = true;
         }
       }
-      candidates.push_back(used ? std::move(m) : Model{});
+      candidates.push_back(used || id == 0 ? std::move(m) : Model{});
       labels.push_back("prior: the source channel of the same name");
       is_scaled.push_back(false);
     }

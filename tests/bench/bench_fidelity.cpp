@@ -4,27 +4,29 @@
 // Cases: every Live Link Face take in <data>/livelinkface/ x 6 generated artist rigs (seeds
 // 1..6, retarget/artist_rigs.h), plus the built-in take with the built-in artist (seed 7) and
 // with a generated rig (seed 8); and the mesh protocol of `rigmap eval` (rig/mesh_protocol.h:
-// the truth is the rig-space solve of the transferred actor mesh): each take drives the
-// ICT-FaceKit head, whose mesh is solved onto the ICT head itself (seed 9 + 2 t + (t % 2), take
-// t) and onto rig/data/ict-character.rig.json (seed 10 + 2 t - (t % 2)); the built-in take
-// drives the built-in actor solved onto itself (seeds 21 and, with S07-001, 22). Tuning half:
-// odd seeds; held-out half: even seeds. Label counts 6, 8, 12, 15. Per run: RMSE and max error
-// on the unlabelled valid frames, roughness of the result over the truth's (1 = as smooth as
-// the truth), cross-talk (retarget/evaluation.h: brow outputs' movement over mouth-only frame
-// pairs, lag 5 frames of the subsampled take), vertex error (mean mm over the face region,
-// mesh cases, l = 8), fit + apply seconds. `auto` is given what a job or `retarget --rig`
-// gives it: the rig's control ranges and the output channels' names.
-// Pipelines (selection / method): today's loop (farthest + rls-lle-rbf), farthest, medoids,
-// ted, coverage and random (one seeded draw per case) each with label-mean, rls-none-linear and
-// auto; `--ablations` adds auto's variants on one selection (--ablation-selection, default
-// medoids).
+// the truth is the rig-space solve of the transferred actor mesh): the ICT-FaceKit head solved
+// onto itself for S07-001 and S88-001 (seeds 9, 10), onto rig/data/ict-character.rig.json for
+// every take t (seed 11 + t), and the built-in actor onto itself for the built-in take and
+// apfel (seeds 21, 22). Tuning half: odd seeds; held-out half: even seeds. Label counts 6, 8,
+// 12, 15. Per run: RMSE and max error on the unlabelled valid frames, roughness of the result over
+// the truth's (1 = as smooth as the truth), cross-talk (retarget/evaluation.h: brow outputs'
+// movement over mouth-only frame pairs, lag 5 frames of the subsampled take), vertex error (mean mm
+// over the face region, mesh cases, l = 8), fit + apply seconds. `auto` is given what a job or
+// `retarget --rig` gives it: the rig's control ranges and the output channels' names. Pipelines
+// (selection / method): today's loop (farthest + rls-lle-rbf), farthest, medoids, ted, coverage and
+// random (one seeded draw per case) each with label-mean, rls-none-linear and auto; `--ablations`
+// adds auto's variants on one selection (--ablation-selection, default medoids).
 //
-//   bench_fidelity [--data DIR] [--every N] [--mesh-every N] [--no-mesh] [--ablations]
+//   bench_fidelity [--data DIR] [--every N] [--mesh-every N] [--mesh-takes K]
+//                  [--mesh-iterations N] [--no-mesh] [--mesh-only] [--ablations]
 //                  [--old-ablations] [--ablation-selection NAME] [--smooth SECONDS]
-// --every N keeps every Nth frame of each take (default 4, so that it runs in a few minutes on
-// 2 cores; --every 1 uses whole takes and takes about 20); the mesh cases keep every
-// --mesh-every th frame (default 16: the rig-space solve of each frame is the cost), vertex
-// errors on at most 48 of them. --ablations: auto's clamps, prior and choice rules;
+// --every N keeps every Nth frame of each take for the artist rigs (default 4; --every 1 uses
+// whole takes, about 4x longer); the mesh cases keep every --mesh-every th frame onto
+// ict-character and every 2N-th onto the ICT and built-in heads themselves (default 24: the
+// rig-space solve of each frame is the cost, about 1.5 cpu s for the 57-parameter ICT head),
+// vertex errors on at most 48 frames of each; --mesh-takes K: the mesh cases of the first K
+// takes only; --mesh-iterations: Gauss-Newton iterations of each frame's solve (default 50).
+// --ablations: auto's clamps, prior and choice rules;
 // --old-ablations: the earlier variants (margins, candidate families, sparse).
 #include <chrono>
 #include <cmath>
@@ -258,7 +260,8 @@ int main(int argc, char** argv) {
       smooth = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
-                   "usage: bench_fidelity [--data DIR] [--every N] [--mesh-every N] [--no-mesh] "
+                   "usage: bench_fidelity [--data DIR] [--every N] [--mesh-every N] "
+                   "[--mesh-takes K] [--mesh-iterations N] [--no-mesh] [--mesh-only] "
                    "[--ablations] [--old-ablations] [--ablation-selection NAME] "
                    "[--smooth SECONDS]\n");
       return 2;
