@@ -81,7 +81,8 @@ std::string format_livelinkface_timecode(double seconds) {
   return buf;
 }
 
-double infer_fps(const std::vector<double>& timecodes, std::string* note) {
+double infer_fps(const std::vector<double>& timecodes, std::string* note,
+                 const std::string& source) {
   std::vector<double> d;
   for (size_t i = 1; i < timecodes.size(); ++i) d.push_back(timecodes[i] - timecodes[i - 1]);
   if (d.empty()) {
@@ -104,21 +105,45 @@ double infer_fps(const std::vector<double>& timecodes, std::string* note) {
       best = r;
     }
   }
-  char buf[200];
+  char buf[240];
   if (best_err <= 0.01) {
     std::snprintf(buf, sizeof(buf),
-                  "frame rate inferred from timecodes: median spacing %.6f s = %.4f fps, "
+                  "frame rate inferred from %s: median spacing %.6f s = %.4f fps, "
                   "rounded to %g fps",
-                  median, measured, best);
+                  source.c_str(), median, measured, best);
     if (note) *note = buf;
     return best;
   }
   std::snprintf(buf, sizeof(buf),
-                "frame rate inferred from timecodes: median spacing %.6f s = %.4f fps (no "
+                "frame rate inferred from %s: median spacing %.6f s = %.4f fps (no "
                 "standard rate within 1%%)",
-                median, measured);
+                source.c_str(), median, measured);
   if (note) *note = buf;
   return measured;
+}
+
+int64_t assign_frames_from_times(Sequence& seq, const std::vector<double>& times,
+                                 double fps_override, const std::string& source) {
+  std::string note;
+  const double inferred = infer_fps(times, &note, source);
+  if (fps_override > 0) {
+    seq.fps = fps_override;
+    seq.notes.push_back(note + "; overridden: " + detail::format_double(fps_override) + " fps");
+  } else {
+    seq.fps = inferred;
+    seq.notes.push_back(note);
+  }
+  const size_t n = times.size();
+  seq.frames.assign(n, 0);
+  int64_t gaps = 0;
+  for (size_t r = 1; r < n; ++r) {
+    const double steps = std::round((times[r] - times[r - 1]) * seq.fps);
+    // At least one frame on; a step beyond 1e12 frames (absurd stamps) is cut there.
+    const int64_t step = static_cast<int64_t>(std::clamp(steps, 1.0, 1e12));
+    gaps += step - 1;
+    seq.frames[r] = seq.frames[r - 1] + step;
+  }
+  return gaps;
 }
 
 Sequence parse_livelinkface(const std::string& text, const std::string& file,
@@ -244,28 +269,20 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
           row_values.data(), n, c);
   seq.valid = std::move(valid);
   seq.timecodes = times;
-  std::string note;
-  const double inferred = infer_fps(times, &note);
-  if (options.fps > 0) {
-    seq.fps = options.fps;
-    seq.notes.push_back(note + "; overridden: " + detail::format_double(options.fps) + " fps");
-  } else {
-    seq.fps = inferred;
-    seq.notes.push_back(note);
-  }
-  seq.frames.resize(n);
-  seq.frames[0] = 0;
-  int64_t gaps = 0;
-  for (int r = 1; r < n; ++r) {
-    const double steps = std::round((times[r] - times[r - 1]) * seq.fps);
-    const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(steps));
-    gaps += step - 1;
-    seq.frames[r] = seq.frames[r - 1] + step;
-  }
+  const int64_t gaps = assign_frames_from_times(seq, times, options.fps, "timecodes");
   const int lost = n - seq.num_valid();
   seq.notes.push_back("frame indices from timecodes: " + std::to_string(gaps) +
                       " dropped frame(s) left as gaps; " + std::to_string(lost) +
                       " row(s) with tracking lost kept as invalid frames");
+  // MediaPipe Face Landmarker blendshapes written in this layout carry its `_neutral` category,
+  // a score of the neutral face rather than a shape.
+  if (const int neutral = seq.channel_index("_neutral"); neutral >= 0 && c > 1) {
+    const int right = c - neutral - 1;
+    seq.values.middleCols(neutral, right) = seq.values.rightCols(right).eval();
+    seq.values.conservativeResize(Eigen::NoChange, c - 1);
+    seq.channels.erase(seq.channels.begin() + neutral);
+    seq.notes.push_back("column '_neutral' (MediaPipe's neutral-face score) left out");
+  }
   return seq;
 }
 

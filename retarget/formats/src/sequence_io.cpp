@@ -1,7 +1,9 @@
 #include "retarget/sequence_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "retarget/anim.h"
@@ -9,6 +11,7 @@
 #include "retarget/csv.h"
 #include "retarget/error.h"
 #include "retarget/livelinkface.h"
+#include "retarget/trackers.h"
 #include "rigmap/atomic_file.h"
 #include "text_input.h"
 
@@ -39,6 +42,26 @@ std::string first_line_of(const std::string& text) {
   return "";
 }
 
+// `AU12`, `AU12_r`: an action unit's intensity.
+bool is_action_unit(const std::string& name) {
+  if (name.size() < 3 || name.compare(0, 2, "AU") != 0) return false;
+  size_t end = name.size();
+  if (end > 4 && name.compare(end - 2, 2, "_r") == 0) end -= 2;
+  for (size_t i = 2; i < end; ++i) {
+    if (name[i] < '0' || name[i] > '9') return false;
+  }
+  return true;
+}
+
+bool is_arkit_shape(const std::string& name) {
+  static const std::set<std::string> kCanonical = [] {
+    std::set<std::string> set;
+    for (const std::string& n : arkit_blendshape_names()) set.insert(canonical_channel_name(n));
+    return set;
+  }();
+  return kCanonical.count(canonical_channel_name(name)) > 0;
+}
+
 bool starts_like_anim(const std::string& first_line) {
   size_t i = 0;
   while (i < first_line.size() && (first_line[i] == ' ' || first_line[i] == '\t')) ++i;
@@ -48,7 +71,10 @@ bool starts_like_anim(const std::string& first_line) {
 SequenceFormat format_of(const std::string& path, const std::string& text) {
   const std::string line = first_line_of(text);
   if (is_livelinkface_header(line)) return SequenceFormat::kLiveLinkFace;
+  if (is_openface_header(line)) return SequenceFormat::kOpenFace;
   if (starts_like_anim(line)) return SequenceFormat::kAnim;
+  if (looks_like_audio2face(text)) return SequenceFormat::kAudio2Face;
+  if (looks_like_mediapipe(text)) return SequenceFormat::kMediaPipe;
   const std::string ext = extension_of(path);
   if (ext == ".anim") return SequenceFormat::kAnim;
   if (ext == ".csv") return SequenceFormat::kCsv;
@@ -60,30 +86,91 @@ SequenceFormat format_of(const std::string& path, const std::string& text) {
 SequenceFormat sniff_sequence_format(const std::string& path) {
   const std::string ext = extension_of(path);
   std::string text = detail::read_text_file(path);  // throws for missing files and directories
-  if (ext != ".csv" && ext != ".anim" && ext != ".txt" && ext != "") {
-    // Only the first line matters for other extensions.
-    text = first_line_of(text.substr(0, 4096));
-    if (!starts_like_anim(text) && !is_livelinkface_header(text)) return SequenceFormat::kUnknown;
+  if (ext != ".csv" && ext != ".anim" && ext != ".txt" && ext != ".json" && ext != ".jsonl" &&
+      ext != "") {
+    // Other extensions (.obj, .ply, .glb, ...): only a sequence's own content makes it one.
+    return format_of("", text);
   }
   return format_of(path, text);
 }
 
-Sequence read_sequence(const std::string& path, const ReadOptions& options) {
-  std::string text = detail::read_text_file(path);
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+static Sequence parse_sequence(const std::string& text, const std::string& path,
+                               const ReadOptions& options) {
   switch (format_of(path, text)) {
     case SequenceFormat::kLiveLinkFace:
       return parse_livelinkface(text, path, options);
+    case SequenceFormat::kOpenFace:
+      return parse_openface(text, path, options);
     case SequenceFormat::kAnim:
       return anim_to_sequence(parse_anim(text, path), path, options);
+    case SequenceFormat::kAudio2Face:
+      return parse_audio2face(text, path, options);
+    case SequenceFormat::kMediaPipe:
+      return parse_mediapipe(text, path, options);
     case SequenceFormat::kCsv:
       return parse_csv(text, path, options);
     case SequenceFormat::kUnknown:
       break;
   }
   throw InputError(path, 0, 0,
-                   "not a sequence file: expected a .csv (generic or Live Link Face) or a Maya "
-                   ".anim");
+                   "not a sequence file: expected a .csv (generic, Live Link Face or OpenFace), "
+                   "a Maya .anim, an Audio2Face or a MediaPipe blendshape JSON");
+}
+
+Sequence read_sequence(const std::string& path, const ReadOptions& options) {
+  std::string text = detail::read_text_file(path);
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
+  Sequence seq = parse_sequence(text, path, options);
+  apply_scale(seq, options.scale);
+  return seq;
+}
+
+bool is_shape_channel(const Sequence& s, int j) {
+  if (s.format == "audio2face" || s.format == "mediapipe") return true;
+  return is_action_unit(s.channels[j]) || is_arkit_shape(s.channels[j]);
+}
+
+void apply_scale(Sequence& s, double scale) {
+  if (scale == 1.0 || s.num_channels() == 0) return;
+  std::vector<int> shapes;
+  for (int j = 0; j < s.num_channels(); ++j) {
+    if (is_shape_channel(s, j)) shapes.push_back(j);
+  }
+  double factor = scale;
+  std::string why;
+  if (scale == kAutoScale) {
+    if (shapes.empty()) return;
+    double largest = 0;
+    bool all_units = true;
+    for (int j : shapes) {
+      all_units = all_units && is_action_unit(s.channels[j]);
+      for (int r = 0; r < s.num_frames(); ++r) {
+        if (s.is_valid(r)) largest = std::max(largest, std::abs(s.values(r, j)));
+      }
+    }
+    const std::string reach = "shape values reach " + detail::format_double(largest);
+    if (s.format == "openface") {
+      factor = 0.2, why = "OpenFace AU intensities are 0-5";
+    } else if (largest <= 1.5) {
+      return;  // 0-1 as written
+    } else if (all_units && largest <= 5.5) {
+      factor = 0.2, why = reach + ": read as AU intensities 0-5";
+    } else if (largest <= 110) {
+      factor = 0.01, why = reach + ": read as 0-100 (iFacialMocap)";
+    } else {
+      s.notes.push_back(reach + ", more than 0-1, 0-5 or 0-100: left as written (--scale)");
+      return;
+    }
+  } else {
+    why = "--scale " + detail::format_double(scale);
+  }
+  if (shapes.empty()) {
+    for (int j = 0; j < s.num_channels(); ++j) shapes.push_back(j);
+  }
+  for (int j : shapes) s.values.col(j) *= factor;
+  s.notes.push_back(why + ": " + std::to_string(shapes.size()) + " shape channel(s) x " +
+                    detail::format_double(factor) +
+                    (scale == kAutoScale ? " (auto; --scale 1 keeps the values as written)" : ""));
 }
 
 Sequence select_for_writing(const Sequence& in, const WriteOptions& options) {
@@ -175,6 +262,9 @@ std::string describe_format(const std::string& format) {
   if (format == "csv") return "generic CSV";
   if (format == "anim") return "Maya .anim";
   if (format == "builtin") return "built-in (generated in code)";
+  if (format == "audio2face") return "NVIDIA Audio2Face JSON";
+  if (format == "openface") return "OpenFace CSV";
+  if (format == "mediapipe") return "MediaPipe Face Landmarker JSON";
   return format;
 }
 

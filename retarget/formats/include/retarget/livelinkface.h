@@ -28,8 +28,14 @@
 // frames where tracking was lost: kept, marked invalid (Sequence::valid = 0), values 0. Any other
 // row must hold exactly as many numbers as the header names, and its count cell must be the number
 // of values or 0.
+//
+// MediaPipe Face Landmarker blendshapes exported in this layout (camelCase names such as
+// `browDownLeft`, no `tongueOut`) read the same way; their `_neutral` column, a score of the
+// neutral face rather than a shape, is left out (with a note).
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "retarget/sequence.h"
 #include "retarget/sequence_io.h"
@@ -50,7 +56,16 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
 Sequence read_livelinkface(const std::string& path, const ReadOptions& options = {});
 
 // The rate of Live Link Face frames from `timecodes` (seconds, increasing): median spacing,
-// snapped to a standard rate when within 1%. `note` says what was measured and chosen.
-double infer_fps(const std::vector<double>& timecodes, std::string* note = nullptr);
+// snapped to a standard rate when within 1%. `note` says what was measured (from `source`) and
+// chosen.
+double infer_fps(const std::vector<double>& timecodes, std::string* note = nullptr,
+                 const std::string& source = "timecodes");
+
+// Frame rate and frame indices of rows stamped with increasing `times` (seconds): the rate is
+// infer_fps(times) (noted, "inferred from <source>") or `fps_override` when > 0; the first row is
+// frame 0 and each later row adds max(1, round(spacing * fps)). Sets seq.fps, seq.frames and adds
+// the note; returns the number of frames skipped (gaps). Shared by every timestamped format.
+int64_t assign_frames_from_times(Sequence& seq, const std::vector<double>& times,
+                                 double fps_override, const std::string& source);
 
 }  // namespace retarget

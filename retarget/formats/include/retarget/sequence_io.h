@@ -1,11 +1,19 @@
 #pragma once
 // Reading and writing sequences in every format users bring: generic CSV, Live Link Face CSV,
-// Maya ASCII .anim. The format is chosen by content first (a Live Link Face header, an
-// `animVersion` line) and by extension second (.csv, .anim).
+// Maya ASCII .anim, and the face trackers' exports (trackers.h): NVIDIA Audio2Face blendshape
+// JSON, OpenFace 2 CSV, MediaPipe Face Landmarker blendshape JSON. The format is chosen by content
+// first, whatever the extension, and by extension second (.csv, .anim):
 //
-// Reading:  .csv whose header starts `Timecode,BlendShapeCount` (or `BlendshapeCount`) -> Live Link
-//           Face (livelinkface.h); any other .csv -> generic CSV (csv.h); .anim or a file that
-//           starts with `animVersion` -> Maya .anim (anim.h).
+//   a header starting `Timecode,BlendShapeCount` (or `BlendshapeCount`)  -> Live Link Face
+//   a header starting `frame, face_id, timestamp, confidence, success`     -> OpenFace
+//   a first line starting `animVersion`                                    -> Maya .anim
+//   a JSON object with `facsNames`, `weightMat` or `exportFps` keys        -> Audio2Face
+//   JSON (an array, or objects one a line) with `categoryName` keys        -> MediaPipe
+//   any other .csv -> generic CSV (csv.h); any other .anim -> Maya .anim (anim.h)
+//
+// Value scale (ReadOptions::scale): trackers that do not write 0-1 weights are brought to 0-1 by
+// one rule, applied to the sequence's shape channels only (never to head or eye angles, head
+// pose or gaze): see apply_scale().
 // Writing:  .csv -> generic CSV (a `frame` column, then the channels; a `valid` column when frames
 //           marked invalid are kept); .anim -> Maya .anim, one curve per channel.
 
@@ -27,7 +35,31 @@ struct ReadOptions {
   // (examples files, which artists list in the order they posed them). A repeated frame is still
   // an error naming both lines. Off: frames must increase.
   bool any_frame_order = false;
+  // Factor for the shape channels (blendshape weights, AU intensities), or kAutoScale: detect the
+  // range (apply_scale). 1 reads values as written.
+  double scale = 1.0;
+  // OpenFace: rows whose confidence is below this are marked invalid (as are rows with success 0).
+  double min_confidence = 0.8;
+  // OpenFace: the face_id to read when several faces were tracked; -1: the first row's face.
+  long long face = -1;
 };
+
+constexpr double kAutoScale = 0.0;
+
+// Whether channel `j` of `s` holds shape weights or intensities that ReadOptions::scale applies to:
+// every channel of an Audio2Face or MediaPipe sequence; otherwise channels named like one of the
+// 52 ARKit blendshapes (in any convention canonical_channel_name() reads) or an action unit
+// (`AU12`, `AU12_r`). Live Link Face's head and eye angles, OpenFace's pose and gaze are not.
+bool is_shape_channel(const Sequence& s, int j);
+
+// Applies ReadOptions::scale to `s` (read_sequence does, after parsing), with a note:
+//  - a factor f != 1: multiplies the shape channels by f (every channel when none is a shape
+//    channel: the user asked for it);
+//  - kAutoScale: OpenFace AU intensities (0-5 by definition) are multiplied by 0.2. Otherwise m,
+//    the largest shape-channel value over valid frames, decides: m <= 1.5 -> as written (0-1, a
+//    little overshoot allowed); shape channels that are all action units and m <= 5.5 -> 0-5,
+//    x 0.2; m <= 110 -> 0-100 (iFacialMocap), x 0.01; larger -> as written, with a note.
+void apply_scale(Sequence& s, double scale);
 
 struct WriteOptions {
   std::string node = "rig";           // .anim: the node the curves belong to
@@ -35,7 +67,15 @@ struct WriteOptions {
   std::vector<std::string> channels;  // write only these channels, in this order (empty = all)
 };
 
-enum class SequenceFormat { kUnknown, kCsv, kLiveLinkFace, kAnim };
+enum class SequenceFormat {
+  kUnknown,
+  kCsv,
+  kLiveLinkFace,
+  kAnim,
+  kAudio2Face,
+  kOpenFace,
+  kMediaPipe
+};
 
 // What read_sequence would read `path` as, by content and extension, without parsing all of it.
 // kUnknown when neither says it is a sequence (e.g. an .obj). Throws InputError when the file
@@ -56,7 +96,8 @@ void write_sequence(const Sequence& sequence, const std::string& path,
 // InputError("--channels", ...) for a name that matches no channel.
 Sequence select_for_writing(const Sequence& sequence, const WriteOptions& options);
 
-// "Live Link Face CSV", "generic CSV", "Maya .anim" for Sequence::format values.
+// "Live Link Face CSV", "generic CSV", "Maya .anim", "NVIDIA Audio2Face JSON", "OpenFace CSV",
+// "MediaPipe Face Landmarker JSON" for Sequence::format values.
 std::string describe_format(const std::string& format);
 
 }  // namespace retarget
