@@ -95,7 +95,18 @@ double infer_fps(const std::vector<double>& timecodes, std::string* note,
     const double lower = *std::max_element(d.begin(), d.begin() + d.size() / 2);
     median = 0.5 * (median + lower);
   }
-  const double measured = 1.0 / median;
+  return fps_from_spacing(median, source + ": median spacing", note);
+}
+
+double fps_from_spacing(double spacing, const std::string& how, std::string* note) {
+  char buf[240];
+  if (!(spacing > 0) || !std::isfinite(1.0 / spacing)) {
+    std::snprintf(buf, sizeof(buf), "frame rate inferred from %s %g s: not a rate, 30 fps assumed",
+                  how.c_str(), spacing);
+    if (note) *note = buf;
+    return 30.0;
+  }
+  const double measured = 1.0 / spacing;
   static const double kStandard[] = {23.976, 24, 25, 29.97, 30, 48, 50, 59.94, 60, 90, 120, 240};
   double best = 0, best_err = 1e300;
   for (double r : kStandard) {
@@ -105,19 +116,16 @@ double infer_fps(const std::vector<double>& timecodes, std::string* note,
       best = r;
     }
   }
-  char buf[240];
   if (best_err <= 0.01) {
     std::snprintf(buf, sizeof(buf),
-                  "frame rate inferred from %s: median spacing %.6f s = %.4f fps, "
-                  "rounded to %g fps",
-                  source.c_str(), median, measured, best);
+                  "frame rate inferred from %s %.6f s = %.4f fps, rounded to %g fps", how.c_str(),
+                  spacing, measured, best);
     if (note) *note = buf;
     return best;
   }
   std::snprintf(buf, sizeof(buf),
-                "frame rate inferred from %s: median spacing %.6f s = %.4f fps (no "
-                "standard rate within 1%%)",
-                source.c_str(), median, measured);
+                "frame rate inferred from %s %.6f s = %.4f fps (no standard rate within 1%%)",
+                how.c_str(), spacing, measured);
   if (note) *note = buf;
   return measured;
 }

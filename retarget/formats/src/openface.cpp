@@ -226,18 +226,15 @@ Sequence parse_openface(const std::string& text, const std::string& file,
           row_values.data(), n, c);
   seq.frames = frames;
 
-  // Rate: the median time per frame over consecutive rows (frames may skip).
-  std::vector<double> per_frame_times{0.0};
+  // Rate: the mean time per frame from the first row to the last. OpenFace rounds timestamps to
+  // milliseconds, so consecutive spacings jitter (0.033, 0.034 at 30 fps); the mean does not.
   bool increasing = true;
-  for (int r = 1; r < n; ++r) {
-    const double spacing =
-        (times[r] - times[r - 1]) / static_cast<double>(frames[r] - frames[r - 1]);
-    if (!(spacing > 0)) increasing = false;
-    per_frame_times.push_back(per_frame_times.back() + spacing);
-  }
+  for (int r = 1; r < n; ++r) increasing = increasing && times[r] > times[r - 1];
   if (increasing && n > 1) {
     std::string note;
-    const double inferred = infer_fps(per_frame_times, &note, "timestamps");
+    const double spacing =
+        (times[n - 1] - times[0]) / static_cast<double>(frames[n - 1] - frames[0]);
+    const double inferred = fps_from_spacing(spacing, "timestamps: mean spacing", &note);
     seq.fps = options.fps > 0 ? options.fps : inferred;
     if (options.fps > 0) note += "; overridden: " + detail::format_double(options.fps) + " fps";
     seq.notes.push_back(note);

@@ -65,6 +65,10 @@ double infer_fps(const std::vector<double>& timecodes, std::string* note = nullp
 // infer_fps(times) (noted, "inferred from <source>") or `fps_override` when > 0; the first row is
 // frame 0 and each later row adds max(1, round(spacing * fps)). Sets seq.fps, seq.frames and adds
 // the note; returns the number of frames skipped (gaps). Shared by every timestamped format.
+// The rate of frames `spacing` seconds apart, snapped to a standard rate when within 1%; `note`
+// says "frame rate inferred from <how> <spacing> s = ..." (how: "timecodes: median spacing").
+double fps_from_spacing(double spacing, const std::string& how, std::string* note = nullptr);
+
 int64_t assign_frames_from_times(Sequence& seq, const std::vector<double>& times,
                                  double fps_override, const std::string& source);
 
