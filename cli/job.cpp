@@ -40,11 +40,57 @@ void get(const json& obj, const char* key, T& out, const std::string& where,
   }
 }
 
+// source.fps, .scale, .min_confidence, .face (README, "Job files").
+void read_source_options(const json& source, retarget::ReadOptions& read,
+                         std::vector<std::string>& problems) {
+  for (auto it = source.begin(); it != source.end(); ++it) {
+    static const char* const known[] = {"sequence",       "rig", "video", "fps", "scale",
+                                        "min_confidence", "face"};
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) problems.push_back("source." + it.key() + ": unknown key");
+  }
+  auto number = [&](const char* key, double low, double high, const char* expected, double& out) {
+    if (!source.contains(key)) return;
+    const json& v = source[key];
+    if (v.is_number() && v.get<double>() >= low && v.get<double>() <= high) {
+      out = v.get<double>();
+    } else {
+      problems.push_back(std::string("source.") + key + ": expected " + expected + ", found " +
+                         v.dump());
+    }
+  };
+  number("fps", 1e-6, 1e6, "a frame rate above 0", read.fps);
+  number("min_confidence", 0.0, 1.0, "a confidence in 0..1", read.min_confidence);
+  if (source.contains("scale")) {
+    const json& v = source["scale"];
+    try {
+      read.scale = retarget::parse_scale(v.is_string() ? v.get<std::string>() : v.dump(), "");
+    } catch (const retarget::InputError&) {
+      problems.push_back("source.scale: expected \"auto\" or a factor above 0, found " + v.dump());
+    }
+  }
+  if (source.contains("face")) {
+    const json& v = source["face"];
+    if (v.is_number_integer() && v.get<long long>() >= 0) {
+      read.face = v.get<long long>();
+    } else {
+      problems.push_back("source.face: expected a face_id (an integer >= 0), found " + v.dump());
+    }
+  }
+}
+
 }  // namespace
 
 std::string resolve(const JobSpec& job, const std::string& path) {
   if (path.empty() || is_builtin(path) || fs::path(path).is_absolute()) return path;
   return (fs::path(job.base_dir.empty() ? "." : job.base_dir) / path).lexically_normal().string();
+}
+
+retarget::ReadOptions JobSpec::default_source_read() {
+  retarget::ReadOptions options;
+  options.scale = retarget::kAutoScale;
+  return options;
 }
 
 json JobSpec::to_json() const {
@@ -53,6 +99,13 @@ json JobSpec::to_json() const {
   json source = {{"sequence", this->source}};
   if (!source_rig.empty()) source["rig"] = source_rig;
   if (!source_video.empty()) source["video"] = source_video;
+  const retarget::ReadOptions defaults = default_source_read();
+  if (source_read.fps > 0) source["fps"] = source_read.fps;
+  if (source_read.scale != defaults.scale) source["scale"] = source_read.scale;
+  if (source_read.min_confidence != defaults.min_confidence) {
+    source["min_confidence"] = source_read.min_confidence;
+  }
+  if (source_read.face >= 0) source["face"] = source_read.face;
   j["source"] = source;
   if (!data_root.empty()) j["data_root"] = data_root;
   j["character"] = character;
@@ -229,6 +282,7 @@ JobSpec read_job(const std::string& path) {
       get(s, "sequence", job.source, "source.", problems);
       get(s, "rig", job.source_rig, "source.", problems);
       get(s, "video", job.source_video, "source.", problems);
+      read_source_options(s, job.source_read, problems);
     } else {
       problems.push_back("source: expected a path or {\"sequence\": ..., \"rig\": ...}");
     }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "retarget/sequence_io.h"
+
 namespace cli {
 
 struct JobMethod {
@@ -23,6 +25,9 @@ struct JobSpec {
   std::string source;        // a sequence file, or "builtin:performance"
   std::string source_rig;    // rig that shows the source panel ("" = no source panel)
   std::string source_video;  // a video file for the source panel instead of the rig ("" = none)
+  // source.fps, source.scale ("auto" or a factor), source.min_confidence, source.face: how the
+  // source sequence is read, as --fps, --scale, --min-confidence and --face do on the command line.
+  retarget::ReadOptions source_read = default_source_read();
 
   std::string character;     // rig spec of the retargeted character
   std::string examples;      // an examples CSV, or "" when suggest_examples > 0
@@ -54,6 +59,9 @@ struct JobSpec {
   std::string inputs_under;
 
   nlohmann::json to_json() const;  // the job as a file would hold it (paths as given)
+
+  // A source's read options when nothing is said: scale auto, the rest ReadOptions' defaults.
+  static retarget::ReadOptions default_source_read();
 };
 
 // Reads and checks a job file. Every problem (a missing file, an unknown method, a bad size) is

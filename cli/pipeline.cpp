@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 retarget::Sequence load_source(const JobSpec& job) {
   const std::string path = resolve(job, job.source);
-  retarget::Sequence source = rig::load_sequence(path);
+  retarget::Sequence source = rig::load_sequence(path, job.source_read);
   retarget::check_solver_range(source, path);
   return source;
 }
@@ -52,6 +52,9 @@ void run_job(const JobSpec& job, const RunOptions& options) {
                      return std::string(rate);
                    }() +
                    " fps");
+  for (const std::string& note : src.notes) {
+    if (note.rfind("scale: ", 0) == 0) say(options, "source: " + note);
+  }
   if (options.stage != "render") fit_stage(job, options, src, manifest);
   if (options.stage != "fit") render_stage(job, options, src, manifest);
 

@@ -28,9 +28,9 @@ set(_fuzz_targets)
 foreach(src IN LISTS _fuzzers)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  # Sequence readers need only retarget/; the rest need rig/ and the cli/ readers.
-  if(name MATCHES "^fuzz_(csv|livelinkface|anim)$")
-    target_link_libraries(${name} PRIVATE rigmap::retarget)
+  # Sequence readers need only the sequence library; the rest need rig/ and the cli/ readers.
+  if(name MATCHES "^fuzz_(csv|livelinkface|anim|audio2face|openface|mediapipe)$")
+    target_link_libraries(${name} PRIVATE rigmap::sequence)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/rig/include
       ${PROJECT_SOURCE_DIR}/cli)
   else()

@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 shared=${RIGMAP_SHARED_DATA:-$repo/../shared/data}
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(csv livelinkface anim rig_json job model obj gltf)
+[ ${#targets[@]} -eq 0 ] && targets=(csv livelinkface anim audio2face openface mediapipe rig_json job model obj gltf)
 
 # seed TARGET FILE [LINES]: copy FILE (or its first LINES lines) into the target's seed folder.
 seed() {
@@ -36,6 +36,9 @@ make_seeds() {
   for f in "$repo"/tests/data/sequence/llf_*.csv; do seed livelinkface "$f"; done
   for f in "$shared"/livelinkface/*.csv; do seed livelinkface "$f" 40; seed csv "$f" 20; done
   for f in "$repo"/tests/data/sequence/*.anim; do seed anim "$f"; done
+  for f in "$repo"/tests/data/sequence/a2f_*.json; do seed audio2face "$f"; done
+  for f in "$repo"/tests/data/sequence/openface_*.csv; do seed openface "$f"; done
+  for f in "$repo"/tests/data/sequence/mediapipe_*.json*; do seed mediapipe "$f"; done
   seed anim "$shared/maya-anim/example.anim"
   seed anim "$shared/maya-anim/Front.anim" 400
   seed anim "$shared/maya-anim/not-maya-malformed.anim" 200
@@ -47,7 +50,8 @@ make_seeds() {
     case "$f" in
       *.gltf|*.glb) seed gltf "$f" ;; *.anim) seed anim "$f" ;; *.obj) seed obj "$f" ;;
       *.rig.json) seed rig_json "$f" ;; *.job.json) seed job "$f" ;; *.model.json) seed model "$f" ;;
-      *llf*.csv) seed livelinkface "$f" ;; *.csv) seed csv "$f" ;;
+      *llf*.csv) seed livelinkface "$f" ;; *openface*.csv) seed openface "$f" ;; *.csv) seed csv "$f" ;;
+      *a2f*.json) seed audio2face "$f" ;; *mediapipe*.json*) seed mediapipe "$f" ;;
     esac
   done
 }

@@ -158,7 +158,8 @@ void apply_scale(Sequence& s, double scale) {
     } else if (largest <= 110) {
       factor = 0.01, why = reach + ": read as 0-100 (iFacialMocap)";
     } else {
-      s.notes.push_back(reach + ", more than 0-1, 0-5 or 0-100: left as written (--scale)");
+      s.notes.push_back("scale: " + reach +
+                        ", more than 0-1, 0-5 or 0-100: left as written (--scale)");
       return;
     }
   } else {
@@ -168,8 +169,8 @@ void apply_scale(Sequence& s, double scale) {
     for (int j = 0; j < s.num_channels(); ++j) shapes.push_back(j);
   }
   for (int j : shapes) s.values.col(j) *= factor;
-  s.notes.push_back(why + ": " + std::to_string(shapes.size()) + " shape channel(s) x " +
-                    detail::format_double(factor) +
+  s.notes.push_back("scale: " + why + ": " + std::to_string(shapes.size()) +
+                    " shape channel(s) x " + detail::format_double(factor) +
                     (scale == kAutoScale ? " (auto; --scale 1 keeps the values as written)" : ""));
 }
 
@@ -255,6 +256,19 @@ void write_sequence(const Sequence& sequence, const std::string& path,
   const std::string content = text.str();
   rigmap::write_file_atomically(
       path, [&](std::ostream& out) { out.write(content.data(), content.size()); });
+}
+
+double parse_scale(const std::string& text, const std::string& where) {
+  if (text == "auto") return kAutoScale;
+  double v;
+  bool special;
+  if (!detail::parse_double(text, v, special) || !(v > 0)) {
+    throw InputError(where, 0, 0,
+                     "scale " + detail::quote(text) +
+                         ": expected auto or a factor above 0 (0.01 for 0-100 values, 0.2 for "
+                         "0-5, 1 for as written)");
+  }
+  return v;
 }
 
 std::string describe_format(const std::string& format) {

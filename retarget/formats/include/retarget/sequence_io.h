@@ -52,7 +52,8 @@ constexpr double kAutoScale = 0.0;
 // (`AU12`, `AU12_r`). Live Link Face's head and eye angles, OpenFace's pose and gaze are not.
 bool is_shape_channel(const Sequence& s, int j);
 
-// Applies ReadOptions::scale to `s` (read_sequence does, after parsing), with a note:
+// Applies ReadOptions::scale to `s` (read_sequence does, after parsing), with a note that starts
+// "scale: " (commands print it):
 //  - a factor f != 1: multiplies the shape channels by f (every channel when none is a shape
 //    channel: the user asked for it);
 //  - kAutoScale: OpenFace AU intensities (0-5 by definition) are multiplied by 0.2. Otherwise m,
@@ -60,6 +61,10 @@ bool is_shape_channel(const Sequence& s, int j);
 //    little overshoot allowed); shape channels that are all action units and m <= 5.5 -> 0-5,
 //    x 0.2; m <= 110 -> 0-100 (iFacialMocap), x 0.01; larger -> as written, with a note.
 void apply_scale(Sequence& s, double scale);
+
+// "auto" -> kAutoScale; a number > 0 -> that factor (`0.01`, `0.2`, `1`). Throws
+// InputError(where, ...) otherwise. For --scale and a job's source.scale.
+double parse_scale(const std::string& text, const std::string& where);
 
 struct WriteOptions {
   std::string node = "rig";           // .anim: the node the curves belong to
