@@ -36,7 +36,7 @@ struct SuggestOptions {
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_track_output(o.output, {o.source, o.model}, "-o");
   const retarget::Model model = retarget::load_model(o.model);
-  const retarget::Sequence source = rig::load_sequence(o.source, o.read);
+  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
   retarget::check_solver_range(source, o.source);
   const Eigen::MatrixXd X = retarget::model_inputs(model, source, o.source);
   std::vector<std::string> channels = model.output_channels;
@@ -54,8 +54,7 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
 }
 
 void run_suggest(const SuggestOptions& o, const GlobalOptions& global) {
-  (void)global;
-  const retarget::Sequence source = rig::load_sequence(o.source, o.read);
+  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
   retarget::check_solver_range(source, o.source);
   std::vector<int> existing;
   if (!o.examples.empty()) {

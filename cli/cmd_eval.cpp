@@ -23,6 +23,7 @@
 #include "retarget/evaluation_report.h"
 #include "rig/mesh_protocol.h"
 #include "rigmap/atomic_file.h"
+#include "sequence_options.h"
 
 namespace cli {
 
@@ -164,8 +165,7 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
                    "Millimetres per mesh unit (default 10: centimetres)");
   eval->add_option("--crosstalk-lag", options->lag,
                    "Frames between the two frames of a cross-talk pair (default 5)");
-  eval->add_option("--fps", options->fps, "Override the source frame rate (0: the file's)")
-      ->check(CLI::NonNegativeNumber);
+  add_source_flags(eval, options->read);
   eval->callback([options, &global, eval]() {
     options->argv = {"rigmap", "eval"};
     for (const CLI::Option* opt : eval->get_options()) {

@@ -104,7 +104,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   }
   const retarget::FitSpec spec = fit_spec(o);
 
-  const retarget::Sequence source = rig::load_sequence(o.source, o.read);
+  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
   retarget::ReadOptions any_order;
   any_order.any_frame_order = true;
   const retarget::Sequence examples = rig::load_sequence(o.examples, any_order);

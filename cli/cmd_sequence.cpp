@@ -12,6 +12,7 @@
 #include "retarget/livelinkface.h"
 #include "retarget/sequence_io.h"
 #include "rig/sequence_source.h"
+#include "sequence_options.h"
 
 namespace cli {
 
@@ -19,16 +20,14 @@ namespace {
 
 struct InfoOptions {
   std::string path;
-  double fps = 0;
-  std::string node;
+  retarget::ReadOptions read;  // add_source_flags; --from-node sets read.node
   std::string data_root;
 };
 
 struct ConvertOptions {
   std::string input, output;
-  double fps = 0;
+  retarget::ReadOptions read;  // add_source_flags; --from-node sets read.node
   std::string node = "rig";
-  std::string from_node;
   bool drop_invalid = false, keep_invalid = false;
   std::vector<std::string> channels;
 };
@@ -110,13 +109,11 @@ void run_info(const InfoOptions& options, const GlobalOptions& global) {
   if (format == retarget::SequenceFormat::kUnknown) {
     if (print_mesh_or_rig_info(options.path, global, options.data_root)) return;
     throw retarget::InputError(options.path, 0, 0,
-                               "not a sequence, mesh or rig: expected a .csv (generic or Live "
-                               "Link Face), a Maya .anim, a mesh (.obj, .ply) or a rig");
+                               "not a sequence, mesh or rig: expected a .csv (generic, Live Link "
+                               "Face or OpenFace), a Maya .anim, an Audio2Face or MediaPipe "
+                               "JSON, a mesh (.obj, .ply) or a rig");
   }
-  retarget::ReadOptions read_options;
-  read_options.fps = options.fps;
-  read_options.node = options.node;
-  const retarget::Sequence sequence = rig::load_sequence(options.path, read_options);
+  const retarget::Sequence sequence = rig::load_sequence(options.path, options.read);
   if (!global.quiet) print_sequence_info(options.path, sequence);
 }
 
@@ -127,10 +124,7 @@ void run_convert(const ConvertOptions& options, const GlobalOptions& global) {
     throw UsageError(options.output +
                      ": the output is the input file; inputs are never overwritten");
   }
-  retarget::ReadOptions read_options;
-  read_options.fps = options.fps;
-  read_options.node = options.from_node;
-  const retarget::Sequence sequence = rig::load_sequence(options.input, read_options);
+  const retarget::Sequence sequence = load_source_sequence(options.input, options.read, global);
   retarget::WriteOptions write_options;
   write_options.node = options.node;
   write_options.drop_invalid = options.drop_invalid;
@@ -159,16 +153,14 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
     auto info_options = std::make_shared<InfoOptions>();
     CLI::App* info = app.add_subcommand(
         "info",
-        "Describe a file. For a sequence (generic CSV, Live Link Face CSV, Maya .anim): format, "
+        "Describe a file. For a sequence (generic CSV, Live Link Face CSV, Maya .anim, "
+        "Audio2Face JSON, OpenFace CSV, MediaPipe JSON): format, "
         "frames, valid frames, channels, frame rate, duration and each channel's min / max / "
         "mean over the valid frames. For a mesh or a rig: its summary.");
     info->add_option("FILE", info_options->path, "The file to describe (or builtin:performance)")
         ->required();
-    info->add_option("--fps", info_options->fps,
-                     "Frame rate of the sequence: generic CSV carries none (default 30); for Live "
-                     "Link Face and .anim it overrides the inferred / declared rate")
-        ->check(CLI::PositiveNumber);
-    info->add_option("--from-node", info_options->node,
+    add_source_flags(info, info_options->read);
+    info->add_option("--from-node", info_options->read.node,
                      ".anim input: read only this node's curves");
     info->add_option("--data-root", info_options->data_root,
                      "Folder for data: paths in rig descriptions (default $RIGMAP_DATA_ROOT or "
@@ -179,8 +171,9 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
     auto convert_options = std::make_shared<ConvertOptions>();
     CLI::App* convert = app.add_subcommand(
         "convert",
-        "Convert a sequence between formats, by extension: IN is a generic CSV, a Live Link Face "
-        "CSV or a Maya .anim; OUT is .csv (a frame column, then the channels, and a valid column "
+        "Convert a sequence between formats, by extension: IN is any sequence rigmap reads "
+        "(generic or Live Link Face CSV, Maya .anim, Audio2Face JSON, OpenFace CSV, MediaPipe "
+        "JSON); OUT is .csv (a frame column, then the channels, and a valid column "
         "when invalid frames are kept) or .anim (one curve per channel, keys per frame, timeUnit "
         "from the frame rate). OUT is written under a temporary name and renamed when complete.");
     convert->add_option("IN", convert_options->input, "Input sequence")->required();
@@ -188,15 +181,11 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
     convert->add_option("--node", convert_options->node,
                         ".anim output: the node the curves belong to (default rig); a channel "
                         "named node.attribute keeps its own node");
-    convert->add_option("--from-node", convert_options->from_node,
+    convert->add_option("--from-node", convert_options->read.node,
                         ".anim input: read only this node's curves (channel names are then the "
                         "attribute names)");
-    convert
-        ->add_option("--fps", convert_options->fps,
-                     "Frame rate: generic CSV input carries none (default 30); for Live Link "
-                     "Face and .anim input it overrides the inferred / declared rate. Sets the "
-                     "timeUnit of .anim output (24 film, 30 ntsc, 60 ntscf, N -> Nfps)")
-        ->check(CLI::PositiveNumber);
+    // --fps also sets the timeUnit of .anim output (24 film, 30 ntsc, 60 ntscf, N -> Nfps).
+    add_source_flags(convert, convert_options->read);
     auto* drop = convert->add_flag("--drop-invalid", convert_options->drop_invalid,
                                    "Leave out frames marked invalid (Live Link Face rows where "
                                    "tracking was lost)");

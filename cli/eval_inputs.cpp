@@ -29,9 +29,7 @@ std::string stream_number(double v) {
 }
 
 retarget::Sequence read_source(const EvalOptions& o) {
-  retarget::ReadOptions read_options;
-  read_options.fps = o.fps;
-  const retarget::Sequence take = rig::load_sequence(o.source, read_options);
+  const retarget::Sequence take = rig::load_sequence(o.source, o.read);
   retarget::check_solver_range(take, o.source);
   return retarget::every_kth_frame(take, o.every);
 }

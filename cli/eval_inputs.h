@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "retarget/sequence.h"
+#include "retarget/sequence_io.h"
 #include "rig/mesh_protocol.h"
 
 namespace cli {
@@ -23,7 +24,7 @@ struct EvalOptions {
   int vertex_every = 1;   // mesh protocol: vertex errors on every k-th frame
   double unit_mm = 10.0;  // mesh units in mm (ICT-FaceKit and the built-in faces: cm)
   double smoothness = 0.0;
-  double fps = 0.0;
+  retarget::ReadOptions read;  // --fps, --scale, --min-confidence, --face (add_source_flags)
   int lag = 5;
   std::vector<std::string> argv;  // for the report
 };
