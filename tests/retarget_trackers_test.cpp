@@ -72,16 +72,23 @@ struct BadInput {
   std::string message;
 };
 
-class Audio2FaceBadInput : public ::testing::TestWithParam<BadInput> {};
-
-TEST_P(Audio2FaceBadInput, IsRefusedWithLineAndColumn) {
-  const BadInput& p = GetParam();
-  const CaughtError e = catch_input_error([&] { retarget::parse_audio2face(p.text, "a.json"); });
+// `parse(text, file)` must refuse p.text naming the file, p.line, p.column and p.message.
+template <class Parse>
+void expect_refused(const BadInput& p, Parse parse) {
+  const CaughtError e = catch_input_error([&] { parse(p.text, "bad.input"); });
   ASSERT_TRUE(e.thrown);
-  EXPECT_EQ(e.file, "a.json");
+  EXPECT_EQ(e.file, "bad.input");
   EXPECT_EQ(e.line, p.line) << e.message;
   EXPECT_EQ(e.column, p.column) << e.message;
   EXPECT_NE(e.message.find(p.message), std::string::npos) << e.message;
+}
+
+class Audio2FaceBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(Audio2FaceBadInput, IsRefusedWithLineAndColumn) {
+  expect_refused(GetParam(), [](const std::string& t, const std::string& f) {
+    retarget::parse_audio2face(t, f);
+  });
 }
 
 const char kA2fHead[] = "{\"exportFps\": 30, \"numPoses\": 2, \"numFrames\": 2,\n";
@@ -200,13 +207,9 @@ const char kOpenFaceHeader[] = "frame, face_id, timestamp, confidence, success, 
 class OpenFaceBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(OpenFaceBadInput, IsRefusedWithLineAndColumn) {
-  const BadInput& p = GetParam();
-  const CaughtError e = catch_input_error([&] { retarget::parse_openface(p.text, "of.csv"); });
-  ASSERT_TRUE(e.thrown);
-  EXPECT_EQ(e.file, "of.csv");
-  EXPECT_EQ(e.line, p.line) << e.message;
-  EXPECT_EQ(e.column, p.column) << e.message;
-  EXPECT_NE(e.message.find(p.message), std::string::npos) << e.message;
+  expect_refused(GetParam(), [](const std::string& t, const std::string& f) {
+    retarget::parse_openface(t, f);
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -320,13 +323,9 @@ const char kShape[] = "{\"categoryName\": \"jawOpen\", \"score\": 0.5}";
 class MediaPipeBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(MediaPipeBadInput, IsRefusedWithLineAndColumn) {
-  const BadInput& p = GetParam();
-  const CaughtError e = catch_input_error([&] { retarget::parse_mediapipe(p.text, "m.json"); });
-  ASSERT_TRUE(e.thrown);
-  EXPECT_EQ(e.file, "m.json");
-  EXPECT_EQ(e.line, p.line) << e.message;
-  EXPECT_EQ(e.column, p.column) << e.message;
-  EXPECT_NE(e.message.find(p.message), std::string::npos) << e.message;
+  expect_refused(GetParam(), [](const std::string& t, const std::string& f) {
+    retarget::parse_mediapipe(t, f);
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(

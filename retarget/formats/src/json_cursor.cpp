@@ -51,36 +51,30 @@ void JsonCursor::fail_at(int line, int column, const std::string& message) const
   throw InputError(file_, line, column, message);
 }
 
-void JsonCursor::expected(const std::string& what, const char* kind) {
-  const char c = peek();
-  std::string found;
-  switch (c) {
+std::string JsonCursor::found() {
+  switch (peek()) {
     case 0:
-      found = "the end of the file";
-      break;
+      return "the end of the file";
     case '{':
-      found = "an object";
-      break;
+      return "an object";
     case '[':
-      found = "an array";
-      break;
+      return "an array";
     case '"':
-      found = "a string";
-      break;
+      return "a string";
     case '0':
-      found = "a number";
-      break;
+      return "a number";
     case 't':
     case 'f':
-      found = "true/false";
-      break;
+      return "true/false";
     case 'n':
-      found = "null";
-      break;
+      return "null";
     default:
-      found = quote(std::string_view(&text_[pos_], 1));
+      return quote(std::string_view(&text_[pos_], 1));
   }
-  fail(what + ": expected " + kind + ", found " + found);
+}
+
+void JsonCursor::expected(const std::string& what, const char* kind) {
+  fail(what + ": expected " + kind + ", found " + found());
 }
 
 void JsonCursor::enter() {
@@ -115,7 +109,7 @@ bool JsonCursor::next_item() {
     return false;
   }
   if (need_comma_[depth_]) {
-    if (c != ',') fail("expected ',' or ']' after an array item");
+    if (c != ',') fail("expected ',' or ']' after an array item, found " + found());
     ++pos_;
     if (peek() == ']') fail("trailing ',' before ']', expected another item");
   }
@@ -130,13 +124,13 @@ bool JsonCursor::next_key(std::string& key) {
     return false;
   }
   if (need_comma_[depth_]) {
-    if (c != ',') fail("expected ',' or '}' after an object member");
+    if (c != ',') fail("expected ',' or '}' after an object member, found " + found());
     ++pos_;
     if (peek() == '}') fail("trailing ',' before '}', expected another member");
   }
   need_comma_[depth_] = true;
   key = string("object key");
-  if (peek() != ':') fail("expected ':' after the key " + quote(key));
+  if (peek() != ':') fail("expected ':' after the key " + quote(key) + ", found " + found());
   ++pos_;
   return true;
 }

@@ -48,6 +48,7 @@ class JsonCursor {
  private:
   void skip_space();
   [[noreturn]] void expected(const std::string& what, const char* kind);
+  std::string found();  // what the next token is, for messages
   void close_nested();
   void enter();
 

@@ -157,9 +157,7 @@ int64_t assign_frames_from_times(Sequence& seq, const std::vector<double>& times
 Sequence parse_livelinkface(const std::string& text, const std::string& file,
                             const ReadOptions& options) {
   const std::vector<Line> lines = detail::split_lines(text);
-  size_t first = 0;
-  while (first < lines.size() && detail::is_blank(lines[first].text)) ++first;
-  if (first == lines.size()) throw InputError(file, 0, 0, "file is empty, expected a header row");
+  const size_t first = detail::header_line_index(lines, file);
   const Line& header_line = lines[first];
   const std::vector<Cell> header = detail::split_cells(header_line);
   if (!is_header_cells(header)) {

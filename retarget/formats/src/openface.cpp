@@ -59,9 +59,7 @@ bool is_openface_header(const std::string& first_line) {
 Sequence parse_openface(const std::string& text, const std::string& file,
                         const ReadOptions& options) {
   const std::vector<Line> lines = detail::split_lines(text);
-  size_t first = 0;
-  while (first < lines.size() && detail::is_blank(lines[first].text)) ++first;
-  if (first == lines.size()) throw InputError(file, 0, 0, "file is empty, expected a header row");
+  const size_t first = detail::header_line_index(lines, file);
   const Line& header_line = lines[first];
   const std::vector<Cell> header = detail::split_cells(header_line);
   const int meta = metadata_columns(header);

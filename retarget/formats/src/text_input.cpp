@@ -44,6 +44,13 @@ std::vector<Line> split_lines(std::string_view text) {
   return lines;
 }
 
+size_t header_line_index(const std::vector<Line>& lines, const std::string& file) {
+  size_t first = 0;
+  while (first < lines.size() && is_blank(lines[first].text)) ++first;
+  if (first == lines.size()) throw InputError(file, 0, 0, "file is empty, expected a header row");
+  return first;
+}
+
 static std::string_view trim(std::string_view s, size_t& offset) {
   offset = 0;
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) {

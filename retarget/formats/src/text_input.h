@@ -20,6 +20,10 @@ struct Line {
 // Splits on \n, strips a trailing \r; the last line is kept only when it is not empty.
 std::vector<Line> split_lines(std::string_view text);
 
+// Index of the first line that is not blank: a CSV's header. Throws InputError(file, 0, 0, "file
+// is empty, expected a header row") when there is none.
+size_t header_line_index(const std::vector<Line>& lines, const std::string& file);
+
 struct Cell {
   std::string_view text;  // trimmed of spaces and tabs (and of one pair of double quotes)
   int column = 0;         // 1-based character column where the cell starts
