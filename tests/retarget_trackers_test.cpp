@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,8 @@ struct BadInput {
   int line, column;
   std::string message;
 };
+// ctest lists each case by its name (not a dump of the struct's bytes).
+void PrintTo(const BadInput& p, std::ostream* os) { *os << p.name; }
 
 // `parse(text, file)` must refuse p.text naming the file, p.line, p.column and p.message.
 template <class Parse>
