@@ -81,7 +81,8 @@ std::string format_livelinkface_timecode(double seconds) {
   return buf;
 }
 
-double infer_fps(const std::vector<double>& timecodes, std::string* note) {
+double infer_fps(const std::vector<double>& timecodes, std::string* note,
+                 const std::string& source) {
   std::vector<double> d;
   for (size_t i = 1; i < timecodes.size(); ++i) d.push_back(timecodes[i] - timecodes[i - 1]);
   if (d.empty()) {
@@ -94,7 +95,18 @@ double infer_fps(const std::vector<double>& timecodes, std::string* note) {
     const double lower = *std::max_element(d.begin(), d.begin() + d.size() / 2);
     median = 0.5 * (median + lower);
   }
-  const double measured = 1.0 / median;
+  return fps_from_spacing(median, source + ": median spacing", note);
+}
+
+double fps_from_spacing(double spacing, const std::string& how, std::string* note) {
+  char buf[240];
+  if (!(spacing > 0) || !std::isfinite(1.0 / spacing)) {
+    std::snprintf(buf, sizeof(buf), "frame rate inferred from %s %g s: not a rate, 30 fps assumed",
+                  how.c_str(), spacing);
+    if (note) *note = buf;
+    return 30.0;
+  }
+  const double measured = 1.0 / spacing;
   static const double kStandard[] = {23.976, 24, 25, 29.97, 30, 48, 50, 59.94, 60, 90, 120, 240};
   double best = 0, best_err = 1e300;
   for (double r : kStandard) {
@@ -104,29 +116,48 @@ double infer_fps(const std::vector<double>& timecodes, std::string* note) {
       best = r;
     }
   }
-  char buf[200];
   if (best_err <= 0.01) {
     std::snprintf(buf, sizeof(buf),
-                  "frame rate inferred from timecodes: median spacing %.6f s = %.4f fps, "
-                  "rounded to %g fps",
-                  median, measured, best);
+                  "frame rate inferred from %s %.6f s = %.4f fps, rounded to %g fps", how.c_str(),
+                  spacing, measured, best);
     if (note) *note = buf;
     return best;
   }
   std::snprintf(buf, sizeof(buf),
-                "frame rate inferred from timecodes: median spacing %.6f s = %.4f fps (no "
-                "standard rate within 1%%)",
-                median, measured);
+                "frame rate inferred from %s %.6f s = %.4f fps (no standard rate within 1%%)",
+                how.c_str(), spacing, measured);
   if (note) *note = buf;
   return measured;
+}
+
+int64_t assign_frames_from_times(Sequence& seq, const std::vector<double>& times,
+                                 double fps_override, const std::string& source) {
+  std::string note;
+  const double inferred = infer_fps(times, &note, source);
+  if (fps_override > 0) {
+    seq.fps = fps_override;
+    seq.notes.push_back(note + "; overridden: " + detail::format_double(fps_override) + " fps");
+  } else {
+    seq.fps = inferred;
+    seq.notes.push_back(note);
+  }
+  const size_t n = times.size();
+  seq.frames.assign(n, 0);
+  int64_t gaps = 0;
+  for (size_t r = 1; r < n; ++r) {
+    const double steps = std::round((times[r] - times[r - 1]) * seq.fps);
+    // At least one frame on; a step beyond 1e12 frames (absurd stamps) is cut there.
+    const int64_t step = static_cast<int64_t>(std::clamp(steps, 1.0, 1e12));
+    gaps += step - 1;
+    seq.frames[r] = seq.frames[r - 1] + step;
+  }
+  return gaps;
 }
 
 Sequence parse_livelinkface(const std::string& text, const std::string& file,
                             const ReadOptions& options) {
   const std::vector<Line> lines = detail::split_lines(text);
-  size_t first = 0;
-  while (first < lines.size() && detail::is_blank(lines[first].text)) ++first;
-  if (first == lines.size()) throw InputError(file, 0, 0, "file is empty, expected a header row");
+  const size_t first = detail::header_line_index(lines, file);
   const Line& header_line = lines[first];
   const std::vector<Cell> header = detail::split_cells(header_line);
   if (!is_header_cells(header)) {
@@ -244,28 +275,20 @@ Sequence parse_livelinkface(const std::string& text, const std::string& file,
           row_values.data(), n, c);
   seq.valid = std::move(valid);
   seq.timecodes = times;
-  std::string note;
-  const double inferred = infer_fps(times, &note);
-  if (options.fps > 0) {
-    seq.fps = options.fps;
-    seq.notes.push_back(note + "; overridden: " + detail::format_double(options.fps) + " fps");
-  } else {
-    seq.fps = inferred;
-    seq.notes.push_back(note);
-  }
-  seq.frames.resize(n);
-  seq.frames[0] = 0;
-  int64_t gaps = 0;
-  for (int r = 1; r < n; ++r) {
-    const double steps = std::round((times[r] - times[r - 1]) * seq.fps);
-    const int64_t step = std::max<int64_t>(1, static_cast<int64_t>(steps));
-    gaps += step - 1;
-    seq.frames[r] = seq.frames[r - 1] + step;
-  }
+  const int64_t gaps = assign_frames_from_times(seq, times, options.fps, "timecodes");
   const int lost = n - seq.num_valid();
   seq.notes.push_back("frame indices from timecodes: " + std::to_string(gaps) +
                       " dropped frame(s) left as gaps; " + std::to_string(lost) +
                       " row(s) with tracking lost kept as invalid frames");
+  // MediaPipe Face Landmarker blendshapes written in this layout carry its `_neutral` category,
+  // a score of the neutral face rather than a shape.
+  if (const int neutral = seq.channel_index("_neutral"); neutral >= 0 && c > 1) {
+    const int right = c - neutral - 1;
+    seq.values.middleCols(neutral, right) = seq.values.rightCols(right).eval();
+    seq.values.conservativeResize(Eigen::NoChange, c - 1);
+    seq.channels.erase(seq.channels.begin() + neutral);
+    seq.notes.push_back("column '_neutral' (MediaPipe's neutral-face score) left out");
+  }
   return seq;
 }
 
