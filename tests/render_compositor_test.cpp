@@ -85,6 +85,56 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
   EXPECT_THROW(compositor.compose({&red}, {0, 0, 30}, 0, frame), std::invalid_argument);
 }
 
+TEST(RenderText, FitTextShortensWithAnEllipsis) {
+  const std::string font = render::default_font_path();
+  EXPECT_EQ(render::fit_text("rls", 128, 16, font), "rls");
+  const std::string long_text = "character: radial basis functions, smoothed, take 07";
+  const std::string fitted = render::fit_text(long_text, 128, 16, font);
+  EXPECT_LT(fitted.size(), long_text.size());
+  EXPECT_LE(render::text_width(fitted, 16, font), 128);
+  ASSERT_GE(fitted.size(), 3u);
+  EXPECT_EQ(fitted.substr(fitted.size() - 3), "\xE2\x80\xA6");
+  EXPECT_EQ(long_text.compare(0, fitted.size() - 3, fitted, 0, fitted.size() - 3), 0)
+      << "a prefix of the text: " << fitted;
+  // The longest prefix: one more character would not fit.
+  const std::string longer = long_text.substr(0, fitted.size() - 2) + "\xE2\x80\xA6";
+  EXPECT_GT(render::text_width(longer, 16, font), 128);
+  // Multi-byte characters are never cut in half.
+  const std::string accents = "\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9";
+  const std::string cut = render::fit_text(accents, 40, 16, font);
+  EXPECT_EQ((cut.size() - 3) % 2, 0u) << cut;
+  EXPECT_EQ(render::fit_text(long_text, 2, 16, font), "");
+}
+
+TEST(RenderCompositor, CaptionsStayAboveTheirPanelAt128Pixels) {
+  render::CompositorOptions options;
+  options.panel_width = 128;
+  options.panel_height = 128;
+  // The second caption is empty: whatever shows above its panel ran in from the first.
+  options.captions = {"source: builtin:actor driven by the Live Link Face take 07", "",
+                      "character: radial basis functions with smoothing",
+                      "character: support vector regression"};
+  const render::Compositor compositor(options);
+  render::Image frame;
+  const render::Image panel = solid(128, 128, 0.3f, 0.3f, 0.3f);
+  compositor.compose({&panel, &panel, &panel, &panel}, {0, 0.0, 30.0}, -1, frame);
+  const uint8_t* bg = frame.pixel(frame.width - 1, frame.height - 1);
+  const int fs = options.font_size;
+  const int band_y = compositor.panel_y(0) - fs - 4, band_h = fs + 4;
+  EXPECT_EQ(count_non(frame, compositor.panel_x(1), band_y, 128, band_h, bg), 0)
+      << "caption 0 ran into panel 1";
+  for (int i = 0; i < 4; ++i) {
+    // Ink above its own panel only: the gap to the next panel (or the frame's edge) stays clear.
+    const int end = compositor.panel_x(i) + 128;
+    const int gap = (i + 1 < 4 ? compositor.panel_x(i + 1) : frame.width) - end;
+    EXPECT_EQ(count_non(frame, end, band_y, gap, band_h, bg), 0) << "caption " << i;
+    if (i != 1) {
+      EXPECT_GT(count_non(frame, compositor.panel_x(i), band_y, 128, band_h, bg), 20)
+          << "caption " << i << " is drawn";
+    }
+  }
+}
+
 TEST(RenderCompositor, RejectsBadOptions) {
   render::CompositorOptions options;
   EXPECT_THROW(render::Compositor{options}, rigmap::InputError);  // no captions
@@ -121,6 +171,13 @@ TEST(RenderContactSheet, TilesWithCaptions) {
     }
     EXPECT_EQ(n, 40 * 30) << "tile " << i;
   }
+  // A caption longer than its tile is shortened to the tile's width: the gaps between the
+  // tiles in the caption row stay clear.
+  captions[0] = "frame 0 of the take S07, the actor's neutral pose before the line";
+  const render::Image shortened = render::make_contact_sheet(tiles, captions, options);
+  const uint8_t* bg = shortened.pixel(0, shortened.height - 1);
+  const int m = std::max(4, options.font_size / 2), title = options.font_size + 2 * m;
+  EXPECT_EQ(count_non(shortened, m + 40, title + m + 30, m, options.font_size + m, bg), 0);
   EXPECT_THROW(render::make_contact_sheet(tiles, {"one"}, options), std::invalid_argument);
   EXPECT_THROW(render::make_contact_sheet({}, {}, options), rigmap::InputError);
 }

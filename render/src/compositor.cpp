@@ -94,8 +94,10 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
 
   template_ = Image(width_, height_, options.background);
   for (int i = 0; i < n; ++i) {
-    draw_text(template_, panel_x(i), panel_y(i) - margin_ / 2 - 2, options.captions[i], fs,
-              options.text_color, font_);
+    // Shortened to the panel's width so that it never runs into the next panel.
+    draw_text(template_, panel_x(i), panel_y(i) - margin_ / 2 - 2,
+              fit_text(options.captions[i], options.panel_width, fs, font_), fs, options.text_color,
+              font_);
   }
   if (strip) {
     // The strip: a slightly lighter box, value range from the data (at least [0, 1]), curves.
@@ -124,6 +126,7 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
     const Color axis{0.35f, 0.35f, 0.38f};
     draw_line(template_, strip_x_ + pad, to_y(0.0f), strip_x_ + strip_w_ - pad, to_y(0.0f), axis);
     int legend_x = strip_x_ + margin_;
+    const int legend_end = strip_x_ + strip_w_ - margin_;
     for (size_t k = 0; k < curves_.values.size(); ++k) {
       const Color& color = kPalette[k % (sizeof kPalette / sizeof kPalette[0])];
       const auto& c = curves_.values[k];
@@ -131,8 +134,12 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
         if (!std::isfinite(c[i - 1]) || !std::isfinite(c[i])) continue;
         draw_line(template_, to_x(i - 1), to_y(c[i - 1]), to_x(i), to_y(c[i]), color);
       }
-      draw_text(template_, legend_x, strip_y_ + fs, curves_.names[k], fs - 2, color, font_);
-      legend_x += text_width(curves_.names[k], fs - 2, font_) + 2 * margin_;
+      // The legend stops at the strip's right edge (the last name that reaches it shortened).
+      const std::string name =
+          legend_x < legend_end ? fit_text(curves_.names[k], legend_end - legend_x, fs - 2, font_)
+                                : "";
+      draw_text(template_, legend_x, strip_y_ + fs, name, fs - 2, color, font_);
+      legend_x += text_width(name, fs - 2, font_) + 2 * margin_;
     }
   }
 }
@@ -169,8 +176,11 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
       "frame " + std::to_string(label.frame) + "   " + format_timecode(label.seconds, label.fps);
   draw_text(out, margin_, margin_ + fs, text, fs, options_.text_color, font_);
   if (!options_.title.empty()) {
-    draw_text(out, width_ - margin_, margin_ + fs, options_.title, fs, options_.text_color, font_,
-              TextAlign::right);
+    // The title takes what the frame label leaves of the header.
+    const int room = width_ - 2 * margin_ - text_width(text, fs, font_) - 2 * margin_;
+    draw_text(out, width_ - margin_, margin_ + fs,
+              room > 0 ? fit_text(options_.title, room, fs, font_) : "", fs, options_.text_color,
+              font_, TextAlign::right);
   }
   if (strip_h_ > 0 && curve_index >= 0) {
     size_t frames = 0;
@@ -206,8 +216,10 @@ Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std:
   const int title = options.title.empty() ? 0 : fs + 2 * m;
   Image sheet(even_up(m + cols * (tw + m)), even_up(title + m + rows * (th + caption + m)),
               options.background);
-  if (!options.title.empty())
-    draw_text(sheet, m, m + fs, options.title, fs, options.text_color, font);
+  if (!options.title.empty()) {
+    draw_text(sheet, m, m + fs, fit_text(options.title, sheet.width - 2 * m, fs, font), fs,
+              options.text_color, font);
+  }
   Image fitted;
   for (int i = 0; i < n; ++i) {
     const int x = m + (i % cols) * (tw + m);
@@ -218,8 +230,8 @@ Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std:
       fit_image(tiles[i], tw, th, options.background, fitted);
       blit(fitted, sheet, x, y);
     }
-    draw_text(sheet, x + tw / 2, y + th + fs, captions[i], fs, options.text_color, font,
-              TextAlign::center);
+    draw_text(sheet, x + tw / 2, y + th + fs, fit_text(captions[i], tw, fs, font), fs,
+              options.text_color, font, TextAlign::center);
   }
   return sheet;
 }

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #ifndef RIGMAP_DEFAULT_FONT
 #define RIGMAP_DEFAULT_FONT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
@@ -49,6 +50,34 @@ int text_width(const std::string& text, int font_size, const std::string& font_p
   if (text.empty()) return 0;
   const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, font_size, font_path);
   return roi.defined() ? roi.width() : 0;
+}
+
+std::string fit_text(const std::string& text, int max_width, int font_size,
+                     const std::string& font_path) {
+  if (text_width(text, font_size, font_path) <= max_width) return text;
+  const std::string ellipsis = "\xE2\x80\xA6";  // U+2026
+  if (text_width(ellipsis, font_size, font_path) > max_width) return "";
+  // Character boundaries (not UTF-8 continuation bytes); the widest prefix that fits, found by
+  // bisection (the width grows with the prefix).
+  std::vector<size_t> cuts;
+  for (size_t i = 1; i < text.size(); ++i) {
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) cuts.push_back(i);
+  }
+  const auto shortened = [&](size_t cut) {
+    std::string prefix = text.substr(0, cut);
+    while (!prefix.empty() && prefix.back() == ' ') prefix.pop_back();
+    return prefix + ellipsis;
+  };
+  size_t lo = 0, hi = cuts.size();  // cuts[0, lo) fit; cuts[hi, end) do not
+  while (lo < hi) {
+    const size_t mid = (lo + hi) / 2;
+    if (text_width(shortened(cuts[mid]), font_size, font_path) <= max_width) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  return lo == 0 ? ellipsis : shortened(cuts[lo - 1]);
 }
 
 std::string format_timecode(double seconds, double fps) {

@@ -25,6 +25,12 @@ void draw_text(Image& image, int x, int y, const std::string& text, int font_siz
 // Width in pixels of `text` at `font_size`.
 int text_width(const std::string& text, int font_size, const std::string& font_path);
 
+// `text` shortened to at most `max_width` pixels at `font_size`: the whole text when it fits,
+// else its longest prefix (cut between UTF-8 characters, trailing spaces dropped) followed by an
+// ellipsis, or just the ellipsis, or "" when even that does not fit.
+std::string fit_text(const std::string& text, int max_width, int font_size,
+                     const std::string& font_path);
+
 // "HH:MM:SS:FF" for a time in seconds at `fps` frames per second (FF rounds down).
 std::string format_timecode(double seconds, double fps);
 
