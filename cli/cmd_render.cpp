@@ -71,7 +71,8 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
 // ---- compare ----
 
 struct CompareCommand {
-  std::string source, source_rig = "builtin:actor", frames;
+  std::string source, source_rig = "builtin:actor", frames, truth, truth_rig;
+  double error_max = 0.0;
   std::vector<std::string> panels, plot;
   int every = 1;
   ViewOptions view;
@@ -118,8 +119,19 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
     }
     panels.push_back(std::move(source));
   }
+  std::vector<render::ClipPanel> shown;
   for (size_t i = 0; i < specs.size(); ++i)
-    panels.push_back(rig_panel(specs[i].caption, methods[i]));
+    shown.push_back(rig_panel(specs[i].caption, methods[i]));
+  std::unique_ptr<DrivenRig> truth;
+  render::ClipPanel truth_panel;
+  if (!command.truth.empty()) {
+    truth = std::make_unique<DrivenRig>(
+        load_driven(command.truth_rig.empty() ? specs[0].rig : command.truth_rig, command.truth,
+                    command.view, global));
+    truth_panel = rig_panel("truth", *truth);
+  }
+  panels = method_panels(std::move(panels), std::move(shown), truth ? &truth_panel : nullptr,
+                         command.error_max, "--error-max", options);
 
   render::add_track_curves(clip_track, command.plot, rows, "", "--plot", specs[0].params,
                            options.curves);
@@ -216,6 +228,11 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--panel", command->panels, "caption=RIG:PARAMS (repeat for each method)")
         ->required();
+    cmd->add_option("--truth", command->truth,
+                    "The true track: a truth panel and each method's error view (mm)");
+    cmd->add_option("--truth-rig", command->truth_rig,
+                    "Rig the truth poses (default: the first panel's; same vertices)");
+    cmd->add_option("--error-max", command->error_max, "Top of the error scale in mm (0: auto)");
     cmd->add_option("--plot", command->plot, "Channels of the first panel's track to plot")
         ->delimiter(',');
     cmd->add_option("--frames", command->frames, "Frame range A-B");

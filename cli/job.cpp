@@ -81,6 +81,8 @@ json JobSpec::to_json() const {
                  {"png_compression", png_compression},
                  {"gl", gl}};
   if (!frames.empty()) j["render"]["frames"] = frames;
+  if (!truth.empty()) j["render"]["truth"] = truth;
+  if (error_max_mm > 0.0) j["render"]["error_max_mm"] = error_max_mm;
   if (!check.is_null()) j["check"] = check;
   return j;
 }
@@ -124,6 +126,9 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
         "examples: give examples.file (a frame,<param>,... CSV) or examples.suggest");
   }
   must_exist("examples.file", job.examples);
+  must_exist("render.truth", job.truth);
+  if (!(job.error_max_mm >= 0.0))
+    problems.push_back("render.error_max_mm: expected >= 0 (0: automatic)");
   if (!job.data_root.empty()) must_exist("data_root", job.data_root);
   if (job.methods.empty()) problems.push_back("methods: at least one method");
   for (size_t i = 0; i < job.methods.size(); ++i) {
@@ -290,6 +295,8 @@ JobSpec read_job(const std::string& path) {
     get(r, "png_compression", job.png_compression, "render.", problems);
     get(r, "gl", job.gl, "render.", problems);
     get(r, "frames", job.frames, "render.", problems);
+    get(r, "truth", job.truth, "render.", problems);
+    get(r, "error_max_mm", job.error_max_mm, "render.", problems);
   }
   if (j.contains("check")) job.check = j["check"];
   collect_problems(job, problems);  // every problem, structural or not, listed at once

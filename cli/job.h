@@ -48,6 +48,8 @@ struct JobSpec {
   int png_compression = 1;
   std::string gl = "osmesa";
   std::string frames;  // "A-B": the clip is these source frames only ("" = all)
+  std::string truth;   // the character's true track: a truth panel and error views ("" = none)
+  double error_max_mm = 0.0;  // the error views' scale (0: from the clip)
 
   nlohmann::json check;  // "check": compare the frames with a reference after rendering (diff.h)
   // Not part of the file: `rigmap run --inputs-under DIR`; every input must resolve under it.

@@ -215,6 +215,7 @@ void collect_input_problems(const JobSpec& job, std::vector<std::string>& proble
   const std::pair<const char*, const std::string*> files[] = {{"source.sequence", &job.source},
                                                               {"source.video", &job.source_video},
                                                               {"examples.file", &job.examples},
+                                                              {"render.truth", &job.truth},
                                                               {"data_root", &job.data_root}};
   for (const auto& [key, spec] : files) {
     if (!spec->empty() && !is_builtin(*spec)) inside(key, resolve(job, *spec));

@@ -114,4 +114,18 @@ render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven)
   return panel;
 }
 
+std::vector<render::ClipPanel> method_panels(std::vector<render::ClipPanel> leading,
+                                             std::vector<render::ClipPanel> methods,
+                                             const render::ClipPanel* truth, double error_max_mm,
+                                             const std::string& option,
+                                             render::ClipOptions& options) {
+  if (!truth) {
+    for (auto& panel : methods) leading.push_back(std::move(panel));
+    return leading;
+  }
+  if (!(error_max_mm >= 0.0)) throw UsageError(option + ": expected >= 0 (0: automatic)");
+  options.error.max_mm = error_max_mm;
+  return render::truth_error_panels(std::move(leading), *truth, std::move(methods), options);
+}
+
 }  // namespace cli

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "render/clip.h"
@@ -60,5 +61,13 @@ struct PanelSpec {
 PanelSpec parse_panel(const std::string& text);
 // A clip panel showing `driven`'s rig posed by its track (blank at frames the track lacks).
 render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven);
+// `leading` then `methods`; with a truth, the truth beside the methods and each method's error
+// view under it (render::truth_error_panels) on the scale `error_max_mm` (0: automatic; below 0:
+// UsageError naming `option`).
+std::vector<render::ClipPanel> method_panels(std::vector<render::ClipPanel> leading,
+                                             std::vector<render::ClipPanel> methods,
+                                             const render::ClipPanel* truth, double error_max_mm,
+                                             const std::string& option,
+                                             render::ClipOptions& options);
 
 }  // namespace cli

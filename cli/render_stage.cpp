@@ -7,9 +7,11 @@
 
 #include "progress.h"
 #include "render/clip.h"
+#include "render_options.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
 #include "rig/bind.h"
+#include "rig/sequence_source.h"
 #include "stages.h"
 
 namespace cli {
@@ -86,6 +88,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   clip_options.camera.view = render::parse_view_preset(job.view);
   clip_options.columns = render::ClipOptions::kBalancedColumns;
   const auto slugs = method_slugs(job);
+  std::vector<render::ClipPanel> methods;
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const retarget::Sequence track =
         method_track((base / job.models_dir / (slugs[i] + ".json")).string(), src);
@@ -95,8 +98,20 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
     panel.parameters = bind_for_panel(track, character, "method " + slugs[i], options).parameters;
     render::add_track_curves(track, job.plot, {}, " (" + job.methods[i].caption + ")",
                              "render.plot", "method " + slugs[i], clip_options.curves);
-    panels.push_back(std::move(panel));
+    methods.push_back(std::move(panel));
   }
+  // With a truth: the truth beside the methods, each method's error view under it.
+  render::ClipPanel truth;
+  if (!job.truth.empty()) {
+    const retarget::Sequence track = rig::load_sequence(resolve(job, job.truth));
+    truth.caption = "truth";
+    truth.rig = &character;
+    truth.parameters = bind_for_panel(track, character, "render.truth", options).parameters;
+    truth.frames = track.frames;
+  }
+  panels =
+      method_panels(std::move(panels), std::move(methods), job.truth.empty() ? nullptr : &truth,
+                    job.error_max_mm, "render.error_max_mm", clip_options);
   const render::GlContext gl(render::parse_gl_backend(job.gl));
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(src), clip_options);
 

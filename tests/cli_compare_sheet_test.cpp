@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "cli_test_util.h"
+#include "render/clip.h"
+#include "render/colormap.h"
 #include "render/compositor.h"
 #include "render/image_io.h"
 
@@ -100,6 +102,66 @@ TEST_F(CompareSheet, CompareWritesOneFramePerSelectedFrameWithTheSourceBesideEac
     method_b.push_back(b);
   }
   EXPECT_NE(method_b[0].pixels, method_b[2].pixels);  // b moves over the clip
+}
+
+// The largest Oklab lightness inside the face (pixels whose 3x3 neighbourhood is off the error
+// views' background) in the top `rows` rows of a panel (above an error view's legend).
+double brightest(const render::Image& panel, int rows) {
+  const render::Color bg = render::ClipOptions().error.background;
+  const auto is_bg = [&](int x, int y) {
+    const uint8_t* p = panel.pixel(x, y);
+    int d = 0;
+    for (int c = 0; c < 3; ++c) d += std::abs(p[c] - render::to_byte(bg[c]));
+    return d < 6;
+  };
+  double lightness = 0.0;
+  for (int y = 1; y < rows; ++y) {
+    for (int x = 1; x + 1 < panel.width; ++x) {
+      bool interior = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) interior = interior && !is_bg(x + dx, y + dy);
+      if (!interior) continue;
+      const uint8_t* p = panel.pixel(x, y);
+      lightness = std::max(lightness,
+                           render::srgb_to_oklab({p[0] / 255.0f, p[1] / 255.0f, p[2] / 255.0f})[0]);
+    }
+  }
+  return lightness;
+}
+
+TEST_F(CompareSheet, CompareWithATruthShowsItAndEachMethodsErrorView) {
+  const std::string panels = " --panel a=" + kRig + ":" + path("rising.csv") +
+                             " --panel b=" + kRig + ":" + path("wide.csv");
+  const auto result =
+      rigmap("compare --source " + path("rising.csv") + " --source-rig " + kRig + panels +
+             " --truth " + path("rising.csv") + " --frames 2-3 --size 64x48 -q -o " + path("clip"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  render::CompositorOptions options;
+  options.panel_width = 64;
+  options.panel_height = 48;
+  options.captions = {"source: objset", "truth", "a", "b", "", "", "error: a", "error: b"};
+  options.columns = 4;
+  const render::Compositor layout(options);
+  const render::Image image = render::read_image(path("clip/frame_00002.png"));
+  ASSERT_EQ(image.width, layout.width());
+  ASSERT_EQ(image.height, layout.height());
+  EXPECT_EQ(panel_of(image, layout, 1, 64, 48).pixels, panel_of(image, layout, 2, 64, 48).pixels)
+      << "a is the truth";
+  EXPECT_TRUE(panel_of(image, layout, 4, 64, 48).pixels ==
+              render::Image(64, 48, options.background).pixels)
+      << "blank under the source";
+  // Above the legend (from row 28 down at 64x48): a, equal to the truth, is the map's dark end
+  // (lit at most to its colour); b is far off somewhere on its face.
+  const double zero = render::srgb_to_oklab(render::error_color(0.0))[0];
+  EXPECT_GT(brightest(panel_of(image, layout, 6, 64, 48), 27), 0.1) << "a face is there";
+  EXPECT_LE(brightest(panel_of(image, layout, 6, 64, 48), 27), zero + 0.01);
+  EXPECT_GT(brightest(panel_of(image, layout, 7, 64, 48), 27),
+            render::srgb_to_oklab(render::error_color(0.3))[0]);
+  // A truth on a rig with other vertices is bad input.
+  EXPECT_EQ(rigmap("compare" + panels + " --truth " + path("rising.csv") +
+                   " --truth-rig builtin:character --size 64x48 -q -o " + path("bad"))
+                .status,
+            2);
 }
 
 TEST_F(CompareSheet, CompareTakesAFrameFolderAsItsSourceAndWritesOnlyTheVideoWhenAsked) {

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cli_test_util.h"
+#include "render/compositor.h"
+#include "render/image_io.h"
 
 namespace fs = std::filesystem;
 
@@ -165,4 +167,50 @@ TEST_F(JobRun, AMethodSmoothsItsTrackWhenItsOptionsSaySo) {
   const cli_test::RunResult bad = rigmap("run " + path + " -o " + (dir_ / "bad").string());
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("smooth"), std::string::npos) << bad.output;
+}
+
+TEST_F(JobRun, ATruthAddsErrorViewsOnOneScaleForEveryShard) {
+  // A truth for the character: the mouth opens and the smile fades over the first frames.
+  const fs::path truth = dir_ / "truth.csv";
+  {
+    std::ofstream out(truth);
+    out << "frame,mouth_open,smile\n";
+    for (int i = 0; i < 30; ++i) out << i << "," << i / 29.0 << "," << 1.0 - i / 29.0 << "\n";
+  }
+  nlohmann::json job = nlohmann::json::parse(slurp(job_));
+  job["render"]["frames"] = "0-3";
+  job["render"]["truth"] = truth.string();
+  const std::string truth_job = (dir_ / "truth.json").string();
+  std::ofstream(truth_job) << job.dump(2);
+
+  const fs::path whole = dir_ / "whole", sharded = dir_ / "sharded";
+  cli_test::RunResult r = rigmap("run " + truth_job + " -o " + whole.string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(rigmap("run " + truth_job + " -o " + sharded.string() + " --stage fit -q").status, 0);
+  for (int i = 0; i < 2; ++i) {
+    r = rigmap("run " + truth_job + " -o " + sharded.string() + " --stage render -q --shard " +
+               std::to_string(i) + "/2");
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  // Source, truth and the two methods over blank cells and the two error views.
+  render::CompositorOptions layout;
+  layout.panel_width = layout.panel_height = 64;
+  layout.captions = std::vector<std::string>(8, "x");
+  layout.columns = 4;
+  const render::Compositor compositor(layout);
+  const render::Image first = render::read_image((whole / "frames" / "frame_00000.png").string());
+  EXPECT_EQ(first.width, compositor.width());
+  EXPECT_GT(first.height, compositor.height()) << "and the curve strip";
+  // The same pixels from the shards: the scale comes from the whole clip, not a shard's frames.
+  for (int frame = 0; frame <= 3; ++frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", frame);
+    EXPECT_EQ(slurp(whole / "frames" / name), slurp(sharded / "frames" / name)) << name;
+  }
+  // A missing truth file is a problem of the job, found before any work.
+  job["render"]["truth"] = (dir_ / "no-truth.csv").string();
+  std::ofstream(truth_job) << job.dump(2);
+  r = rigmap("run " + truth_job + " -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("render.truth"), std::string::npos) << r.output;
 }

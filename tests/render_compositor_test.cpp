@@ -93,11 +93,11 @@ TEST(RenderText, FitTextShortensWithAnEllipsis) {
   EXPECT_LT(fitted.size(), long_text.size());
   EXPECT_LE(render::text_width(fitted, 16, font), 128);
   ASSERT_GE(fitted.size(), 3u);
-  EXPECT_EQ(fitted.substr(fitted.size() - 3), "\xE2\x80\xA6");
+  EXPECT_EQ(fitted.substr(fitted.size() - 3), "...");
   EXPECT_EQ(long_text.compare(0, fitted.size() - 3, fitted, 0, fitted.size() - 3), 0)
       << "a prefix of the text: " << fitted;
   // The longest prefix: one more character would not fit.
-  const std::string longer = long_text.substr(0, fitted.size() - 2) + "\xE2\x80\xA6";
+  const std::string longer = long_text.substr(0, fitted.size() - 2) + "...";
   EXPECT_GT(render::text_width(longer, 16, font), 128);
   // Multi-byte characters are never cut in half.
   const std::string accents = "\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9";

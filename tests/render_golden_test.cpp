@@ -12,12 +12,14 @@
 #include <sstream>
 
 #include "render/camera.h"
+#include "render/clip.h"
 #include "render/compositor.h"
 #include "render/gl_context.h"
 #include "render/golden.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render_test_util.h"
+#include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
 
@@ -157,6 +159,38 @@ TEST(RenderGolden, ComparisonFrameWithCaptionsAndCurves) {
       frame, "comparison_frame",
       "tests/render_golden_test.cpp: compositor, actor jawOpen 0.6 + smile 0.5 | character "
       "mouth_open 0.6 smile 0.5, frame 42 at 30 fps, curve cursor 42/60");
+}
+
+TEST(RenderGolden, TruthAndErrorViews) {
+  // The built-in character: the truth opens the mouth and smiles; "rls" opens it less, "svr"
+  // smiles less and raises the brows. Three frames; the scale comes from all three (automatic).
+  const rig::Rig& character = builtin("character");
+  retarget::Sequence truth;
+  truth.channels = {"mouth_open", "smile", "brows"};
+  truth.values.resize(3, 3);
+  truth.values << 0.0, 0.0, 0.0, 0.4, 0.3, 0.0, 0.8, 0.6, 0.0;
+  truth.frames = {0, 1, 2};
+  retarget::Sequence rls = truth, svr = truth;
+  rls.values.col(0) *= 0.5;
+  svr.values.col(1) *= 0.2;
+  svr.values.col(2).setConstant(0.4);
+  const auto panel = [&](const std::string& caption, const retarget::Sequence& track) {
+    render::ClipPanel p;
+    p.caption = caption;
+    p.rig = &character;
+    p.parameters = rig::bind_track(track, character, caption).parameters;
+    return p;
+  };
+  render::ClipOptions options;
+  options.panel_width = options.panel_height = 128;
+  std::vector<render::ClipPanel> panels = render::truth_error_panels(
+      {}, panel("truth", truth), {panel("rls", rls), panel("svr", svr)}, options);
+  render::ClipRenderer clip(gl().context, std::move(panels), render::timeline_of(truth), options);
+  expect_golden(clip.render_frame(2, 2), "truth_error_views",
+                "tests/render_golden_test.cpp: builtin:character at 128x128, truth | rls "
+                "(mouth_open x0.5) | svr (smile x0.2, brows 0.4), error views on an automatic "
+                "scale (" +
+                    std::to_string(clip.error_scale_mm()) + " mm), frame 2 of 3");
 }
 
 TEST(RenderGolden, ContactSheet) {

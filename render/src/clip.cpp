@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "render/colormap.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "rig/evaluator.h"
@@ -24,7 +25,47 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The largest distance between the same vertex of two meshes (mesh units); each distance, times
+// `scale`, into `out` when given.
+double vertex_distances(const rig::Mesh& a, const rig::Mesh& b, double scale,
+                        std::vector<double>* out) {
+  const auto& pa = a.trimesh.points();
+  const auto& pb = b.trimesh.points();
+  const size_t n = a.trimesh.n_vertices();
+  if (out) out->resize(n);
+  double largest = 0.0;
+  for (size_t v = 0; v < n; ++v) {
+    const double d = static_cast<double>((pa[v] - pb[v]).norm());
+    largest = std::max(largest, d);
+    if (out) (*out)[v] = d * scale;
+  }
+  return largest;
+}
+
 }  // namespace
+
+std::vector<ClipPanel> truth_error_panels(std::vector<ClipPanel> leading, ClipPanel truth,
+                                          std::vector<ClipPanel> methods, ClipOptions& options) {
+  std::vector<ClipPanel> panels = std::move(leading);
+  const int lead = static_cast<int>(panels.size());
+  const int truth_index = lead;
+  panels.push_back(std::move(truth));
+  std::vector<std::string> captions;
+  for (ClipPanel& method : methods) {
+    captions.push_back(method.caption);
+    panels.push_back(std::move(method));
+  }
+  panels.resize(panels.size() + static_cast<size_t>(lead) + 1);  // blank under lead and truth
+  for (size_t m = 0; m < captions.size(); ++m) {
+    ClipPanel error;
+    error.caption = "error: " + captions[m];
+    error.error_of = truth_index + 1 + static_cast<int>(m);
+    error.error_against = truth_index;
+    panels.push_back(std::move(error));
+  }
+  options.columns = lead + 1 + static_cast<int>(captions.size());
+  return panels;
+}
 
 ClipTimeline timeline_of(const retarget::Sequence& track) {
   ClipTimeline timeline;
@@ -178,6 +219,9 @@ struct ClipRenderer::Impl {
     Eigen::VectorXd parameters;      // the row being drawn
     std::unique_ptr<VideoReader> video;
     Image image;
+    const rig::Mesh* mesh = nullptr;  // what the evaluator gave for the row drawn (null: blank)
+    std::vector<double> distances;    // an error view's, in mm
+    std::vector<Color> colors;
   };
 
   ClipTimeline timeline;
@@ -187,6 +231,8 @@ struct ClipRenderer::Impl {
   std::vector<const Image*> panel_images;
   std::unique_ptr<Compositor> compositor;
   Image frame;
+  double error_max_mm = 0.0;
+  Look error_look;  // the clip's look on the error views' background
   double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
 
   Renderer& renderer_of(const GlContext& gl, const rig::Rig* rig) {
@@ -200,24 +246,79 @@ struct ClipRenderer::Impl {
   }
 
   void draw_panel(Panel& panel, int row) {
-    const int frame_number_row = panel.parameter_row[static_cast<size_t>(row)];
-    if (frame_number_row < 0) {
+    const rig::Mesh* evaluated = evaluate(panel, row);
+    panel.mesh = evaluated;
+    if (!evaluated) {
       panel.image = Image();
       return;
     }
-    panel.parameters = panel.spec.parameters.row(frame_number_row).transpose();
-    const auto evaluate_start = Clock::now();
-    const rig::Mesh& mesh = panel.evaluator->evaluate(panel.parameters);
-    evaluate_seconds += seconds_since(evaluate_start);
+    const rig::Mesh& mesh = *evaluated;
     const auto draw_start = Clock::now();
     panel.renderer->draw(mesh, panel.camera, options.look);
     panel.renderer->read(panel.image);
     draw_seconds += seconds_since(draw_start);
   }
 
+  // The mesh of a rig panel at timeline row `row`, or null where its track lacks the frame.
+  const rig::Mesh* evaluate(Panel& panel, int row) {
+    const int frame_number_row = panel.parameter_row[static_cast<size_t>(row)];
+    if (frame_number_row < 0) return nullptr;
+    panel.parameters = panel.spec.parameters.row(frame_number_row).transpose();
+    const auto evaluate_start = Clock::now();
+    const rig::Mesh& mesh = panel.evaluator->evaluate(panel.parameters);
+    evaluate_seconds += seconds_since(evaluate_start);
+    return &mesh;
+  }
+
+  // An error view: the meshes its panels drew for this row (they come before it).
+  void draw_error(Panel& panel) {
+    const Panel& of = panels[static_cast<size_t>(panel.spec.error_of)];
+    const Panel& truth = panels[static_cast<size_t>(panel.spec.error_against)];
+    if (!of.mesh || !truth.mesh) {
+      panel.image = Image();
+      return;
+    }
+    const auto draw_start = Clock::now();
+    vertex_distances(*of.mesh, *truth.mesh, options.error.unit_mm, &panel.distances);
+    panel.colors.resize(panel.distances.size());
+    for (size_t v = 0; v < panel.distances.size(); ++v) {
+      panel.colors[v] = error_color(panel.distances[v] / error_max_mm);
+    }
+    of.renderer->draw(*of.mesh, of.camera, error_look, &panel.colors);
+    of.renderer->read(panel.image);
+    // The legend: a bar along the bottom with 0, half and the top of the scale.
+    const int w = panel.image.width, h = panel.image.height;
+    const int margin = std::max(4, w / 32), bar = std::max(4, h / 40);
+    const int font_size = std::clamp(w / 16, 9, 14);
+    draw_error_legend(panel.image, margin, h - margin - font_size - 3 - bar, w - 2 * margin, bar,
+                      error_max_mm, "mm", font_size, options.error.text);
+    draw_seconds += seconds_since(draw_start);
+  }
+
+  // The largest vertex distance (mm) of any error view over the timeline (at most 240 rows).
+  double largest_error_mm() {
+    std::vector<int> all(timeline.frames.size());
+    for (size_t r = 0; r < all.size(); ++r) all[r] = static_cast<int>(r);
+    double largest = 0.0;
+    for (int row : spread_rows(all, 240)) {
+      for (Panel& panel : panels) panel.mesh = panel.evaluator ? evaluate(panel, row) : nullptr;
+      for (const Panel& panel : panels) {
+        if (panel.spec.error_of < 0) continue;
+        const rig::Mesh* of = panels[static_cast<size_t>(panel.spec.error_of)].mesh;
+        const rig::Mesh* truth = panels[static_cast<size_t>(panel.spec.error_against)].mesh;
+        if (of && truth) largest = std::max(largest, vertex_distances(*of, *truth, 1.0, nullptr));
+      }
+    }
+    for (Panel& panel : panels) panel.mesh = nullptr;
+    evaluate_seconds = 0;
+    return largest * options.error.unit_mm;
+  }
+
   void fill_panel(Panel& panel, int row) {
     if (panel.evaluator) {
       draw_panel(panel, row);
+    } else if (panel.spec.error_of >= 0) {
+      draw_error(panel);
     } else if (panel.video) {
       if (!panel.video->read_frame(row, panel.image)) panel.image = Image();
     } else if (!panel.spec.image_pattern.empty()) {
@@ -289,8 +390,41 @@ ClipRenderer::ClipRenderer(const GlContext& gl, std::vector<ClipPanel> panels,
       panel.parameters.resize(parameters.cols());
     } else if (!panel.spec.video.empty()) {
       panel.video = std::make_unique<VideoReader>(panel.spec.video);
+    } else if (panel.spec.error_of >= 0 || panel.spec.error_against >= 0) {
+      const int self = static_cast<int>(clip.panels.size());
+      const auto rig_before = [&](int index) -> const rig::Rig* {
+        return index >= 0 && index < self ? clip.panels[static_cast<size_t>(index)].spec.rig
+                                          : nullptr;
+      };
+      const rig::Rig* of = rig_before(panel.spec.error_of);
+      const rig::Rig* truth = rig_before(panel.spec.error_against);
+      if (!of || !truth) {
+        throw std::invalid_argument("clip: error view '" + panel.spec.caption +
+                                    "' needs two rig panels before it");
+      }
+      if (of->neutral().trimesh.n_vertices() != truth->neutral().trimesh.n_vertices()) {
+        throw rigmap::InputError("", "error view '" + panel.spec.caption + "'",
+                                 of->name + " has " +
+                                     std::to_string(of->neutral().trimesh.n_vertices()) +
+                                     " vertices, the truth " + truth->name + " " +
+                                     std::to_string(truth->neutral().trimesh.n_vertices()) +
+                                     ", expected the same vertices");
+      }
     }
     clip.panels.push_back(std::move(panel));
+  }
+  const bool has_error_views =
+      std::any_of(clip.panels.begin(), clip.panels.end(),
+                  [](const Impl::Panel& p) { return p.spec.error_of >= 0; });
+  if (has_error_views) {
+    if (!(options.error.unit_mm > 0.0) || !(options.error.max_mm >= 0.0)) {
+      throw rigmap::InputError("", "error scale",
+                               "unit_mm and max_mm must be positive (max_mm 0: automatic)");
+    }
+    clip.error_look = options.look;
+    clip.error_look.background = options.error.background;
+    clip.error_max_mm =
+        options.error.max_mm > 0.0 ? options.error.max_mm : nice_scale(clip.largest_error_mm());
   }
   clip.panel_images.resize(clip.panels.size());
   for (size_t i = 0; i < clip.panels.size(); ++i) clip.panel_images[i] = &clip.panels[i].image;
@@ -319,6 +453,8 @@ int ClipRenderer::height() const {
 }
 
 const ClipTimeline& ClipRenderer::timeline() const { return impl_->timeline; }
+
+double ClipRenderer::error_scale_mm() const { return impl_->error_max_mm; }
 
 const Image& ClipRenderer::render_frame(int row, int run_index) {
   if (row < 0 || static_cast<size_t>(row) >= impl_->timeline.frames.size()) {

@@ -16,11 +16,14 @@ namespace {
 const char* const kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_color;
 uniform mat4 u_view;
 uniform mat4 u_projection;
 out vec3 v_normal;
 out vec3 v_position;
+out vec3 v_color;
 void main() {
+  v_color = a_color;
   vec4 p = u_view * vec4(a_position, 1.0);
   v_position = p.xyz;
   v_normal = mat3(u_view) * a_normal;
@@ -29,10 +32,13 @@ void main() {
 )";
 
 // Blinn-Phong with a key, a fill and a rim light in eye space; output gamma 2.2 (display).
+// Vertex colours (an error view) are display colours, lit only by the key so that the shape
+// reads: 60% of the colour facing away from it, all of it facing it; no gamma, no specular.
 const char* const kFragmentShader = R"(#version 330 core
 in vec3 v_normal;
 in vec3 v_position;
-uniform int u_mode;            // 0 shaded, 1 wireframe
+in vec3 v_color;
+uniform int u_mode;            // 0 shaded, 1 wireframe, 2 vertex colours
 uniform vec4 u_wire_color;
 uniform vec3 u_color;
 uniform float u_specular;
@@ -51,6 +57,10 @@ void main() {
   float len = length(v_normal);
   vec3 n = len > 1e-20 ? v_normal / len : vec3(0.0, 0.0, 1.0);
   if (!gl_FrontFacing) n = -n;
+  if (u_mode == 2) {
+    o_color = vec4(clamp(v_color * (0.6 + 0.4 * max(dot(n, u_light_dir[0]), 0.0)), 0.0, 1.0), 1.0);
+    return;
+  }
   vec3 v = u_perspective == 1 ? normalize(-v_position) : vec3(0.0, 0.0, 1.0);
   vec3 c = u_ambient * u_color;
   for (int i = 0; i < 2; ++i) {
@@ -75,7 +85,7 @@ struct Renderer::Impl {
   int width = 0;
   int height = 0;
   int samples = 1;
-  GLuint program = 0, vao = 0, vbo_position = 0, vbo_normal = 0, ibo = 0;
+  GLuint program = 0, vao = 0, vbo_position = 0, vbo_normal = 0, vbo_color = 0, ibo = 0;
   GLuint fbo_msaa = 0, rb_color_msaa = 0, rb_depth_msaa = 0, fbo_resolve = 0, rb_resolve = 0;
   GLint u_view = -1, u_projection = -1, u_mode = -1, u_wire_color = -1, u_color = -1,
         u_specular = -1, u_shininess = -1, u_light_dir = -1, u_light_color = -1, u_ambient = -1,
@@ -188,6 +198,7 @@ struct Renderer::Impl {
     gl.BindVertexArray(vao);
     gl.GenBuffers(1, &vbo_position);
     gl.GenBuffers(1, &vbo_normal);
+    gl.GenBuffers(1, &vbo_color);
     gl.GenBuffers(1, &ibo);
     gl.BindBuffer(GL_ARRAY_BUFFER, vbo_position);
     gl.EnableVertexAttribArray(0);
@@ -195,6 +206,9 @@ struct Renderer::Impl {
     gl.BindBuffer(GL_ARRAY_BUFFER, vbo_normal);
     gl.EnableVertexAttribArray(1);
     gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo_color);
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
     gl.check("creating the vertex arrays");
   }
@@ -202,8 +216,8 @@ struct Renderer::Impl {
   void release() {
     if (program) gl.DeleteProgram(program);
     if (vao) gl.DeleteVertexArrays(1, &vao);
-    GLuint buffers[] = {vbo_position, vbo_normal, ibo};
-    gl.DeleteBuffers(3, buffers);
+    GLuint buffers[] = {vbo_position, vbo_normal, vbo_color, ibo};
+    gl.DeleteBuffers(4, buffers);
     GLuint fbos[] = {fbo_msaa, fbo_resolve};
     gl.DeleteFramebuffers(2, fbos);
     GLuint rbs[] = {rb_color_msaa, rb_depth_msaa, rb_resolve};
@@ -295,13 +309,16 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
   r.gl.BufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_DYNAMIC_DRAW);
   r.gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_normal);
   r.gl.BufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_DYNAMIC_DRAW);
+  r.gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_color);
+  r.gl.BufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_DYNAMIC_DRAW);
   r.gl.check("uploading the mesh topology");
   r.num_vertices = nv;
   r.num_faces = nf;
   r.has_topology = true;
 }
 
-void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& look) {
+void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& look,
+                    const std::vector<Color>* vertex_colors) {
   Impl& r = *impl_;
   r.context.ensure_current();
   if (!r.has_topology) set_topology(mesh);
@@ -315,6 +332,11 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   }
   if (!tm.has_vertex_normals())
     throw std::invalid_argument("Renderer: the mesh has no vertex normals");
+  if (vertex_colors && vertex_colors->size() != r.num_vertices) {
+    throw std::invalid_argument("Renderer: " + std::to_string(vertex_colors->size()) +
+                                " vertex colours for " + std::to_string(r.num_vertices) +
+                                " vertices");
+  }
   GlApi& gl = r.gl;
   const auto bytes = static_cast<GLsizeiptr>(r.num_vertices * 3 * sizeof(float));
   gl.BindVertexArray(r.vao);
@@ -323,6 +345,10 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
     gl.BufferSubData(GL_ARRAY_BUFFER, 0, bytes, tm.points()[0].data());
     gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_normal);
     gl.BufferSubData(GL_ARRAY_BUFFER, 0, bytes, tm.vertex_normals()[0].data());
+    if (vertex_colors) {
+      gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_color);
+      gl.BufferSubData(GL_ARRAY_BUFFER, 0, bytes, vertex_colors->front().data());
+    }
   }
 
   gl.BindFramebuffer(GL_FRAMEBUFFER, r.fbo_msaa);
@@ -353,7 +379,7 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   gl.Uniform3fv(r.u_light_color, 3, colors);
   gl.Uniform1f(r.u_ambient, look.ambient);
   gl.Uniform1f(r.u_rim_power, look.rim_power);
-  gl.Uniform1i(r.u_mode, 0);
+  gl.Uniform1i(r.u_mode, vertex_colors ? 2 : 0);
 
   const rig::Material fallback;
   if (look.wireframe) {
@@ -421,8 +447,9 @@ void Renderer::read(Image& out) {
   }
 }
 
-Image Renderer::render(const rig::Mesh& mesh, const Camera& camera, const Look& look) {
-  draw(mesh, camera, look);
+Image Renderer::render(const rig::Mesh& mesh, const Camera& camera, const Look& look,
+                       const std::vector<Color>* vertex_colors) {
+  draw(mesh, camera, look, vertex_colors);
   Image image;
   read(image);
   return image;

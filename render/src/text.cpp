@@ -55,7 +55,8 @@ int text_width(const std::string& text, int font_size, const std::string& font_p
 std::string fit_text(const std::string& text, int max_width, int font_size,
                      const std::string& font_path) {
   if (text_width(text, font_size, font_path) <= max_width) return text;
-  const std::string ellipsis = "\xE2\x80\xA6";  // U+2026
+  // Three full stops: OpenImageIO's render_text draws U+2026 as '&' (it keeps the low byte).
+  const std::string ellipsis = "...";
   if (text_width(ellipsis, font_size, font_path) > max_width) return "";
   // Character boundaries (not UTF-8 continuation bytes); the widest prefix that fits, found by
   // bisection (the width grows with the prefix).

@@ -57,6 +57,11 @@ struct ClipPanel {
   // Or numbered images (DIR/frame_%05d.png) holding the timeline's frame numbers; a missing image
   // leaves the panel blank.
   std::string image_pattern;
+  // Or an error view: the mesh of rig panel `error_of` coloured by each vertex's distance to the
+  // same vertex of rig panel `error_against` (the truth; the same vertex count), in mm on the
+  // clip's one scale (ClipOptions::error) through render::error_color, with a legend bar at the
+  // bottom. Both panels come before this one; blank at a frame where either is.
+  int error_of = -1, error_against = -1;
   // None of them: a blank panel.
 };
 
@@ -82,7 +87,26 @@ struct ClipOptions {
   // true: the curves hold one value per frame of the run (the cursor is the frame's place in the
   // run); false: one value per timeline row.
   bool curves_over_run = false;
+  // The error views' scale, the same for every panel and frame of the clip.
+  struct ErrorScale {
+    double unit_mm = 10.0;  // millimetres per mesh unit (ICT-FaceKit and the built-in faces: cm)
+    // The top of the colour scale in mm; 0: nice_scale (render/colormap.h) of the largest
+    // distance of any error view over the timeline (every row, or 240 spread evenly over it:
+    // the same scale for every run and shard of the clip).
+    double max_mm = 0.0;
+    // Behind the face and legend of an error view: a mid grey that both ends of the colour map
+    // stand out from (the clip's dark background would hide the dark end), with dark text.
+    Color background{0.50f, 0.50f, 0.52f};
+    Color text{0.05f, 0.05f, 0.06f};
+  } error;
 };
+
+// The panels of a clip with a known truth: `leading` (a source, say), `truth`, `methods`, then a
+// second row with each method's error view (caption "error: " + the method's) under it, blank
+// cells under the leading panels and the truth. Sets options.columns to the row's length. Each
+// method must be a rig panel with the truth's vertex count (checked by ClipRenderer).
+std::vector<ClipPanel> truth_error_panels(std::vector<ClipPanel> leading, ClipPanel truth,
+                                          std::vector<ClipPanel> methods, ClipOptions& options);
 
 // Collects chosen frames as tiles (caption "frame N") and writes them as one contact sheet
 // (render::make_contact_sheet) when finished; writes nothing when no frame came.
@@ -171,6 +195,8 @@ class ClipRenderer {
   int width() const;  // of a frame
   int height() const;
   const ClipTimeline& timeline() const;
+  // The top of the error views' colour scale in mm (ClipOptions::error; 0 without error views).
+  double error_scale_mm() const;
 
   // Renders timeline row `row` (`run_index`: its place in the run, for the curve cursor); the
   // image is owned by the renderer and overwritten by the next call.

@@ -12,6 +12,7 @@
 //   for (...) { renderer.draw(evaluator.evaluate(params), camera, look); renderer.read(image); }
 
 #include <memory>
+#include <vector>
 
 #include "render/camera.h"
 #include "render/gl_context.h"
@@ -41,14 +42,19 @@ class Renderer {
   void set_topology(const rig::Mesh& mesh);
 
   // Draws `mesh` (same vertex and face counts as the topology; vertex normals as given) and
-  // resolves the multisampled image. Throws std::invalid_argument on a count mismatch.
-  void draw(const rig::Mesh& mesh, const Camera& camera, const Look& look);
+  // resolves the multisampled image. With `vertex_colors` (one display colour per vertex, an
+  // error view) the surface shows those colours, interpolated and lit only by the key light
+  // (60% facing away from it), instead of its materials. Throws std::invalid_argument on a count
+  // mismatch.
+  void draw(const rig::Mesh& mesh, const Camera& camera, const Look& look,
+            const std::vector<Color>* vertex_colors = nullptr);
 
   // Reads the last drawn image back into `out` (resized to width x height, rows top first).
   void read(Image& out);
 
   // draw + read into a new image.
-  Image render(const rig::Mesh& mesh, const Camera& camera, const Look& look);
+  Image render(const rig::Mesh& mesh, const Camera& camera, const Look& look,
+               const std::vector<Color>* vertex_colors = nullptr);
 
   int width() const;
   int height() const;

@@ -27,7 +27,7 @@ int text_width(const std::string& text, int font_size, const std::string& font_p
 
 // `text` shortened to at most `max_width` pixels at `font_size`: the whole text when it fits,
 // else its longest prefix (cut between UTF-8 characters, trailing spaces dropped) followed by an
-// ellipsis, or just the ellipsis, or "" when even that does not fit.
+// ellipsis ("..."), or just the ellipsis, or "" when even that does not fit.
 std::string fit_text(const std::string& text, int max_width, int font_size,
                      const std::string& font_path);
 
