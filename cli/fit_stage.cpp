@@ -8,6 +8,7 @@
 
 #include "manifest.h"
 #include "retarget/error.h"
+#include "retarget/extrapolation.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
@@ -152,16 +153,21 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
   }
   ClipInfo clip;
   clip.fps = src.fps;
-  for (int r : select_rows(src.frames, job_selection(job))) clip.frames.push_back(src.frames[r]);
+  try {
+    const Eigen::VectorXd flag = retarget::extrapolation(src.values, examples.rows, src.valid);
+    clip.extrapolation.assign(flag.data(), flag.data() + flag.size());
+  } catch (const retarget::InputError& e) {
+    // Too few distinct labelled frames to measure a spread: no flags, nothing is marked.
+    say(options, std::string("fit: no extrapolation flags: ") + e.what());
+  }
+  for (int r : examples.rows) clip.labelled.push_back(src.frames[r]);
+  for (int r : job_rows(job, src.frames, clip.extrapolation, job_selection(job)))
+    clip.frames.push_back(src.frames[r]);
   clip.frames_dir = job.frames_dir.empty() ? "frames" : job.frames_dir;
   write_clip_info(clip, (fs::path(options.out_dir) / "clip.json").string());
-  manifest.set("fit", {{"seconds", seconds_since(start)},
-                       {"methods", fitted},
-                       {"labelled_frames", [&] {
-                          std::vector<int64_t> labelled;
-                          for (int r : examples.rows) labelled.push_back(src.frames[r]);
-                          return labelled;
-                        }()}});
+  manifest.set(
+      "fit",
+      {{"seconds", seconds_since(start)}, {"methods", fitted}, {"labelled_frames", clip.labelled}});
 }
 
 }  // namespace cli

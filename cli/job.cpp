@@ -166,7 +166,7 @@ void collect_problems(const JobSpec& job, std::vector<std::string>& problems) {
   if (job.gl != "osmesa" && job.gl != "egl")
     problems.push_back("render.gl: '" + job.gl + "' (expected osmesa or egl)");
   if (job.sheet_frames < 1) problems.push_back("render.sheet_frames: at least 1");
-  if (!job.frames.empty()) {
+  if (!job.frames.empty() && job.frames != kExtrapolatingFrames) {
     try {
       FrameSelection s;
       parse_frame_range(job.frames, s);

@@ -9,6 +9,9 @@
 
 namespace cli {
 
+// render.frames for "only the frames whose extrapolation flag is over 1".
+constexpr const char* kExtrapolatingFrames = "extrapolating";
+
 struct JobMethod {
   std::string name;        // "<solver>-<regularizer>-<kernel>", e.g. "svr-lle-rbf"
   std::string caption;     // panel caption; default: the name
@@ -47,7 +50,8 @@ struct JobSpec {
   int sheet_frames = 8;
   int png_compression = 1;
   std::string gl = "osmesa";
-  std::string frames;  // "A-B": the clip is these source frames only ("" = all)
+  std::string frames;  // "A-B": the clip is these source frames only ("" = all); or
+                       // "extrapolating": the frames whose extrapolation flag is over 1
   std::string truth;   // the character's true track: a truth panel and error views ("" = none)
   double error_max_mm = 0.0;  // the error views' scale (0: from the clip)
 

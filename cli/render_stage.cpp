@@ -59,11 +59,16 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   const fs::path base(options.out_dir);
   const ClipInfo clip_info = read_clip_info((base / "clip.json").string());
   std::vector<int64_t> expected;
-  for (int r : select_rows(src.frames, job_selection(job))) expected.push_back(src.frames[r]);
+  for (int r : job_rows(job, src.frames, clip_info.extrapolation, job_selection(job)))
+    expected.push_back(src.frames[r]);
   if (clip_info.frames != expected) {
     throw UsageError((base / "clip.json").string() +
                      ": its frames are not this job's (the fit stage ran on another source or "
                      "range; rerun it)");
+  }
+  if (expected.empty() && job.frames == kExtrapolatingFrames) {
+    say(options, "render: no frame extrapolates (every flag is at most 1): nothing to render");
+    return;
   }
   const rig::LoadOptions load = rig_options(job);
   const rig::Rig character = rig::load_rig(resolve(job, job.character), load);
@@ -94,6 +99,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
         method_track((base / job.models_dir / (slugs[i] + ".json")).string(), src);
     render::ClipPanel panel;
     panel.caption = job.methods[i].caption;
+    panel.guesses = true;
     panel.rig = &character;
     panel.parameters = bind_for_panel(track, character, "method " + slugs[i], options).parameters;
     render::add_track_curves(track, job.plot, {}, " (" + job.methods[i].caption + ")",
@@ -112,6 +118,11 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   panels =
       method_panels(std::move(panels), std::move(methods), job.truth.empty() ? nullptr : &truth,
                     job.error_max_mm, "render.error_max_mm", clip_options);
+  // Where the mapping guesses: marked panels, a shaded strip, the posed frames ticked.
+  if (clip_info.extrapolation.size() == src.frames.size()) {
+    render::mark_guessing(render::timeline_of(src), clip_info.extrapolation, clip_info.labelled, {},
+                          clip_options);
+  }
   const render::GlContext gl(render::parse_gl_backend(job.gl));
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(src), clip_options);
 
@@ -123,7 +134,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   selection.first = std::max(selection.first, clip_range.first);
   selection.last = std::min(selection.last, clip_range.last);
   render::ClipRun run;
-  run.rows = select_rows(src.frames, selection);
+  run.rows = job_rows(job, src.frames, clip_info.extrapolation, selection);
   const std::string frames_dir = (base / clip_info.frames_dir).string();
   fs::create_directories(frames_dir);
   render::ClipOutputOptions output;

@@ -43,7 +43,9 @@ void write_clip_info(const ClipInfo& clip, const std::string& path) {
                       {"fps", clip.fps},
                       {"frames", clip.frames},
                       {"frames_dir", clip.frames_dir},
-                      {"pattern", clip.pattern}};
+                      {"pattern", clip.pattern},
+                      {"extrapolation", clip.extrapolation},
+                      {"labelled", clip.labelled}};
   rigmap::AtomicFile file(path);
   file.stream() << description.dump() << '\n';
   file.commit();
@@ -61,6 +63,8 @@ ClipInfo read_clip_info(const std::string& path) {
     clip.frames = description.at("frames").get<std::vector<int64_t>>();
     clip.frames_dir = description.at("frames_dir").get<std::string>();
     clip.pattern = description.at("pattern").get<std::string>();
+    clip.extrapolation = description.value("extrapolation", std::vector<double>{});
+    clip.labelled = description.value("labelled", std::vector<int64_t>{});
     return clip;
   } catch (const json::exception& e) {
     throw UsageError(path + ": not a rigmap clip description: " + e.what());
@@ -70,8 +74,21 @@ ClipInfo read_clip_info(const std::string& path) {
 // The frames the job's clip covers (render.frames; all when empty).
 FrameSelection job_selection(const JobSpec& job) {
   FrameSelection selection;
-  if (!job.frames.empty()) parse_frame_range(job.frames, selection);
+  if (!job.frames.empty() && job.frames != kExtrapolatingFrames)
+    parse_frame_range(job.frames, selection);
   return selection;
+}
+
+std::vector<int> job_rows(const JobSpec& job, const std::vector<int64_t>& frames,
+                          const std::vector<double>& flag, const FrameSelection& selection) {
+  std::vector<int> rows = select_rows(frames, selection);
+  if (job.frames != kExtrapolatingFrames) return rows;
+  std::vector<int> guessing;
+  for (int r : rows) {
+    if (static_cast<size_t>(r) < flag.size() && flag[static_cast<size_t>(r)] > 1.0)
+      guessing.push_back(r);
+  }
+  return guessing;
 }
 
 }  // namespace cli

@@ -33,13 +33,21 @@ struct ClipInfo {
   std::vector<int64_t> frames;
   std::string frames_dir;
   std::string pattern = kFramePattern;
+  // Where the mapping guesses: the extrapolation flag of every source frame (retarget::
+  // extrapolation over the job's examples) and the labelled frames' numbers.
+  std::vector<double> extrapolation;
+  std::vector<int64_t> labelled;
 };
 void write_clip_info(const ClipInfo& clip, const std::string& path);
 // Throws UsageError when missing (run the fit stage first) or not a clip description.
 ClipInfo read_clip_info(const std::string& path);
 
-// The frames the job's clip covers (render.frames; all when empty).
+// The frames the job's clip covers (render.frames; all when empty or "extrapolating").
 FrameSelection job_selection(const JobSpec& job);
+// The rows of `frames` that `selection` takes; with render.frames "extrapolating", only those
+// whose flag (one per row) is over 1.
+std::vector<int> job_rows(const JobSpec& job, const std::vector<int64_t>& frames,
+                          const std::vector<double>& flag, const FrameSelection& selection);
 
 void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Sequence& src,
                Manifest& manifest);

@@ -85,7 +85,7 @@ TEST_F(CompareSheet, CompareWritesOneFramePerSelectedFrameWithTheSourceBesideEac
   options.panel_width = 64;
   options.panel_height = 48;
   options.captions = {"source: objset", "a", "b"};
-  render::CurveSet curves{{"up"}, {std::vector<float>(6, 0.0f)}};
+  render::CurveSet curves{{"up"}, {std::vector<float>(6, 0.0f)}, {}, {}};
   const render::Compositor layout(options, &curves);
   std::vector<render::Image> method_b;
   for (int frame : {2, 5, 7}) {

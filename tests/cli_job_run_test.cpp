@@ -214,3 +214,41 @@ TEST_F(JobRun, ATruthAddsErrorViewsOnOneScaleForEveryShard) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("render.truth"), std::string::npos) << r.output;
 }
+
+TEST_F(JobRun, ExtrapolatingFramesAreMarkedAndCanBeRenderedAlone) {
+  nlohmann::json job = nlohmann::json::parse(slurp(job_));
+  job["render"]["frames"] = "extrapolating";
+  const std::string guessing_job = (dir_ / "guessing.json").string();
+  std::ofstream(guessing_job) << job.dump(2);
+  const fs::path out = dir_ / "guessing";
+  cli_test::RunResult r = rigmap("run " + guessing_job + " -o " + out.string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // clip.json holds every source frame's flag and the labelled frames; the frames rendered are
+  // exactly those whose flag is over 1.
+  const auto clip = nlohmann::json::parse(slurp(out / "clip.json"));
+  const auto flag = clip["extrapolation"].get<std::vector<double>>();
+  EXPECT_EQ(clip["labelled"].size(), 6u);
+  std::vector<int> expected, rendered;
+  for (size_t f = 0; f < flag.size(); ++f) {
+    if (flag[f] > 1.0) expected.push_back(static_cast<int>(f));  // builtin take: frame = row
+  }
+  ASSERT_FALSE(expected.empty()) << "the built-in take extrapolates somewhere";
+  ASSERT_LT(expected.size(), flag.size());
+  for (const auto& e : fs::directory_iterator(out / "frames")) {
+    rendered.push_back(std::stoi(e.path().filename().string().substr(6, 5)));
+  }
+  std::sort(rendered.begin(), rendered.end());
+  EXPECT_EQ(rendered, expected);
+  // Each of them marks the methods' panels (an orange outline), not the source's.
+  render::CompositorOptions layout;
+  layout.panel_width = layout.panel_height = 64;
+  layout.captions = {"source", "a", "b"};
+  const render::Compositor compositor(layout);
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.png", expected.front());
+  const render::Image image = render::read_image((out / "frames" / name).string());
+  const uint8_t* method = image.pixel(compositor.panel_x(1), compositor.panel_y(1) + 32);
+  const uint8_t* source = image.pixel(compositor.panel_x(0), compositor.panel_y(0) + 32);
+  EXPECT_TRUE(method[0] == 255 && method[2] < 60) << int(method[0]) << " " << int(method[2]);
+  EXPECT_FALSE(source[0] == 255 && source[2] < 60);
+}

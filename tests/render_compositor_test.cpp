@@ -52,7 +52,7 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
   const render::Image red = solid(63, 50, 1, 0, 0), green = solid(63, 50, 0, 1, 0);
   const render::Image big_blue = solid(126, 50, 0, 0, 1);  // fitted: letterboxed into 63x50
   render::Image frame;
-  compositor.compose({&red, &green, &big_blue}, {12, 0.4, 30.0}, 2, frame);
+  compositor.compose({&red, &green, &big_blue}, {12, 0.4, 30.0, false}, 2, frame);
   ASSERT_EQ(frame.width, compositor.width());
   // Each panel lands where panel_x / panel_y say, in grid order (2 columns).
   EXPECT_EQ(frame.pixel(compositor.panel_x(0) + 30, compositor.panel_y(0) + 25)[0], 255);
@@ -71,8 +71,8 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
   }
   // The label depends on the frame; the cursor on the curve index.
   render::Image other, moved;
-  compositor.compose({&red, &green, &big_blue}, {13, 0.433, 30.0}, 2, other);
-  compositor.compose({&red, &green, &big_blue}, {12, 0.4, 30.0}, 4, moved);
+  compositor.compose({&red, &green, &big_blue}, {13, 0.433, 30.0, false}, 2, other);
+  compositor.compose({&red, &green, &big_blue}, {12, 0.4, 30.0, false}, 4, moved);
   EXPECT_NE(frame.pixels, other.pixels);
   EXPECT_NE(frame.pixels, moved.pixels);
   const int strip_top = compositor.panel_y(2) + 50 + 4;
@@ -82,7 +82,7 @@ TEST(RenderCompositor, PlacesPanelsCaptionsLabelAndCursor) {
       ++diff_rows_above_strip;
   }
   EXPECT_EQ(diff_rows_above_strip, 0) << "the cursor must move only inside the strip";
-  EXPECT_THROW(compositor.compose({&red}, {0, 0, 30}, 0, frame), std::invalid_argument);
+  EXPECT_THROW(compositor.compose({&red}, {0, 0, 30, false}, 0, frame), std::invalid_argument);
 }
 
 TEST(RenderText, FitTextShortensWithAnEllipsis) {
@@ -117,7 +117,7 @@ TEST(RenderCompositor, CaptionsStayAboveTheirPanelAt128Pixels) {
   const render::Compositor compositor(options);
   render::Image frame;
   const render::Image panel = solid(128, 128, 0.3f, 0.3f, 0.3f);
-  compositor.compose({&panel, &panel, &panel, &panel}, {0, 0.0, 30.0}, -1, frame);
+  compositor.compose({&panel, &panel, &panel, &panel}, {0, 0.0, 30.0, false}, -1, frame);
   const uint8_t* bg = frame.pixel(frame.width - 1, frame.height - 1);
   const int fs = options.font_size;
   const int band_y = compositor.panel_y(0) - fs - 4, band_h = fs + 4;
@@ -133,6 +133,45 @@ TEST(RenderCompositor, CaptionsStayAboveTheirPanelAt128Pixels) {
           << "caption " << i << " is drawn";
     }
   }
+}
+
+TEST(RenderCompositor, MarksWhereTheMappingGuesses) {
+  render::CompositorOptions options;
+  options.panel_width = 64;
+  options.panel_height = 64;
+  options.captions = {"source", "method"};
+  options.guess_marked = {0, 1};  // the method guesses, the source does not
+  render::CurveSet curves;
+  curves.names = {"jaw"};
+  curves.values = {std::vector<float>(11, 0.0f)};  // along the strip's bottom
+  render::CurveSet marked = curves;
+  marked.shaded = {0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0};
+  marked.marks = {8};
+  const render::Compositor plain(options, &curves), guessing(options, &marked);
+  const render::Image panel = solid(64, 64, 0.3f, 0.3f, 0.3f);
+  render::Image calm, flagged, flagged_plain;
+  guessing.compose({&panel, &panel}, {5, 0.2, 30.0, false}, 0, calm);
+  guessing.compose({&panel, &panel}, {5, 0.2, 30.0, true}, 0, flagged);
+  plain.compose({&panel, &panel}, {5, 0.2, 30.0, false}, 0, flagged_plain);
+  // The guessing frame outlines the method's panel in orange, not the source's.
+  const int mx = guessing.panel_x(1), my = guessing.panel_y(1) + 32;
+  EXPECT_EQ(flagged.pixel(mx, my)[0], 255);
+  EXPECT_LT(flagged.pixel(mx, my)[2], 60);
+  EXPECT_EQ(calm.pixel(mx, my)[0], panel.pixel(0, 0)[0]);
+  EXPECT_EQ(flagged.pixel(guessing.panel_x(0), my)[0], panel.pixel(0, 0)[0]);
+  // The strip (from a margin under the panels): frames 3-5 shaded, frame 8 ticked.
+  const int margin = 8, strip_y = guessing.panel_y(0) + 64 + margin;
+  const int strip_w = guessing.width() - 2 * margin;
+  const auto x_of = [&](int i) { return margin + 4 + i * (strip_w - 8) / 10; };
+  const int mid = strip_y + options.strip_height / 2;
+  EXPECT_NE(std::memcmp(calm.pixel(x_of(4), mid), flagged_plain.pixel(x_of(4), mid), 3), 0)
+      << "frame 4 is shaded";
+  EXPECT_EQ(std::memcmp(calm.pixel(x_of(1), mid), flagged_plain.pixel(x_of(1), mid), 3), 0)
+      << "frame 1 is not";
+  EXPECT_EQ(std::memcmp(calm.pixel(x_of(7), mid), flagged_plain.pixel(x_of(7), mid), 3), 0);
+  const int tick_y = strip_y + options.strip_height - 3;
+  EXPECT_GT(calm.pixel(x_of(8), tick_y)[1], 200) << "frame 8 was posed";
+  EXPECT_EQ(std::memcmp(calm.pixel(x_of(6), tick_y), flagged_plain.pixel(x_of(6), tick_y), 3), 0);
 }
 
 TEST(RenderCompositor, RejectsBadOptions) {

@@ -154,7 +154,7 @@ TEST(RenderGolden, ComparisonFrameWithCaptionsAndCurves) {
   }
   const render::Compositor compositor(options, &curves);
   render::Image frame;
-  compositor.compose({&actor, &character}, {42, 42 / 30.0, 30.0}, 42, frame);
+  compositor.compose({&actor, &character}, {42, 42 / 30.0, 30.0, false}, 42, frame);
   expect_golden(
       frame, "comparison_frame",
       "tests/render_golden_test.cpp: compositor, actor jawOpen 0.6 + smile 0.5 | character "

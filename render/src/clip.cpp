@@ -44,6 +44,29 @@ double vertex_distances(const rig::Mesh& a, const rig::Mesh& b, double scale,
 
 }  // namespace
 
+void mark_guessing(const ClipTimeline& timeline, std::vector<double> flag,
+                   const std::vector<int64_t>& labelled, const std::vector<int>& rows,
+                   ClipOptions& options) {
+  if (flag.size() != timeline.frames.size()) {
+    throw std::invalid_argument("mark_guessing: " + std::to_string(flag.size()) + " flags for " +
+                                std::to_string(timeline.frames.size()) + " rows");
+  }
+  std::vector<int> strip = rows;
+  if (strip.empty()) {
+    for (size_t r = 0; r < flag.size(); ++r) strip.push_back(static_cast<int>(r));
+  }
+  options.curves.shaded.assign(strip.size(), 0);
+  options.curves.marks.clear();
+  for (size_t i = 0; i < strip.size(); ++i) {
+    const size_t row = static_cast<size_t>(strip[i]);
+    options.curves.shaded[i] = flag.at(row) > 1.0 ? 1 : 0;
+    if (std::find(labelled.begin(), labelled.end(), timeline.frames[row]) != labelled.end()) {
+      options.curves.marks.push_back(i);
+    }
+  }
+  options.extrapolation = std::move(flag);
+}
+
 std::vector<ClipPanel> truth_error_panels(std::vector<ClipPanel> leading, ClipPanel truth,
                                           std::vector<ClipPanel> methods, ClipOptions& options) {
   std::vector<ClipPanel> panels = std::move(leading);
@@ -58,6 +81,7 @@ std::vector<ClipPanel> truth_error_panels(std::vector<ClipPanel> leading, ClipPa
   panels.resize(panels.size() + static_cast<size_t>(lead) + 1);  // blank under lead and truth
   for (size_t m = 0; m < captions.size(); ++m) {
     ClipPanel error;
+    error.guesses = panels[static_cast<size_t>(truth_index) + 1 + m].guesses;
     error.caption = "error: " + captions[m];
     error.error_of = truth_index + 1 + static_cast<int>(m);
     error.error_against = truth_index;
@@ -337,6 +361,8 @@ struct ClipRenderer::Impl {
     label.seconds = timeline.timecodes.empty() ? label.frame / timeline.fps
                                                : timeline.timecodes[static_cast<size_t>(row)];
     label.fps = timeline.fps;
+    label.guessing =
+        !options.extrapolation.empty() && options.extrapolation[static_cast<size_t>(row)] > 1.0;
     compositor->compose(panel_images, label, options.curves_over_run ? run_index : row, frame);
     compose_seconds += seconds_since(compose_start);
     return frame;
@@ -355,9 +381,15 @@ ClipRenderer::ClipRenderer(const GlContext& gl, std::vector<ClipPanel> panels,
   }
   const size_t rows = clip.timeline.frames.size();
   const float aspect = static_cast<float>(options.panel_width) / options.panel_height;
+  if (!options.extrapolation.empty() && options.extrapolation.size() != rows) {
+    throw std::invalid_argument("clip: " + std::to_string(options.extrapolation.size()) +
+                                " extrapolation flags for " + std::to_string(rows) + " rows");
+  }
   std::vector<std::string> captions;
+  std::vector<uint8_t> guess_marked;
   for (ClipPanel& spec : panels) {
     captions.push_back(spec.caption);
+    guess_marked.push_back(spec.guesses ? 1 : 0);
     Impl::Panel panel;
     panel.spec = std::move(spec);
     if (const rig::Rig* rig = panel.spec.rig) {
@@ -433,12 +465,14 @@ ClipRenderer::ClipRenderer(const GlContext& gl, std::vector<ClipPanel> panels,
     layout.panel_width = options.panel_width;
     layout.panel_height = options.panel_height;
     layout.captions = captions;
+    layout.guess_marked = guess_marked;
     layout.columns =
         options.columns == ClipOptions::kBalancedColumns
             ? (clip.panels.size() > 5 ? static_cast<int>(std::ceil(clip.panels.size() / 2.0)) : 0)
             : options.columns;
-    clip.compositor = std::make_unique<Compositor>(
-        layout, options.curves.names.empty() ? nullptr : &options.curves);
+    const CurveSet& curves = options.curves;
+    const bool strip = !curves.names.empty() || !curves.shaded.empty() || !curves.marks.empty();
+    clip.compositor = std::make_unique<Compositor>(layout, strip ? &curves : nullptr);
   }
 }
 

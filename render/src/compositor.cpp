@@ -20,6 +20,8 @@ const Color kPalette[] = {{0.98f, 0.62f, 0.20f}, {0.35f, 0.75f, 0.98f}, {0.55f, 
 
 int even_up(int v) { return v + (v & 1); }
 
+const Color kGuessColor{1.0f, 0.55f, 0.10f};  // the mark of frames where the mapping guesses
+
 // A 1-pixel line from (x0, y0) to (x1, y1), clipped (DDA: deterministic, no library needed).
 void draw_line(Image& image, float x0, float y0, float x1, float y1, const Color& color) {
   const float steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
@@ -84,7 +86,9 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
   rows_ = (n + columns_ - 1) / columns_;
   const int grid_w = margin_ + columns_ * (options.panel_width + margin_);
   const int grid_h = rows_ * (caption_ + options.panel_height + margin_);
-  const bool strip = !curves_.names.empty() && options.strip_height > 0;
+  const bool strip =
+      (!curves_.names.empty() || !curves_.shaded.empty() || !curves_.marks.empty()) &&
+      options.strip_height > 0;
   width_ = even_up(grid_w);
   strip_x_ = margin_;
   strip_y_ = header_ + grid_h;
@@ -105,7 +109,7 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
                     options.background[2] + 0.05f};
     fill_rect(template_, strip_x_, strip_y_, strip_w_, strip_h_, box);
     float lo = 0.0f, hi = 1.0f;
-    size_t frames = 0;
+    size_t frames = curves_.shaded.size();
     for (const auto& c : curves_.values) {
       frames = std::max(frames, c.size());
       for (float v : c) {
@@ -123,6 +127,21 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
     auto to_y = [&](float v) {
       return strip_y_ + pad + (hi - v) / (hi - lo) * (strip_h_ - 2 * pad);
     };
+    // Guessing spans shaded (each frame's slot, half a step either side), posed frames ticked.
+    const float step = frames > 1 ? (strip_w_ - 2 * pad) / (frames - 1) : 0.0f;
+    const Color shade{box[0] + 0.16f, box[1] + 0.07f, box[2]};
+    for (size_t i = 0; i < curves_.shaded.size(); ++i) {
+      if (!curves_.shaded[i]) continue;
+      const int x0 = static_cast<int>(std::floor(to_x(i) - step / 2));
+      const int x1 = static_cast<int>(std::ceil(to_x(i) + step / 2));
+      fill_rect(template_, std::max(x0, strip_x_), strip_y_,
+                std::min(x1, strip_x_ + strip_w_) - std::max(x0, strip_x_) + 1, strip_h_, shade);
+    }
+    for (size_t i : curves_.marks) {
+      if (i >= std::max<size_t>(frames, 1)) continue;
+      fill_rect(template_, static_cast<int>(std::lround(to_x(i))) - 1, strip_y_ + strip_h_ - 8, 3,
+                8, options.text_color);
+    }
     const Color axis{0.35f, 0.35f, 0.38f};
     draw_line(template_, strip_x_ + pad, to_y(0.0f), strip_x_ + strip_w_ - pad, to_y(0.0f), axis);
     int legend_x = strip_x_ + margin_;
@@ -141,6 +160,13 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
       draw_text(template_, legend_x, strip_y_ + fs, name, fs - 2, color, font_);
       legend_x += text_width(name, fs - 2, font_) + 2 * margin_;
     }
+    // What the shading and the ticks mean, right-aligned under the curves' names.
+    std::string key;
+    if (!curves_.shaded.empty()) key = "shaded: extrapolating";
+    if (!curves_.marks.empty()) key += std::string(key.empty() ? "" : ", ") + "ticks: posed";
+    draw_text(template_, legend_end, strip_y_ + 2 * fs,
+              fit_text(key, strip_w_ - 2 * margin_, fs - 4, font_), fs - 4, options.text_color,
+              font_, TextAlign::right);
   }
 }
 
@@ -172,6 +198,21 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
     }
   }
   const int fs = options_.font_size;
+  if (label.guessing) {
+    // Guessed panels: an orange outline just inside the panel and a tag in its corner.
+    const int pw = options_.panel_width, ph = options_.panel_height, t = std::max(2, pw / 64);
+    for (size_t i = 0; i < options_.guess_marked.size() && i < panels.size(); ++i) {
+      if (!options_.guess_marked[i]) continue;
+      const int x = panel_x(static_cast<int>(i)), y = panel_y(static_cast<int>(i));
+      fill_rect(out, x, y, pw, t, kGuessColor);
+      fill_rect(out, x, y + ph - t, pw, t, kGuessColor);
+      fill_rect(out, x, y, t, ph, kGuessColor);
+      fill_rect(out, x + pw - t, y, t, ph, kGuessColor);
+      const int tag = std::max(8, fs - 4);
+      draw_text(out, x + 2 * t + 1, y + 2 * t + tag,
+                fit_text("extrapolating", pw - 4 * t - 2, tag, font_), tag, kGuessColor, font_);
+    }
+  }
   const std::string text =
       "frame " + std::to_string(label.frame) + "   " + format_timecode(label.seconds, label.fps);
   draw_text(out, margin_, margin_ + fs, text, fs, options_.text_color, font_);
@@ -183,7 +224,7 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
               font_, TextAlign::right);
   }
   if (strip_h_ > 0 && curve_index >= 0) {
-    size_t frames = 0;
+    size_t frames = curves_.shaded.size();
     for (const auto& c : curves_.values) frames = std::max(frames, c.size());
     const float pad = 4.0f;
     const float x =

@@ -62,6 +62,9 @@ struct ClipPanel {
   // clip's one scale (ClipOptions::error) through render::error_color, with a legend bar at the
   // bottom. Both panels come before this one; blank at a frame where either is.
   int error_of = -1, error_against = -1;
+  // A mapping's result (a method, its error view): marked on the frames where the mapping
+  // guesses (ClipOptions::extrapolation over 1). The source and the truth are not.
+  bool guesses = false;
   // None of them: a blank panel.
 };
 
@@ -87,6 +90,9 @@ struct ClipOptions {
   // true: the curves hold one value per frame of the run (the cursor is the frame's place in the
   // run); false: one value per timeline row.
   bool curves_over_run = false;
+  // The extrapolation flag of each timeline row (retarget::extrapolation; empty: unknown). Where it
+  // is over 1 the composed frame marks the panels that guess (mark_guessing fills it).
+  std::vector<double> extrapolation;
   // The error views' scale, the same for every panel and frame of the clip.
   struct ErrorScale {
     double unit_mm = 10.0;  // millimetres per mesh unit (ICT-FaceKit and the built-in faces: cm)
@@ -105,6 +111,14 @@ struct ClipOptions {
 // second row with each method's error view (caption "error: " + the method's) under it, blank
 // cells under the leading panels and the truth. Sets options.columns to the row's length. Each
 // method must be a rig panel with the truth's vertex count (checked by ClipRenderer).
+// Where the mapping guesses: `flag` (per timeline row, retarget::extrapolation) into
+// options.extrapolation, and the curve strip's shading (rows over 1) and ticks (the rows of
+// `labelled`, frame numbers) over `rows`, the strip's frames (empty: every timeline row). Throws
+// std::invalid_argument when `flag` is not one value per timeline row.
+void mark_guessing(const ClipTimeline& timeline, std::vector<double> flag,
+                   const std::vector<int64_t>& labelled, const std::vector<int>& rows,
+                   ClipOptions& options);
+
 std::vector<ClipPanel> truth_error_panels(std::vector<ClipPanel> leading, ClipPanel truth,
                                           std::vector<ClipPanel> methods, ClipOptions& options);
 

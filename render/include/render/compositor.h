@@ -18,6 +18,11 @@ namespace render {
 struct CurveSet {
   std::vector<std::string> names;          // K
   std::vector<std::vector<float>> values;  // K x N
+  // Where the mapping guesses: one flag per clip frame (N, or empty); the strip shades those
+  // spans. The strip is drawn when there are curves, shading or marks.
+  std::vector<uint8_t> shaded;
+  // Clip frames (indices into the N) that were posed (labelled): a tick each along the bottom.
+  std::vector<size_t> marks;
 };
 
 struct CompositorOptions {
@@ -25,8 +30,11 @@ struct CompositorOptions {
   int panel_height = 512;
   int columns = 0;                    // panels per row; 0 = all in one row
   std::vector<std::string> captions;  // one per panel (the panel count)
-  std::string title;                  // optional, right of the frame label
-  std::string font;                   // empty = default_font_path()
+  // Per panel (or empty: none): on a frame where the mapping guesses (FrameLabel::guessing) the
+  // panel gets an orange outline and an "extrapolating" tag.
+  std::vector<uint8_t> guess_marked;
+  std::string title;  // optional, right of the frame label
+  std::string font;   // empty = default_font_path()
   int font_size = 16;
   int strip_height = 110;  // height of the curve strip when curves are given
   Color background{0.07f, 0.07f, 0.08f};
@@ -38,6 +46,7 @@ struct FrameLabel {
   int64_t frame = 0;     // the real frame number (source numbering)
   double seconds = 0.0;  // time of the frame, for the timecode
   double fps = 30.0;
+  bool guessing = false;  // the mapping extrapolates here (extrapolation flag over 1)
 };
 
 class Compositor {
