@@ -54,6 +54,9 @@ struct DrivenRig {
 DrivenRig load_driven(const std::string& rig_spec, const std::string& params_path,
                       const ViewOptions& view, const GlobalOptions& global);
 
+// The sheet subcommand (cmd_sheet.cpp); add_render_commands adds it after compare.
+void add_sheet_command(CLI::App& app, const GlobalOptions& global);
+
 // "caption=RIG:PARAMS" of --panel (RIG may hold ':', as builtin:character does).
 struct PanelSpec {
   std::string caption, rig, params;
