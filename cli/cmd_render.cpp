@@ -1,5 +1,5 @@
-// rigmap subcommands: render, compare, sheet. Each parses its options, binds its tracks to
-// their rigs (rig::bind_track) and hands the panels to the clip renderer (render/clip.h).
+// rigmap subcommands: render, compare (sheet: cmd_sheet.cpp). Each parses its options, binds its
+// tracks to their rigs (rig::bind_track) and hands the panels to the clip renderer (render/clip.h).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -71,7 +71,8 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
 // ---- compare ----
 
 struct CompareCommand {
-  std::string source, source_rig = "builtin:actor", frames;
+  std::string source, source_rig = "builtin:actor", frames, truth, truth_rig;
+  double error_max = 0.0;
   std::vector<std::string> panels, plot;
   int every = 1;
   ViewOptions view;
@@ -118,8 +119,19 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
     }
     panels.push_back(std::move(source));
   }
+  std::vector<render::ClipPanel> shown;
   for (size_t i = 0; i < specs.size(); ++i)
-    panels.push_back(rig_panel(specs[i].caption, methods[i]));
+    shown.push_back(rig_panel(specs[i].caption, methods[i]));
+  std::unique_ptr<DrivenRig> truth;
+  render::ClipPanel truth_panel;
+  if (!command.truth.empty()) {
+    truth = std::make_unique<DrivenRig>(
+        load_driven(command.truth_rig.empty() ? specs[0].rig : command.truth_rig, command.truth,
+                    command.view, global));
+    truth_panel = rig_panel("truth", *truth);
+  }
+  panels = method_panels(std::move(panels), std::move(shown), truth ? &truth_panel : nullptr,
+                         command.error_max, "--error-max", options);
 
   render::add_track_curves(clip_track, command.plot, rows, "", "--plot", specs[0].params,
                            options.curves);
@@ -128,62 +140,6 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(clip_track), options);
   run_clip(clip, rows, command.output, command.every, "compare", global);
-}
-
-// ---- sheet ----
-
-struct SheetCommand {
-  std::string rig, params, output, at, title;
-  int count = 8, columns = 4;
-  ViewOptions view;
-};
-
-// The rows of --at 0,10,20 (frame numbers, repeats kept), or --count rows spread over the track.
-std::vector<int> sheet_rows(const SheetCommand& command, const retarget::Sequence& track) {
-  std::vector<int> rows;
-  if (command.at.empty()) {
-    std::vector<int> all(static_cast<size_t>(track.num_frames()));
-    for (size_t r = 0; r < all.size(); ++r) all[r] = static_cast<int>(r);
-    return render::spread_rows(all, std::max(1, command.count));
-  }
-  size_t start = 0;
-  while (start <= command.at.size()) {
-    const size_t end = std::min(command.at.find(',', start), command.at.size());
-    const std::string item = command.at.substr(start, end - start);
-    char* stop = nullptr;
-    const long long frame = std::strtoll(item.c_str(), &stop, 10);
-    if (item.empty() || *stop != '\0') {
-      throw UsageError("--at '" + command.at + "': expected frames like 0,10,20");
-    }
-    const int row = track.row_of_frame(frame);
-    if (row < 0) throw UsageError("--at: " + command.params + " has no frame " + item);
-    rows.push_back(row);
-    start = end + 1;
-  }
-  return rows;
-}
-
-void run_sheet(const SheetCommand& command, const GlobalOptions& global) {
-  render::ClipOptions options = clip_options(command.view);
-  options.compose = false;
-  const DrivenRig driven = load_driven(command.rig, command.params, command.view, global);
-  render::ClipRun run;
-  run.rows = sheet_rows(command, driven.track);
-  const render::GlContext gl(gl_backend(command.view.gl));
-  std::vector<render::ClipPanel> panels(1);
-  panels[0].rig = driven.rig.get();
-  panels[0].parameters = driven.bound.parameters;
-  render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(driven.track), options);
-  render::ContactSheetOptions layout;
-  layout.columns = command.columns;
-  layout.title = command.title;
-  render::ContactSheetSink sheet(command.output, {}, layout);
-  run.sheet = &sheet;
-  clip.run(run);
-  if (!global.quiet) {
-    std::fprintf(stderr, "rigmap: wrote %s (%zu frames)\n", command.output.c_str(),
-                 run.rows.size());
-  }
 }
 
 }  // namespace
@@ -216,6 +172,11 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--panel", command->panels, "caption=RIG:PARAMS (repeat for each method)")
         ->required();
+    cmd->add_option("--truth", command->truth,
+                    "The true track: a truth panel and each method's error view (mm)");
+    cmd->add_option("--truth-rig", command->truth_rig,
+                    "Rig the truth poses (default: the first panel's; same vertices)");
+    cmd->add_option("--error-max", command->error_max, "Top of the error scale in mm (0: auto)");
     cmd->add_option("--plot", command->plot, "Channels of the first panel's track to plot")
         ->delimiter(',');
     cmd->add_option("--frames", command->frames, "Frame range A-B");
@@ -224,21 +185,7 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
     add_output_flags(cmd, command->output);
     cmd->callback([command, &global] { run_compare(*command, global); });
   }
-  {
-    auto command = std::make_shared<SheetCommand>();
-    command->view.size = "256x256";
-    CLI::App* cmd = app.add_subcommand("sheet", "A contact sheet: chosen frames tiled in one PNG");
-    cmd->add_option("--rig", command->rig, "Rig")->required();
-    cmd->add_option("--params", command->params, "Parameter track")->required();
-    cmd->add_option("-o,--output", command->output, "Sheet image (.png, .jpg, .exr)")->required();
-    cmd->add_option("--at", command->at, "Frames to show, e.g. 0,10,20 (default: --count spread)");
-    cmd->add_option("--count", command->count, "Frames spread evenly over the track")
-        ->capture_default_str();
-    cmd->add_option("--columns", command->columns, "Tiles per row")->capture_default_str();
-    cmd->add_option("--title", command->title, "Title line");
-    add_view_flags(cmd, command->view);
-    cmd->callback([command, &global] { run_sheet(*command, global); });
-  }
+  add_sheet_command(app, global);
 }
 
 }  // namespace cli

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "render/clip.h"
@@ -53,6 +54,9 @@ struct DrivenRig {
 DrivenRig load_driven(const std::string& rig_spec, const std::string& params_path,
                       const ViewOptions& view, const GlobalOptions& global);
 
+// The sheet subcommand (cmd_sheet.cpp); add_render_commands adds it after compare.
+void add_sheet_command(CLI::App& app, const GlobalOptions& global);
+
 // "caption=RIG:PARAMS" of --panel (RIG may hold ':', as builtin:character does).
 struct PanelSpec {
   std::string caption, rig, params;
@@ -60,5 +64,13 @@ struct PanelSpec {
 PanelSpec parse_panel(const std::string& text);
 // A clip panel showing `driven`'s rig posed by its track (blank at frames the track lacks).
 render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven);
+// `leading` then `methods`; with a truth, the truth beside the methods and each method's error
+// view under it (render::truth_error_panels) on the scale `error_max_mm` (0: automatic; below 0:
+// UsageError naming `option`).
+std::vector<render::ClipPanel> method_panels(std::vector<render::ClipPanel> leading,
+                                             std::vector<render::ClipPanel> methods,
+                                             const render::ClipPanel* truth, double error_max_mm,
+                                             const std::string& option,
+                                             render::ClipOptions& options);
 
 }  // namespace cli

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cli_test_util.h"
+#include "render/compositor.h"
+#include "render/image_io.h"
 
 namespace fs = std::filesystem;
 
@@ -159,4 +161,88 @@ TEST_F(JobRun, AMethodSmoothsItsTrackWhenItsOptionsSaySo) {
   const cli_test::RunResult bad = rigmap("run " + path + " -o " + (dir_ / "bad").string());
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("smooth"), std::string::npos) << bad.output;
+}
+
+TEST_F(JobRun, ATruthAddsErrorViewsOnOneScaleForEveryShard) {
+  // A truth for the character: the mouth opens and the smile fades over the first frames.
+  const fs::path truth = dir_ / "truth.csv";
+  {
+    std::ofstream out(truth);
+    out << "frame,mouth_open,smile\n";
+    for (int i = 0; i < 30; ++i) out << i << "," << i / 29.0 << "," << 1.0 - i / 29.0 << "\n";
+  }
+  nlohmann::json job = nlohmann::json::parse(slurp(job_));
+  job["render"]["frames"] = "0-3";
+  job["render"]["truth"] = truth.string();
+  const std::string truth_job = (dir_ / "truth.json").string();
+  std::ofstream(truth_job) << job.dump(2);
+
+  const fs::path whole = dir_ / "whole", sharded = dir_ / "sharded";
+  cli_test::RunResult r = rigmap("run " + truth_job + " -o " + whole.string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(rigmap("run " + truth_job + " -o " + sharded.string() + " --stage fit -q").status, 0);
+  for (int i = 0; i < 2; ++i) {
+    r = rigmap("run " + truth_job + " -o " + sharded.string() + " --stage render -q --shard " +
+               std::to_string(i) + "/2");
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  // Source, truth and the two methods over blank cells and the two error views.
+  render::CompositorOptions layout;
+  layout.panel_width = layout.panel_height = 64;
+  layout.captions = std::vector<std::string>(8, "x");
+  layout.columns = 4;
+  const render::Compositor compositor(layout);
+  const render::Image first = render::read_image((whole / "frames" / "frame_00000.png").string());
+  EXPECT_EQ(first.width, compositor.width());
+  EXPECT_GT(first.height, compositor.height()) << "and the curve strip";
+  // The same pixels from the shards: the scale comes from the whole clip, not a shard's frames.
+  for (int frame = 0; frame <= 3; ++frame) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", frame);
+    EXPECT_EQ(slurp(whole / "frames" / name), slurp(sharded / "frames" / name)) << name;
+  }
+  // A missing truth file is a problem of the job, found before any work.
+  job["render"]["truth"] = (dir_ / "no-truth.csv").string();
+  std::ofstream(truth_job) << job.dump(2);
+  r = rigmap("run " + truth_job + " -o " + (dir_ / "bad").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("render.truth"), std::string::npos) << r.output;
+}
+
+TEST_F(JobRun, ExtrapolatingFramesAreMarkedAndCanBeRenderedAlone) {
+  nlohmann::json job = nlohmann::json::parse(slurp(job_));
+  job["render"]["frames"] = "extrapolating";
+  const std::string guessing_job = (dir_ / "guessing.json").string();
+  std::ofstream(guessing_job) << job.dump(2);
+  const fs::path out = dir_ / "guessing";
+  cli_test::RunResult r = rigmap("run " + guessing_job + " -o " + out.string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // clip.json holds every source frame's flag and the labelled frames; the frames rendered are
+  // exactly those whose flag is over 1.
+  const auto clip = nlohmann::json::parse(slurp(out / "clip.json"));
+  const auto flag = clip["extrapolation"].get<std::vector<double>>();
+  EXPECT_EQ(clip["labelled"].size(), 6u);
+  std::vector<int> expected, rendered;
+  for (size_t f = 0; f < flag.size(); ++f) {
+    if (flag[f] > 1.0) expected.push_back(static_cast<int>(f));  // builtin take: frame = row
+  }
+  ASSERT_FALSE(expected.empty()) << "the built-in take extrapolates somewhere";
+  ASSERT_LT(expected.size(), flag.size());
+  for (const auto& e : fs::directory_iterator(out / "frames")) {
+    rendered.push_back(std::stoi(e.path().filename().string().substr(6, 5)));
+  }
+  std::sort(rendered.begin(), rendered.end());
+  EXPECT_EQ(rendered, expected);
+  // Each of them marks the methods' panels (an orange outline), not the source's.
+  render::CompositorOptions layout;
+  layout.panel_width = layout.panel_height = 64;
+  layout.captions = {"source", "a", "b"};
+  const render::Compositor compositor(layout);
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.png", expected.front());
+  const render::Image image = render::read_image((out / "frames" / name).string());
+  const uint8_t* method = image.pixel(compositor.panel_x(1), compositor.panel_y(1) + 32);
+  const uint8_t* source = image.pixel(compositor.panel_x(0), compositor.panel_y(0) + 32);
+  EXPECT_TRUE(method[0] == 255 && method[2] < 60) << int(method[0]) << " " << int(method[2]);
+  EXPECT_FALSE(source[0] == 255 && source[2] < 60);
 }

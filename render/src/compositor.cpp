@@ -20,6 +20,8 @@ const Color kPalette[] = {{0.98f, 0.62f, 0.20f}, {0.35f, 0.75f, 0.98f}, {0.55f, 
 
 int even_up(int v) { return v + (v & 1); }
 
+const Color kGuessColor{1.0f, 0.55f, 0.10f};  // the mark of frames where the mapping guesses
+
 // A 1-pixel line from (x0, y0) to (x1, y1), clipped (DDA: deterministic, no library needed).
 void draw_line(Image& image, float x0, float y0, float x1, float y1, const Color& color) {
   const float steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
@@ -84,7 +86,9 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
   rows_ = (n + columns_ - 1) / columns_;
   const int grid_w = margin_ + columns_ * (options.panel_width + margin_);
   const int grid_h = rows_ * (caption_ + options.panel_height + margin_);
-  const bool strip = !curves_.names.empty() && options.strip_height > 0;
+  const bool strip =
+      (!curves_.names.empty() || !curves_.shaded.empty() || !curves_.marks.empty()) &&
+      options.strip_height > 0;
   width_ = even_up(grid_w);
   strip_x_ = margin_;
   strip_y_ = header_ + grid_h;
@@ -94,8 +98,10 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
 
   template_ = Image(width_, height_, options.background);
   for (int i = 0; i < n; ++i) {
-    draw_text(template_, panel_x(i), panel_y(i) - margin_ / 2 - 2, options.captions[i], fs,
-              options.text_color, font_);
+    // Shortened to the panel's width so that it never runs into the next panel.
+    draw_text(template_, panel_x(i), panel_y(i) - margin_ / 2 - 2,
+              fit_text(options.captions[i], options.panel_width, fs, font_), fs, options.text_color,
+              font_);
   }
   if (strip) {
     // The strip: a slightly lighter box, value range from the data (at least [0, 1]), curves.
@@ -103,7 +109,7 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
                     options.background[2] + 0.05f};
     fill_rect(template_, strip_x_, strip_y_, strip_w_, strip_h_, box);
     float lo = 0.0f, hi = 1.0f;
-    size_t frames = 0;
+    size_t frames = curves_.shaded.size();
     for (const auto& c : curves_.values) {
       frames = std::max(frames, c.size());
       for (float v : c) {
@@ -121,9 +127,25 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
     auto to_y = [&](float v) {
       return strip_y_ + pad + (hi - v) / (hi - lo) * (strip_h_ - 2 * pad);
     };
+    // Guessing spans shaded (each frame's slot, half a step either side), posed frames ticked.
+    const float step = frames > 1 ? (strip_w_ - 2 * pad) / (frames - 1) : 0.0f;
+    const Color shade{box[0] + 0.16f, box[1] + 0.07f, box[2]};
+    for (size_t i = 0; i < curves_.shaded.size(); ++i) {
+      if (!curves_.shaded[i]) continue;
+      const int x0 = static_cast<int>(std::floor(to_x(i) - step / 2));
+      const int x1 = static_cast<int>(std::ceil(to_x(i) + step / 2));
+      fill_rect(template_, std::max(x0, strip_x_), strip_y_,
+                std::min(x1, strip_x_ + strip_w_) - std::max(x0, strip_x_) + 1, strip_h_, shade);
+    }
+    for (size_t i : curves_.marks) {
+      if (i >= std::max<size_t>(frames, 1)) continue;
+      fill_rect(template_, static_cast<int>(std::lround(to_x(i))) - 1, strip_y_ + strip_h_ - 8, 3,
+                8, options.text_color);
+    }
     const Color axis{0.35f, 0.35f, 0.38f};
     draw_line(template_, strip_x_ + pad, to_y(0.0f), strip_x_ + strip_w_ - pad, to_y(0.0f), axis);
     int legend_x = strip_x_ + margin_;
+    const int legend_end = strip_x_ + strip_w_ - margin_;
     for (size_t k = 0; k < curves_.values.size(); ++k) {
       const Color& color = kPalette[k % (sizeof kPalette / sizeof kPalette[0])];
       const auto& c = curves_.values[k];
@@ -131,9 +153,20 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
         if (!std::isfinite(c[i - 1]) || !std::isfinite(c[i])) continue;
         draw_line(template_, to_x(i - 1), to_y(c[i - 1]), to_x(i), to_y(c[i]), color);
       }
-      draw_text(template_, legend_x, strip_y_ + fs, curves_.names[k], fs - 2, color, font_);
-      legend_x += text_width(curves_.names[k], fs - 2, font_) + 2 * margin_;
+      // The legend stops at the strip's right edge (the last name that reaches it shortened).
+      const std::string name =
+          legend_x < legend_end ? fit_text(curves_.names[k], legend_end - legend_x, fs - 2, font_)
+                                : "";
+      draw_text(template_, legend_x, strip_y_ + fs, name, fs - 2, color, font_);
+      legend_x += text_width(name, fs - 2, font_) + 2 * margin_;
     }
+    // What the shading and the ticks mean, right-aligned under the curves' names.
+    std::string key;
+    if (!curves_.shaded.empty()) key = "shaded: extrapolating";
+    if (!curves_.marks.empty()) key += std::string(key.empty() ? "" : ", ") + "ticks: posed";
+    draw_text(template_, legend_end, strip_y_ + 2 * fs,
+              fit_text(key, strip_w_ - 2 * margin_, fs - 4, font_), fs - 4, options.text_color,
+              font_, TextAlign::right);
   }
 }
 
@@ -165,15 +198,33 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
     }
   }
   const int fs = options_.font_size;
+  if (label.guessing) {
+    // Guessed panels: an orange outline just inside the panel and a tag in its corner.
+    const int pw = options_.panel_width, ph = options_.panel_height, t = std::max(2, pw / 64);
+    for (size_t i = 0; i < options_.guess_marked.size() && i < panels.size(); ++i) {
+      if (!options_.guess_marked[i]) continue;
+      const int x = panel_x(static_cast<int>(i)), y = panel_y(static_cast<int>(i));
+      fill_rect(out, x, y, pw, t, kGuessColor);
+      fill_rect(out, x, y + ph - t, pw, t, kGuessColor);
+      fill_rect(out, x, y, t, ph, kGuessColor);
+      fill_rect(out, x + pw - t, y, t, ph, kGuessColor);
+      const int tag = std::max(8, fs - 4);
+      draw_text(out, x + 2 * t + 1, y + 2 * t + tag,
+                fit_text("extrapolating", pw - 4 * t - 2, tag, font_), tag, kGuessColor, font_);
+    }
+  }
   const std::string text =
       "frame " + std::to_string(label.frame) + "   " + format_timecode(label.seconds, label.fps);
   draw_text(out, margin_, margin_ + fs, text, fs, options_.text_color, font_);
   if (!options_.title.empty()) {
-    draw_text(out, width_ - margin_, margin_ + fs, options_.title, fs, options_.text_color, font_,
-              TextAlign::right);
+    // The title takes what the frame label leaves of the header.
+    const int room = width_ - 2 * margin_ - text_width(text, fs, font_) - 2 * margin_;
+    draw_text(out, width_ - margin_, margin_ + fs,
+              room > 0 ? fit_text(options_.title, room, fs, font_) : "", fs, options_.text_color,
+              font_, TextAlign::right);
   }
   if (strip_h_ > 0 && curve_index >= 0) {
-    size_t frames = 0;
+    size_t frames = curves_.shaded.size();
     for (const auto& c : curves_.values) frames = std::max(frames, c.size());
     const float pad = 4.0f;
     const float x =
@@ -206,8 +257,10 @@ Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std:
   const int title = options.title.empty() ? 0 : fs + 2 * m;
   Image sheet(even_up(m + cols * (tw + m)), even_up(title + m + rows * (th + caption + m)),
               options.background);
-  if (!options.title.empty())
-    draw_text(sheet, m, m + fs, options.title, fs, options.text_color, font);
+  if (!options.title.empty()) {
+    draw_text(sheet, m, m + fs, fit_text(options.title, sheet.width - 2 * m, fs, font), fs,
+              options.text_color, font);
+  }
   Image fitted;
   for (int i = 0; i < n; ++i) {
     const int x = m + (i % cols) * (tw + m);
@@ -218,8 +271,8 @@ Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std:
       fit_image(tiles[i], tw, th, options.background, fitted);
       blit(fitted, sheet, x, y);
     }
-    draw_text(sheet, x + tw / 2, y + th + fs, captions[i], fs, options.text_color, font,
-              TextAlign::center);
+    draw_text(sheet, x + tw / 2, y + th + fs, fit_text(captions[i], tw, fs, font), fs,
+              options.text_color, font, TextAlign::center);
   }
   return sheet;
 }
