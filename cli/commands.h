@@ -40,6 +40,7 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval
 void add_solve_command(CLI::App& app, const GlobalOptions& global);      // solve
 void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
 void add_diff_commands(CLI::App& app, const GlobalOptions& global);      // diff
+void add_export_command(CLI::App& app, const GlobalOptions& global);     // export
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary; a rig's
 // "data:" paths resolve under data_root_or_default(data_root).

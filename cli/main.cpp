@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   cli::add_solve_command(app, global);
   cli::add_farm_commands(app, global);
   cli::add_diff_commands(app, global);
+  cli::add_export_command(app, global);
 
   try {
     app.parse(argc, argv);

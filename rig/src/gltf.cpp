@@ -8,6 +8,7 @@
 #include <map>
 
 #include "rig/error.h"
+#include "rig/gltf_export.h"
 #include "rig/mesh_io.h"
 #include "rig/rig_io.h"
 
@@ -126,6 +127,54 @@ class GltfReader {
     return out;
   }
 
+  // A non-sparse accessor of `components` numbers an element (FLOAT, or unsigned integers read
+  // as they are), as doubles; count elements at most `max_count`.
+  std::vector<double> numbers(int index, int type, size_t components, size_t max_count,
+                              const std::string& where) const {
+    const tinygltf::Accessor& a = accessor(index, where);
+    const std::string w = where + " (accessor " + std::to_string(index) + ")";
+    if (a.type != type) fail(w, "expected " + std::to_string(components) + " components");
+    if (a.sparse.isSparse || a.bufferView < 0) fail(w, "expected a plain buffer view");
+    if (a.count > max_count) fail(w, "count " + std::to_string(a.count) + " is too many");
+    const int ct = a.componentType;
+    const size_t csz = ct == TINYGLTF_COMPONENT_TYPE_FLOAT            ? 4
+                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                       : ct == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 1
+                                                                      : 0;
+    if (csz == 0) fail(w, "componentType " + std::to_string(ct) + " is not read");
+    if (static_cast<size_t>(a.bufferView) >= m_.bufferViews.size())
+      fail(w, "bufferView " + std::to_string(a.bufferView) + " does not exist");
+    const size_t elem = csz * components;
+    const size_t given = m_.bufferViews[static_cast<size_t>(a.bufferView)].byteStride;
+    const size_t stride = given ? given : elem;
+    const unsigned char* p = view_bytes(a.bufferView, a.byteOffset, stride, elem, a.count, w);
+    std::vector<double> out(a.count * components);
+    for (size_t i = 0; i < a.count; ++i)
+      for (size_t c = 0; c < components; ++c) {
+        const unsigned char* q = p + i * stride + c * csz;
+        double v = 0.0;
+        if (ct == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+          float f;
+          std::memcpy(&f, q, 4);
+          v = f;
+        } else if (csz == 4) {
+          uint32_t u;
+          std::memcpy(&u, q, 4);
+          v = u;
+        } else if (csz == 2) {
+          uint16_t u;
+          std::memcpy(&u, q, 2);
+          v = u;
+        } else {
+          v = *q;
+        }
+        if (!std::isfinite(v)) fail(w, "element " + std::to_string(i) + " is not finite");
+        out[i * components + c] = v;
+      }
+    return out;
+  }
+
   std::vector<uint32_t> indices(int index, size_t vertex_count, const std::string& where) const {
     const tinygltf::Accessor& a = accessor(index, where);
     const std::string w = where + " (accessor " + std::to_string(index) + ")";
@@ -199,9 +248,12 @@ bool checked_read(std::vector<unsigned char>* out, std::string* err, const std::
 
 }  // namespace
 
-Rig import_gltf(const std::string& path, const LoadOptions& options) {
+namespace {
+
+// Reads the file into `model` (external files through options.check_read); InputError for
+// what tinygltf refuses and for compressed data.
+void load_model(const std::string& path, const LoadOptions& options, tinygltf::Model& model) {
   if (!fs::is_regular_file(path)) throw InputError(path, "", "no such glTF file");
-  tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skip_image, nullptr);
   if (options.check_read) {
@@ -227,6 +279,13 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
   if (!ok)
     throw InputError(path, "",
                      "tinygltf: " + (err.empty() ? std::string("cannot read the file") : err));
+}
+
+}  // namespace
+
+Rig import_gltf(const std::string& path, const LoadOptions& options) {
+  tinygltf::Model model;
+  load_model(path, options, model);
   GltfReader rd(path, model);
 
   // Which meshes: those with morph targets, else all.
@@ -286,7 +345,27 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
   std::vector<std::string> shape_names;
   std::vector<double> shape_default;
   std::vector<std::vector<std::pair<uint32_t, Eigen::Vector3f>>> shape_deltas;
+  auto material_index = [&](int material) -> uint16_t {
+    auto mit = material_of.find(material);
+    if (mit != material_of.end()) return mit->second;
+    Material m;
+    if (material >= 0 && static_cast<size_t>(material) < model.materials.size()) {
+      const tinygltf::Material& gm = model.materials[static_cast<size_t>(material)];
+      m.name = gm.name.empty() ? "material" + std::to_string(material) : gm.name;
+      const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
+      if (bc.size() >= 3) m.color = {float(bc[0]), float(bc[1]), float(bc[2])};
+      m.specular = float(0.5 * (1.0 - gm.pbrMetallicRoughness.roughnessFactor) + 0.05);
+    } else {
+      m.name = "default";
+    }
+    const uint16_t index = static_cast<uint16_t>(materials.size());
+    materials.push_back(m);
+    material_of[material] = index;
+    return index;
+  };
   for (const Instance& inst : instances) {
+    // (POSITION, target POSITIONs) -> (first vertex, count) among this instance's primitives.
+    std::map<std::vector<int>, std::pair<uint32_t, size_t>> shared_vertices;
     const tinygltf::Mesh& mesh = model.meshes[static_cast<size_t>(inst.mesh)];
     const std::string mkey = "meshes[" + std::to_string(inst.mesh) + "]";
     std::vector<std::string> names;
@@ -312,7 +391,34 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
       auto pos_it = prim.attributes.find("POSITION");
       if (pos_it == prim.attributes.end())
         throw InputError(path, pkey + ".attributes", "no POSITION");
+      // A primitive with the POSITION and targets of an earlier one of this instance shares its
+      // vertices (one vertex set, a primitive per material, as rigmap export writes).
+      std::vector<int> key{pos_it->second};
+      for (const auto& target : prim.targets) {
+        auto it = target.find("POSITION");
+        key.push_back(it == target.end() ? -1 : it->second);
+      }
+      auto shared = shared_vertices.find(key);
+      if (shared != shared_vertices.end()) {
+        const size_t count = shared->second.second;
+        std::vector<uint32_t> idx;
+        if (prim.indices >= 0) {
+          idx = rd.indices(prim.indices, count, pkey + ".indices");
+        } else {
+          for (size_t k = 0; k < count; ++k) idx.push_back(static_cast<uint32_t>(k));
+        }
+        if (idx.size() % 3)
+          throw InputError(path, pkey + ".indices", "count is not a multiple of 3");
+        const uint16_t mat = material_index(prim.material);
+        const uint32_t base = shared->second.first;
+        for (size_t k = 0; k + 2 < idx.size(); k += 3) {
+          tris.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
+          tri_mat.push_back(mat);
+        }
+        continue;
+      }
       const std::vector<Eigen::Vector3f> p = rd.vec3(pos_it->second, pkey + ".attributes.POSITION");
+      shared_vertices[key] = {static_cast<uint32_t>(positions.size()), p.size()};
       if (p.size() > kMaxVertices - positions.size())
         throw InputError(
             path, pkey + ".attributes.POSITION",
@@ -332,25 +438,7 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
         for (size_t k = 0; k < p.size(); ++k) idx[k] = static_cast<uint32_t>(k);
       }
       if (idx.size() % 3) throw InputError(path, pkey + ".indices", "count is not a multiple of 3");
-      uint16_t mat = 0;
-      auto mit = material_of.find(prim.material);
-      if (mit == material_of.end()) {
-        Material m;
-        if (prim.material >= 0 && static_cast<size_t>(prim.material) < model.materials.size()) {
-          const tinygltf::Material& gm = model.materials[static_cast<size_t>(prim.material)];
-          m.name = gm.name.empty() ? "material" + std::to_string(prim.material) : gm.name;
-          const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
-          if (bc.size() >= 3) m.color = {float(bc[0]), float(bc[1]), float(bc[2])};
-          m.specular = float(0.5 * (1.0 - gm.pbrMetallicRoughness.roughnessFactor) + 0.05);
-        } else {
-          m.name = "default";
-        }
-        mat = static_cast<uint16_t>(materials.size());
-        materials.push_back(m);
-        material_of[prim.material] = mat;
-      } else {
-        mat = mit->second;
-      }
+      const uint16_t mat = material_index(prim.material);
       for (size_t k = 0; k + 2 < idx.size(); k += 3) {
         tris.push_back({base + idx[k], base + idx[k + 1], base + idx[k + 2]});
         tri_mat.push_back(mat);
@@ -434,6 +522,143 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
   }
   rig.index();
   return rig;
+}
+
+GltfClip read_gltf_clip(const std::string& path) {
+  tinygltf::Model model;
+  load_model(path, LoadOptions{}, model);
+  const GltfReader rd(path, model);
+  GltfClip clip;
+  // The skinned mesh node, or the first mesh node.
+  int mesh_node = -1;
+  for (size_t i = 0; i < model.nodes.size(); ++i)
+    if (model.nodes[i].mesh >= 0 && (mesh_node < 0 || model.nodes[i].skin >= 0)) {
+      if (mesh_node >= 0 && model.nodes[static_cast<size_t>(mesh_node)].skin >= 0) break;
+      mesh_node = static_cast<int>(i);
+    }
+  if (mesh_node < 0) throw InputError(path, "nodes", "no node has a mesh");
+  const tinygltf::Node& node = model.nodes[static_cast<size_t>(mesh_node)];
+  if (static_cast<size_t>(node.mesh) >= model.meshes.size() ||
+      model.meshes[static_cast<size_t>(node.mesh)].primitives.empty())
+    throw InputError(path, "nodes[" + std::to_string(mesh_node) + "].mesh", "no primitives");
+  const tinygltf::Mesh& mesh = model.meshes[static_cast<size_t>(node.mesh)];
+  const size_t targets = mesh.primitives[0].targets.size();
+
+  // The first animation's channels: this node's weights, and rotations of any node.
+  std::map<int, std::vector<double>> rotation_of;  // node -> #keys x 4 (x, y, z, w)
+  if (!model.animations.empty()) {
+    const tinygltf::Animation& animation = model.animations[0];
+    for (size_t c = 0; c < animation.channels.size(); ++c) {
+      const tinygltf::AnimationChannel& channel = animation.channels[c];
+      const std::string where = "animations[0].channels[" + std::to_string(c) + "]";
+      if (channel.sampler < 0 || static_cast<size_t>(channel.sampler) >= animation.samplers.size())
+        throw InputError(path, where, "sampler does not exist");
+      const tinygltf::AnimationSampler& sampler =
+          animation.samplers[static_cast<size_t>(channel.sampler)];
+      const std::vector<double> times =
+          rd.numbers(sampler.input, TINYGLTF_TYPE_SCALAR, 1, kMaxVertices, where + ".input");
+      if (clip.times.empty()) clip.times = times;
+      if (times != clip.times) throw InputError(path, where, "key times differ between channels");
+      if (channel.target_path == "weights" && channel.target_node == mesh_node) {
+        const std::vector<double> w = rd.numbers(sampler.output, TINYGLTF_TYPE_SCALAR, 1,
+                                                 kMaxVertices, where + ".output");
+        if (w.size() != times.size() * targets)
+          throw InputError(path, where, "expected " + std::to_string(targets) + " weights a key");
+        clip.weights = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                                      Eigen::RowMajor>>(
+            w.data(), static_cast<Eigen::Index>(times.size()),
+            static_cast<Eigen::Index>(targets));
+      } else if (channel.target_path == "rotation") {
+        std::vector<double> r =
+            rd.numbers(sampler.output, TINYGLTF_TYPE_VEC4, 4, kMaxVertices, where + ".output");
+        if (r.size() != times.size() * 4) throw InputError(path, where, "expected a key a time");
+        rotation_of[channel.target_node] = std::move(r);
+      } else {
+        throw InputError(path, where, "only weights and rotations are read back");
+      }
+    }
+  }
+  const size_t keys = clip.times.size();
+  if (clip.weights.size() == 0)
+    clip.weights = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(keys),
+                                         static_cast<Eigen::Index>(targets));
+  if (node.skin < 0) return clip;
+
+  // The skin: JOINTS_0 / WEIGHTS_0 of the first primitive, joint matrices at every key.
+  if (static_cast<size_t>(node.skin) >= model.skins.size())
+    throw InputError(path, "nodes[" + std::to_string(mesh_node) + "].skin", "does not exist");
+  const tinygltf::Skin& skin = model.skins[static_cast<size_t>(node.skin)];
+  const tinygltf::Primitive& prim = mesh.primitives[0];
+  auto joints_it = prim.attributes.find("JOINTS_0");
+  auto weights_it = prim.attributes.find("WEIGHTS_0");
+  if (joints_it == prim.attributes.end() || weights_it == prim.attributes.end())
+    throw InputError(path, "meshes[" + std::to_string(node.mesh) + "]", "no JOINTS_0/WEIGHTS_0");
+  const std::vector<double> j =
+      rd.numbers(joints_it->second, TINYGLTF_TYPE_VEC4, 4, kMaxVertices, "JOINTS_0");
+  const std::vector<double> w =
+      rd.numbers(weights_it->second, TINYGLTF_TYPE_VEC4, 4, kMaxVertices, "WEIGHTS_0");
+  if (j.size() != w.size()) throw InputError(path, "WEIGHTS_0", "count differs from JOINTS_0");
+  for (size_t v = 0; v < j.size() / 4; ++v) {
+    std::array<int, 4> joints{};
+    std::array<float, 4> weights{};
+    for (size_t k = 0; k < 4; ++k) {
+      if (j[4 * v + k] >= static_cast<double>(skin.joints.size()))
+        throw InputError(path, "JOINTS_0", "vertex " + std::to_string(v) + ": no such joint");
+      joints[k] = static_cast<int>(j[4 * v + k]);
+      weights[k] = static_cast<float>(w[4 * v + k]);
+    }
+    clip.skin_joints.push_back(joints);
+    clip.skin_weights.push_back(weights);
+  }
+  std::vector<double> inverse_bind;
+  if (skin.inverseBindMatrices >= 0)
+    inverse_bind = rd.numbers(skin.inverseBindMatrices, TINYGLTF_TYPE_MAT4, 16, kMaxVertices,
+                              "skins[" + std::to_string(node.skin) + "].inverseBindMatrices");
+  if (!inverse_bind.empty() && inverse_bind.size() != 16 * skin.joints.size())
+    throw InputError(path, "skins", "one inverse bind matrix a joint expected");
+  std::vector<int> parent(model.nodes.size(), -1);
+  for (size_t i = 0; i < model.nodes.size(); ++i)
+    for (int c : model.nodes[i].children)
+      if (c >= 0 && static_cast<size_t>(c) < parent.size()) parent[static_cast<size_t>(c)] = int(i);
+  for (size_t key = 0; key < std::max<size_t>(keys, 1); ++key) {
+    auto local = [&](int n) {
+      tinygltf::Node copy = model.nodes[static_cast<size_t>(n)];
+      auto r = rotation_of.find(n);
+      if (r != rotation_of.end()) copy.rotation.assign(r->second.begin() + 4 * long(key),
+                                                       r->second.begin() + 4 * long(key) + 4);
+      return node_matrix(copy);
+    };
+    std::vector<Eigen::Matrix4d> matrices;
+    for (size_t k = 0; k < skin.joints.size(); ++k) {
+      int n = skin.joints[k];
+      if (n < 0 || static_cast<size_t>(n) >= model.nodes.size())
+        throw InputError(path, "skins", "joint node " + std::to_string(n) + " does not exist");
+      Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
+      for (size_t guard = 0; n >= 0; n = parent[static_cast<size_t>(n)]) {
+        if (++guard > model.nodes.size()) throw InputError(path, "nodes", "a cycle");
+        world = local(n) * world;
+      }
+      Eigen::Matrix4d ibm = Eigen::Matrix4d::Identity();
+      if (!inverse_bind.empty())
+        ibm = Eigen::Map<const Eigen::Matrix4d>(inverse_bind.data() + 16 * k);  // column major
+      matrices.push_back(world * ibm);
+    }
+    clip.joint_matrices.push_back(std::move(matrices));
+  }
+  return clip;
+}
+
+void GltfClip::skin(size_t key, std::vector<Eigen::Vector3d>& positions) const {
+  if (skin_joints.empty() || key >= joint_matrices.size()) return;
+  const std::vector<Eigen::Matrix4d>& m = joint_matrices[key];
+  for (size_t v = 0; v < positions.size() && v < skin_joints.size(); ++v) {
+    Eigen::Vector4d p = Eigen::Vector4d::Zero();
+    const Eigen::Vector4d h(positions[v].x(), positions[v].y(), positions[v].z(), 1.0);
+    for (size_t k = 0; k < 4; ++k)
+      if (skin_weights[v][k] != 0.0f)
+        p += double(skin_weights[v][k]) * (m[static_cast<size_t>(skin_joints[v][k])] * h);
+    positions[v] = p.head<3>();
+  }
 }
 
 }  // namespace rig
