@@ -2,6 +2,22 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 find_package(Python3 COMPONENTS Interpreter)
 
+# The Khronos glTF-Validator (npm gltf-validator) that the glTF export tests run with Debian's
+# node: `make test` installs it into RIGMAP_GLTF_VALIDATOR_DIR and sets
+# RIGMAP_REQUIRE_GLTF_VALIDATOR, so the tests fail rather than skip when it is missing there.
+find_program(RIGMAP_NODE node PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT RIGMAP_NODE)
+  set(RIGMAP_NODE /usr/bin/node)
+endif()
+set(RIGMAP_GLTF_VALIDATOR_DIR "${CMAKE_BINARY_DIR}/gltf-validator" CACHE PATH
+  "Folder whose node_modules holds gltf-validator (make test installs it there)")
+option(RIGMAP_REQUIRE_GLTF_VALIDATOR "Fail (not skip) the glTF validation tests without it" OFF)
+if(RIGMAP_REQUIRE_GLTF_VALIDATOR)
+  set(_require_validator 1)
+else()
+  set(_require_validator 0)
+endif()
+
 # One test executable per module area: tests/<area>_*.cpp -> rigmap_tests_<area>.
 set(_areas retarget rig render cli)
 set(_libs_retarget rigmap::retarget)
@@ -24,7 +40,10 @@ foreach(area IN LISTS _areas)
     RIGMAP_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/output"
     RIGMAP_PYTHON="${Python3_EXECUTABLE}"
     RIGMAP_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    RIGMAP_EXE="$<TARGET_FILE:rigmap>")
+    RIGMAP_EXE="$<TARGET_FILE:rigmap>"
+    RIGMAP_NODE="${RIGMAP_NODE}"
+    RIGMAP_GLTF_VALIDATOR_DIR="${RIGMAP_GLTF_VALIDATOR_DIR}"
+    RIGMAP_REQUIRE_GLTF_VALIDATOR=${_require_validator})
   add_dependencies(rigmap_tests_${area} rigmap)
   rigmap_warnings(rigmap_tests_${area})
   gtest_discover_tests(rigmap_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

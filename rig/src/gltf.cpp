@@ -560,14 +560,13 @@ GltfClip read_gltf_clip(const std::string& path) {
       if (clip.times.empty()) clip.times = times;
       if (times != clip.times) throw InputError(path, where, "key times differ between channels");
       if (channel.target_path == "weights" && channel.target_node == mesh_node) {
-        const std::vector<double> w = rd.numbers(sampler.output, TINYGLTF_TYPE_SCALAR, 1,
-                                                 kMaxVertices, where + ".output");
+        const std::vector<double> w =
+            rd.numbers(sampler.output, TINYGLTF_TYPE_SCALAR, 1, kMaxVertices, where + ".output");
         if (w.size() != times.size() * targets)
           throw InputError(path, where, "expected " + std::to_string(targets) + " weights a key");
-        clip.weights = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                                      Eigen::RowMajor>>(
-            w.data(), static_cast<Eigen::Index>(times.size()),
-            static_cast<Eigen::Index>(targets));
+        clip.weights = Eigen::Map<
+            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            w.data(), static_cast<Eigen::Index>(times.size()), static_cast<Eigen::Index>(targets));
       } else if (channel.target_path == "rotation") {
         std::vector<double> r =
             rd.numbers(sampler.output, TINYGLTF_TYPE_VEC4, 4, kMaxVertices, where + ".output");
@@ -580,8 +579,8 @@ GltfClip read_gltf_clip(const std::string& path) {
   }
   const size_t keys = clip.times.size();
   if (clip.weights.size() == 0)
-    clip.weights = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(keys),
-                                         static_cast<Eigen::Index>(targets));
+    clip.weights =
+        Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(keys), static_cast<Eigen::Index>(targets));
   if (node.skin < 0) return clip;
 
   // The skin: JOINTS_0 / WEIGHTS_0 of the first primitive, joint matrices at every key.
@@ -624,8 +623,9 @@ GltfClip read_gltf_clip(const std::string& path) {
     auto local = [&](int n) {
       tinygltf::Node copy = model.nodes[static_cast<size_t>(n)];
       auto r = rotation_of.find(n);
-      if (r != rotation_of.end()) copy.rotation.assign(r->second.begin() + 4 * long(key),
-                                                       r->second.begin() + 4 * long(key) + 4);
+      if (r != rotation_of.end())
+        copy.rotation.assign(r->second.begin() + 4 * long(key),
+                             r->second.begin() + 4 * long(key) + 4);
       return node_matrix(copy);
     };
     std::vector<Eigen::Matrix4d> matrices;

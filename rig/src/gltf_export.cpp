@@ -1,4 +1,6 @@
 // glTF 2.0 out (rig/gltf_export.h): the JSON with nlohmann::json, the binary chunk by hand.
+#include "rig/gltf_export.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -9,7 +11,6 @@
 
 #include "rig/bind.h"
 #include "rig/error.h"
-#include "rig/gltf_export.h"
 #include "rig/mesh_io.h"
 #include "rig_rules.h"
 #include "rigmap/atomic_file.h"
@@ -124,7 +125,8 @@ int target_accessor(Builder& b, const Blendshape& shape, size_t nv, size_t& spar
     Builder::add_bounds(a, {0.0f, 0.0f, 0.0f}, 3);
     return b.accessor(a);
   }
-  if (merged.size() * (index_size + 12) >= nv * 12) return b.floats(dense, 3, "VEC3", true, kArrayBuffer);
+  if (merged.size() * (index_size + 12) >= nv * 12)
+    return b.floats(dense, 3, "VEC3", true, kArrayBuffer);
   ++sparse_count;
   std::vector<unsigned char> indices(merged.size() * index_size);
   std::vector<float> values;
@@ -141,11 +143,11 @@ int target_accessor(Builder& b, const Blendshape& shape, size_t nv, size_t& spar
   Builder::add_bounds(a, dense, 3);
   const int iv = b.view(indices.data(), indices.size());
   const int vv = b.view(values.data(), values.size() * sizeof(float));
-  a["sparse"] = {{"count", merged.size()},
-                 {"indices",
-                  {{"bufferView", iv},
-                   {"componentType", index_size == 2 ? kUnsignedShort : kUnsignedInt}}},
-                 {"values", {{"bufferView", vv}}}};
+  a["sparse"] = {
+      {"count", merged.size()},
+      {"indices",
+       {{"bufferView", iv}, {"componentType", index_size == 2 ? kUnsignedShort : kUnsignedInt}}},
+      {"values", {{"bufferView", vv}}}};
   return b.accessor(a);
 }
 
@@ -275,11 +277,11 @@ GltfClipStats write_gltf_clip(const Rig& rig, const Eigen::MatrixXd& parameters,
     int index_accessor;
     if (nv <= 0xFFFF) {
       std::vector<uint16_t> small(indices[m].begin(), indices[m].end());
-      index_accessor = b.accessor(
-          {{"bufferView", b.view(small.data(), small.size() * 2, kElementArrayBuffer)},
-           {"componentType", kUnsignedShort},
-           {"count", small.size()},
-           {"type", "SCALAR"}});
+      index_accessor =
+          b.accessor({{"bufferView", b.view(small.data(), small.size() * 2, kElementArrayBuffer)},
+                      {"componentType", kUnsignedShort},
+                      {"count", small.size()},
+                      {"type", "SCALAR"}});
     } else {
       index_accessor = b.accessor(
           {{"bufferView", b.view(indices[m].data(), indices[m].size() * 4, kElementArrayBuffer)},
@@ -388,8 +390,7 @@ GltfClipStats write_gltf_clip(const Rig& rig, const Eigen::MatrixXd& parameters,
                {"buffers", {{{"byteLength", bin.size()}}}}};
   if (skinned) gltf["skins"] = skins;
   if (!channels.empty())
-    gltf["animations"] = {
-        {{"name", "clip"}, {"samplers", samplers}, {"channels", channels}}};
+    gltf["animations"] = {{{"name", "clip"}, {"samplers", samplers}, {"channels", channels}}};
   rigmap::AtomicFile file(path);
   std::ostream& out = file.stream();
   if (ext == ".gltf") {

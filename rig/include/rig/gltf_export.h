@@ -29,12 +29,12 @@
 namespace rig {
 
 struct GltfClipStats {
-  size_t bytes = 0;           // the file's size
-  size_t frames = 0;          // animation keys
-  size_t targets = 0;         // morph targets
-  size_t sparse_targets = 0;  // of which sparse
-  size_t joints = 0;          // rig joints (the skin has one more: the root)
-  size_t target_bytes = 0;    // the morph targets' data as written
+  size_t bytes = 0;               // the file's size
+  size_t frames = 0;              // animation keys
+  size_t targets = 0;             // morph targets
+  size_t sparse_targets = 0;      // of which sparse
+  size_t joints = 0;              // rig joints (the skin has one more: the root)
+  size_t target_bytes = 0;        // the morph targets' data as written
   size_t dense_target_bytes = 0;  // what dense accessors would have taken (12 bytes a vertex)
 };
 
@@ -63,7 +63,8 @@ struct GltfClip {
   std::vector<std::array<float, 4>> skin_weights;
   // [key][skin joint]: the joint's world matrix at that key times its inverse bind matrix.
   std::vector<std::vector<Eigen::Matrix4d>> joint_matrices;
-  // Linear blend skinning of positions (#V, after the morph targets) at `key`; no-op without a skin.
+  // Linear blend skinning of positions (#V, after the morph targets) at `key`; no-op without a
+  // skin.
   void skin(size_t key, std::vector<Eigen::Vector3d>& positions) const;
 };
 GltfClip read_gltf_clip(const std::string& path);
