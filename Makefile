@@ -14,11 +14,13 @@ PACKAGES := cmake g++ make pkg-config \
   libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libx264-dev \
   libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  python3 python3-numpy python3-sklearn ffmpeg chromium
+  python3 python3-numpy python3-sklearn ffmpeg chromium nodejs $(NPM_PACKAGE)
+# npm for the glTF-Validator; a node that brings its own npm (NodeSource's) provides it already.
+NPM_PACKAGE := $(if $(wildcard /usr/bin/npm),,npm)
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo test bench bench-fidelity format format-check clean fuzz test-asan test-farm
+.PHONY: all deps configure build demo gltf-validator test bench bench-fidelity format format-check clean fuzz test-asan test-farm
 
 # ccache, when the machine has it, for every build (a CI machine without it builds as before).
 CCACHE := $(shell command -v ccache 2>/dev/null)
@@ -45,7 +47,24 @@ build: configure
 demo: build
 	./$(BUILD)/cli/rigmap demo -o $(BUILD)/demo
 
-test: build
+# The Khronos glTF-Validator that the glTF export tests run (with Debian's node, /usr/bin/node):
+# installed into the build folder by npm when it is missing or another version; the tests of
+# `make test` fail, not skip, without it (RIGMAP_REQUIRE_GLTF_VALIDATOR).
+GLTF_VALIDATOR_VERSION := 2.0.0-dev.3.10
+GLTF_VALIDATOR_DIR = $(CURDIR)/$(BUILD)/gltf-validator
+VALIDATOR_ARGS = -DRIGMAP_GLTF_VALIDATOR_DIR=$(GLTF_VALIDATOR_DIR) -DRIGMAP_REQUIRE_GLTF_VALIDATOR=ON
+
+gltf-validator: deps
+	@if grep -qs '"version": "$(GLTF_VALIDATOR_VERSION)"' $(GLTF_VALIDATOR_DIR)/node_modules/gltf-validator/package.json; then \
+	  echo "rigmap: gltf-validator $(GLTF_VALIDATOR_VERSION) present"; \
+	else \
+	  mkdir -p $(GLTF_VALIDATOR_DIR) && \
+	  /usr/bin/node /usr/bin/npm install --prefix $(GLTF_VALIDATOR_DIR) --no-save --no-audit --no-fund \
+	    gltf-validator@$(GLTF_VALIDATOR_VERSION); \
+	fi
+
+test: CMAKE_ARGS += $(VALIDATOR_ARGS)
+test: gltf-validator build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # Benchmarks print their figures (and ratios against baselines run in the same process).
@@ -79,9 +98,11 @@ SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:dete
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 
-test-asan: deps
+test-asan: GLTF_VALIDATOR_DIR = $(CURDIR)/$(ASAN_BUILD)/gltf-validator
+test-asan: deps gltf-validator
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
-	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS)
+	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS) \
+	  $(VALIDATOR_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
 

@@ -16,6 +16,7 @@
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"
 #include "rig/builtin_performance.h"
+#include "rig/gltf_export.h"
 #include "rig/sequence_source.h"
 #include "stages.h"
 
@@ -116,6 +117,12 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
   const auto slugs = method_slugs(job);
   fs::create_directories(fs::path(options.out_dir) / job.models_dir);
   fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
+  // The character, for the glTF clips (outputs.gltf).
+  rig::Rig character;
+  if (!job.gltf_dir.empty()) {
+    fs::create_directories(fs::path(options.out_dir) / job.gltf_dir);
+    character = rig::load_rig(resolve(job, job.character), rig_options(job));
+  }
   json fitted = json::array();
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const auto method_start = std::chrono::steady_clock::now();
@@ -142,6 +149,11 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     retarget::write_sequence(track, anim_path, anim);
     for (const auto& path : {model_path, csv_path, anim_path}) {
       manifest.add_output(path, options.out_dir);
+    }
+    if (!job.gltf_dir.empty()) {
+      const std::string glb_path = (base / job.gltf_dir / (slugs[i] + ".glb")).string();
+      rig::write_gltf_clip(character, track, csv_path, glb_path);
+      manifest.add_output(glb_path, options.out_dir);
     }
     char line[256];
     std::snprintf(line, sizeof line, "fit: %-20s %6.2f s%s", slugs[i].c_str(),

@@ -72,6 +72,7 @@ json JobSpec::to_json() const {
                   {"sheet", sheet},
                   {"tracks", tracks_dir},
                   {"models", models_dir}};
+  if (!gltf_dir.empty()) j["outputs"]["gltf"] = gltf_dir;
   j["render"] = {{"size", {width, height}},
                  {"view", view},
                  {"plot", plot},
@@ -269,6 +270,7 @@ JobSpec read_job(const std::string& path) {
     get(o, "sheet", job.sheet, "outputs.", problems);
     get(o, "tracks", job.tracks_dir, "outputs.", problems);
     get(o, "models", job.models_dir, "outputs.", problems);
+    get(o, "gltf", job.gltf_dir, "outputs.", problems);
   }
   if (j.contains("render")) {
     const json& r = j["render"];

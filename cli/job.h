@@ -37,6 +37,7 @@ struct JobSpec {
   std::string sheet = "sheet.png";       // "" = none
   std::string tracks_dir = "tracks";
   std::string models_dir = "models";
+  std::string gltf_dir;  // "" = none; else a glTF clip of the character per method (<method>.glb)
 
   // Rendering.
   int width = 320, height = 320;  // one panel

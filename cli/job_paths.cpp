@@ -136,6 +136,7 @@ std::vector<NamedOutput> named_outputs(const JobSpec& job) {
           {"outputs.frames", job.frames_dir.empty() ? "frames" : job.frames_dir, true},
           {"outputs.tracks", job.tracks_dir, true},
           {"outputs.models", job.models_dir, true},
+          {"outputs.gltf", job.gltf_dir, true},
           {"clip.json", "clip.json", false},
           {"examples.csv", "examples.csv", false}};
 }
@@ -187,7 +188,8 @@ void check_job_outputs(const JobSpec& job, const std::string& out_dir, const std
   for (size_t i = 0; i < extra.size(); ++i) probe_folder(extra[i], extra_folders[i].first);
   std::vector<std::string> unused;
   for (const NamedOutput& o : named_outputs(job)) {
-    const bool fit = o.key == "outputs.tracks" || o.key == "outputs.models";
+    const bool fit =
+        o.key == "outputs.tracks" || o.key == "outputs.models" || o.key == "outputs.gltf";
     const bool render =
         o.key == "outputs.frames" || o.key == "outputs.video" || o.key == "outputs.sheet";
     if (o.path.empty() || !(fit ? stage != "render" : render && stage != "fit")) continue;

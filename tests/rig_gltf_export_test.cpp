@@ -107,6 +107,8 @@ TEST(RigGltfExport, ValidatorFindsNothing) {
     if (IsSkipped() || HasFailure()) return;
     EXPECT_EQ(report["issues"]["numErrors"], 0) << name << "\n" << gltf_test::messages(report);
     EXPECT_EQ(report["issues"]["numWarnings"], 0) << name << "\n" << gltf_test::messages(report);
+    EXPECT_EQ(report["issues"]["numInfos"], 0) << name << "\n" << gltf_test::messages(report);
+    EXPECT_EQ(report["issues"]["numHints"], 0) << name << "\n" << gltf_test::messages(report);
     // The validator saw what was written: the animation and, for the rigs with joints, a skin.
     EXPECT_EQ(report["info"]["animationCount"], 1) << name;
     EXPECT_EQ(report["info"]["hasSkins"], true) << name;
@@ -131,6 +133,8 @@ TEST(RigGltfExport, IctFaceKitIsSparseValidAndReadsBack) {
   if (IsSkipped() || HasFailure()) return;
   EXPECT_EQ(report["issues"]["numErrors"], 0) << gltf_test::messages(report);
   EXPECT_EQ(report["issues"]["numWarnings"], 0) << gltf_test::messages(report);
+  EXPECT_EQ(report["issues"]["numInfos"] + report["issues"]["numHints"], 0)
+      << gltf_test::messages(report);
 }
 
 TEST(RigGltfExport, RefusesWhatGltfCannotSay) {
