@@ -42,19 +42,14 @@ void add_export_command(CLI::App& app, const GlobalOptions& global) {
       "export",
       "Write a rig posed by a parameter track as a glTF 2.0 clip: the mesh, its shapes as morph "
       "targets, joints as a skin, and one animation with a key per frame");
-  cmd->add_option("--rig", options->rig,
-                  "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:actor or "
-                  "builtin:character")
-      ->required();
+  cmd->add_option("--rig", options->rig, kRigOptionHelp)->required();
   cmd->add_option("--params", options->params,
                   "Parameter sequence (any format rigmap reads, or builtin:performance), bound to "
                   "the rig's parameters by channel name")
       ->required();
   cmd->add_option("-o,--output", options->output, "Output .glb (binary) or .gltf (JSON)")
       ->required();
-  cmd->add_option("--data-root", options->data_root,
-                  "Folder that \"data:\" paths in a rig description refer to (default "
-                  "$RIGMAP_DATA_ROOT, else ../shared/data)");
+  cmd->add_option("--data-root", options->data_root, kDataRootOptionHelp);
   cmd->callback([options, &global]() { run_export(*options, global); });
 }
 

@@ -165,10 +165,7 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
       "pose",
       "Pose a rig with one frame of a parameter sequence (or --set values) and write the "
       "mesh with normals as OBJ");
-  pose->add_option("--rig", pose_opts->rig,
-                   "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:actor or "
-                   "builtin:character")
-      ->required();
+  pose->add_option("--rig", pose_opts->rig, kRigOptionHelp)->required();
   pose->add_option("--params", pose_opts->params,
                    "Parameter sequence (CSV, Live Link Face CSV, .anim), bound to the rig's "
                    "parameters by channel name");
@@ -176,9 +173,7 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   pose->add_option("--set", pose_opts->set,
                    "name=value: set one parameter (repeatable; after --params)");
   pose->add_option("-o,--output", pose_opts->output, "Output .obj")->required();
-  pose->add_option("--data-root", pose_opts->data_root,
-                   "Folder that \"data:\" paths in a rig description refer to (default "
-                   "$RIGMAP_DATA_ROOT, else ../shared/data)");
+  pose->add_option("--data-root", pose_opts->data_root, kDataRootOptionHelp);
   pose->callback([pose_opts, &global]() { run_pose(*pose_opts, global); });
 
   CLI::App* rigcmd = app.add_subcommand("rig", "Make rig descriptions");

@@ -133,7 +133,7 @@ TEST(RigGltfExport, IctFaceKitIsSparseValidAndReadsBack) {
   if (IsSkipped() || HasFailure()) return;
   EXPECT_EQ(report["issues"]["numErrors"], 0) << gltf_test::messages(report);
   EXPECT_EQ(report["issues"]["numWarnings"], 0) << gltf_test::messages(report);
-  EXPECT_EQ(report["issues"]["numInfos"] + report["issues"]["numHints"], 0)
+  EXPECT_EQ(report["issues"]["numInfos"].get<int>() + report["issues"]["numHints"].get<int>(), 0)
       << gltf_test::messages(report);
 }
 

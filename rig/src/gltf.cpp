@@ -529,13 +529,16 @@ GltfClip read_gltf_clip(const std::string& path) {
   load_model(path, LoadOptions{}, model);
   const GltfReader rd(path, model);
   GltfClip clip;
-  // The skinned mesh node, or the first mesh node.
+  // The first skinned mesh node, else the first mesh node.
   int mesh_node = -1;
-  for (size_t i = 0; i < model.nodes.size(); ++i)
-    if (model.nodes[i].mesh >= 0 && (mesh_node < 0 || model.nodes[i].skin >= 0)) {
-      if (mesh_node >= 0 && model.nodes[static_cast<size_t>(mesh_node)].skin >= 0) break;
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    if (model.nodes[i].mesh < 0) continue;
+    if (mesh_node < 0) mesh_node = static_cast<int>(i);
+    if (model.nodes[i].skin >= 0) {
       mesh_node = static_cast<int>(i);
+      break;
     }
+  }
   if (mesh_node < 0) throw InputError(path, "nodes", "no node has a mesh");
   const tinygltf::Node& node = model.nodes[static_cast<size_t>(mesh_node)];
   if (static_cast<size_t>(node.mesh) >= model.meshes.size() ||
