@@ -99,9 +99,8 @@ TEST_F(CliExport, JobWritesAClipPerMethod) {
   ASSERT_EQ(p.status, 0) << p.output;
   EXPECT_LE(gltf_test::max_difference(back.positions(15), rig::read_mesh(pose_obj)), 1e-5);
   // The stage's manifest lists it.
-  std::ifstream manifest(out / "manifest-fit.json");
-  const std::string text((std::istreambuf_iterator<char>(manifest)), {});
-  EXPECT_NE(text.find("rls-none-linear.glb"), std::string::npos);
+  EXPECT_NE(cli_test::slurp((out / "manifest-fit.json").string()).find("rls-none-linear.glb"),
+            std::string::npos);
 }
 
 }  // namespace
