@@ -18,7 +18,9 @@ namespace {
 class CliExport : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(RIGMAP_TEST_OUTPUT) / "cli_export";
+    // A folder per test: ctest runs them in parallel.
+    dir_ = fs::path(RIGMAP_TEST_OUTPUT) / "cli_export" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
