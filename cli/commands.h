@@ -14,6 +14,13 @@
 
 namespace cli {
 
+// Help texts of the options that several subcommands share.
+inline constexpr const char* kRigOptionHelp =
+    "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:actor or builtin:character";
+inline constexpr const char* kDataRootOptionHelp =
+    "Folder that \"data:\" paths in a rig description refer to (default $RIGMAP_DATA_ROOT, else "
+    "../shared/data)";
+
 // Options every subcommand sees.
 struct GlobalOptions {
   bool quiet = false;    // errors only
@@ -40,6 +47,7 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global);      // eval
 void add_solve_command(CLI::App& app, const GlobalOptions& global);      // solve
 void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
 void add_diff_commands(CLI::App& app, const GlobalOptions& global);      // diff
+void add_export_command(CLI::App& app, const GlobalOptions& global);     // export
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary; a rig's
 // "data:" paths resolve under data_root_or_default(data_root).
