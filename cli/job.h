@@ -76,6 +76,11 @@ struct JobSpec {
 JobSpec read_job(const std::string& path);
 // Checks a job made in memory the same way; throws UsageError listing every problem.
 void check_job(const JobSpec& job);
+// Appends each problem of `job` (missing files, unknown methods and options, bad sizes, its check
+// block, --inputs-under) to `problems` (job_problems.cpp).
+void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems);
+// "builtin:..." names a built-in (a face, the take, the artist), not a path.
+inline bool is_builtin_spec(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 // Throws UsageError listing `problems` as the job's (the format read_job and check_job use).
 [[noreturn]] void throw_job_problems(const JobSpec& job, const std::vector<std::string>& problems);
 // Resolves a path of the job against its folder (absolute and "builtin:" specs stay as they are).

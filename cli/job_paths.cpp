@@ -16,8 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool is_builtin(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
-
 // The path with every symbolic link of its existing part resolved, a dangling one included (the
 // rest kept as written).
 fs::path real(const fs::path& p, int hops = 0) {
@@ -220,14 +218,14 @@ void collect_input_problems(const JobSpec& job, std::vector<std::string>& proble
                                                               {"render.truth", &job.truth},
                                                               {"data_root", &job.data_root}};
   for (const auto& [key, spec] : files) {
-    if (!spec->empty() && !is_builtin(*spec)) inside(key, resolve(job, *spec));
+    if (!spec->empty() && !is_builtin_spec(*spec)) inside(key, resolve(job, *spec));
   }
   rig::LoadOptions lo;
   lo.data_root = data_root_or_default(job.data_root);  // as the rigs will be read
   const std::pair<const char*, const std::string*> rigs[] = {{"source.rig", &job.source_rig},
                                                              {"character", &job.character}};
   for (const auto& [key, spec] : rigs) {
-    if (spec->empty() || is_builtin(*spec)) continue;
+    if (spec->empty() || is_builtin_spec(*spec)) continue;
     const std::string path = resolve(job, *spec);
     if (!inside(key, path)) continue;  // nothing of it is read
     if (fs::is_directory(path, ec)) {  // an OBJ folder: every OBJ in it
