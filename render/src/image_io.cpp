@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -21,6 +22,49 @@ namespace render {
 namespace fs = std::filesystem;
 
 namespace {
+
+// A PNG whose chunks run past the end of the file (a truncated download, a frame cut short by a
+// full disk) is refused here, naming the chunk, before libpng sees it: libpng reports it by a
+// longjmp out of OpenImageIO's reader, which leaks (OIIO 2.4) and says only "Read error".
+// Files that do not start with the PNG signature are left to OpenImageIO.
+void check_png_chunks(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;  // OpenImageIO reports it
+  static const unsigned char kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+  unsigned char head[8];
+  std::string problem;
+  if (std::fread(head, 1, 8, f) == 8 && std::memcmp(head, kSignature, 8) == 0) {
+    std::error_code error;
+    const uint64_t size = fs::file_size(path, error);
+    uint64_t at = 8;
+    for (;;) {
+      unsigned char chunk[8];
+      if (at == size) {
+        problem = "truncated PNG: the file ends at byte " + std::to_string(size) +
+                  " before its IEND chunk";
+        break;
+      }
+      if (std::fseek(f, static_cast<long>(at), SEEK_SET) != 0 || std::fread(chunk, 1, 8, f) != 8) {
+        problem = "truncated PNG: a chunk header at byte " + std::to_string(at) +
+                  " runs past the end of the file (" + std::to_string(size) + " bytes)";
+        break;
+      }
+      const uint64_t length = (uint64_t{chunk[0]} << 24) | (uint64_t{chunk[1]} << 16) |
+                              (uint64_t{chunk[2]} << 8) | uint64_t{chunk[3]};
+      const std::string type(reinterpret_cast<const char*>(chunk + 4), 4);
+      const uint64_t end = at + 12 + length;  // length, type, data, CRC
+      if (end > size) {
+        problem = "truncated PNG: chunk " + type + " at byte " + std::to_string(at) + " needs " +
+                  std::to_string(end) + " bytes, the file has " + std::to_string(size);
+        break;
+      }
+      if (type == "IEND") break;
+      at = end;
+    }
+  }
+  std::fclose(f);
+  if (!problem.empty()) throw rig::InputError(path, "", problem);
+}
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -100,6 +144,7 @@ void read_image_size(const std::string& path, int& width, int& height) {
 }
 
 Image read_image(const std::string& path) {
+  check_png_chunks(path);
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw rig::InputError(path, "", "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
