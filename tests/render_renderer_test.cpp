@@ -1,5 +1,7 @@
 // Renderer: context creation, drawing, framing, readback, determinism across LP_NUM_THREADS.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
+#include <link.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -57,9 +59,25 @@ TEST(RenderContext, OsmesaReportsCoreProfile) {
   EXPECT_NE(gl.get_proc_address("glDrawElements"), nullptr);
 }
 
+// Marks every shared object loaded now as never to be unloaded. eglTerminate makes Mesa dlclose
+// its DRI driver, whose globals hold the driver's per-process allocations; once unmapped, those
+// allocations look leaked to LeakSanitizer, from an "<unknown module>" that no suppression can
+// name. Kept resident, they stay reachable, and the test still checks rigmap's own EGL code.
+void keep_loaded_libraries_resident() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void*) {
+        if (info->dlpi_name && info->dlpi_name[0] != '\0') {
+          dlopen(info->dlpi_name, RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
+        }
+        return 0;
+      },
+      nullptr);
+}
+
 TEST(RenderContext, EglSurfacelessOrClearError) {
   try {
     render::GlContext gl(render::GlBackend::egl);
+    keep_loaded_libraries_resident();
     EXPECT_FALSE(gl.renderer().empty());
     render::Renderer renderer(gl, {64, 64, 4});
     const rig::Mesh head = render_test::make_head(12, 16);
