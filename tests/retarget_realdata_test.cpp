@@ -1,6 +1,7 @@
-// Real data: a Live Link Face take as the source, a known smooth nonlinear rig target made from
-// its channels, 12 suggested labels. Every one of the 18 methods must predict the unlabelled
-// frames better than the mean of the labels. Which method wins is printed, not asserted.
+// Real data: a Live Link Face take as the source (its first 600 frames, 20 s: the kernel methods
+// cost N^3, and the suite runs again under the sanitizers), a known smooth nonlinear rig target
+// made from its channels, 12 suggested labels. Every one of the 18 methods must predict the
+// unlabelled frames better than the mean of the labels. Which method wins is printed, not asserted.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -44,17 +45,21 @@ TEST(RealData, EveryMethodBeatsTheLabelMeanOnALiveLinkFaceTake) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "needs " << path;
   const retarget::Sequence s = retarget::read_sequence(path);
   ASSERT_GT(s.num_frames(), 1000);
-  const int N = s.num_frames();
+  const int N = 600;
+  const Eigen::MatrixXd X = s.values.topRows(N);
+  const std::vector<uint8_t> valid =
+      s.valid.empty() ? std::vector<uint8_t>{}
+                      : std::vector<uint8_t>(s.valid.begin(), s.valid.begin() + N);
   Eigen::MatrixXd Y(N, 6);
   for (int r = 0; r < N; ++r) Y.row(r) = rig_target(s, r);
-  const std::vector<int> labels = retarget::suggest_frames(s.values, 12, s.valid);
+  const std::vector<int> labels = retarget::suggest_frames(X, 12, valid);
   ASSERT_EQ(labels.size(), 12u);
   Eigen::MatrixXd YL(12, 6);
   for (int i = 0; i < 12; ++i) YL.row(i) = Y.row(labels[i]);
   std::vector<uint8_t> unlabelled(N, 1);
   for (int r : labels) unlabelled[r] = 0;
   for (int r = 0; r < N; ++r)
-    if (!s.is_valid(r)) unlabelled[r] = 0;
+    if (!valid.empty() && !valid[r]) unlabelled[r] = 0;
   auto rmse = [&](const Eigen::MatrixXd& F) {
     double sum = 0;
     long count = 0;
@@ -67,15 +72,15 @@ TEST(RealData, EveryMethodBeatsTheLabelMeanOnALiveLinkFaceTake) {
   };
   const Eigen::MatrixXd mean = YL.colwise().mean().replicate(N, 1);
   const double baseline = rmse(mean);
-  std::printf("%s: %d frames x %d channels, 12 suggested labels; label-mean RMSE %.4f\n",
-              path.c_str(), N, s.num_channels(), baseline);
+  std::printf(
+      "%s: first %d of %d frames x %d channels, 12 suggested labels; label-mean RMSE %.4f\n",
+      path.c_str(), N, s.num_frames(), s.num_channels(), baseline);
   std::string best;
   double best_err = baseline;
   for (const std::string& name : retarget::method_names()) {
     const auto t0 = std::chrono::steady_clock::now();
-    const retarget::Model model =
-        retarget::fit(s.values, labels, YL, retarget::parse_method(name), s.valid);
-    const Eigen::MatrixXd F = model.apply(s.values);
+    const retarget::Model model = retarget::fit(X, labels, YL, retarget::parse_method(name), valid);
+    const Eigen::MatrixXd F = model.apply(X);
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double err = rmse(F);
