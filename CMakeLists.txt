@@ -13,6 +13,9 @@ option(RIGMAP_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(RIGMAP_BUILD_TESTS "Build the tests" ON)
 option(RIGMAP_BUILD_BENCH "Build the benchmarks" ON)
 option(RIGMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIGMAP_FUZZ "Build the libFuzzer targets (clang; `make fuzz`)" OFF)
+option(RIGMAP_FUZZ_REPLAY "Build the fuzz targets as replayers of their seeds, a ctest"
+       ${RIGMAP_SANITIZE})
 option(RIGMAP_PYTHON "Build the Python module (cli/python) when pybind11 is found" ON)
 
 # Real data beside the checkout (tests skip when it is missing).

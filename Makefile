@@ -109,7 +109,6 @@ SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:dete
   LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 
-test-asan: GLTF_VALIDATOR_DIR = $(CURDIR)/$(ASAN_BUILD)/gltf-validator
 test-asan: deps gltf-validator
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
 	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS) \

@@ -65,7 +65,7 @@ if(RIGMAP_BUILD_BENCH)
     rigmap_warnings(${name})
   endforeach()
 endif()
-if(RIGMAP_FUZZ)
+if(RIGMAP_FUZZ OR RIGMAP_FUZZ_REPLAY)
   add_subdirectory(fuzz)
 endif()
 

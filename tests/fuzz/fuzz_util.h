@@ -1,8 +1,8 @@
 #pragma once
 // Helpers shared by the libFuzzer targets: a private scratch folder (in $TMPDIR, else /dev/shm,
 // else /tmp) for readers that only take a path, and the rule every target enforces: a reader
-// either returns or throws its module's InputError (or cli::UsageError for job files). Anything
-// else that escapes (std::bad_alloc from a hostile size, std::out_of_range, a JSON library
+// either returns or throws rigmap::InputError (retarget::, rig:: and cli::UsageError alias it).
+// Anything else that escapes (std::bad_alloc from a hostile size, std::out_of_range, a JSON library
 // exception) is reported as a finding by aborting, so libFuzzer saves the input.
 
 #include <unistd.h>
@@ -14,9 +14,7 @@
 #include <fstream>
 #include <string>
 
-#include "commands.h"
-#include "retarget/error.h"
-#include "rig/error.h"
+#include "rigmap/error.h"
 
 namespace fuzz {
 
@@ -70,9 +68,7 @@ template <typename F>
 void expect_clean(F&& body) {
   try {
     body();
-  } catch (const retarget::InputError&) {
-  } catch (const rig::InputError&) {
-  } catch (const cli::UsageError&) {
+  } catch (const rigmap::InputError&) {  // retarget::, rig:: and cli::UsageError are this one
   } catch (const std::exception& e) {
     unexpected(e.what());
   } catch (...) {

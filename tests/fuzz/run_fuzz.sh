@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target of a fuzz build for a set time each.
 #   tests/fuzz/run_fuzz.sh BUILD_DIR [SECONDS] [TARGET...]     (default 60 s, all targets)
+#   tests/fuzz/run_fuzz.sh BUILD_DIR --replay [TARGET...]      (each seed once, no fuzzing)
 # Seeds: tests/fuzz/corpus/<target>/ (small hand-made files), tests/data, and the real files in
 # ../shared/data (large ones cut to their first lines; GLBs whole). They are assembled under
 # BUILD_DIR/fuzz/seeds/<target>/ (never in the source tree); what the fuzzer learns accumulates in
 # BUILD_DIR/fuzz/corpus/<target>/ across runs, crashes land in BUILD_DIR/fuzz/artifacts/<target>/.
 # FUZZ_JOBS=N runs N targets at a time. Exit status: 0 when no target found anything, 1 otherwise.
+# --replay runs each target once on every seed: the targets of a RIGMAP_FUZZ_REPLAY build (any
+# compiler, tests/fuzz/replay_main.cpp) or of a fuzz build (libFuzzer's -runs=0); a ctest of the
+# sanitizer build does this.
 set -u
 build=${1:?usage: run_fuzz.sh BUILD_DIR [SECONDS] [TARGET...]}
 seconds=${2:-60}
@@ -14,6 +18,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 shared=${RIGMAP_SHARED_DATA:-$repo/../shared/data}
 targets=("$@")
+replay=0
+if [ "$seconds" = --replay ]; then replay=1; fi
 [ ${#targets[@]} -eq 0 ] && targets=(csv livelinkface anim audio2face openface mediapipe rig_json job model obj gltf)
 
 # seed TARGET FILE [LINES]: copy FILE (or its first LINES lines) into the target's seed folder.
@@ -56,6 +62,25 @@ make_seeds() {
   done
 }
 make_seeds
+
+if [ $replay = 1 ]; then
+  status=0
+  for t in "${targets[@]}"; do
+    exe="$build/tests/fuzz/fuzz_$t"
+    if [ ! -x "$exe" ]; then echo "fuzz_$t: not built ($exe)"; status=1; continue; fi
+    if ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:allocator_may_return_null=1} \
+       UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
+         "$exe" -runs=0 \
+         "$build/fuzz/seeds/$t" > "$build/fuzz/replay_$t.log" 2>&1; then
+      echo "fuzz_$t: $(ls "$build/fuzz/seeds/$t" | wc -l) seeds replayed, clean"
+    else
+      echo "fuzz_$t: FAILED on a seed; see $build/fuzz/replay_$t.log"
+      tail -n 20 "$build/fuzz/replay_$t.log"
+      status=1
+    fi
+  done
+  exit $status
+fi
 
 # run_one TARGET: fuzzes one target; writes its one-line summary to $build/fuzz/summary_TARGET and
 # exits 1 when the fuzzer found something.
