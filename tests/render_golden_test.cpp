@@ -5,6 +5,7 @@
 // and diff images go to RIGMAP_TEST_OUTPUT/render/golden.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -22,6 +23,7 @@
 #include "render_test_util.h"
 #include "rig/bind.h"
 #include "rig/evaluator.h"
+#include "rig/mesh_io.h"
 #include "rig/rig.h"
 
 namespace fs = std::filesystem;
@@ -195,6 +197,37 @@ TEST(RenderGolden, TruthAndErrorViews) {
                 "scale (" +
                     std::to_string(clip.error_scale_mm()) + " mm), frame 2 of 3");
 }
+
+// The ICT-FaceKit neutral as its materials table paints it (rig/materials.h): skin, lips,
+// sclera with a clear cornea over the iris, blended eyelashes, no eye cards. Only the neutral
+// OBJ is read (no shapes), so it is fast.
+class RenderGoldenIct : public ::testing::TestWithParam<render::ViewPreset> {};
+
+TEST_P(RenderGoldenIct, MatchesGolden) {
+  const std::string obj = std::string(RIGMAP_SHARED_DATA) + "/ict-facekit/generic_neutral_mesh.obj";
+  if (!fs::exists(obj)) GTEST_SKIP() << "ICT-FaceKit is not in ../shared/data (" << obj << ")";
+  static const rig::Mesh neutral = rig::read_mesh(obj);
+  render::CameraOptions camera_options;
+  camera_options.view = GetParam();
+  const render::Camera camera = render::frame_camera(neutral, 1.0f, camera_options);
+  gl().renderer.set_topology(neutral);
+  const render::Image image = gl().renderer.render(neutral, camera, render::Look{});
+  const std::string view = render::view_preset_name(GetParam());
+  std::string name = "ict_head_" + view;
+  std::replace(name.begin(), name.end(), '-', '_');
+  expect_golden(
+      image, name,
+      "tests/render_golden_test.cpp: ../shared/data/ict-facekit/generic_neutral_mesh.obj, "
+      "view " +
+          view + ", " + std::to_string(kPanel) + "x" + std::to_string(kPanel) + " 4x MSAA");
+}
+
+INSTANTIATE_TEST_SUITE_P(Ict, RenderGoldenIct, ::testing::Values(V::front, V::three_quarter),
+                         [](const ::testing::TestParamInfo<render::ViewPreset>& info) {
+                           std::string n = render::view_preset_name(info.param);
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
 
 TEST(RenderGolden, ContactSheet) {
   std::vector<render::Image> tiles;

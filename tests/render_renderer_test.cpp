@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <link.h>
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -137,6 +138,48 @@ TEST(Renderer, DrawsCentredFramedHeadWithMaterials) {
   // Rows are flipped to top-first: the top of the head is near the top of the image, and a
   // vertex high on the head projects to a non-background pixel in the upper half.
   EXPECT_LT(ey, 60);
+}
+
+// The head's eyes (material 1) in front of the skin: drawn, hidden, half blended, or painted
+// clear at their vertices; the pixel at the left eye's centre shows which.
+TEST(Renderer, HiddenBlendedAndPaintedParts) {
+  render::GlContext gl;
+  render::Renderer renderer(gl, {96, 96, 4});
+  rig::Mesh head = render_test::make_head();
+  const auto camera = render::frame_camera(head, 1.0f);
+  Eigen::Vector4f clip = camera.projection * camera.view * Eigen::Vector4f(-0.28f, 0.2f, 0.74f, 1);
+  const int ex = static_cast<int>((clip.x() / clip.w() * 0.5f + 0.5f) * 96);
+  const int ey = static_cast<int>((0.5f - clip.y() / clip.w() * 0.5f) * 96);
+  auto eye_pixel = [&](const rig::Mesh& mesh) {
+    renderer.set_topology(mesh);
+    const render::Image image = renderer.render(mesh, camera, test_look());
+    const uint8_t* p = image.pixel(ex, ey);
+    return std::array<int, 3>{p[0], p[1], p[2]};
+  };
+  const auto drawn = eye_pixel(head);
+  EXPECT_GT(drawn[2], drawn[0]);  // the dark blue eye
+  head.materials[1].visible = false;
+  const auto hidden = eye_pixel(head);
+  EXPECT_GT(hidden[0], hidden[2]);  // the skin behind it
+  head.materials[1].visible = true;
+  head.materials[1].opacity = 0.5f;
+  const auto half = eye_pixel(head);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(half[k], std::min(drawn[k], hidden[k]) - 2) << k;
+    EXPECT_LT(half[k], std::max(drawn[k], hidden[k]) + 2) << k;
+  }
+  EXPECT_GT(std::abs(half[0] - drawn[0]), 10);
+  EXPECT_GT(std::abs(half[0] - hidden[0]), 10);
+  // Opaque again, but every eye vertex painted clear: the skin shows, as when hidden.
+  head.materials[1].opacity = 1.0f;
+  head.vertex_tint.assign(head.trimesh.n_vertices(), {1.0f, 1.0f, 1.0f, 1.0f});
+  for (const auto f : head.trimesh.faces())
+    if (head.face_material[static_cast<size_t>(f.idx())] == 1)
+      for (const auto v : head.trimesh.fv_range(f)) head.vertex_tint[v.idx()][3] = 0.0f;
+  EXPECT_EQ(eye_pixel(head), hidden);
+  // A tint of the wrong size is refused.
+  head.vertex_tint.pop_back();
+  EXPECT_THROW(renderer.set_topology(head), std::invalid_argument);
 }
 
 TEST(Renderer, ViewsDiffer) {

@@ -17,13 +17,16 @@ const char* const kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_color;
+layout(location = 3) in vec4 a_tint;
 uniform mat4 u_view;
 uniform mat4 u_projection;
 out vec3 v_normal;
 out vec3 v_position;
 out vec3 v_color;
+out vec4 v_tint;
 void main() {
   v_color = a_color;
+  v_tint = a_tint;
   vec4 p = u_view * vec4(a_position, 1.0);
   v_position = p.xyz;
   v_normal = mat3(u_view) * a_normal;
@@ -38,11 +41,13 @@ const char* const kFragmentShader = R"(#version 330 core
 in vec3 v_normal;
 in vec3 v_position;
 in vec3 v_color;
+in vec4 v_tint;                // the mesh's painted regions: factors of colour and opacity
 uniform int u_mode;            // 0 shaded, 1 wireframe, 2 vertex colours
 uniform vec4 u_wire_color;
 uniform vec3 u_color;
 uniform float u_specular;
 uniform float u_shininess;
+uniform float u_opacity;       // 1 opaque; below 1 the part is alpha-blended
 uniform vec3 u_light_dir[3];   // key, fill, rim (normalised, towards the light)
 uniform vec3 u_light_color[3];
 uniform float u_ambient;
@@ -58,22 +63,24 @@ void main() {
   vec3 n = len > 1e-20 ? v_normal / len : vec3(0.0, 0.0, 1.0);
   if (!gl_FrontFacing) n = -n;
   if (u_mode == 2) {
-    o_color = vec4(clamp(v_color * (0.6 + 0.4 * max(dot(n, u_light_dir[0]), 0.0)), 0.0, 1.0), 1.0);
+    o_color = vec4(clamp(v_color * (0.6 + 0.4 * max(dot(n, u_light_dir[0]), 0.0)), 0.0, 1.0),
+                   u_opacity * v_tint.a);
     return;
   }
   vec3 v = u_perspective == 1 ? normalize(-v_position) : vec3(0.0, 0.0, 1.0);
-  vec3 c = u_ambient * u_color;
+  vec3 base = u_color * v_tint.rgb;
+  vec3 c = u_ambient * base;
   for (int i = 0; i < 2; ++i) {
     vec3 l = u_light_dir[i];
     float d = max(dot(n, l), 0.0);
     vec3 h = normalize(l + v);
     float s = d > 0.0 ? u_specular * pow(max(dot(n, h), 0.0), u_shininess) : 0.0;
-    c += u_light_color[i] * (u_color * d + vec3(s));
+    c += u_light_color[i] * (base * d + vec3(s));
   }
   float facing = max(dot(n, v), 0.0);
   float rim = pow(1.0 - facing, u_rim_power) * clamp(0.5 + 0.5 * dot(n, u_light_dir[2]), 0.0, 1.0);
-  c += u_light_color[2] * rim * mix(u_color, vec3(1.0), 0.5);
-  o_color = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+  c += u_light_color[2] * rim * mix(base, vec3(1.0), 0.5);
+  o_color = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), u_opacity * v_tint.a);
 }
 )";
 
@@ -85,18 +92,21 @@ struct Renderer::Impl {
   int width = 0;
   int height = 0;
   int samples = 1;
-  GLuint program = 0, vao = 0, vbo_position = 0, vbo_normal = 0, vbo_color = 0, ibo = 0;
+  GLuint program = 0, vao = 0, vbo_position = 0, vbo_normal = 0, vbo_color = 0, vbo_tint = 0,
+         ibo = 0;
   GLuint fbo_msaa = 0, rb_color_msaa = 0, rb_depth_msaa = 0, fbo_resolve = 0, rb_resolve = 0;
   GLint u_view = -1, u_projection = -1, u_mode = -1, u_wire_color = -1, u_color = -1,
-        u_specular = -1, u_shininess = -1, u_light_dir = -1, u_light_color = -1, u_ambient = -1,
-        u_rim_power = -1, u_perspective = -1;
+        u_specular = -1, u_shininess = -1, u_opacity = -1, u_light_dir = -1, u_light_color = -1,
+        u_ambient = -1, u_rim_power = -1, u_perspective = -1;
   // Topology: triangles grouped by material, one draw range per material.
   bool has_topology = false;
+  bool has_tint = false;  // the topology's mesh has painted regions (attribute 3 is an array)
   size_t num_vertices = 0, num_faces = 0;
   struct Range {
     uint16_t material;
     GLsizei first;  // in indices
     GLsizei count;
+    bool painted_alpha;  // a vertex tint alpha below 1 on one of its triangles: blended
   };
   std::vector<Range> ranges;
   std::vector<uint8_t> row_buffer;
@@ -151,6 +161,7 @@ struct Renderer::Impl {
     u_color = gl.GetUniformLocation(program, "u_color");
     u_specular = gl.GetUniformLocation(program, "u_specular");
     u_shininess = gl.GetUniformLocation(program, "u_shininess");
+    u_opacity = gl.GetUniformLocation(program, "u_opacity");
     u_light_dir = gl.GetUniformLocation(program, "u_light_dir");
     u_light_color = gl.GetUniformLocation(program, "u_light_color");
     u_ambient = gl.GetUniformLocation(program, "u_ambient");
@@ -199,6 +210,7 @@ struct Renderer::Impl {
     gl.GenBuffers(1, &vbo_position);
     gl.GenBuffers(1, &vbo_normal);
     gl.GenBuffers(1, &vbo_color);
+    gl.GenBuffers(1, &vbo_tint);
     gl.GenBuffers(1, &ibo);
     gl.BindBuffer(GL_ARRAY_BUFFER, vbo_position);
     gl.EnableVertexAttribArray(0);
@@ -209,6 +221,10 @@ struct Renderer::Impl {
     gl.BindBuffer(GL_ARRAY_BUFFER, vbo_color);
     gl.EnableVertexAttribArray(2);
     gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo_tint);
+    gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    gl.DisableVertexAttribArray(3);
+    gl.VertexAttrib4f(3, 1.0f, 1.0f, 1.0f, 1.0f);  // no painted regions
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
     gl.check("creating the vertex arrays");
   }
@@ -216,8 +232,8 @@ struct Renderer::Impl {
   void release() {
     if (program) gl.DeleteProgram(program);
     if (vao) gl.DeleteVertexArrays(1, &vao);
-    GLuint buffers[] = {vbo_position, vbo_normal, vbo_color, ibo};
-    gl.DeleteBuffers(4, buffers);
+    GLuint buffers[] = {vbo_position, vbo_normal, vbo_color, vbo_tint, ibo};
+    gl.DeleteBuffers(5, buffers);
     GLuint fbos[] = {fbo_msaa, fbo_resolve};
     gl.DeleteFramebuffers(2, fbos);
     GLuint rbs[] = {rb_color_msaa, rb_depth_msaa, rb_resolve};
@@ -271,6 +287,11 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
                                 std::to_string(mesh.face_material.size()) + " entries for " +
                                 std::to_string(nf) + " faces");
   }
+  if (!mesh.vertex_tint.empty() && mesh.vertex_tint.size() != nv) {
+    throw std::invalid_argument("Renderer: vertex_tint has " +
+                                std::to_string(mesh.vertex_tint.size()) + " entries for " +
+                                std::to_string(nv) + " vertices");
+  }
   const size_t num_materials = std::max<size_t>(1, mesh.materials.size());
   // Counting sort of the faces by material: one contiguous index range per material.
   std::vector<size_t> count(num_materials + 1, 0);
@@ -296,8 +317,11 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
   r.ranges.clear();
   for (size_t m = 0; m < num_materials; ++m) {
     if (count[m + 1] > count[m]) {
+      bool painted_alpha = false;
+      for (size_t i = count[m] * 3; i < count[m + 1] * 3 && !mesh.vertex_tint.empty(); ++i)
+        painted_alpha = painted_alpha || mesh.vertex_tint[indices[i]][3] < 1.0f;
       r.ranges.push_back({static_cast<uint16_t>(m), static_cast<GLsizei>(count[m] * 3),
-                          static_cast<GLsizei>((count[m + 1] - count[m]) * 3)});
+                          static_cast<GLsizei>((count[m + 1] - count[m]) * 3), painted_alpha});
     }
   }
   r.gl.BindVertexArray(r.vao);
@@ -311,6 +335,17 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
   r.gl.BufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_DYNAMIC_DRAW);
   r.gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_color);
   r.gl.BufferData(GL_ARRAY_BUFFER, bytes, nullptr, GL_DYNAMIC_DRAW);
+  // The painted regions belong to the topology (they move with their vertices).
+  if (mesh.vertex_tint.empty()) {
+    r.gl.DisableVertexAttribArray(3);
+    r.gl.VertexAttrib4f(3, 1.0f, 1.0f, 1.0f, 1.0f);
+  } else {
+    r.gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_tint);
+    r.gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(nv * 4 * sizeof(float)),
+                    mesh.vertex_tint.front().data(), GL_STATIC_DRAW);
+    r.gl.EnableVertexAttribArray(3);
+  }
+  r.has_tint = !mesh.vertex_tint.empty();
   r.gl.check("uploading the mesh topology");
   r.num_vertices = nv;
   r.num_faces = nf;
@@ -362,6 +397,8 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   gl.Enable(GL_MULTISAMPLE);
 
   gl.UseProgram(r.program);
+  // A constant attribute is context state, not the vertex array's: set it for each draw.
+  if (!r.has_tint) gl.VertexAttrib4f(3, 1.0f, 1.0f, 1.0f, 1.0f);
   gl.UniformMatrix4fv(r.u_view, 1, GL_FALSE, camera.view.data());
   gl.UniformMatrix4fv(r.u_projection, 1, GL_FALSE, camera.projection.data());
   gl.Uniform1i(r.u_perspective, camera.perspective ? 1 : 0);
@@ -387,15 +424,36 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
     gl.PolygonOffset(1.0f, 1.0f);
   }
   gl.PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-  for (const auto& range : r.ranges) {
-    const rig::Material& m =
-        range.material < mesh.materials.size() ? mesh.materials[range.material] : fallback;
-    gl.Uniform3fv(r.u_color, 1, m.color.data());
-    gl.Uniform1f(r.u_specular, m.specular);
-    gl.Uniform1f(r.u_shininess, std::max(1.0f, m.shininess));
+  auto material_of = [&](const Impl::Range& range) -> const rig::Material& {
+    return range.material < mesh.materials.size() ? mesh.materials[range.material] : fallback;
+  };
+  auto draw_range = [&](const Impl::Range& range) {
     gl.DrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                     reinterpret_cast<const void*>(static_cast<uintptr_t>(range.first) * 4));
+  };
+  // Opaque parts first, then the alpha-blended ones in material order (depth tested against the
+  // opaque parts, not written, so blended parts never hide each other); hidden parts not at all.
+  for (const bool blended : {false, true}) {
+    if (blended) {
+      gl.Enable(GL_BLEND);
+      // Colour blends; destination alpha stays 1 (the image is opaque).
+      gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+      gl.DepthMask(GL_FALSE);
+    }
+    for (const auto& range : r.ranges) {
+      const rig::Material& m = material_of(range);
+      const float opacity = std::clamp(m.opacity, 0.0f, 1.0f);
+      if (!m.visible || opacity <= 0.0f || (opacity < 1.0f || range.painted_alpha) != blended)
+        continue;
+      gl.Uniform3fv(r.u_color, 1, m.color.data());
+      gl.Uniform1f(r.u_specular, m.specular);
+      gl.Uniform1f(r.u_shininess, std::max(1.0f, m.shininess));
+      gl.Uniform1f(r.u_opacity, opacity);
+      draw_range(range);
+    }
   }
+  gl.DepthMask(GL_TRUE);
+  gl.Disable(GL_BLEND);
   if (look.wireframe) {
     gl.Disable(GL_POLYGON_OFFSET_FILL);
     gl.Enable(GL_BLEND);
@@ -409,8 +467,8 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
     gl.Uniform1i(r.u_mode, 1);
     gl.Uniform4fv(r.u_wire_color, 1, wire);
     for (const auto& range : r.ranges) {
-      gl.DrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
-                      reinterpret_cast<const void*>(static_cast<uintptr_t>(range.first) * 4));
+      const rig::Material& m = material_of(range);
+      if (m.visible && m.opacity > 0.0f) draw_range(range);
     }
     gl.PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     gl.DepthMask(GL_TRUE);

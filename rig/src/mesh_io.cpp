@@ -15,6 +15,7 @@
 
 #include "obj_subset.h"
 #include "rig/error.h"
+#include "rig/materials.h"
 #include "rigmap/atomic_file.h"
 
 namespace fs = std::filesystem;
@@ -198,6 +199,14 @@ void read_mtl(const std::string& path, std::vector<Material>& materials) {
   }
 }
 
+// Names first, then the MTL's colours, then the table of known materials (rig/materials.h).
+void read_materials(const std::string& obj_path, const std::string& mtllib,
+                    const std::vector<std::string>& names, std::vector<Material>& materials) {
+  for (const std::string& n : names) materials.push_back(Material{n});
+  if (!mtllib.empty()) read_mtl((fs::path(obj_path).parent_path() / mtllib).string(), materials);
+  apply_known_materials(materials);
+}
+
 }  // namespace
 
 void compute_normals(TriMesh& mesh) {
@@ -239,6 +248,7 @@ void finish_mesh(Mesh& mesh, const std::string& path) {
       throw InputError(path, "vertex " + std::to_string(v.idx() + 1), "coordinate is not finite");
   }
   compute_normals(mesh.trimesh);
+  paint_known_regions(mesh);
 }
 
 }  // namespace
@@ -261,9 +271,7 @@ bool mesh_from_obj(const ObjText& text, const std::string& path, Mesh& out) {
   // A polygon TriMesh refused (non-manifold) leaves fewer triangles: OpenMesh's path reports it.
   if (tm.n_faces() != text.triangles() || tm.n_vertices() != text.positions.size()) return false;
   mesh.face_material = text.triangle_material;
-  for (const std::string& n : text.material_names) mesh.materials.push_back(Material{n});
-  if (!text.mtllib.empty())
-    read_mtl((fs::path(path).parent_path() / text.mtllib).string(), mesh.materials);
+  read_materials(path, text.mtllib, text.material_names, mesh.materials);
   finish_mesh(mesh, path);
   out = std::move(mesh);
   return true;
@@ -324,9 +332,7 @@ Mesh read_mesh_with_openmesh(const std::string& path,
                            std::to_string(mesh.trimesh.n_faces()) +
                            " (non-manifold or degenerate faces were dropped)");
     mesh.face_material = std::move(g.triangle_material);
-    for (const std::string& n : g.names) mesh.materials.push_back(Material{n});
-    if (!g.mtllib.empty())
-      read_mtl((fs::path(path).parent_path() / g.mtllib).string(), mesh.materials);
+    read_materials(path, g.mtllib, g.names, mesh.materials);
   } else {
     mesh.face_material.assign(mesh.trimesh.n_faces(), 0);
     mesh.materials.push_back(Material{"default"});

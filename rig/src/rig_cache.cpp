@@ -19,7 +19,7 @@ namespace rig::detail {
 namespace {
 
 // Changes whenever the layout below or what the importer computes changes.
-constexpr char kMagic[8] = {'R', 'I', 'G', 'C', 'A', 'C', 'H', '1'};
+constexpr char kMagic[8] = {'R', 'I', 'G', 'C', 'A', 'C', 'H', '2'};
 constexpr uint32_t kEndianCheck = 0x01020304;
 
 // Little binary writer / checked reader of plain values and arrays.
@@ -158,6 +158,8 @@ bool read_rig_cache(const std::string& file, Rig& out) {
     for (float& c : m.color) c = in.get<float>();
     m.specular = in.get<float>();
     m.shininess = in.get<float>();
+    m.opacity = in.get<float>();
+    m.visible = in.get<uint8_t>() != 0;
     t.material_names.push_back(m.name);
   }
   const uint64_t ns = in.get<uint64_t>();
@@ -214,6 +216,8 @@ void write_rig_cache(const std::string& file, const ObjText& neutral, const Rig&
         for (const float c : m.color) out.put(c);
         out.put(m.specular);
         out.put(m.shininess);
+        out.put(m.opacity);
+        out.put<uint8_t>(m.visible ? 1 : 0);
       }
       out.put<uint64_t>(rig.shapes.size());
       for (const Blendshape& s : rig.shapes) {

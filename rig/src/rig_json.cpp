@@ -246,7 +246,7 @@ class Reader {
       if (!mats.is_object()) fail("materials", "expected an object {name: {color, ...}}");
       for (auto it = mats.begin(); it != mats.end(); ++it) {
         const std::string key = "materials." + it.key();
-        allow_keys(it.value(), key, {"color", "specular", "shininess"});
+        allow_keys(it.value(), key, {"color", "specular", "shininess", "opacity", "visible"});
         Material* m = nullptr;
         for (Material& x : rig.neutral_mesh.materials)
           if (x.name == it.key()) m = &x;
@@ -260,6 +260,12 @@ class Reader {
         }
         m->specular = static_cast<float>(number_or(it.value(), "specular", key, m->specular));
         m->shininess = static_cast<float>(number_or(it.value(), "shininess", key, m->shininess));
+        m->opacity = static_cast<float>(number_or(it.value(), "opacity", key, m->opacity));
+        if (m->opacity < 0.0f || m->opacity > 1.0f) fail(key + ".opacity", "expected 0..1");
+        if (it.value().contains("visible")) {
+          if (!it.value()["visible"].is_boolean()) fail(key + ".visible", "expected true or false");
+          m->visible = it.value()["visible"].get<bool>();
+        }
       }
     }
     // Shapes.

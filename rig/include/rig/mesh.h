@@ -28,12 +28,18 @@ struct Material {
   std::array<float, 3> color{0.8f, 0.8f, 0.8f};
   float specular = 0.25f;   // Blinn-Phong specular strength
   float shininess = 32.0f;  // Blinn-Phong exponent
+  float opacity = 1.0f;     // below 1: alpha-blended, drawn after the opaque parts
+  bool visible = true;      // false: not drawn (a shading helper such as an eye-occlusion card)
 };
 
 struct Mesh {
   TriMesh trimesh;                      // #V positions and vertex normals, #F triangles
   std::vector<uint16_t> face_material;  // #F indices into materials
   std::vector<Material> materials;      // at least one
+  // Empty, or #V RGBA factors of the material's colour and opacity at each vertex (interpolated
+  // over the triangles): painted regions of one material, such as the lips on the skin or the
+  // clear cornea of an eyeball (rig/materials.h). A part with a factor alpha below 1 is blended.
+  std::vector<std::array<float, 4>> vertex_tint;
 };
 
 }  // namespace rig
