@@ -25,7 +25,7 @@ PACKAGES := cmake g++ make pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo gltf-validator test install-python bench bench-fidelity format format-check clean fuzz test-asan test-farm
+.PHONY: all deps configure build demo actor gltf-validator test install-python bench bench-fidelity format format-check clean fuzz test-asan test-farm
 
 # ccache, when the machine has it, for every build (a CI machine without it builds as before).
 CCACHE := $(shell command -v ccache 2>/dev/null)
@@ -52,6 +52,13 @@ build: configure
 
 demo: build
 	./$(BUILD)/cli/rigmap demo -o $(BUILD)/demo
+
+# The built-in compact ICT actor (rig/data/ict-actor) made again from ../shared/data/ict-facekit;
+# the tests check that the checked-in files are what this writes, byte for byte.
+ICT_FACEKIT ?= ../shared/data/ict-facekit
+actor: build
+	./$(BUILD)/cli/rigmap rig actor $(ICT_FACEKIT) -o rig/data/ict-actor
+	cp $(ICT_FACEKIT)/LICENSE rig/data/ict-actor/LICENSE
 
 # The Khronos glTF-Validator that the glTF export tests run (with Debian's node, /usr/bin/node):
 # installed into the build folder by npm when it is missing or another version; the tests of

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "retarget/sequence_io.h"
 #include "rig/bind.h"
+#include "rig/compact_actor.h"
 #include "rig/error.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
@@ -187,6 +188,18 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   from_obj->callback([dir, out, &global]() {
     rig::write_obj_folder_rig_json(*dir, *out);
     if (!global.quiet) std::printf("wrote %s\n", out->c_str());
+  });
+  auto ict = std::make_shared<std::string>();
+  auto actor_dir = std::make_shared<std::string>();
+  auto actor = std::make_shared<rig::CompactActorOptions>();
+  CLI::App* actor_cmd = rigcmd->add_subcommand(
+      "actor", "Make the built-in actor (rig/data/ict-actor) from the ICT-FaceKit folder");
+  actor_cmd->add_option("ICT_DIR", *ict, "The ICT-FaceKit folder")->required();
+  actor_cmd->add_option("-o,--output", *actor_dir, "Output folder")->required();
+  actor_cmd->add_option("--vertices", actor->target_vertices, "Vertices after decimation");
+  actor_cmd->callback([ict, actor_dir, actor, &global]() {
+    rig::make_compact_actor(*ict, *actor_dir, *actor);
+    if (!global.quiet) std::printf("wrote %s\n", actor_dir->c_str());
   });
 }
 

@@ -12,7 +12,8 @@ add_library(rigmap_rig STATIC ${RIG_SOURCES})
 add_library(rigmap::rig ALIAS rigmap_rig)
 target_include_directories(rigmap_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rigmap_rig PUBLIC rigmap::base rigmap::sequence Eigen3::Eigen OpenMeshCore
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::XXHASH Threads::Threads)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::XXHASH Threads::Threads
+  OpenMeshTools)
 target_compile_definitions(rigmap_rig PUBLIC _USE_MATH_DEFINES
   RIGMAP_RIG_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # gcc 12 flags OpenMesh's own PropertyT::push_back (it appends a value-initialised Vec3f) as

@@ -1,9 +1,11 @@
 // The built-in "actor": a human head with ARKit-named blendshapes and no controls.
 #include <cmath>
+#include <cstdlib>
 
 #include "builtin_face.h"
 #include "rig/builtin.h"
 #include "rig/error.h"
+#include "rig/rig_io.h"
 
 namespace rig {
 
@@ -212,11 +214,24 @@ Rig builtin_actor() {
   return rig;
 }
 
+std::string rig_data_dir() {
+  if (const char* env = std::getenv("RIGMAP_RIG_DATA_DIR"); env && *env) return env;
+  return RIGMAP_RIG_DATA;
+}
+
+Rig builtin_ict_actor() {
+  Rig rig = read_rig_json(rig_data_dir() + "/ict-actor/ict-actor.rig.json");
+  rig.source = "builtin:ict-actor";
+  return rig;
+}
+
 Rig builtin_rig(const std::string& name) {
   if (name == "actor") return builtin_actor();
   if (name == "character") return builtin_character();
-  throw InputError("builtin:" + name, "",
-                   "unknown built-in face (expected builtin:actor or builtin:character)");
+  if (name == "ict-actor") return builtin_ict_actor();
+  throw InputError(
+      "builtin:" + name, "",
+      "unknown built-in face (expected builtin:actor, builtin:character or builtin:ict-actor)");
 }
 
 }  // namespace rig

@@ -10,6 +10,9 @@
 //   plus a corrective), smile (-1..1, frown below 0), brows (-1..1), blink_L, blink_R, eyes_x,
 //   eyes_y (the eyes are separate parts rotated by joints), pucker.
 // Both have materials skin, lips, brow, sclera, iris, pupil, teeth and mouth (the dark interior).
+// builtin_ict_actor(): the compact human actor derived from ICT-FaceKit (rig/compact_actor.h),
+//   read from the checked-in rig/data/ict-actor/ict-actor.rig.json (under rig_data_dir()), with
+//   the 51 ARKit-named shapes ICT has.
 
 #include <string>
 
@@ -19,7 +22,12 @@ namespace rig {
 
 Rig builtin_actor();
 Rig builtin_character();
-// name: "actor" or "character"; throws InputError otherwise.
+Rig builtin_ict_actor();
+// name: "actor", "character" or "ict-actor"; throws InputError otherwise.
 Rig builtin_rig(const std::string& name);
+
+// The folder of the rig data checked into the repository (rig/data): $RIGMAP_RIG_DATA_DIR when
+// set, else the source tree's rig/data.
+std::string rig_data_dir();
 
 }  // namespace rig

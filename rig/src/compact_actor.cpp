@@ -1,0 +1,180 @@
+#include "rig/compact_actor.h"
+
+#include <Eigen/Core>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
+#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <vector>
+
+#include "rig/error.h"
+#include "rig/materials.h"
+#include "rig/mesh_io.h"
+#include "rigmap/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace rig {
+
+namespace {
+
+// ARKit name -> the ICT shapes whose deltas it sums.
+std::vector<std::pair<std::string, std::vector<std::string>>> arkit_shapes() {
+  const char* const sided[] = {
+      "browDown",       "browOuterUp", "cheekSquint", "eyeBlink",     "eyeLookDown",  "eyeLookIn",
+      "eyeLookOut",     "eyeLookUp",   "eyeSquint",   "eyeWide",      "mouthDimple",  "mouthFrown",
+      "mouthLowerDown", "mouthPress",  "mouthSmile",  "mouthStretch", "mouthUpperUp", "noseSneer"};
+  const char* const single[] = {
+      "jawForward",     "jawLeft",         "jawOpen",        "jawRight",   "mouthClose",
+      "mouthFunnel",    "mouthLeft",       "mouthPucker",    "mouthRight", "mouthRollLower",
+      "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper"};
+  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  for (const char* s : sided) {
+    out.push_back({std::string(s) + "Left", {std::string(s) + "_L"}});
+    out.push_back({std::string(s) + "Right", {std::string(s) + "_R"}});
+  }
+  for (const char* s : single) out.push_back({s, {s}});
+  out.push_back({"browInnerUp", {"browInnerUp_L", "browInnerUp_R"}});
+  out.push_back({"cheekPuff", {"cheekPuff_L", "cheekPuff_R"}});
+  return out;
+}
+
+double rounded(double x) { return std::round(x * 1e4) / 1e4; }
+
+}  // namespace
+
+void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
+                        const CompactActorOptions& options) {
+  const std::string neutral_path = (fs::path(ict_dir) / "generic_neutral_mesh.obj").string();
+  const Mesh ict = read_mesh(neutral_path);
+  const TriMesh& src = ict.trimesh;
+
+  // The kept faces (drawn materials) into a fresh mesh that remembers each vertex's ICT index.
+  TriMesh tm;
+  OpenMesh::VPropHandleT<int> original;
+  OpenMesh::FPropHandleT<int> material;
+  tm.add_property(original);
+  tm.add_property(material);
+  std::vector<int> new_index(src.n_vertices(), -1);
+  for (const auto f : src.faces()) {
+    const uint16_t m = ict.face_material[static_cast<size_t>(f.idx())];
+    if (!ict.materials[m].visible) continue;
+    std::vector<TriMesh::VertexHandle> corners;
+    for (const auto v : src.fv_range(f)) {
+      int& k = new_index[static_cast<size_t>(v.idx())];
+      if (k < 0) {
+        const TriMesh::VertexHandle h = tm.add_vertex(src.point(v));
+        tm.property(original, h) = v.idx();
+        k = h.idx();
+      }
+      corners.push_back(TriMesh::VertexHandle(k));
+    }
+    const TriMesh::FaceHandle nf = tm.add_face(corners);
+    if (nf.is_valid()) tm.property(material, nf) = m;
+  }
+  tm.request_vertex_status();
+  tm.request_edge_status();
+  tm.request_halfedge_status();
+  tm.request_face_status();
+  tm.update_face_normals();
+  {
+    OpenMesh::Decimater::DecimaterT<TriMesh> decimater(tm);
+    OpenMesh::Decimater::ModQuadricT<TriMesh>::Handle quadric;
+    OpenMesh::Decimater::ModNormalFlippingT<TriMesh>::Handle flipping;
+    decimater.add(quadric);
+    decimater.add(flipping);
+    decimater.module(quadric).unset_max_err();
+    decimater.initialize();
+    decimater.decimate_to(options.target_vertices);
+  }
+  tm.garbage_collection();
+
+  Mesh out;
+  out.materials = ict.materials;
+  for (const auto v : tm.vertices()) out.trimesh.add_vertex(tm.point(v));
+  for (const auto f : tm.faces()) {
+    std::vector<TriMesh::VertexHandle> corners;
+    for (const auto v : tm.fv_range(f)) corners.emplace_back(v.idx());
+    out.trimesh.add_face(corners);
+    out.face_material.push_back(static_cast<uint16_t>(tm.property(material, f)));
+  }
+  compute_normals(out.trimesh);
+
+  fs::create_directories(out_dir);
+  write_obj(out, (fs::path(out_dir) / "ict-actor.obj").string());
+
+  nlohmann::ordered_json rig;
+  rig["format"] = "rigmap-rig";
+  rig["version"] = 1;
+  rig["name"] = "ict-actor";
+  rig["description"] =
+      "builtin:ict-actor, a human actor: ICT-FaceKit (MIT, LICENSE beside this file) decimated "
+      "to " +
+      std::to_string(out.trimesh.n_vertices()) +
+      " vertices with its ARKit-named expression shapes carried over by vertex correspondence "
+      "(rig/compact_actor.h; made by `make actor`).";
+  rig["neutral"] = "ict-actor.obj";
+  // The ICT shapes' positions at the kept vertices, read on a few threads (each file into its
+  // own slot, so the result does not depend on the thread count).
+  const auto table = arkit_shapes();
+  std::vector<std::string> files;
+  for (const auto& entry : table)
+    for (const std::string& s : entry.second) files.push_back(s);
+  std::vector<std::vector<Eigen::Vector3d>> moved(files.size());
+  std::vector<std::exception_ptr> failed(files.size());
+  std::atomic<size_t> next{0};
+  auto work = [&]() {
+    for (size_t i = next++; i < files.size(); i = next++) {
+      try {
+        const std::string path = (fs::path(ict_dir) / (files[i] + ".obj")).string();
+        const Mesh shape = read_mesh(path);
+        if (shape.trimesh.n_vertices() != src.n_vertices())
+          throw InputError(path, "",
+                           "has " + std::to_string(shape.trimesh.n_vertices()) +
+                               " vertices, the neutral " + std::to_string(src.n_vertices()));
+        moved[i].resize(tm.n_vertices());
+        for (const auto v : tm.vertices()) {
+          const OpenMesh::VertexHandle o(tm.property(original, v));
+          const auto d = shape.trimesh.point(o) - src.point(o);
+          moved[i][static_cast<size_t>(v.idx())] = Eigen::Vector3d(d[0], d[1], d[2]);
+        }
+      } catch (...) {
+        failed[i] = std::current_exception();
+      }
+    }
+  };
+  {
+    const unsigned n = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> threads;
+    for (unsigned t = 0; t < n; ++t) threads.emplace_back(work);
+    for (std::thread& t : threads) t.join();
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
+  size_t file = 0;
+  for (const auto& [name, sources] : table) {
+    std::vector<Eigen::Vector3d> delta(tm.n_vertices(), Eigen::Vector3d::Zero());
+    for (size_t k = 0; k < sources.size(); ++k, ++file)
+      for (size_t v = 0; v < delta.size(); ++v) delta[v] += moved[file][v];
+    nlohmann::ordered_json vertices = nlohmann::ordered_json::array();
+    nlohmann::ordered_json deltas = nlohmann::ordered_json::array();
+    for (size_t v = 0; v < delta.size(); ++v) {
+      if (delta[v].cwiseAbs().maxCoeff() < 5e-4) continue;
+      vertices.push_back(v);
+      deltas.push_back({rounded(delta[v].x()), rounded(delta[v].y()), rounded(delta[v].z())});
+    }
+    shapes.push_back({{"name", name}, {"vertices", vertices}, {"deltas", deltas}});
+  }
+  rig["shapes"] = shapes;
+  rigmap::write_file_atomically((fs::path(out_dir) / "ict-actor.rig.json").string(),
+                                [&](std::ostream& os) { os << rig.dump() << "\n"; });
+}
+
+}  // namespace rig
