@@ -29,7 +29,7 @@ JobSpec demo_job(const std::string& data) {
   job.height = 256;
   if (data.empty()) {
     job.source = "builtin:performance";
-    job.source_rig = "builtin:actor";
+    job.source_rig = "builtin:ict-actor";  // the compact ICT actor checked into rig/data
     job.character = "builtin:character";
   } else {
     // The real faces: the ICT-FaceKit head as the actor, an ICT identity variant with a slider
