@@ -17,7 +17,7 @@ NPM_PACKAGE := $(if $(wildcard /usr/bin/npm),,npm)
 # Build and runtime dependencies, Debian 12 package names.
 PACKAGES := cmake g++ make pkg-config \
   libeigen3-dev libopenmesh-dev libosmesa6-dev libegl-dev libegl-mesa0 \
-  libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libx264-dev \
+  libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libx264-dev \
   libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-numpy python3-sklearn ffmpeg chromium \

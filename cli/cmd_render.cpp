@@ -31,11 +31,21 @@ std::vector<int> selected_rows(const retarget::Sequence& track, const std::strin
   return rows;
 }
 
-// Renders `rows` of `clip` into the output options' files, with a progress line.
-void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows, const OutputOptions& output,
-              int every, const char* what, const GlobalOptions& global) {
-  const render::ClipOutputs outputs = render::make_clip_outputs(
-      clip_output_options(output, clip.timeline().fps, every), clip.width(), clip.height());
+// The clip's files (-o, --video) with its sound and timecode, checked before any rendering.
+render::ClipOutputOptions output_files(const OutputOptions& output,
+                                       const render::ClipTimeline& timeline,
+                                       const std::vector<int>& rows, int every,
+                                       const std::string& source_video = "") {
+  render::ClipOutputOptions files = clip_output_options(output, timeline.fps, every);
+  add_clip_audio(files, output, timeline, rows, source_video);
+  return files;
+}
+
+// Renders `rows` of `clip` into `files`, with a progress line.
+void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
+              const render::ClipOutputOptions& files, const char* what,
+              const GlobalOptions& global) {
+  const render::ClipOutputs outputs = render::make_clip_outputs(files, clip.width(), clip.height());
   render::ClipRun run;
   run.rows = rows;
   outputs.attach(run);
@@ -59,13 +69,15 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
   options.compose = false;
   const DrivenRig driven = load_driven(command.rig, command.params, command.view, global);
   const std::vector<int> rows = selected_rows(driven.track, command.frames, command.every);
+  const render::ClipOutputOptions files =
+      output_files(command.output, render::timeline_of(driven.track), rows, command.every);
   const render::GlContext gl(gl_backend(command.view.gl));
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
   std::vector<render::ClipPanel> panels(1);
   panels[0].rig = driven.rig.get();
   panels[0].parameters = driven.bound.parameters;
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(driven.track), options);
-  run_clip(clip, rows, command.output, command.every, "render", global);
+  run_clip(clip, rows, files, "render", global);
 }
 
 // ---- compare ----
@@ -99,6 +111,12 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
     }
   }
   const std::vector<int> rows = selected_rows(clip_track, command.frames, command.every);
+  // A source video's own sound plays unless --audio gives another.
+  const bool video_source =
+      !command.source.empty() && render::source_kind(command.source) == render::SourceKind::video;
+  const render::ClipOutputOptions files =
+      output_files(command.output, render::timeline_of(clip_track), rows, command.every,
+                   video_source ? command.source : "");
 
   // The source: a video, a folder / pattern of images, or a performance shown on a rig.
   std::vector<render::ClipPanel> panels;
@@ -139,7 +157,7 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
   const render::GlContext gl(gl_backend(command.view.gl));
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(clip_track), options);
-  run_clip(clip, rows, command.output, command.every, "compare", global);
+  run_clip(clip, rows, files, "compare", global);
 }
 
 }  // namespace

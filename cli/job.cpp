@@ -33,8 +33,9 @@ void get(const json& obj, const char* key, T& out, const std::string& where,
 void read_source_options(const json& source, retarget::ReadOptions& read,
                          std::vector<std::string>& problems) {
   for (auto it = source.begin(); it != source.end(); ++it) {
-    static const char* const known[] = {"sequence",       "rig", "video", "fps", "scale",
-                                        "min_confidence", "face"};
+    static const char* const known[] = {"sequence", "rig",   "video",        "fps",
+                                        "scale",    "audio", "audio_offset", "min_confidence",
+                                        "face"};
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
     if (!ok) problems.push_back("source." + it.key() + ": unknown key");
@@ -88,6 +89,8 @@ json JobSpec::to_json() const {
   json source = {{"sequence", this->source}};
   if (!source_rig.empty()) source["rig"] = source_rig;
   if (!source_video.empty()) source["video"] = source_video;
+  if (!audio.empty()) source["audio"] = audio;
+  if (has_audio_offset) source["audio_offset"] = audio_offset;
   const retarget::ReadOptions defaults = default_source_read();
   if (source_read.fps > 0) source["fps"] = source_read.fps;
   if (source_read.scale != defaults.scale) source["scale"] = source_read.scale;
@@ -170,6 +173,11 @@ JobSpec read_job(const std::string& path) {
       get(s, "sequence", job.source, "source.", problems);
       get(s, "rig", job.source_rig, "source.", problems);
       get(s, "video", job.source_video, "source.", problems);
+      get(s, "audio", job.audio, "source.", problems);
+      if (s.contains("audio_offset")) {
+        job.has_audio_offset = true;
+        get(s, "audio_offset", job.audio_offset, "source.", problems);
+      }
       read_source_options(s, job.source_read, problems);
     } else {
       problems.push_back("source: expected a path or {\"sequence\": ..., \"rig\": ...}");

@@ -31,6 +31,12 @@ struct JobSpec {
   // source.fps, source.scale ("auto" or a factor), source.min_confidence, source.face: how the
   // source sequence is read, as --fps, --scale, --min-confidence and --face do on the command line.
   retarget::ReadOptions source_read = default_source_read();
+  // source.audio: the performance's sound in the video ("" = source.video's own, if it has
+  // one); source.audio_offset: seconds from the take's first frame to the audio's start (without
+  // it, by timecode: render/audio.h).
+  std::string audio;
+  bool has_audio_offset = false;
+  double audio_offset = 0.0;
 
   std::string character;     // rig spec of the retargeted character
   std::string examples;      // an examples CSV, or "" when suggest_examples > 0

@@ -212,11 +212,10 @@ void collect_input_problems(const JobSpec& job, std::vector<std::string>& proble
                        (through_link ? " (it resolves to '" + r.string() + "')" : ""));
     return false;
   };
-  const std::pair<const char*, const std::string*> files[] = {{"source.sequence", &job.source},
-                                                              {"source.video", &job.source_video},
-                                                              {"examples.file", &job.examples},
-                                                              {"render.truth", &job.truth},
-                                                              {"data_root", &job.data_root}};
+  const std::pair<const char*, const std::string*> files[] = {
+      {"source.sequence", &job.source}, {"source.video", &job.source_video},
+      {"source.audio", &job.audio},     {"examples.file", &job.examples},
+      {"render.truth", &job.truth},     {"data_root", &job.data_root}};
   for (const auto& [key, spec] : files) {
     if (!spec->empty() && !is_builtin_spec(*spec)) inside(key, resolve(job, *spec));
   }

@@ -9,6 +9,7 @@
 #include "frame_selection.h"
 #include "job.h"
 #include "job_paths.h"
+#include "render/audio.h"
 #include "render/frame_sink.h"
 #include "retarget/error.h"
 #include "retarget/method.h"
@@ -48,6 +49,12 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
   must_exist("source.sequence", job.source);
   must_exist("source.rig", job.source_rig);
   must_exist("source.video", job.source_video);
+  if (!job.audio.empty()) {
+    const std::string problem = render::audio_problem(resolve(job, job.audio));
+    if (!problem.empty()) problems.push_back("source.audio: " + problem);
+  }
+  if (job.has_audio_offset && job.audio.empty() && job.source_video.empty())
+    problems.push_back("source.audio_offset: give source.audio (or source.video) too");
   if (job.character.empty()) problems.push_back("character: missing (a rig)");
   must_exist("character", job.character);
   if (job.suggest_examples > 0) {

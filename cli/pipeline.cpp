@@ -77,6 +77,9 @@ void encode_clip(const std::string& dir, const std::string& out_path,
   video.fps = render::fps_to_rational(clip.fps);
   video.crf = options.crf;
   video.preset = options.preset;
+  video.audio = clip.audio;  // the sound and timecode the fit stage placed (clip.json)
+  video.audio_start = clip.audio_start;
+  video.timecode = clip.timecode;
   Progress progress("encode", static_cast<int64_t>(clip.frames.size()), options.quiet);
   render::encode_image_sequence((fs::path(dir) / clip.frames_dir).string(), clip.pattern,
                                 clip.frames, video,

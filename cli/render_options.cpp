@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "render/audio.h"
 #include "render/camera.h"
 #include "retarget/sequence_io.h"
 #include "rig/sequence_source.h"
@@ -41,6 +42,11 @@ void add_output_flags(CLI::App* cmd, OutputOptions& output) {
   cmd->add_option("--crf", output.crf, "x264 CRF")->capture_default_str()->check(CLI::Range(0, 51));
   cmd->add_option("--preset", output.preset, "x264 preset")->capture_default_str();
   cmd->add_flag("--no-frames", output.no_frames, "Write only the video");
+  cmd->add_option("--audio", output.audio,
+                  "The performance's sound (WAV, .mov, ...) as the video's AAC track");
+  cmd->add_option("--audio-offset", output.audio_offset,
+                  "Seconds from the take's first frame to the audio's start (default: by "
+                  "timecode, else 0)");
 }
 
 render::ClipOptions clip_options(const ViewOptions& view) {
@@ -75,6 +81,32 @@ render::ClipOutputOptions clip_output_options(const OutputOptions& output, doubl
   options.crf = output.crf;
   options.preset = output.preset;
   return options;
+}
+
+void add_clip_audio(render::ClipOutputOptions& options, const OutputOptions& output,
+                    const render::ClipTimeline& take, const std::vector<int>& rows,
+                    const std::string& source_video) {
+  if (options.video.empty() && !output.audio.empty()) throw UsageError("--audio: give --video too");
+  if (options.video.empty() || rows.empty()) return;
+  options.timecode = render::row_timecode(take, rows.front(), options.video_fps);
+  render::AudioPlacement placement;
+  placement.path = output.audio;
+  placement.what = "--audio";
+  if (placement.path.empty() && !source_video.empty() &&
+      render::audio_problem(source_video).empty()) {
+    placement.path = source_video;
+    placement.what = "--source (its audio)";
+  }
+  const bool has_offset = output.audio_offset != OutputOptions::kNoAudioOffset;
+  if (placement.path.empty()) {
+    if (has_offset) throw UsageError("--audio-offset: give --audio too");
+    return;
+  }
+  placement.has_offset = has_offset;
+  placement.offset = has_offset ? output.audio_offset : 0.0;
+  const double seconds = static_cast<double>(rows.size()) / options.video_fps;
+  options.audio_start = render::align_audio(placement, take, rows.front(), seconds);
+  options.audio = placement.path;
 }
 
 DrivenRig load_driven(const std::string& rig_spec, const std::string& params_path,

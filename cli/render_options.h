@@ -32,6 +32,9 @@ struct OutputOptions {
   int crf = 18;
   std::string preset = "veryfast";
   bool no_frames = false;
+  std::string audio;                                // --audio: the performance's sound in the video
+  double audio_offset = kNoAudioOffset;             // --audio-offset: seconds from the take's start
+  static constexpr double kNoAudioOffset = -1e300;  // not given: align by timecode
 };
 
 void add_view_flags(CLI::App* cmd, ViewOptions& view);
@@ -44,6 +47,12 @@ render::GlBackend gl_backend(const std::string& name);
 // Frames into -o (unless --no-frames) and --video at the track's rate divided by --every (so
 // that the video keeps real time).
 render::ClipOutputOptions clip_output_options(const OutputOptions& output, double fps, int every);
+// The video's sound and timecode: --audio (else the audio track of `source_video`, when it has
+// one) placed by --audio-offset or the timecodes (render::align_audio) from the first of `rows`,
+// and that row's timecode (render::row_timecode).
+void add_clip_audio(render::ClipOutputOptions& options, const OutputOptions& output,
+                    const render::ClipTimeline& take, const std::vector<int>& rows,
+                    const std::string& source_video);
 
 // A rig and the track that drives it (rig::bind_track).
 struct DrivenRig {

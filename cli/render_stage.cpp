@@ -146,6 +146,9 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   output.video_fps = src.fps;
   output.crf = job.crf;
   output.preset = job.preset;
+  output.audio = clip_info.audio;
+  output.audio_start = clip_info.audio_start;
+  output.timecode = clip_info.timecode;
   const render::ClipOutputs outputs =
       render::make_clip_outputs(output, clip.width(), clip.height());
   outputs.attach(run);

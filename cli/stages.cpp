@@ -1,13 +1,17 @@
 #include "stages.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
 #include "job_paths.h"
+#include "render/audio.h"
+#include "render/clip.h"
 #include "rigmap/atomic_file.h"
 
 namespace cli {
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -46,9 +50,36 @@ void write_clip_info(const ClipInfo& clip, const std::string& path) {
                       {"pattern", clip.pattern},
                       {"extrapolation", clip.extrapolation},
                       {"labelled", clip.labelled}};
+  if (!clip.timecode.empty()) description["timecode"] = clip.timecode;
+  if (!clip.audio.empty()) {
+    description["audio"] = clip.audio;
+    description["audio_start"] = clip.audio_start;
+  }
   rigmap::AtomicFile file(path);
   file.stream() << description.dump() << '\n';
   file.commit();
+}
+
+void set_clip_sound(const JobSpec& job, const retarget::Sequence& src, ClipInfo& clip) {
+  if (clip.frames.empty() || job.frames == kExtrapolatingFrames) return;
+  const render::ClipTimeline take = render::timeline_of(src);
+  const int first = src.row_of_frame(clip.frames.front());
+  clip.timecode = render::row_timecode(take, first, clip.fps);
+  render::AudioPlacement placement;
+  placement.what = "source.audio";
+  if (!job.audio.empty()) {
+    placement.path = resolve(job, job.audio);
+  } else if (!job.source_video.empty() &&
+             render::audio_problem(resolve(job, job.source_video)).empty()) {
+    placement.path = resolve(job, job.source_video);
+    placement.what = "source.video (its audio)";
+  }
+  if (placement.path.empty()) return;
+  placement.has_offset = job.has_audio_offset;
+  placement.offset = job.audio_offset;
+  clip.audio_start = render::align_audio(placement, take, first,
+                                         static_cast<double>(clip.frames.size()) / clip.fps);
+  clip.audio = fs::absolute(placement.path).string();
 }
 
 ClipInfo read_clip_info(const std::string& path) {
@@ -65,6 +96,9 @@ ClipInfo read_clip_info(const std::string& path) {
     clip.pattern = description.at("pattern").get<std::string>();
     clip.extrapolation = description.value("extrapolation", std::vector<double>{});
     clip.labelled = description.value("labelled", std::vector<int64_t>{});
+    clip.timecode = description.value("timecode", std::string());
+    clip.audio = description.value("audio", std::string());
+    clip.audio_start = description.value("audio_start", 0.0);
     return clip;
   } catch (const json::exception& e) {
     throw UsageError(path + ": not a rigmap clip description: " + e.what());

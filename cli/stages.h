@@ -37,8 +37,17 @@ struct ClipInfo {
   // extrapolation over the job's examples) and the labelled frames' numbers.
   std::vector<double> extrapolation;
   std::vector<int64_t> labelled;
+  // The video's sound and timecode (VideoOptions): the audio file (absolute), its time at the
+  // clip's first frame, and that frame's timecode. The render stage and `rigmap encode` use them.
+  std::string audio;
+  double audio_start = 0.0;
+  std::string timecode;
 };
 void write_clip_info(const ClipInfo& clip, const std::string& path);
+// The clip's timecode and sound (source.audio, else source.video's audio track), placed by
+// render::align_audio from the clip's first frame; none for render.frames "extrapolating" (its
+// frames are not contiguous). Throws InputError naming the audio when it cannot be placed.
+void set_clip_sound(const JobSpec& job, const retarget::Sequence& src, ClipInfo& clip);
 // Throws UsageError when missing (run the fit stage first) or not a clip description.
 ClipInfo read_clip_info(const std::string& path);
 

@@ -2,7 +2,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)
 find_package(OpenImageIO REQUIRED)
 # Debian's OpenImageIO config names /usr/include/opencv4, which is not installed: strip it.
 foreach(_t OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)

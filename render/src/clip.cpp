@@ -190,6 +190,9 @@ ClipOutputs make_clip_outputs(const ClipOutputOptions& options, int width, int h
     video.fps = fps_to_rational(options.video_fps);
     video.crf = options.crf;
     video.preset = options.preset;
+    video.audio = options.audio;
+    video.audio_start = options.audio_start;
+    video.timecode = options.timecode;
     outputs.video = make_threaded_sink(make_video_sink(width, height, video));
   }
   return outputs;

@@ -1,9 +1,12 @@
-// H.264 MP4 writing and video decoding with FFmpeg's libraries.
+// H.264 MP4 writing (with an AAC track and a start timecode) and video decoding with FFmpeg's
+// libraries.
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 
+#include "audio_track.h"
+#include "media.h"
 #include "render/frame_sink.h"
 #include "rig/error.h"
 #include "rigmap/atomic_file.h"
@@ -19,13 +22,32 @@ extern "C" {
 
 namespace render {
 
-namespace {
-
 std::string av_error(int code) {
   char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
   av_strerror(code, buf, sizeof buf);
   return buf;
 }
+
+int open_media_stream(const std::string& path, int type, const std::string& missing,
+                      AVFormatContext** format, AVCodecContext** codec) {
+  int rc = avformat_open_input(format, path.c_str(), nullptr, nullptr);
+  if (rc < 0) throw rig::InputError(path, "", "cannot open: " + av_error(rc));
+  rc = avformat_find_stream_info(*format, nullptr);
+  if (rc < 0) throw rig::InputError(path, "", "cannot read stream info: " + av_error(rc));
+  const AVCodec* decoder = nullptr;
+  const int stream =
+      av_find_best_stream(*format, static_cast<AVMediaType>(type), -1, -1, &decoder, 0);
+  if (stream < 0 || !decoder) throw rig::InputError(path, "", missing);
+  if (!codec) return stream;
+  *codec = avcodec_alloc_context3(decoder);
+  if (!*codec) throw std::runtime_error("'" + path + "': avcodec_alloc_context3 failed");
+  avcodec_parameters_to_context(*codec, (*format)->streams[stream]->codecpar);
+  rc = avcodec_open2(*codec, decoder, nullptr);
+  if (rc < 0) throw rig::InputError(path, "", "cannot open the decoder: " + av_error(rc));
+  return stream;
+}
+
+namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what, int code = 0) {
   throw std::runtime_error("video '" + path + "': " + what +
@@ -93,6 +115,7 @@ class VideoSink : public FrameSink {
     rc = avcodec_send_frame(codec_, frame_);
     if (rc < 0) fail(options_.path, "avcodec_send_frame failed", rc);
     drain(false);
+    if (audio_) audio_->write_until(seconds_at(next_pts_));
   }
 
   void finish() override {
@@ -100,6 +123,7 @@ class VideoSink : public FrameSink {
     int rc = avcodec_send_frame(codec_, nullptr);
     if (rc < 0) fail(options_.path, "flushing the encoder failed", rc);
     drain(true);
+    if (audio_) audio_->finish(seconds_at(next_pts_));
     rc = av_write_trailer(format_);
     if (rc < 0) fail(options_.path, "av_write_trailer failed", rc);
     close();
@@ -151,6 +175,12 @@ class VideoSink : public FrameSink {
     stream_->time_base = codec_->time_base;
     stream_->avg_frame_rate = codec_->framerate;
     stream_->r_frame_rate = codec_->framerate;
+    // The start timecode: the mp4 muxer writes a tmcd track for a video stream that has one.
+    if (!options_.timecode.empty())
+      av_dict_set(&stream_->metadata, "timecode", options_.timecode.c_str(), 0);
+    if (!options_.audio.empty())
+      audio_ = std::make_unique<AudioTrack>(format_, options_.path, options_.audio,
+                                            options_.audio_start);
     rc = avio_open(&format_->pb, tmp_.c_str(), AVIO_FLAG_WRITE);
     if (rc < 0) fail(options_.path, "cannot open " + tmp_ + " for writing", rc);
     rc = avformat_write_header(format_, nullptr);
@@ -188,7 +218,12 @@ class VideoSink : public FrameSink {
     (void)flushing;
   }
 
+  double seconds_at(int64_t frames) const {
+    return static_cast<double>(frames) * options_.fps.den / options_.fps.num;
+  }
+
   void close() {
+    audio_.reset();
     if (sws_) sws_freeContext(sws_);
     sws_ = nullptr;
     if (frame_) av_frame_free(&frame_);
@@ -211,6 +246,7 @@ class VideoSink : public FrameSink {
   AVFrame* frame_ = nullptr;
   AVPacket* packet_ = nullptr;
   SwsContext* sws_ = nullptr;
+  std::unique_ptr<AudioTrack> audio_;
   std::vector<uint8_t> padded_;
   int64_t next_pts_ = 0;
   bool finished_ = false;
@@ -234,20 +270,9 @@ struct VideoReader::Impl {
   bool eof = false;
 
   void open() {
-    int rc = avformat_open_input(&format, path.c_str(), nullptr, nullptr);
-    if (rc < 0) throw rig::InputError(path, "", "cannot open video: " + av_error(rc));
-    rc = avformat_find_stream_info(format, nullptr);
-    if (rc < 0) throw rig::InputError(path, "", "cannot read stream info: " + av_error(rc));
-    const AVCodec* decoder = nullptr;
-    stream = av_find_best_stream(format, AVMEDIA_TYPE_VIDEO, -1, -1, &decoder, 0);
-    if (stream < 0 || !decoder) {
-      throw rig::InputError(path, "", "no decodable video stream (found none FFmpeg can decode)");
-    }
-    codec = avcodec_alloc_context3(decoder);
-    if (!codec) throw std::runtime_error("video '" + path + "': avcodec_alloc_context3 failed");
-    avcodec_parameters_to_context(codec, format->streams[stream]->codecpar);
-    rc = avcodec_open2(codec, decoder, nullptr);
-    if (rc < 0) throw rig::InputError(path, "", "cannot open the decoder: " + av_error(rc));
+    stream = open_media_stream(path, AVMEDIA_TYPE_VIDEO,
+                               "no decodable video stream (found none FFmpeg can decode)", &format,
+                               &codec);
     frame = av_frame_alloc();
     packet = av_packet_alloc();
     next_index = 0;

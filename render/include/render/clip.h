@@ -173,6 +173,10 @@ struct ClipOutputOptions {
   double video_fps = 30.0;
   int crf = 18;
   std::string preset = "veryfast";
+  // The video's sound and start timecode (VideoOptions; render/audio.h places the audio).
+  std::string audio;
+  double audio_start = 0.0;
+  std::string timecode;
 };
 struct ClipOutputs {
   std::unique_ptr<FrameSink> frames, video;

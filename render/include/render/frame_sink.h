@@ -1,6 +1,7 @@
 #pragma once
 // Where composed frames go: an image sequence (OpenImageIO), an H.264 MP4 (FFmpeg's libraries
-// with libx264), or any sink run on its own thread so that writing overlaps rendering.
+// with libx264; an AAC track and a start timecode on request), or any sink run on its own thread so
+// that writing overlaps rendering.
 //
 // Frames stream through: a sink holds at most a few frames, never the clip. Every file is
 // written under a temporary name and renamed when complete; a sink destroyed without finish()
@@ -51,13 +52,23 @@ struct VideoOptions {
   int crf = 18;                     // x264 constant rate factor (0 lossless .. 51)
   std::string preset = "veryfast";  // x264 preset (ultrafast .. veryslow)
   int threads = 0;                  // encoder threads; 0 = FFmpeg's choice
+  // Sound: an audio file (a WAV, or any file FFmpeg reads with an audio stream), encoded as AAC
+  // (FFmpeg's native encoder; its rate when AAC has it, else 48 kHz; mono or stereo) from time
+  // `audio_start` of the file (seconds; negative: that much silence first) at the first frame,
+  // padded with silence past its end and cut at the last frame's end. Empty: no audio track.
+  std::string audio;
+  double audio_start = 0.0;
+  // The first frame's timecode "HH:MM:SS:FF" at `fps`, written as the MP4's tmcd track (the
+  // video stream's "timecode", which ffprobe shows). Empty: none.
+  std::string timecode;
 };
 // Empty when `preset` is one of libx264's presets, else the message that refuses it ("unknown x264
 // preset 'x', expected ultrafast, ..."): jobs check their preset before any work with it.
 std::string x264_preset_problem(const std::string& preset);
 // An H.264 (libx264) yuv420p MP4 of width x height frames at a constant rate: frame i (in write
 // order) has pts i and lasts one frame. Odd sizes are padded to even by repeating the last
-// column / row. Throws std::runtime_error naming the FFmpeg call that failed.
+// column / row. Throws std::runtime_error naming the FFmpeg call that failed, rigmap::InputError
+// naming the audio file when it cannot be read or has no audio stream (render/audio.h checks it).
 std::unique_ptr<FrameSink> make_video_sink(int width, int height, const VideoOptions& options);
 
 // Runs `sink` on a worker thread: write() copies the frame into a queue of at most

@@ -1,0 +1,247 @@
+// The sound and timecode of rendered videos, measured with FFmpeg's own tools on the encoded
+// file: a click written at a known frame's time lands within one frame of that frame in the MP4
+// (by timecode, by an explicit offset, from a --frames range, through a job's shards and
+// `rigmap encode`), the first frame's timecode reads back, and bad audio is exit 2 naming it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_test_util.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using cli_test::rigmap;
+
+constexpr int kRate = 48000;
+constexpr double kFps = 30.0;
+
+void put32(std::string& s, uint32_t v) {
+  for (int i = 0; i < 4; ++i) s += static_cast<char>((v >> (8 * i)) & 0xff);
+}
+void put16(std::string& s, uint16_t v) {
+  s += static_cast<char>(v & 0xff);
+  s += static_cast<char>(v >> 8);
+}
+
+// A mono 16-bit WAV of `seconds` of silence with a 5 ms click at `click` seconds; with
+// `time_reference` >= 0 a bext chunk gives its first sample's time (seconds since midnight).
+void write_click_wav(const fs::path& path, double seconds, double click,
+                     double time_reference = -1) {
+  const int n = static_cast<int>(seconds * kRate);
+  const int at = static_cast<int>(std::lround(click * kRate));
+  std::string pcm;
+  for (int i = 0; i < n; ++i) put16(pcm, i >= at && i < at + kRate / 200 ? 30000 : 0);
+  std::string body = "WAVE";
+  if (time_reference >= 0) {
+    std::string bext(256 + 32 + 32 + 10 + 8, '\0');
+    const auto samples = static_cast<uint64_t>(std::llround(time_reference * kRate));
+    put32(bext, static_cast<uint32_t>(samples & 0xffffffffu));
+    put32(bext, static_cast<uint32_t>(samples >> 32));
+    put16(bext, 1);
+    bext += std::string(64 + 10 + 180, '\0');
+    body += "bext";
+    put32(body, static_cast<uint32_t>(bext.size()));
+    body += bext;
+  }
+  body += "fmt ";
+  put32(body, 16);
+  put16(body, 1);
+  put16(body, 1);
+  put32(body, kRate);
+  put32(body, kRate * 2);
+  put16(body, 2);
+  put16(body, 16);
+  body += "data";
+  put32(body, static_cast<uint32_t>(pcm.size()));
+  body += pcm;
+  std::ofstream out(path, std::ios::binary);
+  out << "RIFF";
+  std::string size;
+  put32(size, static_cast<uint32_t>(body.size()));
+  out << size << body;
+}
+
+// A Live Link Face take of `frames` frames at 30 fps from 10:00:00:00 (timecodes count 60
+// subframes a second).
+void write_take(const fs::path& path, int frames) {
+  std::ofstream out(path);
+  out << "Timecode,BlendshapeCount,EyeBlinkLeft,JawOpen,MouthSmileLeft\n";
+  for (int k = 0; k < frames; ++k) {
+    char line[128];
+    std::snprintf(line, sizeof line, "10:00:%02d:%02d.000,3,%.3f,%.3f,0.2\n", k / 30, (k % 30) * 2,
+                  0.1 + 0.01 * k, 0.5 + 0.05 * (k % 8));
+    out << line;
+  }
+}
+
+bool have_ffmpeg() {
+  static const bool found = cli_test::shell("ffprobe -version && ffmpeg -version").status == 0;
+  return found;
+}
+
+// The audio of `video` decoded by the ffmpeg CLI (mono, 48 kHz, 16-bit).
+std::vector<int16_t> decoded_audio(const fs::path& video) {
+  const std::string command =
+      "ffmpeg -v error -i '" + video.string() + "' -map 0:a -f s16le -ac 1 -ar 48000 - 2>/dev/null";
+  std::vector<int16_t> samples;
+  std::FILE* p = popen(command.c_str(), "r");
+  if (!p) return samples;
+  int16_t buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, sizeof buf[0], 4096, p)) > 0)
+    samples.insert(samples.end(), buf, buf + n);
+  pclose(p);
+  return samples;
+}
+
+// Seconds into `video` of the first loud sample, or -1.
+double click_seconds(const fs::path& video) {
+  const std::vector<int16_t> samples = decoded_audio(video);
+  for (size_t i = 0; i < samples.size(); ++i)
+    if (std::abs(samples[i]) > 10000) return static_cast<double>(i) / kRate;
+  return -1;
+}
+
+// What ffprobe reads as the video stream's timecode (the tmcd track's).
+std::string probe_timecode(const fs::path& video) {
+  cli_test::RunResult r = cli_test::shell(
+      "ffprobe -v error -select_streams v:0 -show_entries stream_tags=timecode "
+      "-of default=nw=1:nk=1 '" +
+      video.string() + "'");
+  while (!r.output.empty() && (r.output.back() == '\n' || r.output.back() == '\r'))
+    r.output.pop_back();
+  return r.output;
+}
+
+// Seconds of the audio stream, as ffprobe reads the container.
+double probe_audio_seconds(const fs::path& video) {
+  const cli_test::RunResult r = cli_test::shell(
+      "ffprobe -v error -select_streams a:0 -show_entries stream=duration "
+      "-of default=nw=1:nk=1 '" +
+      video.string() + "'");
+  return r.status == 0 ? std::atof(r.output.c_str()) : -1;
+}
+
+class Audio : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!have_ffmpeg())
+      GTEST_SKIP() << "needs the ffmpeg and ffprobe tools (apt-get install ffmpeg)";
+    dir_ = fs::path(RIGMAP_TEST_OUTPUT) / "audio" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    take_ = (dir_ / "take.csv").string();
+    write_take(take_, 32);
+  }
+  // Renders frames 8-23 of the take (16 frames) with `audio_args` into NAME.mp4.
+  cli_test::RunResult render(const std::string& name, const std::string& audio_args) {
+    return rigmap("render --rig builtin:actor --params '" + take_ +
+                  "' --size 64x64 --frames 8-23 --no-frames -q -o '" + (dir_ / "frames").string() +
+                  "' --video '" + (dir_ / (name + ".mp4")).string() + "' " + audio_args);
+  }
+  fs::path dir_;
+  std::string take_;
+};
+
+}  // namespace
+
+TEST_F(Audio, AClickLandsOnItsFrameFromTheFirstRenderedFrame) {
+  // No timecode in the WAV: it starts with the take. The click is at frame 20; the video starts
+  // at frame 8, so the click is 12 frames in.
+  write_click_wav(dir_ / "click.wav", 2.0, 20 / kFps);
+  const cli_test::RunResult r = render("clip", "--audio '" + (dir_ / "click.wav").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(click_seconds(dir_ / "clip.mp4"), 12 / kFps, 1 / kFps);
+  // The take's timecode of frame 8, at the clip's rate.
+  EXPECT_EQ(probe_timecode(dir_ / "clip.mp4"), "10:00:00:08");
+  // Trimmed to the 16 frames.
+  EXPECT_NEAR(probe_audio_seconds(dir_ / "clip.mp4"), 16 / kFps, 1 / kFps);
+}
+
+TEST_F(Audio, ABroadcastWavIsPlacedByItsTimecodeUnlessAnOffsetIsGiven) {
+  // The WAV starts at 10:00:00.5 (frame 15 of the take); its click 0.2 s in is frame 21.
+  write_click_wav(dir_ / "bwf.wav", 1.0, 0.2, 36000.5);
+  const std::string audio = "--audio '" + (dir_ / "bwf.wav").string() + "'";
+  cli_test::RunResult r = render("timecode", audio);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(click_seconds(dir_ / "timecode.mp4"), (21 - 8) / kFps, 1 / kFps);
+  // An explicit offset wins: the audio starts 0.1 s (3 frames) after the take's first frame, so
+  // its click is at frame 9, 1 frame into the video.
+  r = render("offset", audio + " --audio-offset 0.1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(click_seconds(dir_ / "offset.mp4"), (9 - 8) / kFps, 1 / kFps);
+}
+
+TEST_F(Audio, BadAudioIsExitTwoNamingTheFile) {
+  const std::string missing = (dir_ / "missing.wav").string();
+  cli_test::RunResult r = render("missing", "--audio '" + missing + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(missing), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+
+  // A file FFmpeg opens that holds no sound: a PNG.
+  const std::string image = std::string(RIGMAP_GOLDEN_DIR) + "/actor_neutral_front.png";
+  ASSERT_TRUE(fs::exists(image)) << image;
+  r = render("silent", "--audio '" + image + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(image), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no audio stream"), std::string::npos) << r.output;
+
+  // An offset that puts the whole 1 s of sound before the clip's first frame.
+  write_click_wav(dir_ / "click.wav", 1.0, 0.5);
+  r = render("early", "--audio '" + (dir_ / "click.wav").string() + "' --audio-offset -5");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("click.wav"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("before the clip's first frame"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "early.mp4"));
+}
+
+TEST_F(Audio, AJobsSoundSurvivesShardsAndEncode) {
+  // builtin:performance has no timecodes: frame / fps; the audio starts 2 frames after frame 0,
+  // so the click 0.4 s into the WAV is frame 14, 6 frames into a clip of frames 8-23.
+  write_click_wav(dir_ / "click.wav", 1.5, 0.4);
+  nlohmann::json job = {{"source",
+                         {{"sequence", "builtin:performance"},
+                          {"rig", "builtin:actor"},
+                          {"audio", "click.wav"},
+                          {"audio_offset", 2 / kFps}}},
+                        {"character", "builtin:character"},
+                        {"examples", {{"suggest", 4}, {"artist", "builtin:artist"}}},
+                        {"methods", {"rls-lle-linear"}},
+                        {"outputs", {{"sheet", ""}}},
+                        {"render", {{"size", {64, 64}}, {"frames", "8-23"}}}};
+  const std::string path = (dir_ / "job.json").string();
+  std::ofstream(path) << job.dump(2);
+  const std::string out = (dir_ / "run").string();
+  cli_test::RunResult r = rigmap("run '" + path + "' -o '" + out + "' --stage fit -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* shard : {"0/2", "1/2"}) {
+    r = rigmap("run '" + path + "' -o '" + out + "' --stage render -q --shard " + shard);
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  const fs::path joined = dir_ / "joined.mp4";
+  r = rigmap("encode '" + out + "' -q -o '" + joined.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(click_seconds(joined), (14 - 8) / kFps, 1 / kFps);
+  EXPECT_EQ(probe_timecode(joined), "00:00:00:08");
+
+  // A job whose audio is missing is refused before any work, the key and file named.
+  job["source"]["audio"] = "nope.wav";
+  std::ofstream(path) << job.dump(2);
+  r = rigmap("run '" + path + "' -o '" + (dir_ / "bad").string() + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("source.audio"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("nope.wav"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "clip.json"));
+}
