@@ -241,7 +241,7 @@ struct AudioTrack::Impl {
     if (rc < 0) fail("avcodec_parameters_from_context failed", rc);
     stream->time_base = encoder->time_base;
 
-    AVChannelLayout in_layout;
+    AVChannelLayout in_layout{};
     if (dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC || dec->ch_layout.nb_channels < 1) {
       av_channel_layout_default(&in_layout, std::max(1, dec->ch_layout.nb_channels));
     } else {
