@@ -174,10 +174,8 @@ JobSpec read_job(const std::string& path) {
       get(s, "rig", job.source_rig, "source.", problems);
       get(s, "video", job.source_video, "source.", problems);
       get(s, "audio", job.audio, "source.", problems);
-      if (s.contains("audio_offset")) {
-        job.has_audio_offset = true;
-        get(s, "audio_offset", job.audio_offset, "source.", problems);
-      }
+      job.has_audio_offset = s.contains("audio_offset");
+      get(s, "audio_offset", job.audio_offset, "source.", problems);
       read_source_options(s, job.source_read, problems);
     } else {
       problems.push_back("source: expected a path or {\"sequence\": ..., \"rig\": ...}");

@@ -40,6 +40,7 @@ void run_job(const JobSpec& job, const RunOptions& options) {
   manifest.add_input("character", resolve(job, job.character));
   if (!job.source_rig.empty()) manifest.add_input("source_rig", resolve(job, job.source_rig));
   if (!job.source_video.empty()) manifest.add_input("source_video", resolve(job, job.source_video));
+  if (!job.audio.empty()) manifest.add_input("audio", resolve(job, job.audio));
 
   const retarget::Sequence src = load_source(job);
   say(

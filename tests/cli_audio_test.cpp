@@ -139,6 +139,26 @@ TEST_F(Audio, ABroadcastWavIsPlacedByItsTimecodeUnlessAnOffsetIsGiven) {
   EXPECT_NEAR(click_seconds(dir_ / "offset.mp4"), (9 - 8) / kFps, 1 / kFps);
 }
 
+TEST_F(Audio, ASourceVideoGivesItsOwnSoundPlacedByItsTimecode) {
+  // A .mov as Live Link Face records one: video, sound and a tmcd track (10:00:00:05, frame 5 of
+  // the take). Its click 0.5 s in is frame 20, 12 frames into the clip of frames 8-23.
+  write_click_wav(dir_ / "click.wav", 1.2, 0.5);
+  const fs::path mov = dir_ / "take.mov";
+  const cli_test::RunResult made = cli_test::shell(
+      "ffmpeg -v error -y -f lavfi -i color=c=gray:s=32x32:r=30:d=1.2 -i '" +
+      (dir_ / "click.wav").string() +
+      "' -c:v libx264 -preset ultrafast -c:a aac -timecode 10:00:00:05 -shortest '" + mov.string() +
+      "'");
+  ASSERT_EQ(made.status, 0) << made.output;
+  const cli_test::RunResult r =
+      rigmap("compare --source '" + mov.string() + "' --panel 'A=builtin:actor:" + take_ +
+             "' --size 64x64 --frames 8-23 --no-frames -q -o '" + (dir_ / "frames").string() +
+             "' --video '" + (dir_ / "compare.mp4").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(click_seconds(dir_ / "compare.mp4"), 12 / kFps, 1 / kFps);
+  EXPECT_EQ(probe_timecode(dir_ / "compare.mp4"), "10:00:00:08");
+}
+
 TEST_F(Audio, BadAudioIsExitTwoNamingTheFile) {
   const std::string missing = (dir_ / "missing.wav").string();
   cli_test::RunResult r = render("missing", "--audio '" + missing + "'");
@@ -182,6 +202,13 @@ TEST_F(Audio, AJobsSoundSurvivesShardsAndEncode) {
   const std::string out = (dir_ / "run").string();
   cli_test::RunResult r = rigmap("run '" + path + "' -o '" + out + "' --stage fit -q");
   ASSERT_EQ(r.status, 0) << r.output;
+  // The manifest records the audio with its checksum, as every input.
+  bool recorded = false;
+  for (const auto& input :
+       nlohmann::json::parse(cli_test::slurp(out + "/manifest-fit.json"))["inputs"])
+    recorded =
+        recorded || (input["role"] == "audio" && input["sha256"].get<std::string>().size() == 64);
+  EXPECT_TRUE(recorded);
   for (const char* shard : {"0/2", "1/2"}) {
     r = rigmap("run '" + path + "' -o '" + out + "' --stage render -q --shard " + shard);
     ASSERT_EQ(r.status, 0) << r.output;
