@@ -203,11 +203,13 @@ TEST_F(Audio, AJobsSoundSurvivesShardsAndEncode) {
   cli_test::RunResult r = rigmap("run '" + path + "' -o '" + out + "' --stage fit -q");
   ASSERT_EQ(r.status, 0) << r.output;
   // The manifest records the audio with its checksum, as every input.
+  const nlohmann::json manifest =
+      nlohmann::json::parse(cli_test::slurp(out + "/manifest-fit.json"));
   bool recorded = false;
-  for (const auto& input :
-       nlohmann::json::parse(cli_test::slurp(out + "/manifest-fit.json"))["inputs"])
-    recorded =
-        recorded || (input["role"] == "audio" && input["sha256"].get<std::string>().size() == 64);
+  for (const auto& input : manifest["inputs"]) {
+    recorded = recorded || (input.value("role", "") == "audio" &&
+                            input.value("sha256", std::string()).size() == 64);
+  }
   EXPECT_TRUE(recorded);
   for (const char* shard : {"0/2", "1/2"}) {
     r = rigmap("run '" + path + "' -o '" + out + "' --stage render -q --shard " + shard);
