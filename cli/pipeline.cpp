@@ -40,6 +40,7 @@ void run_job(const JobSpec& job, const RunOptions& options) {
   manifest.add_input("character", resolve(job, job.character));
   if (!job.source_rig.empty()) manifest.add_input("source_rig", resolve(job, job.source_rig));
   if (!job.source_video.empty()) manifest.add_input("source_video", resolve(job, job.source_video));
+  if (!job.audio.empty()) manifest.add_input("audio", resolve(job, job.audio));
 
   const retarget::Sequence src = load_source(job);
   say(
@@ -77,6 +78,9 @@ void encode_clip(const std::string& dir, const std::string& out_path,
   video.fps = render::fps_to_rational(clip.fps);
   video.crf = options.crf;
   video.preset = options.preset;
+  video.audio = clip.audio;  // the sound and timecode the fit stage placed (clip.json)
+  video.audio_start = clip.audio_start;
+  video.timecode = clip.timecode;
   Progress progress("encode", static_cast<int64_t>(clip.frames.size()), options.quiet);
   render::encode_image_sequence((fs::path(dir) / clip.frames_dir).string(), clip.pattern,
                                 clip.frames, video,
