@@ -18,6 +18,7 @@
 #include "progress.h"
 #include "render/image_io.h"
 #include "render/plot.h"
+#include "render/svg.h"
 #include "retarget/evaluation.h"
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
@@ -35,24 +36,28 @@ void write_text_file(const fs::path& dir, const std::string& name, const std::st
   rigmap::write_file_atomically((dir / name).string(), [&](std::ostream& f) { f << text; });
 }
 
+// Each plot as an anti-aliased PNG (plot.file) and as SVG beside it (the same name, .svg).
 void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationPlot>& plots) {
   for (const retarget::EvaluationPlot& plot : plots) {
     render::PlotOptions options;
     options.title = plot.title;
     options.x_label = plot.x_label;
     options.y_label = plot.y_label;
-    const std::string path = (dir / plot.file).string();
+    const fs::path path = dir / plot.file;
+    render::VectorScene scene;
     if (plot.bars) {
       std::vector<render::PlotBar> bars;
       for (const auto& b : plot.bar_values) bars.push_back({b.label, b.value, b.spread});
       options.height = 300;
-      render::write_image(render::bar_chart(bars, options), path);
+      scene = render::bar_chart_scene(bars, options);
     } else {
       std::vector<render::PlotSeries> series;
       for (const auto& s : plot.series) series.push_back({s.name, s.x, s.y, s.spread});
       options.log_y = true;
-      render::write_image(render::line_plot(series, options), path);
+      scene = render::line_plot_scene(series, options);
     }
+    render::write_image(render::rasterize(scene, options.supersample), path.string());
+    render::write_svg(scene, fs::path(path).replace_extension(".svg").string());
   }
 }
 
@@ -127,7 +132,7 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   for (const auto& r : rows) failed += r.ok ? 0 : 1;
   say(global, "eval: " + std::to_string(rows.size()) + " runs (" + std::to_string(failed) +
                   " failed); wrote " + (dir / "report.md").string() + ", results.csv and " +
-                  std::to_string(plots.size()) + " plots");
+                  std::to_string(plots.size()) + " plots (PNG and SVG)");
 }
 
 }  // namespace

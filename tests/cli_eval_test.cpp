@@ -19,6 +19,7 @@
 #include "rig/builtin.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
+#include "svg_test_util.h"
 
 namespace fs = std::filesystem;
 
@@ -86,6 +87,16 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
   EXPECT_NE(md.find("Cross-talk"), std::string::npos);
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".svg") {
+      EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".png"))) << e.path();
+      std::string error;
+      if (!svg_test::python().empty()) {
+        const nlohmann::json svg = svg_test::summary(e.path().string(), error);
+        ASSERT_TRUE(svg.is_object()) << e.path() << ": " << error;
+        EXPECT_GE(svg["counts"].value("text", 0), 5) << e.path();  // title, axis label, ticks
+      }
+      continue;
+    }
     if (e.path().extension() != ".png") {
       EXPECT_TRUE(e.path().filename() == "report.md" || e.path().filename() == "results.csv")
           << "unexpected " << e.path();
@@ -95,6 +106,7 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
     EXPECT_GE(im.width, 600);
     EXPECT_GE(im.height, 200);
     EXPECT_NE(md.find(e.path().filename().string()), std::string::npos);
+    EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".svg"))) << e.path();
     ++pngs;
   }
   EXPECT_GE(pngs, 4);  // rmse per solver group and selection, cross-talk per selection

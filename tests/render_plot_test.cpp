@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "render/plot.h"
+#include "render/svg.h"
+#include "render_test_util.h"
+#include "svg_test_util.h"
 
 namespace {
 
@@ -77,6 +81,69 @@ TEST(RenderPlot, BarLengthsFollowTheValues) {
   const int small = bar_len(70 + 5 + row + 4);
   ASSERT_GT(small, 0);
   EXPECT_NEAR(static_cast<double>(big) / small, 4.0, 0.1);
+}
+
+// The SVG of a plot is well-formed XML holding what the raster shows as vector elements: a
+// polyline per series, a marker per point, the title, axis labels, tick labels and legend as
+// <text>; text is escaped.
+TEST(RenderPlot, SvgIsWellFormedWithTextAsText) {
+  if (svg_test::python().empty()) GTEST_SKIP() << "no python3 to parse the SVG with";
+  render::PlotSeries a{"a <&> b", {4, 8, 16}, {1.0, 0.5, 0.25}, {0.1, 0.1, 0.1}};
+  render::PlotSeries b{"flat", {4, 8, 16}, {0.3, 0.3, 0.3}, {}};
+  render::PlotOptions o;
+  o.title = "rmse vs labels";
+  o.x_label = "labelled frames l";
+  o.y_label = "rmse (rig units)";
+  o.width = 640;
+  o.height = 400;
+  const render::VectorScene scene = render::line_plot_scene({a, b}, o);
+  const std::string path = render_test::output_dir("plot_svg") + "/plot.svg";
+  render::write_svg(scene, path);
+  std::string error;
+  const nlohmann::json s = svg_test::summary(path, error);
+  ASSERT_TRUE(s.is_object()) << error;
+  EXPECT_EQ(s["width"], 640.0);
+  EXPECT_EQ(s["height"], 400.0);
+  EXPECT_EQ(s["counts"]["polyline"], 2);  // one per series
+  // 3 points per series plus one legend marker each: circles for a, squares (polygons) for b.
+  EXPECT_EQ(s["counts"]["circle"], 4);
+  EXPECT_EQ(s["counts"]["polygon"], 4);
+  std::set<std::string> texts;
+  for (const auto& t : s["texts"]) texts.insert(t["text"].get<std::string>());
+  for (const char* expected :
+       {"rmse vs labels", "labelled frames l", "rmse (rig units)", "a <&> b", "flat", "16"}) {
+    EXPECT_TRUE(texts.count(expected)) << "no <text> " << expected;
+  }
+}
+
+// The PNG is anti-aliased: a sloped line leaves pixels between its colour and the white ground,
+// and the result is the same on every call.
+TEST(RenderPlot, RasterIsAntiAliasedAndDeterministic) {
+  render::PlotSeries a{"rising", {0, 10}, {0.0, 1.0}, {}};
+  render::PlotOptions o;
+  o.width = 400;
+  o.height = 300;
+  o.font_size = 12;
+  const render::Image smooth = render::line_plot({a}, o);
+  EXPECT_EQ(smooth.pixels, render::line_plot({a}, o).pixels);
+  o.supersample = 1;
+  const render::Image hard = render::line_plot({a}, o);
+  // Blend shades of the series colour with white, inside the plot area (left of the legend).
+  const render::Color c = render::plot_color(0);
+  auto blends = [&](const render::Image& im) {
+    int n = 0;
+    for (int y = 80; y < 220; ++y)
+      for (int x = 100; x < 250; ++x) {
+        const uint8_t* p = im.pixel(x, y);
+        const double t = (255.0 - p[2]) / (255.0 - render::to_byte(c[2]));
+        const bool on_mix = t > 0.15 && t < 0.85 &&
+                            std::abs(p[0] - (255.0 - t * (255.0 - render::to_byte(c[0])))) < 3;
+        n += on_mix ? 1 : 0;
+      }
+    return n;
+  };
+  EXPECT_GT(blends(smooth), 100);
+  EXPECT_GT(blends(smooth), 5 * blends(hard) + 10);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "render/plot.h"
+#include "render/svg.h"
 #include "rig/error.h"
 #include "rigmap/atomic_file.h"
 
@@ -30,31 +31,8 @@ void write_text(const std::string& path, const std::string& text) {
   rigmap::write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
-std::string escape(const std::string& s) {  // HTML and XML text and attributes
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      case '\'':
-        o += "&#39;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
+// HTML and XML text and attributes.
+std::string escape(const std::string& s) { return xml_escape(s); }
 
 std::string num(double v, const char* f = "%.6g") {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "render/svg.h"
 #include "render/text.h"
 
 namespace render {
@@ -17,52 +18,6 @@ const Color kInk{0.1f, 0.1f, 0.1f};
 const Color kGrid{0.88f, 0.88f, 0.88f};
 const Color kAxis{0.35f, 0.35f, 0.35f};
 const Color kWhite{1.0f, 1.0f, 1.0f};
-
-void put(Image& im, int x, int y, const Color& c) {
-  if (x < 0 || y < 0 || x >= im.width || y >= im.height) return;
-  uint8_t* p = im.pixel(x, y);
-  p[0] = to_byte(c[0]);
-  p[1] = to_byte(c[1]);
-  p[2] = to_byte(c[2]);
-  p[3] = 255;
-}
-
-// A line of the given thickness (square pen), by stepping along its longer axis.
-void line(Image& im, double x0, double y0, double x1, double y1, const Color& c, int thick) {
-  const double dx = x1 - x0, dy = y1 - y0;
-  const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(dx), std::abs(dy)))));
-  const int h = thick / 2;
-  for (int i = 0; i <= steps; ++i) {
-    const double t = static_cast<double>(i) / steps;
-    const int x = static_cast<int>(std::lround(x0 + t * dx));
-    const int y = static_cast<int>(std::lround(y0 + t * dy));
-    for (int a = -h; a < thick - h; ++a)
-      for (int b = -h; b < thick - h; ++b) put(im, x + a, y + b, c);
-  }
-}
-
-void marker(Image& im, double cx, double cy, int shape, const Color& c, int r) {
-  const int x0 = static_cast<int>(std::lround(cx)), y0 = static_cast<int>(std::lround(cy));
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx) {
-      bool in = false;
-      switch (shape % 4) {
-        case 0:
-          in = dx * dx + dy * dy <= r * r;
-          break;  // circle
-        case 1:
-          in = true;
-          break;  // square
-        case 2:
-          in = dy >= -r && 2 * std::abs(dx) <= (dy + r);
-          break;  // triangle
-        default:
-          in = std::abs(dx) + std::abs(dy) <= r;
-          break;  // diamond
-      }
-      if (in) put(im, x0 + dx, y0 + dy, c);
-    }
-}
 
 std::string font_or_default(const std::string& f) { return f.empty() ? default_font_path() : f; }
 
@@ -117,7 +72,7 @@ std::string format_tick(double value, double step) {
   return s;
 }
 
-Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
+VectorScene line_plot_scene(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   const std::string font = font_or_default(o.font_path);
   const int fs = o.font_size;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin;
@@ -167,7 +122,11 @@ Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   legend_w += 60;
   const int left = 90, top = 70, bottom = 70;
   const int right = legend_w + 30;
-  Image im(o.width, o.height, kWhite);
+  VectorScene scene;
+  scene.width = o.width;
+  scene.height = o.height;
+  scene.background = kWhite;
+  scene.font = font;
   const int pw = o.width - left - right, ph = o.height - top - bottom;
   if (pw < 50 || ph < 50)
     throw std::invalid_argument("line_plot: the image is too small for the legend");
@@ -179,60 +138,65 @@ Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   const double ystep = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
   for (double t : yt) {
     const double y = pyt(t);
-    line(im, left, y, left + pw, y, kGrid, 1);
+    scene.line(left, y, left + pw, y, kGrid, 1);
     const double v = o.log_y ? std::pow(10.0, t) : t;
     const std::string lab =
         o.log_y ? format_tick(v, std::pow(10.0, std::floor(t + 1e-9))) : format_tick(t, ystep);
-    draw_text(im, left - 8, static_cast<int>(y) + fs / 3, lab, fs, kInk, font, TextAlign::right);
+    scene.text(left - 8, static_cast<int>(y) + fs / 3, lab, fs, kInk, TextAlign::right);
   }
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
   for (double t : xt) {
     const double x = px(t);
-    line(im, x, top, x, top + ph, kGrid, 1);
-    line(im, x, top + ph, x, top + ph + 5, kAxis, 1);
-    draw_text(im, static_cast<int>(x), top + ph + 8 + fs, format_tick(t, xstep), fs, kInk, font,
-              TextAlign::center);
+    scene.line(x, top, x, top + ph, kGrid, 1);
+    scene.line(x, top + ph, x, top + ph + 5, kAxis, 1);
+    scene.text(static_cast<int>(x), top + ph + 8 + fs, format_tick(t, xstep), fs, kInk,
+               TextAlign::center);
   }
-  line(im, left, top, left, top + ph, kAxis, 2);
-  line(im, left, top + ph, left + pw, top + ph, kAxis, 2);
-  draw_text(im, left + pw / 2, o.height - 18, o.x_label, fs, kInk, font, TextAlign::center);
-  draw_text(im, left - 70, top - 14, o.y_label, fs, kInk, font, TextAlign::left);
-  draw_text(im, o.width / 2, 32, o.title, fs + 6, kInk, font, TextAlign::center);
+  scene.line(left, top, left, top + ph, kAxis, 2);
+  scene.line(left, top + ph, left + pw, top + ph, kAxis, 2);
+  scene.text(left + pw / 2, o.height - 18, o.x_label, fs, kInk, TextAlign::center);
+  scene.text(left - 70, top - 14, o.y_label, fs, kInk, TextAlign::left);
+  scene.text(o.width / 2, 32, o.title, fs + 6, kInk, TextAlign::center);
 
   // Series.
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& s = series[k];
     const Color c = plot_color(static_cast<int>(k));
-    const int shape = static_cast<int>(k / 12 + k) % 4;
-    bool have_prev = false;
-    double qx = 0, qy = 0;
+    const auto shape = static_cast<MarkerShape>(static_cast<int>(k / 12 + k) % 4);
+    // One polyline per run of usable points (a skipped point breaks the line).
+    std::vector<double> run;
+    auto flush = [&]() {
+      if (run.size() >= 4) scene.polyline(run, c, 2);
+      run.clear();
+    };
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!usable(s.y[i])) {
-        have_prev = false;
+        flush();
         continue;
       }
       const double cx = px(s.x[i]), cy = py(s.y[i]);
-      if (have_prev) line(im, qx, qy, cx, cy, c, 2);
+      run.push_back(cx);
+      run.push_back(cy);
       if (!s.spread.empty() && s.spread[i] > 0.0) {
         const double lo =
             o.log_y ? std::max(s.y[i] - s.spread[i], std::pow(10.0, y0)) : s.y[i] - s.spread[i];
-        line(im, cx, py(lo), cx, py(s.y[i] + s.spread[i]), c, 1);
+        scene.line(cx, py(lo), cx, py(s.y[i] + s.spread[i]), c, 1);
       }
-      qx = cx, qy = cy, have_prev = true;
     }
+    flush();
     for (size_t i = 0; i < s.x.size(); ++i)
-      if (usable(s.y[i])) marker(im, px(s.x[i]), py(s.y[i]), shape, c, 4);
+      if (usable(s.y[i])) scene.marker(px(s.x[i]), py(s.y[i]), shape, 4, c);
     // Legend entry.
     const int ly = top + 10 + static_cast<int>(k) * (fs + 8);
     const int lx = left + pw + 25;
-    line(im, lx, ly - fs / 3, lx + 30, ly - fs / 3, c, 2);
-    marker(im, lx + 15, ly - fs / 3, shape, c, 4);
-    draw_text(im, lx + 40, ly, s.name, fs, kInk, font);
+    scene.line(lx, ly - fs / 3, lx + 30, ly - fs / 3, c, 2);
+    scene.marker(lx + 15, ly - fs / 3, shape, 4, c);
+    scene.text(lx + 40, ly, s.name, fs, kInk);
   }
-  return im;
+  return scene;
 }
 
-Image bar_chart(const std::vector<PlotBar>& bars, const PlotOptions& o) {
+VectorScene bar_chart_scene(const std::vector<PlotBar>& bars, const PlotOptions& o) {
   const std::string font = font_or_default(o.font_path);
   const int fs = o.font_size;
   int label_w = 0;
@@ -245,7 +209,11 @@ Image bar_chart(const std::vector<PlotBar>& bars, const PlotOptions& o) {
   const int row = fs + 12;
   const int left = label_w + 30, top = 70, bottom = 70, right = 110;
   const int height = std::max(o.height, top + bottom + row * static_cast<int>(bars.size()) + 10);
-  Image im(o.width, height, kWhite);
+  VectorScene scene;
+  scene.width = o.width;
+  scene.height = height;
+  scene.background = kWhite;
+  scene.font = font;
   const int pw = o.width - left - right, ph = height - top - bottom;
   if (pw < 50) throw std::invalid_argument("bar_chart: the image is too narrow for the labels");
   const std::vector<double> xt = nice_ticks(0.0, vmax > 0.0 ? vmax : 1.0, 6);
@@ -254,32 +222,40 @@ Image bar_chart(const std::vector<PlotBar>& bars, const PlotOptions& o) {
   const double step = xt.size() > 1 ? xt[1] - xt[0] : 1.0;
   for (double t : xt) {
     const double x = px(t);
-    line(im, x, top, x, top + ph, kGrid, 1);
-    draw_text(im, static_cast<int>(x), top + ph + 8 + fs, format_tick(t, step), fs, kInk, font,
-              TextAlign::center);
+    scene.line(x, top, x, top + ph, kGrid, 1);
+    scene.text(static_cast<int>(x), top + ph + 8 + fs, format_tick(t, step), fs, kInk,
+               TextAlign::center);
   }
-  line(im, left, top, left, top + ph, kAxis, 2);
-  line(im, left, top + ph, left + pw, top + ph, kAxis, 2);
-  draw_text(im, left + pw / 2, height - 18, o.x_label, fs, kInk, font, TextAlign::center);
-  draw_text(im, o.width / 2, 32, o.title, fs + 6, kInk, font, TextAlign::center);
+  scene.line(left, top, left, top + ph, kAxis, 2);
+  scene.line(left, top + ph, left + pw, top + ph, kAxis, 2);
+  scene.text(left + pw / 2, height - 18, o.x_label, fs, kInk, TextAlign::center);
+  scene.text(o.width / 2, 32, o.title, fs + 6, kInk, TextAlign::center);
   for (size_t k = 0; k < bars.size(); ++k) {
     const PlotBar& b = bars[k];
     const int y = top + 5 + static_cast<int>(k) * row;
-    draw_text(im, left - 8, y + row / 2 + fs / 3, b.label, fs, kInk, font, TextAlign::right);
+    scene.text(left - 8, y + row / 2 + fs / 3, b.label, fs, kInk, TextAlign::right);
     const double v = std::isfinite(b.value) ? std::max(0.0, b.value) : 0.0;
     const int w = static_cast<int>(std::lround(px(v) - left));
-    fill_rect(im, left + 1, y + 3, w, row - 6, plot_color(0));
+    scene.rect(left + 1, y + 3, w, row - 6, plot_color(0));
     if (b.spread > 0.0 && std::isfinite(b.spread)) {
       const double lo = px(std::max(0.0, v - b.spread)), hi = px(v + b.spread);
-      line(im, lo, y + row / 2, hi, y + row / 2, kInk, 1);
-      line(im, hi, y + 5, hi, y + row - 5, kInk, 1);
+      scene.line(lo, y + row / 2, hi, y + row / 2, kInk, 1);
+      scene.line(hi, y + 5, hi, y + row - 5, kInk, 1);
     }
     char s[32];
     std::snprintf(s, sizeof s, "%.3g", v);
-    draw_text(im, static_cast<int>(px(v + std::max(0.0, b.spread))) + 6, y + row / 2 + fs / 3, s,
-              fs - 2, kInk, font);
+    scene.text(static_cast<int>(px(v + std::max(0.0, b.spread))) + 6, y + row / 2 + fs / 3, s,
+               fs - 2, kInk);
   }
-  return im;
+  return scene;
+}
+
+Image line_plot(const std::vector<PlotSeries>& series, const PlotOptions& options) {
+  return rasterize(line_plot_scene(series, options), options.supersample);
+}
+
+Image bar_chart(const std::vector<PlotBar>& bars, const PlotOptions& options) {
+  return rasterize(bar_chart_scene(bars, options), options.supersample);
 }
 
 }  // namespace render
