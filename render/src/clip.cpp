@@ -357,7 +357,7 @@ struct ClipRenderer::Impl {
 
   const Image& render(int row, int run_index) {
     for (size_t i = 0; i < panels.size(); ++i) fill_panel(panels[i], row);
-    if (!compositor) return panels.front().image;
+    if (!compositor && options.burnins.empty()) return panels.front().image;
     const auto compose_start = Clock::now();
     FrameLabel label;
     label.frame = timeline.frames[static_cast<size_t>(row)];
@@ -366,7 +366,15 @@ struct ClipRenderer::Impl {
     label.fps = timeline.fps;
     label.guessing =
         !options.extrapolation.empty() && options.extrapolation[static_cast<size_t>(row)] > 1.0;
+    if (!compositor) {  // one panel with burn-ins
+      frame = panels.front().image;
+      if (frame.empty()) frame = Image(options.panel_width, options.panel_height);
+      draw_burnins(frame, options.burnins, label);
+      compose_seconds += seconds_since(compose_start);
+      return frame;
+    }
     compositor->compose(panel_images, label, options.curves_over_run ? run_index : row, frame);
+    draw_burnins(frame, options.burnins, label);
     compose_seconds += seconds_since(compose_start);
     return frame;
   }
@@ -493,6 +501,21 @@ const ClipTimeline& ClipRenderer::timeline() const { return impl_->timeline; }
 
 double ClipRenderer::error_scale_mm() const { return impl_->error_max_mm; }
 
+Image ClipRenderer::slate() const { return make_slate(width(), height(), impl_->options.slate); }
+
+size_t ClipRenderer::panel_count() const { return impl_->panels.size(); }
+
+const Image& ClipRenderer::panel_image(size_t i) const { return impl_->panels.at(i).image; }
+
+const std::string& ClipRenderer::panel_caption(size_t i) const {
+  return impl_->panels.at(i).spec.caption;
+}
+
+bool ClipRenderer::panel_shows(size_t i) const {
+  const ClipPanel& p = impl_->panels.at(i).spec;
+  return p.rig || !p.video.empty() || !p.image_pattern.empty() || p.error_of >= 0;
+}
+
 const Image& ClipRenderer::render_frame(int row, int run_index) {
   if (row < 0 || static_cast<size_t>(row) >= impl_->timeline.frames.size()) {
     throw std::out_of_range("clip: row " + std::to_string(row) + " of " +
@@ -507,6 +530,10 @@ ClipStats ClipRenderer::run(const ClipRun& run) {
   ClipStats stats;
   Image kept_frame;
   const int64_t total = static_cast<int64_t>(run.rows.size());
+  if (run.lead_in && !run.rows.empty()) {
+    const int64_t before = clip.timeline.frames.at(static_cast<size_t>(run.rows.front())) - 1;
+    for (FrameSink* sink : run.sinks) sink->write(*run.lead_in, before);
+  }
   for (size_t k = 0; k < run.rows.size(); ++k) {
     const int row = run.rows[k];
     const int64_t number = clip.timeline.frames.at(static_cast<size_t>(row));

@@ -237,6 +237,113 @@ void Compositor::compose(const std::vector<const Image*>& panels, const FrameLab
   }
 }
 
+// ---- burn-ins and slate ----
+
+std::string expand_fields(const std::string& text, const std::map<std::string, std::string>& fields,
+                          std::vector<std::string>* unknown) {
+  std::string out;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 2, "{{") == 0) {
+      out += '{';
+      ++i;
+      continue;
+    }
+    const size_t close = text[i] == '{' ? text.find('}', i) : std::string::npos;
+    if (close == std::string::npos) {
+      out += text[i];
+      continue;
+    }
+    const std::string name = text.substr(i + 1, close - i - 1);
+    const auto it = fields.find(name);
+    if (it != fields.end()) {
+      out += it->second;
+    } else {
+      if (unknown) unknown->push_back(name);
+      out += text.substr(i, close - i + 1);
+    }
+    i = close;
+  }
+  return out;
+}
+
+void blend_rect(Image& dst, int x, int y, int w, int h, const Color& color, float opacity) {
+  const int x0 = std::max(0, x), y0 = std::max(0, y);
+  const int x1 = std::min(dst.width, x + w), y1 = std::min(dst.height, y + h);
+  const int a = static_cast<int>(std::lround(std::clamp(opacity, 0.0f, 1.0f) * 256.0f));
+  const int c[3] = {to_byte(color[0]), to_byte(color[1]), to_byte(color[2])};
+  for (int yy = y0; yy < y1; ++yy) {
+    uint8_t* p = dst.pixel(x0, yy);
+    for (int xx = x0; xx < x1; ++xx, p += 4) {
+      for (int k = 0; k < 3; ++k)
+        p[k] = static_cast<uint8_t>((p[k] * (256 - a) + c[k] * a + 128) >> 8);
+      p[3] = 255;
+    }
+  }
+}
+
+void draw_burnins(Image& frame, const Burnins& burnins, const FrameLabel& label) {
+  if (burnins.empty() || frame.empty()) return;
+  const std::string font = burnins.font.empty() ? default_font_path() : burnins.font;
+  check_font(font);
+  const int fs = burnins.font_size > 0 ? burnins.font_size : std::clamp(frame.height / 36, 10, 28);
+  const int pad = std::max(2, fs / 4);
+  std::map<std::string, std::string> fields = burnins.fields;
+  fields["frame"] = std::to_string(label.frame);
+  fields["timecode"] = format_timecode(label.seconds, label.fps);
+  const std::string* corners[4] = {&burnins.top_left, &burnins.top_right, &burnins.bottom_left,
+                                   &burnins.bottom_right};
+  for (int k = 0; k < 4; ++k) {
+    if (corners[k]->empty()) continue;
+    const std::string text =
+        fit_text(expand_fields(*corners[k], fields), frame.width / 2 - 4 * pad, fs, font);
+    if (text.empty()) continue;
+    const int w = text_width(text, fs, font) + 2 * pad;
+    const int h = fs + 2 * pad;
+    const bool right = k % 2 == 1, bottom = k >= 2;
+    const int x = right ? frame.width - pad - w : pad;
+    const int y = bottom ? frame.height - pad - h : pad;
+    blend_rect(frame, x, y, w, h, burnins.backing, burnins.opacity);
+    // The baseline a fifth of the size above the box's bottom padding (room for descenders).
+    draw_text(frame, x + pad, y + pad + fs - fs / 5, text, fs, burnins.text, font);
+  }
+}
+
+Image make_slate(int width, int height, const SlateOptions& options) {
+  if (width < 16 || height < 16) {
+    throw std::invalid_argument("make_slate: " + std::to_string(width) + "x" +
+                                std::to_string(height) + ", expected at least 16x16");
+  }
+  const std::string font = options.font.empty() ? default_font_path() : options.font;
+  check_font(font);
+  std::vector<std::pair<std::string, std::string>> fields;
+  for (const auto& f : options.fields) {
+    if (!f.second.empty()) fields.push_back(f);
+  }
+  // Sizes from the height, smaller when the lines would not fit: the title two lines' worth.
+  const int lines = static_cast<int>(fields.size()) + 3;
+  int fs = std::clamp(height / 22, 8, 32);
+  while (fs > 8 && lines * fs * 3 / 2 > height * 4 / 5) --fs;
+  const int title_fs = fs * 8 / 5, step = fs * 3 / 2;
+  Image slate(width, height, options.background);
+  int y = (height - (lines * step)) / 2 + title_fs;
+  draw_text(slate, width / 2, y, fit_text(options.title, width - 2 * fs, title_fs, font), title_fs,
+            options.text, font, TextAlign::center);
+  y += 2 * step;
+  // A rule under the title, then the fields: names right-aligned left of the centre line, values
+  // left-aligned right of it.
+  fill_rect(slate, width / 8, y - step - fs / 4, width * 3 / 4, std::max(1, fs / 10),
+            options.label);
+  const int split = width * 2 / 5, gap = fs;
+  for (const auto& f : fields) {
+    draw_text(slate, split - gap / 2, y, fit_text(f.first, split - gap, fs, font), fs,
+              options.label, font, TextAlign::right);
+    draw_text(slate, split + gap / 2, y, fit_text(f.second, width - split - gap, fs, font), fs,
+              options.text, font);
+    y += step;
+  }
+  return slate;
+}
+
 Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
                          const ContactSheetOptions& options) {
   if (tiles.empty())

@@ -93,6 +93,11 @@ struct ClipOptions {
   // The extrapolation flag of each timeline row (retarget::extrapolation; empty: unknown). Where it
   // is over 1 the composed frame marks the panels that guess (mark_guessing fills it).
   std::vector<double> extrapolation;
+  // Burn-ins over every frame (composed or a single panel's; render/compositor.h); none when
+  // empty.
+  Burnins burnins;
+  // The slate (ClipRenderer::slate): a card of the frame's size before the first frame.
+  SlateOptions slate;
   // The error views' scale, the same for every panel and frame of the clip.
   struct ErrorScale {
     double unit_mm = 10.0;  // millimetres per mesh unit (ICT-FaceKit and the built-in faces: cm)
@@ -153,7 +158,10 @@ void add_track_curves(const retarget::Sequence& track, const std::vector<std::st
 
 // What one run of a clip renders and where it goes.
 struct ClipRun {
-  std::vector<int> rows;              // timeline rows, in order
+  std::vector<int> rows;  // timeline rows, in order
+  // Written to `sinks` (not new_frames or the sheet) before the first row, numbered the first
+  // row's frame - 1: a slate at the head of the video. Null: none.
+  const Image* lead_in = nullptr;
   std::vector<FrameSink*> sinks;      // every frame of the run (kept ones too)
   FrameSink* new_frames = nullptr;    // only the frames this run renders
   ContactSheetSink* sheet = nullptr;  // the frames it wants (kept ones too)
@@ -215,6 +223,17 @@ class ClipRenderer {
   const ClipTimeline& timeline() const;
   // The top of the error views' colour scale in mm (ClipOptions::error; 0 without error views).
   double error_scale_mm() const;
+
+  // The slate (ClipOptions::slate) at the frame's size.
+  Image slate() const;
+
+  // The panels of the last frame rendered (each panel's own image, before composing; empty where
+  // blank), their captions, and whether a panel shows anything at all (a rig, video, images or
+  // an error view; not a blank cell).
+  size_t panel_count() const;
+  const Image& panel_image(size_t i) const;
+  const std::string& panel_caption(size_t i) const;
+  bool panel_shows(size_t i) const;
 
   // Renders timeline row `row` (`run_index`: its place in the run, for the curve cursor); the
   // image is owned by the renderer and overwritten by the next call.

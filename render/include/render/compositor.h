@@ -7,6 +7,7 @@
 // a template; compose() copies it, places the panels, the frame label and the cursor.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,46 @@ struct FrameLabel {
   double fps = 30.0;
   bool guessing = false;  // the mapping extrapolates here (extrapolation flag over 1)
 };
+
+// Burn-ins, as review clips carry them: a line of text in each chosen corner of the frame over a
+// semi-transparent backing. A corner's text names fields as {name}: {frame} and {timecode} are
+// the frame's, the rest come from `fields` (a job gives shot, version, date, methods, rigmap).
+struct Burnins {
+  std::string top_left, top_right, bottom_left, bottom_right;
+  std::map<std::string, std::string> fields;
+  int font_size = 0;     // 0: from the frame's height (height / 36, 10 to 28 px)
+  float opacity = 0.6f;  // of the backing
+  Color backing{0.0f, 0.0f, 0.0f};
+  Color text{1.0f, 1.0f, 1.0f};
+  std::string font;  // empty = default_font_path()
+  bool empty() const {
+    return top_left.empty() && top_right.empty() && bottom_left.empty() && bottom_right.empty();
+  }
+};
+
+// `text` with every {name} replaced by fields[name]; a name not in `fields` is appended to
+// `unknown` (when given) and left as written. "{{" is a literal brace.
+std::string expand_fields(const std::string& text, const std::map<std::string, std::string>& fields,
+                          std::vector<std::string>* unknown = nullptr);
+// Draws the burn-ins on `frame` (the corners' text expanded with the frame's number and
+// timecode, each shortened to half the frame's width).
+void draw_burnins(Image& frame, const Burnins& burnins, const FrameLabel& label);
+// Blends `color` over [x, x + w) x [y, y + h) of `dst` (clipped) at `opacity` (0..1), in integer
+// arithmetic (the same pixels everywhere).
+void blend_rect(Image& dst, int x, int y, int w, int h, const Color& color, float opacity);
+
+// A slate: the card before a review clip's first frame that names what it shows, a title and
+// one "name: value" line per field, centred, sized to the frame.
+struct SlateOptions {
+  std::string title = "rigmap review";
+  std::vector<std::pair<std::string, std::string>> fields;  // in order; empty values skipped
+  std::string font;                                         // empty = default_font_path()
+  Color background{0.07f, 0.07f, 0.08f};
+  Color text{0.92f, 0.92f, 0.92f};
+  Color label{0.60f, 0.62f, 0.66f};  // the field names
+};
+// Throws std::invalid_argument for a size under 16 x 16, std::runtime_error for a missing font.
+Image make_slate(int width, int height, const SlateOptions& options);
 
 class Compositor {
  public:
