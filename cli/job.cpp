@@ -130,6 +130,7 @@ json JobSpec::to_json() const {
   if (!frames.empty()) j["render"]["frames"] = frames;
   if (!truth.empty()) j["render"]["truth"] = truth;
   if (error_max_mm > 0.0) j["render"]["error_max_mm"] = error_max_mm;
+  review_keys_to_json(*this, j);
   if (!check.is_null()) j["check"] = check;
   return j;
 }
@@ -224,6 +225,7 @@ JobSpec read_job(const std::string& path) {
     get(o, "models", job.models_dir, "outputs.", problems);
     get(o, "gltf", job.gltf_dir, "outputs.", problems);
   }
+  read_review_keys(j.value("render", json()), j.value("outputs", json()), job, problems);
   if (j.contains("render")) {
     const json& r = j["render"];
     if (r.contains("size")) {

@@ -3,8 +3,10 @@
 // in one JSON description, what `rigmap run` executes and `rigmap demo` writes. Paths resolve
 // relative to the job file's folder. See README.md, "Job files", for the format.
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "retarget/sequence_io.h"
@@ -67,6 +69,24 @@ struct JobSpec {
   std::string truth;   // the character's true track: a truth panel and error views ("" = none)
   double error_max_mm = 0.0;  // the error views' scale (0: from the clip)
 
+  // Review clips: render.slate (a first frame naming the clip) and render.burnins (text in the
+  // frame's corners), both off by default, and the fields they show (job_review.cpp).
+  struct Review {
+    bool slate = false, burnins = false;
+    std::string shot, version, date, notes;  // shot "": the job file's name; date "": today
+    // The burn-ins' corners (top left, top right, bottom left, bottom right), with {fields}.
+    std::vector<std::string> corners = {"{shot} {version}", "{date}", "{methods}",
+                                        "{frame}  {timecode}"};
+  } review;
+  // outputs.figure: a grid of chosen frames x the clip's panels, for a paper (render/figure.h).
+  struct Figure {
+    std::string png, svg;         // output files ("" = none of that kind)
+    std::vector<int64_t> frames;  // source frame numbers; empty: `count` spread over the clip
+    int count = 4;
+    std::string title;
+    bool enabled() const { return !png.empty() || !svg.empty(); }
+  } figure;
+
   nlohmann::json check;  // "check": compare the frames with a reference after rendering (diff.h)
   // Not part of the file: `rigmap run --inputs-under DIR`; every input must resolve under it.
   std::string inputs_under;
@@ -85,6 +105,14 @@ void check_job(const JobSpec& job);
 // Appends each problem of `job` (missing files, unknown methods and options, bad sizes, its check
 // block, --inputs-under) to `problems` (job_problems.cpp).
 void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems);
+// render.slate and render.burnins of `render`, outputs.figure of `outputs` (either may be null),
+// into `job`; each problem appended (job_review.cpp).
+void read_review_keys(const nlohmann::json& render, const nlohmann::json& outputs, JobSpec& job,
+                      std::vector<std::string>& problems);
+void review_keys_to_json(const JobSpec& job, nlohmann::json& j);
+// The fields the slate and burn-ins show: shot, version, date, notes, source, character,
+// methods (the captions), rigmap (its version); {frame} and {timecode} come per frame.
+std::vector<std::pair<std::string, std::string>> review_fields(const JobSpec& job);
 // "builtin:..." names a built-in (a face, the take, the artist), not a path.
 inline bool is_builtin_spec(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 // Throws UsageError listing `problems` as the job's (the format read_job and check_job use).

@@ -135,6 +135,8 @@ std::vector<NamedOutput> named_outputs(const JobSpec& job) {
           {"outputs.tracks", job.tracks_dir, true},
           {"outputs.models", job.models_dir, true},
           {"outputs.gltf", job.gltf_dir, true},
+          {"outputs.figure.png", job.figure.png, false},
+          {"outputs.figure.svg", job.figure.svg, false},
           {"clip.json", "clip.json", false},
           {"examples.csv", "examples.csv", false}};
 }
@@ -188,8 +190,8 @@ void check_job_outputs(const JobSpec& job, const std::string& out_dir, const std
   for (const NamedOutput& o : named_outputs(job)) {
     const bool fit =
         o.key == "outputs.tracks" || o.key == "outputs.models" || o.key == "outputs.gltf";
-    const bool render =
-        o.key == "outputs.frames" || o.key == "outputs.video" || o.key == "outputs.sheet";
+    const bool render = o.key == "outputs.frames" || o.key == "outputs.video" ||
+                        o.key == "outputs.sheet" || o.key.rfind("outputs.figure", 0) == 0;
     if (o.path.empty() || !(fit ? stage != "render" : render && stage != "fit")) continue;
     const fs::path p = check_output(o.key, o.path, o.folder, root, unused);
     if (!p.empty()) probe_folder(o.folder ? p : p.parent_path(), o.key + " folder");

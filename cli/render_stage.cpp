@@ -123,6 +123,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
     render::mark_guessing(render::timeline_of(src), clip_info.extrapolation, clip_info.labelled, {},
                           clip_options);
   }
+  apply_review(job, clip_options);
   const render::GlContext gl(render::parse_gl_backend(job.gl));
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(src), clip_options);
 
@@ -135,6 +136,11 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   selection.last = std::min(selection.last, clip_range.last);
   render::ClipRun run;
   run.rows = job_rows(job, src.frames, clip_info.extrapolation, selection);
+  // The figure from a run over the whole clip, before the clip (a bad frame stops it early).
+  if (whole_clip) write_job_figure(job, clip, run.rows, options.out_dir, manifest);
+  // The slate heads the video.
+  const render::Image slate = job.review.slate ? clip.slate() : render::Image();
+  if (job.review.slate) run.lead_in = &slate;
   const std::string frames_dir = (base / clip_info.frames_dir).string();
   fs::create_directories(frames_dir);
   render::ClipOutputOptions output;
