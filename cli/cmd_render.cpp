@@ -49,6 +49,8 @@ void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
   render::ClipRun run;
   run.rows = rows;
   outputs.attach(run);
+  const render::Image slate = output.slate ? clip.slate() : render::Image();
+  if (output.slate) run.lead_in = &slate;
   Progress progress(what, static_cast<int64_t>(rows.size()), global.quiet);
   run.progress = [&progress](int64_t done, int64_t) { progress.update(done); };
   clip.run(run);
@@ -76,6 +78,7 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
   std::vector<render::ClipPanel> panels(1);
   panels[0].rig = driven.rig.get();
   panels[0].parameters = driven.bound.parameters;
+  apply_review_flags(command.output, command.params, {}, options);
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(driven.track), options);
   run_clip(clip, rows, files, "render", global);
 }
@@ -154,6 +157,9 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
   render::add_track_curves(clip_track, command.plot, rows, "", "--plot", specs[0].params,
                            options.curves);
   options.curves_over_run = true;
+  std::vector<std::string> captions;
+  for (const auto& spec : specs) captions.push_back(spec.caption);
+  apply_review_flags(command.output, command.source, captions, options);
   const render::GlContext gl(gl_backend(command.view.gl));
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(clip_track), options);

@@ -1,12 +1,14 @@
 #include "render_options.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include "render/audio.h"
 #include "render/camera.h"
 #include "retarget/sequence_io.h"
 #include "rig/sequence_source.h"
+#include "stages.h"
 
 namespace cli {
 
@@ -47,6 +49,26 @@ void add_output_flags(CLI::App* cmd, OutputOptions& output) {
   cmd->add_option("--audio-offset", output.audio_offset,
                   "Seconds from the take's first frame to the audio's start (default: by "
                   "timecode, else 0)");
+  cmd->add_flag("--slate", output.slate, "Start the video with a slate (shot, date, methods, ...)");
+  cmd->add_flag("--burnins", output.burnins,
+                "Burn shot, date, methods and frame / timecode into the frames' corners");
+  cmd->add_option("--shot", output.shot,
+                  "The shot the slate and burn-ins name (default: -o's name)");
+}
+
+void apply_review_flags(const OutputOptions& output, const std::string& source,
+                        const std::vector<std::string>& captions, render::ClipOptions& options) {
+  if (!output.slate && !output.burnins) return;
+  JobSpec job;
+  job.review.slate = output.slate;
+  job.review.burnins = output.burnins;
+  job.review.shot =
+      output.shot.empty()
+          ? std::filesystem::path(output.out_dir).lexically_normal().filename().string()
+          : output.shot;
+  job.source = source;
+  for (const std::string& caption : captions) job.methods.push_back({caption, caption, {}});
+  apply_review(job, options);
 }
 
 render::ClipOptions clip_options(const ViewOptions& view) {

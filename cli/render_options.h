@@ -35,6 +35,9 @@ struct OutputOptions {
   std::string audio;                                // --audio: the performance's sound in the video
   double audio_offset = kNoAudioOffset;             // --audio-offset: seconds from the take's start
   static constexpr double kNoAudioOffset = -1e300;  // not given: align by timecode
+  // --slate (the video's first frame), --burnins (text in the frames' corners), --shot NAME.
+  bool slate = false, burnins = false;
+  std::string shot;
 };
 
 void add_view_flags(CLI::App* cmd, ViewOptions& view);
@@ -44,6 +47,10 @@ void add_output_flags(CLI::App* cmd, OutputOptions& output);
 render::ClipOptions clip_options(const ViewOptions& view);
 // --gl; UsageError naming the option when bad.
 render::GlBackend gl_backend(const std::string& name);
+// --slate and --burnins into `options`, as a job's render.slate and render.burnins (true) would:
+// the shot --shot (default the output folder's name), the methods `captions`.
+void apply_review_flags(const OutputOptions& output, const std::string& source,
+                        const std::vector<std::string>& captions, render::ClipOptions& options);
 // Frames into -o (unless --no-frames) and --video at the track's rate divided by --every (so
 // that the video keeps real time).
 render::ClipOutputOptions clip_output_options(const OutputOptions& output, double fps, int every);

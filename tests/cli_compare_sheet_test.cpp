@@ -247,3 +247,31 @@ TEST_F(CompareSheet, SheetAtAFrameTheTrackLacksIsBadInput) {
 }
 
 }  // namespace
+
+// render --burnins --slate: the corners carry a blended backing (the frame's pixels darkened
+// there and only there), the video starts with the slate (one frame more than the frame files).
+TEST_F(CompareSheet, RenderBurninsAndSlate) {
+  const std::string common = "render --rig " + kRig + " --params " + path("wide.csv") +
+                             " --frames 0-2 --size 64x48 -q -o ";
+  ASSERT_EQ(rigmap(common + path("plain")).status, 0);
+  const auto result = rigmap(common + path("review") + " --burnins --slate --shot sh010 --video " +
+                             path("review.mp4"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_EQ(frame_files(path("review")), (std::vector<int>{0, 1, 2}));
+  const render::Image plain = render::read_image(path("plain/frame_00000.png"));
+  const render::Image burnt = render::read_image(path("review/frame_00000.png"));
+  ASSERT_EQ(burnt.width, plain.width);
+  // The bottom-right corner's padding: 60 % black over what was there.
+  const uint8_t* before = plain.pixel(plain.width - 3, plain.height - 3);
+  const uint8_t* after = burnt.pixel(burnt.width - 3, burnt.height - 3);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(after[c], (before[c] * (256 - 154) + 128) >> 8);
+  // The middle of the frame is untouched.
+  const int mid = (burnt.height / 2 * burnt.width + burnt.width / 2) * 4;
+  EXPECT_EQ(std::vector<uint8_t>(burnt.pixels.begin() + mid, burnt.pixels.begin() + mid + 4),
+            std::vector<uint8_t>(plain.pixels.begin() + mid, plain.pixels.begin() + mid + 4));
+  render::VideoReader video(path("review.mp4"));
+  render::Image image;
+  int count = 0;
+  while (video.read(image)) ++count;
+  EXPECT_EQ(count, 4);
+}

@@ -320,12 +320,14 @@ Image make_slate(int width, int height, const SlateOptions& options) {
     if (!f.second.empty()) fields.push_back(f);
   }
   // Sizes from the height, smaller when the lines would not fit: the title two lines' worth.
-  const int lines = static_cast<int>(fields.size()) + 3;
+  // On a small frame, the fields that fit (in order).
   int fs = std::clamp(height / 22, 8, 32);
-  while (fs > 8 && lines * fs * 3 / 2 > height * 4 / 5) --fs;
+  auto lines = [&]() { return static_cast<int>(fields.size()) + 3; };
+  while (fs > 6 && lines() * fs * 3 / 2 > height * 9 / 10) --fs;
+  while (!fields.empty() && lines() * fs * 3 / 2 > height) fields.pop_back();
   const int title_fs = fs * 8 / 5, step = fs * 3 / 2;
   Image slate(width, height, options.background);
-  int y = (height - (lines * step)) / 2 + title_fs;
+  int y = (height - (lines() * step)) / 2 + title_fs;
   draw_text(slate, width / 2, y, fit_text(options.title, width - 2 * fs, title_fs, font), title_fs,
             options.text, font, TextAlign::center);
   y += 2 * step;

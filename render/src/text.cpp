@@ -32,6 +32,8 @@ void check_font(const std::string& font_path) {
 void draw_text(Image& image, int x, int y, const std::string& text, int font_size,
                const Color& color, const std::string& font_path, TextAlign align) {
   if (text.empty() || image.empty()) return;
+  // Text wholly above or below the image draws nothing (OpenImageIO asserts on such boxes).
+  if (y + font_size < 0 || y - font_size > image.height) return;
   OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
   OIIO::ImageBuf buf(spec, image.pixels.data());
   const float rgba[4] = {color[0], color[1], color[2], 1.0f};

@@ -78,7 +78,8 @@ void draw_burnins(Image& frame, const Burnins& burnins, const FrameLabel& label)
 void blend_rect(Image& dst, int x, int y, int w, int h, const Color& color, float opacity);
 
 // A slate: the card before a review clip's first frame that names what it shows, a title and
-// one "name: value" line per field, centred, sized to the frame.
+// one "name: value" line per field, centred, sized to the frame (on a small frame, the fields
+// that fit, in order).
 struct SlateOptions {
   std::string title = "rigmap review";
   std::vector<std::pair<std::string, std::string>> fields;  // in order; empty values skipped
