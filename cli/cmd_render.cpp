@@ -13,6 +13,9 @@
 #include "progress.h"
 #include "render/clip.h"
 #include "render_options.h"
+#include "retarget/extrapolation.h"
+#include "retarget/labelled_frames.h"
+#include "rig/sequence_source.h"
 
 namespace fs = std::filesystem;
 
@@ -86,13 +89,41 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
 // ---- compare ----
 
 struct CompareCommand {
-  std::string source, source_rig = "builtin:actor", frames, truth, truth_rig;
+  std::string source, source_rig = "builtin:actor", frames, truth, truth_rig, examples;
   double error_max = 0.0;
   std::vector<std::string> panels, plot;
   int every = 1;
   ViewOptions view;
   OutputOptions output;
 };
+
+// --examples: the extrapolation flag of each clip frame over the source track and its labelled
+// frames (as a job's fit stage computes it), marked as a job's render stage marks it.
+void mark_compare_guessing(const CompareCommand& command, const DrivenRig* source,
+                           const retarget::Sequence& clip_track, const std::vector<int>& rows,
+                           render::ClipOptions& options) {
+  if (!source) throw UsageError("--examples needs --source to be a track (the flag is over it)");
+  const retarget::Sequence& src = source->track;
+  retarget::ReadOptions any_order;
+  any_order.any_frame_order = true;
+  const retarget::Sequence labels = rig::load_sequence(command.examples, any_order);
+  const std::vector<int> labelled =
+      retarget::labelled_rows(src, labels, command.examples, command.source);
+  const Eigen::VectorXd flag = retarget::extrapolation(src.values, labelled, src.valid);
+  std::vector<double> per_row;
+  for (int64_t frame : clip_track.frames) {
+    const auto at = std::find(src.frames.begin(), src.frames.end(), frame);
+    if (at == src.frames.end()) {
+      throw UsageError("--examples: the source " + command.source + " has no frame " +
+                       std::to_string(frame) + " (the panels' tracks have)");
+    }
+    per_row.push_back(flag(at - src.frames.begin()));
+  }
+  std::vector<int64_t> labelled_frames;
+  for (int r : labelled) labelled_frames.push_back(src.frames[static_cast<size_t>(r)]);
+  render::mark_guessing(render::timeline_of(clip_track), std::move(per_row), labelled_frames, rows,
+                        options);
+}
 
 void run_compare(const CompareCommand& command, const GlobalOptions& global) {
   render::ClipOptions options = clip_options(command.view);
@@ -141,8 +172,10 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
     panels.push_back(std::move(source));
   }
   std::vector<render::ClipPanel> shown;
-  for (size_t i = 0; i < specs.size(); ++i)
+  for (size_t i = 0; i < specs.size(); ++i) {
     shown.push_back(rig_panel(specs[i].caption, methods[i]));
+    shown.back().guesses = !command.examples.empty();
+  }
   std::unique_ptr<DrivenRig> truth;
   render::ClipPanel truth_panel;
   if (!command.truth.empty()) {
@@ -157,6 +190,8 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
   render::add_track_curves(clip_track, command.plot, rows, "", "--plot", specs[0].params,
                            options.curves);
   options.curves_over_run = true;
+  if (!command.examples.empty())
+    mark_compare_guessing(command, source_rig.get(), clip_track, rows, options);
   std::vector<std::string> captions;
   for (const auto& spec : specs) captions.push_back(spec.caption);
   apply_review_flags(command.output, command.source, captions, options);
@@ -198,6 +233,9 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
         ->required();
     cmd->add_option("--truth", command->truth,
                     "The true track: a truth panel and each method's error view (mm)");
+    cmd->add_option("--examples", command->examples,
+                    "The labelled frames (CSV, frame column): mark where the methods extrapolate "
+                    "(flag over 1, measured over --source)");
     cmd->add_option("--truth-rig", command->truth_rig,
                     "Rig the truth poses (default: the first panel's; same vertices)");
     cmd->add_option("--error-max", command->error_max, "Top of the error scale in mm (0: auto)");

@@ -275,3 +275,38 @@ TEST_F(CompareSheet, RenderBurninsAndSlate) {
   while (video.read(image)) ++count;
   EXPECT_EQ(count, 4);
 }
+
+// compare --examples: frames farther from every labelled frame than the labels' spread get the
+// methods' panels outlined in orange, as a job's render stage does; the source is not marked.
+TEST_F(CompareSheet, CompareMarksTheFramesWhereTheMethodsExtrapolate) {
+  // Labels at frames 0 and 2 of `rising` (up = frame / 9; the flag is over the source's values):
+  // the spread is 2/9, so frames 5-9 are more than one spread from both, 3 is not.
+  std::ofstream(path("examples.csv")) << "frame,up,wide\n0,0,0\n2,0.2,0\n";
+  const auto result =
+      rigmap("compare --source " + path("rising.csv") + " --source-rig " + kRig +
+             " --panel a=" + kRig + ":" + path("rising.csv") + " --examples " +
+             path("examples.csv") + " --frames 3-7 --size 64x48 -q -o " + path("clip"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  render::CompositorOptions options;
+  options.panel_width = 64;
+  options.panel_height = 48;
+  options.captions = {"source", "a"};
+  const render::Compositor layout(options);
+  auto orange = [&](const render::Image& image, int panel) {
+    const uint8_t* p = image.pixel(layout.panel_x(panel), layout.panel_y(panel) + 24);
+    return p[0] == 255 && p[1] == 140 && p[2] == 26;
+  };
+  for (int frame : {3, 5, 6, 7}) {  // frame 4 lies exactly one spread away: left out
+    const render::Image image =
+        render::read_image(path("clip/frame_0000" + std::to_string(frame) + ".png"));
+    EXPECT_EQ(orange(image, 1), frame >= 5) << "frame " << frame;
+    EXPECT_FALSE(orange(image, 0)) << "frame " << frame;
+  }
+  // A source that is not a track has no flag to measure.
+  const auto bad = rigmap("compare --source " + path("clip") + " --panel a=" + kRig + ":" +
+                          path("rising.csv") + " --examples " + path("examples.csv") +
+                          " --frames 3-4 --size 64x48 -q -o " + path("bad"));
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--examples needs --source to be a track"), std::string::npos)
+      << bad.output;
+}
