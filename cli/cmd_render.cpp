@@ -44,16 +44,16 @@ render::ClipOutputOptions output_files(const OutputOptions& output,
   return files;
 }
 
-// Renders `rows` of `clip` into `files`, with a progress line.
+// Renders `rows` of `clip` into `files` (headed by the slate with --slate), with a progress line.
 void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
-              const render::ClipOutputOptions& files, const char* what,
+              const render::ClipOutputOptions& files, bool with_slate, const char* what,
               const GlobalOptions& global) {
   const render::ClipOutputs outputs = render::make_clip_outputs(files, clip.width(), clip.height());
   render::ClipRun run;
   run.rows = rows;
   outputs.attach(run);
-  const render::Image slate = output.slate ? clip.slate() : render::Image();
-  if (output.slate) run.lead_in = &slate;
+  const render::Image slate = with_slate ? clip.slate() : render::Image();
+  if (with_slate) run.lead_in = &slate;
   Progress progress(what, static_cast<int64_t>(rows.size()), global.quiet);
   run.progress = [&progress](int64_t done, int64_t) { progress.update(done); };
   clip.run(run);
@@ -83,7 +83,7 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
   panels[0].parameters = driven.bound.parameters;
   apply_review_flags(command.output, command.params, {}, options);
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(driven.track), options);
-  run_clip(clip, rows, files, "render", global);
+  run_clip(clip, rows, files, command.output.slate, "render", global);
 }
 
 // ---- compare ----
@@ -198,7 +198,7 @@ void run_compare(const CompareCommand& command, const GlobalOptions& global) {
   const render::GlContext gl(gl_backend(command.view.gl));
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(clip_track), options);
-  run_clip(clip, rows, files, "compare", global);
+  run_clip(clip, rows, files, command.output.slate, "compare", global);
 }
 
 }  // namespace
