@@ -48,7 +48,10 @@ render::ClipOutputOptions output_files(const OutputOptions& output,
 void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
               const render::ClipOutputOptions& files, bool with_slate, const char* what,
               const GlobalOptions& global) {
-  const render::ClipOutputs outputs = render::make_clip_outputs(files, clip.width(), clip.height());
+  render::ClipOutputOptions with_lead_in = files;
+  with_lead_in.lead_in_frames = with_slate ? 1 : 0;
+  const render::ClipOutputs outputs =
+      render::make_clip_outputs(with_lead_in, clip.width(), clip.height());
   render::ClipRun run;
   run.rows = rows;
   outputs.attach(run);

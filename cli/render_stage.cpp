@@ -155,6 +155,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   output.audio = clip_info.audio;
   output.audio_start = clip_info.audio_start;
   output.timecode = clip_info.timecode;
+  output.lead_in_frames = job.review.slate ? 1 : 0;
   const render::ClipOutputs outputs =
       render::make_clip_outputs(output, clip.width(), clip.height());
   outputs.attach(run);

@@ -125,6 +125,21 @@ TEST_F(Audio, AClickLandsOnItsFrameFromTheFirstRenderedFrame) {
   EXPECT_NEAR(probe_audio_seconds(dir_ / "clip.mp4"), 16 / kFps, 1 / kFps);
 }
 
+TEST_F(Audio, ASlateDelaysTheSoundAndTheTimecodeByItsFrame) {
+  // The slate is the video's first frame: frame 8 is the second, with its own sound and timecode.
+  write_click_wav(dir_ / "click.wav", 2.0, 20 / kFps);
+  const std::string audio = "--audio '" + (dir_ / "click.wav").string() + "'";
+  cli_test::RunResult r = render("plain", audio);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = render("slate", audio + " --slate --shot sync");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const double plain = click_seconds(dir_ / "plain.mp4"), slate = click_seconds(dir_ / "slate.mp4");
+  EXPECT_NEAR(plain, 12 / kFps, 0.25 / kFps);
+  EXPECT_NEAR(slate - plain, 1 / kFps, 0.1 / kFps);
+  EXPECT_EQ(probe_timecode(dir_ / "slate.mp4"), "10:00:00:07");
+  EXPECT_NEAR(probe_audio_seconds(dir_ / "slate.mp4"), 17 / kFps, 1 / kFps);
+}
+
 TEST_F(Audio, ABroadcastWavIsPlacedByItsTimecodeUnlessAnOffsetIsGiven) {
   // The WAV starts at 10:00:00.5 (frame 15 of the take); its click 0.2 s in is frame 21.
   write_click_wav(dir_ / "bwf.wav", 1.0, 0.2, 36000.5);

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <utility>
@@ -167,6 +168,28 @@ void ContactSheetSink::finish() {
 
 // ---- outputs ----
 
+namespace {
+
+// "HH:MM:SS:FF" at `fps` (rounded to whole frames a second, as timecode counts), `frames` earlier,
+// wrapped at midnight; empty stays empty, and text that is not a timecode is returned as it is.
+std::string timecode_frames_before(const std::string& timecode, int frames, double fps) {
+  int h = 0, m = 0, s = 0, f = 0;
+  char tail = 0;
+  if (frames == 0 || timecode.empty() ||
+      std::sscanf(timecode.c_str(), "%d:%d:%d:%d%c", &h, &m, &s, &f, &tail) != 4)
+    return timecode;
+  const long long rate = std::max(1L, std::lround(fps));
+  const long long day = 86400LL * rate;
+  long long n = ((h * 60LL + m) * 60LL + s) * rate + f - frames;
+  n = ((n % day) + day) % day;
+  char text[96];
+  std::snprintf(text, sizeof text, "%02lld:%02lld:%02lld:%02lld", n / (3600 * rate),
+                n / (60 * rate) % 60, n / rate % 60, n % rate);
+  return text;
+}
+
+}  // namespace
+
 void ClipOutputs::attach(ClipRun& run) const {
   if (frames) run.new_frames = frames.get();
   if (video) run.sinks.push_back(video.get());
@@ -191,8 +214,9 @@ ClipOutputs make_clip_outputs(const ClipOutputOptions& options, int width, int h
     video.crf = options.crf;
     video.preset = options.preset;
     video.audio = options.audio;
-    video.audio_start = options.audio_start;
-    video.timecode = options.timecode;
+    video.audio_start = options.audio_start - options.lead_in_frames / video.fps.value();
+    video.timecode =
+        timecode_frames_before(options.timecode, options.lead_in_frames, options.video_fps);
     outputs.video = make_threaded_sink(make_video_sink(width, height, video));
   }
   return outputs;

@@ -185,6 +185,10 @@ struct ClipOutputOptions {
   std::string audio;
   double audio_start = 0.0;
   std::string timecode;
+  // Frames the video holds before the run's first row (ClipRun::lead_in, a slate): `audio_start`
+  // and `timecode` are those of the first row, so the sound and the timecode track start that
+  // many frames earlier and the first row keeps its sound and its timecode.
+  int lead_in_frames = 0;
 };
 struct ClipOutputs {
   std::unique_ptr<FrameSink> frames, video;
