@@ -95,3 +95,19 @@ TEST_F(ClipAudio, AnMp4KeepsItsTimecodeAndSoundAndIsPlacedByThem) {
   EXPECT_EQ(render::row_timecode(take(false), 20, 30.0), "00:00:00:20");
   EXPECT_EQ(render::row_timecode(take(false), 20, 15.0), "00:00:00:10");
 }
+
+TEST(Timecode, CountsWholeFramesAndWrapsAtMidnight) {
+  long long frames = 0;
+  ASSERT_TRUE(render::parse_timecode("10:00:00:08", 30.0, frames));
+  EXPECT_EQ(frames, 36000LL * 30 + 8);
+  ASSERT_TRUE(render::parse_timecode("01:00:00;02", 29.97, frames));  // drop-frame separator
+  EXPECT_EQ(frames, 3600LL * 30 + 2);
+  EXPECT_FALSE(render::parse_timecode("10:00:00", 30.0, frames));
+  EXPECT_FALSE(render::parse_timecode("10:00:00:08x", 30.0, frames));
+  EXPECT_EQ(render::timecode_frames_before("10:00:00:08", 1, 30.0), "10:00:00:07");
+  EXPECT_EQ(render::timecode_frames_before("10:00:01:00", 1, 30.0), "10:00:00:29");
+  EXPECT_EQ(render::timecode_frames_before("00:00:00:00", 1, 24.0), "23:59:59:23");
+  EXPECT_EQ(render::timecode_frames_before("10:00:00:08", 0, 30.0), "10:00:00:08");
+  EXPECT_EQ(render::timecode_frames_before("", 1, 30.0), "");
+  EXPECT_EQ(render::timecode_frames_before("not a timecode", 1, 30.0), "not a timecode");
+}

@@ -28,6 +28,9 @@ namespace render {
 
 namespace {
 
+// Frames a second as timecode counts them: the rate rounded (29.97 counts 30), 30 when unknown.
+long timecode_rate(double fps) { return std::max(1L, std::lround(fps > 0 ? fps : 30.0)); }
+
 std::string seconds_text(double seconds) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f", seconds);
@@ -88,15 +91,10 @@ struct AudioInput {
               av_dict_get(format->streams[i]->metadata, "timecode", nullptr, 0))
         text = e->value;
     }
-    if (text) {
-      int h = 0, m = 0, s = 0, f = 0;
-      char sep1 = 0, sep2 = 0, sep3 = 0;
-      if (std::sscanf(text, "%d%c%d%c%d%c%d", &h, &sep1, &m, &sep2, &s, &sep3, &f) == 7 && h >= 0 &&
-          m >= 0 && s >= 0 && f >= 0) {
-        const long rate = std::max(1L, std::lround(fps > 0 ? fps : 30.0));
-        seconds = h * 3600.0 + m * 60.0 + s + static_cast<double>(f) / rate;
-        return true;
-      }
+    long long frames = 0;
+    if (text && parse_timecode(text, fps, frames)) {
+      seconds = static_cast<double>(frames) / timecode_rate(fps);
+      return true;
     }
     // A Broadcast WAV's bext chunk: the first sample's time as samples since midnight.
     if (const AVDictionaryEntry* e = av_dict_get(format->metadata, "time_reference", nullptr, 0)) {
@@ -171,6 +169,28 @@ double align_audio(const AudioPlacement& placement, const ClipTimeline& take, in
                                  " s after the clip's last frame; expected sound during the clip");
   }
   return start;
+}
+
+bool parse_timecode(const std::string& text, double fps, long long& frames) {
+  int h = 0, m = 0, s = 0, f = 0;
+  char sep1 = 0, sep2 = 0, sep3 = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c%d%c%d%c", &h, &sep1, &m, &sep2, &s, &sep3, &f, &tail) !=
+          7 ||
+      h < 0 || m < 0 || s < 0 || f < 0)
+    return false;
+  frames = ((h * 60LL + m) * 60LL + s) * timecode_rate(fps) + f;
+  return true;
+}
+
+std::string timecode_frames_before(const std::string& timecode, int frames, double fps) {
+  long long n = 0;
+  if (frames == 0 || !parse_timecode(timecode, fps, n)) return timecode;
+  const long long rate = timecode_rate(fps), day = 86400LL * rate;
+  n = ((n - frames) % day + day) % day;
+  char text[96];
+  std::snprintf(text, sizeof text, "%02lld:%02lld:%02lld:%02lld", n / (3600 * rate),
+                n / (60 * rate) % 60, n / rate % 60, n % rate);
+  return text;
 }
 
 std::string row_timecode(const ClipTimeline& take, int row, double fps) {

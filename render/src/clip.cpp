@@ -4,11 +4,11 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <utility>
 
+#include "render/audio.h"
 #include "render/colormap.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
@@ -167,28 +167,6 @@ void ContactSheetSink::finish() {
 }
 
 // ---- outputs ----
-
-namespace {
-
-// "HH:MM:SS:FF" at `fps` (rounded to whole frames a second, as timecode counts), `frames` earlier,
-// wrapped at midnight; empty stays empty, and text that is not a timecode is returned as it is.
-std::string timecode_frames_before(const std::string& timecode, int frames, double fps) {
-  int h = 0, m = 0, s = 0, f = 0;
-  char tail = 0;
-  if (frames == 0 || timecode.empty() ||
-      std::sscanf(timecode.c_str(), "%d:%d:%d:%d%c", &h, &m, &s, &f, &tail) != 4)
-    return timecode;
-  const long long rate = std::max(1L, std::lround(fps));
-  const long long day = 86400LL * rate;
-  long long n = ((h * 60LL + m) * 60LL + s) * rate + f - frames;
-  n = ((n % day) + day) % day;
-  char text[96];
-  std::snprintf(text, sizeof text, "%02lld:%02lld:%02lld:%02lld", n / (3600 * rate),
-                n / (60 * rate) % 60, n / rate % 60, n % rate);
-  return text;
-}
-
-}  // namespace
 
 void ClipOutputs::attach(ClipRun& run) const {
   if (frames) run.new_frames = frames.get();
