@@ -6,7 +6,8 @@
 //   rig-space solve of the transferred actor mesh, and vertex errors are measured too
 //   (rig/mesh_protocol.h).
 // Both run retarget::evaluate_methods (retarget/evaluation.h) and write what
-// retarget/evaluation_report.h composes: results.csv, report.md and the plots.
+// retarget/evaluation_report.h composes: results.csv, report.md and the plots; and the error
+// views of the frames where the best methods are farthest from the truth (eval_views.h).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -15,6 +16,7 @@
 
 #include "commands.h"
 #include "eval_inputs.h"
+#include "eval_views.h"
 #include "progress.h"
 #include "render/image_io.h"
 #include "render/plot.h"
@@ -78,6 +80,7 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   if (!fs::is_directory(dir, ec))
     throw StageError("-o " + o.out_dir + ": cannot create the folder");
 
+  check_eval_views(o, o.methods.empty() ? retarget::default_evaluation_methods() : o.methods);
   const EvaluationInputs in = mesh ? mesh_protocol(o, global) : parameter_protocol(o, global);
   retarget::EvaluationSetup setup;
   setup.label_counts = o.labels;
@@ -100,7 +103,10 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   }
   std::unique_ptr<Progress> progress;
   setup.progress = [&](int done, int total, const std::string& what) {
-    if (!progress) progress = std::make_unique<Progress>("eval", total, global.quiet);
+    if (!progress) {
+      progress = std::make_unique<Progress>("eval", total, global.quiet);
+      progress->set_unit("runs");
+    }
     progress->update(done);
     if (global.verbose) std::fprintf(stderr, "rigmap: eval: %s\n", what.c_str());
   };
@@ -121,18 +127,22 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   report.methods = o.methods.empty() ? retarget::default_evaluation_methods() : o.methods;
   report.rows = rows;
   report.vertex_errors = mesh;
-  const std::vector<retarget::EvaluationPlot> plots = retarget::evaluation_plots(
-      retarget::summarize(rows), report.methods, setup, mesh, report.truth.crosstalk);
+  const std::vector<retarget::EvaluationSummary> summary = retarget::summarize(rows);
+  const std::vector<retarget::EvaluationPlot> plots =
+      retarget::evaluation_plots(summary, report.methods, setup, mesh, report.truth.crosstalk);
   for (const auto& plot : plots) report.plots.push_back(plot.file);
 
   write_text_file(dir, "results.csv", retarget::evaluation_results_csv(rows, mesh));
   write_plots(dir, plots);
+  const EvalViews views = write_eval_views(o, in, setup, summary, mesh, global);
+  report.views = views.lines;
   write_text_file(dir, "report.md", retarget::evaluation_report_markdown(report));
   int failed = 0;
   for (const auto& r : rows) failed += r.ok ? 0 : 1;
   say(global, "eval: " + std::to_string(rows.size()) + " runs (" + std::to_string(failed) +
                   " failed); wrote " + (dir / "report.md").string() + ", results.csv and " +
-                  std::to_string(plots.size()) + " plots (PNG and SVG)");
+                  std::to_string(plots.size()) + " plots" +
+                  (views.written ? " and the error views" : "") + " (PNG and SVG)");
 }
 
 }  // namespace
@@ -170,6 +180,20 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
                    "Millimetres per mesh unit (default 10: centimetres)");
   eval->add_option("--crosstalk-lag", options->lag,
                    "Frames between the two frames of a cross-talk pair (default 5)");
+  eval->add_option("--views", options->views,
+                   "Error views: frames in views.png/.svg where the best methods are farthest "
+                   "from the truth (default 4; 0: none)")
+      ->check(CLI::Range(0, 64));
+  eval->add_option("--view-methods", options->view_methods,
+                   "Methods in the error views (default: the three best at the label count "
+                   "nearest 12)")
+      ->delimiter(',');
+  eval->add_option("--view-size", options->view_size, "Error views: tile size in pixels (192)")
+      ->check(CLI::Range(32, 2048));
+  eval->add_option("--truth-rig", options->truth_rig,
+                   "Parameter protocol: the rig the truth poses, for the error views (default "
+                   "builtin:character for builtin:artist)");
+  eval->add_option("--gl", options->gl, "Offscreen GL of the error views: osmesa or egl");
   add_source_flags(eval, options->read);
   eval->callback([options, &global, eval]() {
     options->argv = {"rigmap", "eval"};

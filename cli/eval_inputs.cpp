@@ -52,6 +52,15 @@ EvaluationInputs parameter_protocol(const EvalOptions& o, const GlobalOptions& g
   in.brow_outputs = retarget::mouth_or_brow_channels(in.outputs, true);
   in.setup_lines = {source_line(o, in.source),
                     "truth: " + o.truth + " (" + std::to_string(in.truth.cols()) + " channels)"};
+  const std::string rig = !o.truth_rig.empty()          ? o.truth_rig
+                          : o.truth == "builtin:artist" ? "builtin:character"
+                                                        : "";
+  if (!rig.empty()) {
+    rig::LoadOptions load_options;
+    load_options.data_root = data_root_or_default(o.data_root);
+    in.rig = std::make_unique<rig::Rig>(rig::load_rig(rig, load_options));
+    in.setup_lines.push_back("truth's rig (the error views): " + rig);
+  }
   say(global, "eval: parameter protocol, " + std::to_string(in.source.num_frames()) + " frames, " +
                   std::to_string(in.source.num_channels()) + " source channels, " +
                   std::to_string(in.truth.cols()) + " truth channels");
@@ -64,7 +73,7 @@ EvaluationInputs mesh_protocol(const EvalOptions& o, const GlobalOptions& global
   rig::LoadOptions load_options;
   load_options.data_root = data_root_or_default(o.data_root);
   const rig::Rig actor = rig::load_rig(o.actor, load_options);
-  const rig::Rig character = rig::load_rig(o.character, load_options);
+  rig::Rig character = rig::load_rig(o.character, load_options);
   int bound = 0;
   const Eigen::MatrixXd actor_parameters =
       rig::actor_parameters(actor, in.source, "--source " + o.source, &bound);
@@ -93,6 +102,8 @@ EvaluationInputs mesh_protocol(const EvalOptions& o, const GlobalOptions& global
       "fit floor (the character's best pose vs the true mesh): mean " +
           short_number(floor.mean_mm) + " mm, max " + short_number(floor.max_mm) + " mm"};
   if (o.smoothness > 0.0) in.notes.push_back("--smoothness is used by `rigmap solve` only");
+  if (!o.truth_rig.empty()) throw UsageError("--truth-rig: the mesh protocol poses --character");
+  in.rig = std::make_unique<rig::Rig>(std::move(character));
   return in;
 }
 

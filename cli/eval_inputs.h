@@ -11,6 +11,7 @@
 #include "retarget/sequence.h"
 #include "retarget/sequence_io.h"
 #include "rig/mesh_protocol.h"
+#include "rig/rig.h"
 
 namespace cli {
 
@@ -26,6 +27,14 @@ struct EvalOptions {
   double smoothness = 0.0;
   retarget::ReadOptions read;  // --fps, --scale, --min-confidence, --face (add_source_flags)
   int lag = 5;
+  // The error views (cli/eval_views.h): how many frames (0: none), which methods (empty: the
+  // best three), the tile size in pixels, the GL back end, and the rig the parameter protocol's
+  // truth poses (default builtin:character for builtin:artist).
+  int views = 4;
+  std::vector<std::string> view_methods;
+  int view_size = 192;
+  std::string gl = "osmesa";
+  std::string truth_rig;
   std::vector<std::string> argv;  // for the report
 };
 
@@ -38,6 +47,8 @@ struct EvaluationInputs {
   std::vector<int> brow_outputs;
   std::vector<std::string> setup_lines, notes;
   std::unique_ptr<rig::MeshProtocol> mesh;  // the mesh protocol only
+  // The rig that the truth's and the methods' columns pose (the character; none when unknown).
+  std::unique_ptr<rig::Rig> rig;
 };
 
 // --truth: the truth track gives the labels and the reference for every frame.

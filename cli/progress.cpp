@@ -73,20 +73,22 @@ void Progress::print(bool final_line) {
   const double left = rate > 0 ? (total_ - done_) / rate : NAN;
   if (final_line) {
     if (interactive_) std::fputs("\r\033[K", out_);
-    std::fprintf(out_, "%s: %lld frames in %s, %.1f frames/s\n", label_.c_str(),
-                 static_cast<long long>(done_), format_duration(elapsed).c_str(), rate);
+    std::fprintf(out_, "%s: %lld %s in %s, %.1f %s/s\n", label_.c_str(),
+                 static_cast<long long>(done_), unit_.c_str(), format_duration(elapsed).c_str(),
+                 rate, unit_.c_str());
   } else if (interactive_) {
     const int width = 30;
     const int filled = total_ > 0 ? static_cast<int>(width * done_ / total_) : width;
     std::string bar(filled, '#');
     bar.resize(width, '.');
-    std::fprintf(out_, "\r\033[K%s [%s] %lld/%lld  %.1f frames/s  %s left", label_.c_str(),
-                 bar.c_str(), static_cast<long long>(done_), static_cast<long long>(total_), rate,
+    std::fprintf(out_, "\r\033[K%s [%s] %lld/%lld  %.1f %s/s  %s left", label_.c_str(), bar.c_str(),
+                 static_cast<long long>(done_), static_cast<long long>(total_), rate, unit_.c_str(),
                  format_duration(left).c_str());
   } else {
-    std::fprintf(out_, "%s: %lld/%lld frames (%.0f%%), %.1f frames/s, %s left\n", label_.c_str(),
-                 static_cast<long long>(done_), static_cast<long long>(total_),
-                 total_ > 0 ? 100.0 * done_ / total_ : 100.0, rate, format_duration(left).c_str());
+    std::fprintf(out_, "%s: %lld/%lld %s (%.0f%%), %.1f %s/s, %s left\n", label_.c_str(),
+                 static_cast<long long>(done_), static_cast<long long>(total_), unit_.c_str(),
+                 total_ > 0 ? 100.0 * done_ / total_ : 100.0, rate, unit_.c_str(),
+                 format_duration(left).c_str());
   }
   std::fflush(out_);
 }

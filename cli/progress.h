@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace cli {
 
@@ -30,10 +31,13 @@ class Progress {
   // Prints the closing summary once ("render: 240 frames in 4.1 s, 58.5 frames/s").
   void finish();
   double elapsed_seconds() const;
+  // What is counted, in the plural ("frames" unless set: `eval` counts "runs").
+  void set_unit(std::string unit) { unit_ = std::move(unit); }
 
  private:
   void print(bool final_line);
   std::string label_;
+  std::string unit_ = "frames";
   int64_t total_;
   int64_t done_ = 0;
   bool quiet_;

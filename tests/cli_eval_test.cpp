@@ -58,6 +58,7 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
   const std::string dir = out_dir("reduced");
   const RunResult r = rigmap(std::string(kReduced) + " -o '" + dir + "'");
   ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("eval: 24 runs in"), std::string::npos) << r.output;  // its progress
   const auto csv = read_csv(dir + "/results.csv");
   ASSERT_FALSE(csv.empty());
   const std::vector<std::string> header = {"method",    "selection", "labels",
@@ -109,10 +110,32 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
     EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".svg"))) << e.path();
     ++pngs;
   }
-  EXPECT_GE(pngs, 4);  // rmse per solver group and selection, cross-talk per selection
-  // Deterministic: a second run gives the same numbers except the timings.
+  EXPECT_GE(pngs, 5);  // rmse per solver group and selection, cross-talk per selection, views
+  // The error views: the truth on builtin:character (the built-in artist's rig), the three best
+  // methods at 12 labels (the count nearest 12), each with its error view, on 4 frames.
+  const size_t views = md.find("## Error views");
+  ASSERT_NE(views, std::string::npos) << md;
+  EXPECT_NE(md.find("at 12 labels (suggested)", views), std::string::npos) << md;
+  EXPECT_NE(md.find("![views.png](views.png)", views), std::string::npos) << md;
+  const render::Image figure = render::read_image(dir + "/views.png");
+  EXPECT_GT(figure.width, 7 * 192);   // truth, 3 methods, 3 error views
+  EXPECT_GT(figure.height, 4 * 192);  // 4 frames
+  if (!svg_test::python().empty()) {
+    std::string error;
+    const nlohmann::json svg = svg_test::summary(dir + "/views.svg", error);
+    ASSERT_TRUE(svg.is_object()) << error;
+    const std::string texts = svg.value("texts", nlohmann::json::array()).dump();
+    EXPECT_NE(texts.find("\"truth\""), std::string::npos) << texts;
+    EXPECT_NE(texts.find("error: rls-lle-rbf"), std::string::npos) << texts;
+    EXPECT_NE(texts.find("frame "), std::string::npos) << texts;
+    EXPECT_EQ(svg["counts"].value("image", 0), 4 * 7);  // every tile embedded
+  }
+  // Deterministic: a second run gives the same numbers except the timings (without the views:
+  // --views 0 writes none).
   const std::string dir2 = out_dir("reduced_again");
-  ASSERT_EQ(rigmap(std::string("-q ") + kReduced + " -o '" + dir2 + "'").status, 0);
+  ASSERT_EQ(rigmap(std::string("-q ") + kReduced + " --views 0 -o '" + dir2 + "'").status, 0);
+  EXPECT_FALSE(fs::exists(dir2 + "/views.png"));
+  EXPECT_EQ(slurp(dir2 + "/report.md").find("## Error views"), std::string::npos);
   const auto again = read_csv(dir2 + "/results.csv");
   ASSERT_EQ(again.size(), csv.size());
   for (size_t i = 0; i < csv.size(); ++i)
@@ -133,6 +156,35 @@ TEST(CliEval, BadInvocationsFailWithoutFiles) {
   r = rigmap("eval --source builtin:performance --truth builtin:artist --labels 1 -o '" + dir +
              "/z'");
   EXPECT_EQ(r.status, 2) << r.output;
+  // The views' options are checked before the evaluation runs.
+  r = rigmap(std::string(kReduced) + " --view-methods rls-lle-rbf,svr-lle-rbf -o '" + dir + "/v'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--view-methods: 'svr-lle-rbf'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/v/results.csv"));
+  r = rigmap(std::string(kReduced) + " --gl vulkan -o '" + dir + "/g'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--gl"), std::string::npos) << r.output;
+}
+
+TEST(CliEval, TheMeshProtocolShowsTheCharactersErrorViews) {
+  // The built-in actor onto itself, 10 frames (the rig-space solve of each is the cost).
+  const std::string dir = out_dir("mesh_views");
+  const RunResult r = rigmap(
+      "-q eval --source builtin:performance --actor builtin:actor --character builtin:actor "
+      "--every 24 --labels 4 --selection suggested --methods rls-none-linear,label-mean "
+      "--views 2 --view-size 64 -o '" +
+      dir + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string md = slurp(dir + "/report.md");
+  const size_t views = md.find("## Error views");
+  ASSERT_NE(views, std::string::npos) << md;
+  // label-mean is the floor, not a view; the frames are named.
+  EXPECT_NE(md.find("The truth, rls-none-linear and each", views), std::string::npos) << md;
+  EXPECT_NE(md.find("in controls (RMS): ", views), std::string::npos) << md;
+  const render::Image figure = render::read_image(dir + "/views.png");
+  EXPECT_GT(figure.width, 3 * 64);   // truth, the method, its error view
+  EXPECT_GT(figure.height, 2 * 64);  // 2 frames
+  EXPECT_TRUE(fs::exists(dir + "/views.svg"));
 }
 
 TEST(CliEval, SolveRecoversTheControlsOfAPosedMesh) {

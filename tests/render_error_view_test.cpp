@@ -64,6 +64,16 @@ TEST(RenderColormap, NiceScales) {
   EXPECT_DOUBLE_EQ(render::nice_scale(0.0), 1.0);
 }
 
+// Adds `shape` to the rig with a control of its name driving it linearly (0..1).
+void add_driven_shape(rig::Rig& rig, rig::Blendshape shape) {
+  rig::Control control;
+  control.name = shape.name;
+  control.drives.push_back({shape.name, rig::Curve::linear(0.0, 0.0, 1.0, 1.0)});
+  rig.shapes.push_back(std::move(shape));
+  rig.controls.push_back(control);
+  rig.index();
+}
+
 // The built-in character with a shape "shift" that moves every vertex by 1 mm (0.1 cm).
 rig::Rig shifted_character() {
   rig::Rig rig = rig::load_rig("builtin:character");
@@ -74,12 +84,7 @@ rig::Rig shifted_character() {
     shift.vertices.push_back(static_cast<uint32_t>(v));
     shift.deltas.emplace_back(0.06f, 0.08f, 0.0f);
   }
-  rig.shapes.push_back(shift);
-  rig::Control control;
-  control.name = "shift";
-  control.drives.push_back({"shift", rig::Curve::linear(0.0, 0.0, 1.0, 1.0)});
-  rig.controls.push_back(control);
-  rig.index();
+  add_driven_shape(rig, std::move(shift));
   return rig;
 }
 
@@ -198,6 +203,46 @@ TEST(RenderErrorView, ColoursEachVertexByItsDistanceToTheTruth) {
   EXPECT_GT(expect_face_colour(view, options.error.background, render::error_color(0.0), legend_top,
                                "0 mm"),
             500);
+}
+
+TEST(RenderErrorView, AFewFarVerticesDoNotSetTheScale) {
+  // Every vertex 1 mm off the truth and 0.5% of them 100 mm more (a lid tucked inside the head,
+  // say): the automatic scale is the 99th percentile's, 1 mm; the far ones take its top colour.
+  rig::Rig rig = shifted_character();
+  rig::Blendshape spike;
+  spike.name = "spike";
+  const size_t n = rig.neutral().trimesh.n_vertices();
+  for (size_t v = 0; v < n; v += 200) {
+    spike.vertices.push_back(static_cast<uint32_t>(v));
+    spike.deltas.emplace_back(0.0f, 0.0f, -10.0f);
+  }
+  add_driven_shape(rig, std::move(spike));
+  retarget::Sequence truth;
+  truth.channels = {"mouth_open", "shift", "spike"};
+  truth.values = Eigen::MatrixXd::Zero(2, 3);
+  truth.frames = {0, 1};
+  retarget::Sequence off = truth;
+  off.values.col(1).setOnes();
+  off.values.col(2).setOnes();
+  render::ClipPanel truth_panel, method;
+  truth_panel.rig = method.rig = &rig;
+  truth_panel.parameters = rig::bind_track(truth, rig, "truth").parameters;
+  method.parameters = rig::bind_track(off, rig, "off").parameters;
+  render::ClipOptions options;
+  options.panel_width = options.panel_height = 32;
+  const std::vector<render::ClipPanel> panels =
+      render::truth_error_panels({}, truth_panel, {method}, options);
+  render::GlContext gl;
+  const render::ClipRenderer clip(gl, panels, render::timeline_of(truth), options);
+  EXPECT_DOUBLE_EQ(clip.error_scale_mm(), 1.0);
+  // Without the 1 mm everywhere, the 99th percentile is 0: the scale falls back to 1 mm too,
+  // rather than 100.
+  off.values.col(1).setZero();
+  method.parameters = rig::bind_track(off, rig, "off").parameters;
+  const render::ClipRenderer spikes_only(
+      gl, render::truth_error_panels({}, truth_panel, {method}, options),
+      render::timeline_of(truth), options);
+  EXPECT_DOUBLE_EQ(spikes_only.error_scale_mm(), 1.0);
 }
 
 TEST(RenderErrorView, BadErrorViewsAreRefused) {

@@ -325,17 +325,26 @@ struct ClipRenderer::Impl {
   }
 
   // The largest vertex distance (mm) of any error view over the timeline (at most 240 rows).
-  double largest_error_mm() {
+  // The largest 99th percentile of an error view's vertex distances (mm) over the timeline (every
+  // row, or 240 spread evenly over it).
+  double error_extent_mm() {
     std::vector<int> all(timeline.frames.size());
     for (size_t r = 0; r < all.size(); ++r) all[r] = static_cast<int>(r);
     double largest = 0.0;
+    std::vector<double> distances;
     for (int row : spread_rows(all, 240)) {
       for (Panel& panel : panels) panel.mesh = panel.evaluator ? evaluate(panel, row) : nullptr;
       for (const Panel& panel : panels) {
         if (panel.spec.error_of < 0) continue;
         const rig::Mesh* of = panels[static_cast<size_t>(panel.spec.error_of)].mesh;
         const rig::Mesh* truth = panels[static_cast<size_t>(panel.spec.error_against)].mesh;
-        if (of && truth) largest = std::max(largest, vertex_distances(*of, *truth, 1.0, nullptr));
+        if (!of || !truth) continue;
+        vertex_distances(*of, *truth, 1.0, &distances);
+        if (distances.empty()) continue;
+        const auto at = distances.begin() + static_cast<std::ptrdiff_t>(
+                                                0.99 * static_cast<double>(distances.size() - 1));
+        std::nth_element(distances.begin(), at, distances.end());
+        largest = std::max(largest, *at);
       }
     }
     for (Panel& panel : panels) panel.mesh = nullptr;
@@ -469,7 +478,7 @@ ClipRenderer::ClipRenderer(const GlContext& gl, std::vector<ClipPanel> panels,
     clip.error_look = options.look;
     clip.error_look.background = options.error.background;
     clip.error_max_mm =
-        options.error.max_mm > 0.0 ? options.error.max_mm : nice_scale(clip.largest_error_mm());
+        options.error.max_mm > 0.0 ? options.error.max_mm : nice_scale(clip.error_extent_mm());
   }
   clip.panel_images.resize(clip.panels.size());
   for (size_t i = 0; i < clip.panels.size(); ++i) clip.panel_images[i] = &clip.panels[i].image;

@@ -121,6 +121,40 @@ int count_valid(int N, const std::vector<uint8_t>& valid) {
       std::count_if(valid.begin(), valid.end(), [](uint8_t v) { return v != 0; }));
 }
 
+// The method's prediction for every row of X from the labels Y_L at rows `labelled`; the wall
+// time of the fit into fit_seconds.
+Eigen::MatrixXd predict(const ParsedMethod& method, const Eigen::MatrixXd& X,
+                        const std::vector<int>& labelled, const Eigen::MatrixXd& Y_L,
+                        const std::vector<uint8_t>& valid, double* fit_seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (method.label_mean) {
+    Eigen::MatrixXd F = Y_L.colwise().mean().replicate(X.rows(), 1);
+    *fit_seconds = elapsed();
+    return F;
+  }
+  if (method.loo) {
+    const Selection s = select_loo(X, labelled, Y_L, method.options, valid);
+    *fit_seconds = elapsed();
+    return s.model.apply(X);
+  }
+  const Model model = fit(X, labelled, Y_L, method.options, valid);
+  *fit_seconds = elapsed();
+  return model.apply(X);
+}
+
+// The first l rows of the selection's label order.
+std::vector<int> selection_rows(const Eigen::MatrixXd& X, const EvaluationSetup& setup,
+                                const std::string& selection, int l, uint64_t seed) {
+  std::vector<int> order = selection == "suggested"
+                               ? suggest_frames(X, l, setup.valid)
+                               : random_label_rows(static_cast<int>(X.rows()), setup.valid, seed);
+  order.resize(static_cast<size_t>(l));
+  return order;
+}
+
 }  // namespace
 
 void check_evaluation_setup(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
@@ -205,24 +239,7 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
         row.seed = draws[d].second;
         row.labels = l;
         try {
-          const auto t0 = std::chrono::steady_clock::now();
-          Eigen::MatrixXd F;
-          if (parsed[m].label_mean) {
-            F = Y_L.colwise().mean().replicate(N, 1);
-          } else if (parsed[m].loo) {
-            const Selection s = select_loo(X, labelled, Y_L, parsed[m].options, setup.valid);
-            row.fit_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            F = s.model.apply(X);
-          } else {
-            const Model model = fit(X, labelled, Y_L, parsed[m].options, setup.valid);
-            row.fit_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            F = model.apply(X);
-          }
-          if (parsed[m].label_mean)
-            row.fit_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          Eigen::MatrixXd F = predict(parsed[m], X, labelled, Y_L, setup.valid, &row.fit_seconds);
           fill_invalid_rows(F, setup.valid);
           const ErrorStats e = compare_rows(F, T, unlabelled);
           row.rmse = e.rmse;
@@ -256,6 +273,26 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
     }
   }
   return rows;
+}
+
+EvaluationRun evaluation_run(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
+                             const EvaluationSetup& setup, const std::string& method,
+                             const std::string& selection, int labels, uint64_t seed) {
+  check_evaluation_setup(X, T, setup);
+  if (selection != "suggested" && selection != "random")
+    throw InputError("--selection", 0, 0,
+                     "found '" + selection + "', expected suggested or random");
+  if (labels < 2 || labels >= count_valid(static_cast<int>(X.rows()), setup.valid))
+    throw InputError("--labels", 0, 0, "found " + std::to_string(labels) + ", out of range");
+  EvaluationRun run;
+  run.labelled = selection_rows(X, setup, selection, labels, seed);
+  Eigen::MatrixXd Y_L(labels, T.cols());
+  for (int i = 0; i < labels; ++i) Y_L.row(i) = T.row(run.labelled[static_cast<size_t>(i)]);
+  double seconds = 0.0;
+  run.predicted =
+      predict(parse_eval_method(method, setup.base), X, run.labelled, Y_L, setup.valid, &seconds);
+  fill_invalid_rows(run.predicted, setup.valid);
+  return run;
 }
 
 EvaluationRow truth_row(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,

@@ -134,6 +134,10 @@ std::string evaluation_report_markdown(const EvaluationReport& report) {
       }
     }
   }
+  if (!report.views.empty()) {
+    md << "\n## Error views\n\n";
+    for (const auto& line : report.views) md << line << "\n";
+  }
   md << "\n## Plots\n\n";
   for (const auto& p : report.plots) md << "![" << p << "](" << p << ")\n";
   return md.str();

@@ -101,9 +101,11 @@ struct ClipOptions {
   // The error views' scale, the same for every panel and frame of the clip.
   struct ErrorScale {
     double unit_mm = 10.0;  // millimetres per mesh unit (ICT-FaceKit and the built-in faces: cm)
-    // The top of the colour scale in mm; 0: nice_scale (render/colormap.h) of the largest
-    // distance of any error view over the timeline (every row, or 240 spread evenly over it:
-    // the same scale for every run and shard of the clip).
+    // The top of the colour scale in mm (farther vertices take its top colour); 0: nice_scale
+    // (render/colormap.h) of the largest 99th percentile of an error view's vertex distances
+    // over the timeline (every row, or 240 spread evenly over it: the same scale for every run
+    // and shard of the clip), so that the few vertices of a rig's hidden parts (a lid tucked
+    // inside the head until it blinks) do not wash out the face.
     double max_mm = 0.0;
     // Behind the face and legend of an error view: a mid grey that both ends of the colour map
     // stand out from (the clip's dark background would hide the dark end), with dark text.

@@ -123,6 +123,18 @@ void check_evaluation_setup(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
 std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
                                             const EvaluationSetup& setup);
 
+// One run of evaluate_methods reproduced: the label rows it took (the first `labels` of the
+// selection's order; seed ignored for "suggested") and the method's prediction F (N x n, invalid
+// rows filled), the matrix its row was scored on. Throws InputError as check_evaluation_setup
+// does, and for an unknown selection or a label count out of range.
+struct EvaluationRun {
+  std::vector<int> labelled;
+  Eigen::MatrixXd predicted;
+};
+EvaluationRun evaluation_run(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
+                             const EvaluationSetup& setup, const std::string& method,
+                             const std::string& selection, int labels, uint64_t seed);
+
 // The truth's own roughness and cross-talk (method "truth", labels 0): the reference a perfect
 // method would score. Extra columns are not computed (0).
 EvaluationRow truth_row(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,

@@ -48,6 +48,7 @@ struct EvaluationReport {
   std::vector<EvaluationRow> rows;
   bool vertex_errors = false;
   std::vector<std::string> plots;  // file names, linked at the end
+  std::vector<std::string> views;  // the error views' section (markdown lines); none when empty
 };
 std::string evaluation_report_markdown(const EvaluationReport& report);
 
