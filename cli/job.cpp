@@ -19,11 +19,17 @@ void get(const json& obj, const char* key, T& out, const std::string& where,
          std::vector<std::string>& problems) {
   if (!obj.contains(key)) return;
   try {
+    // nlohmann converts 1.5 to 1 without a word: an integer key takes integers only.
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (!obj.at(key).is_number_integer()) throw json::type_error::create(302, "", nullptr);
+    }
     out = obj.at(key).get<T>();
   } catch (const json::exception&) {
     problems.push_back(where + key + ": expected " +
                        (std::is_same_v<T, std::string> ? "a string"
+                        : std::is_same_v<T, bool>      ? "true or false"
                         : std::is_integral_v<T>        ? "an integer"
+                        : std::is_floating_point_v<T>  ? "a number"
                                                        : "a list of strings") +
                        ", found " + obj.at(key).dump());
   }

@@ -76,3 +76,23 @@ TEST(Job, RefusesMissingAndMalformedFiles) {
   EXPECT_THROW(cli::read_job(write_file("broken.json", "{\"source\": ")), cli::UsageError);
   EXPECT_THROW(cli::read_job(RIGMAP_TEST_OUTPUT), cli::UsageError);
 }
+
+TEST(Job, WrongTypesSayWhatWasExpected) {
+  const std::string path = write_file("wrong_types.json", R"({
+    "source": {"sequence": "builtin:performance", "audio_offset": "soon"},
+    "render": {"error_max_mm": "big", "crf": 1.5, "view": 3}
+  })");
+  try {
+    cli::read_job(path);
+    FAIL() << "a job with wrong types was accepted";
+  } catch (const cli::UsageError& e) {
+    const std::string msg = e.what();
+    for (const char* expected : {"source.audio_offset: expected a number, found \"soon\"",
+                                 "render.error_max_mm: expected a number, found \"big\"",
+                                 "render.crf: expected an integer, found 1.5",
+                                 "render.view: expected a string, found 3"}) {
+      EXPECT_NE(msg.find(expected), std::string::npos) << "missing '" << expected << "' in:\n"
+                                                       << msg;
+    }
+  }
+}
