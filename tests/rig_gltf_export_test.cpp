@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "gltf_test_util.h"
 #include "rig/bind.h"
@@ -28,7 +29,13 @@ rig::GltfClipStats round_trip(const rig::Rig& r, const retarget::Sequence& track
   EXPECT_EQ(stats.bytes, fs::file_size(path));
   const gltf_test::ReadBack back(path);
   EXPECT_EQ(back.rig.neutral().trimesh.n_vertices(), r.neutral().trimesh.n_vertices());
-  EXPECT_EQ(back.rig.neutral().trimesh.n_faces(), r.neutral().trimesh.n_faces());
+  // Every face but those of parts the renderer leaves out (rig/materials.h).
+  size_t drawn = 0;
+  const rig::Mesh& neutral = r.neutral();
+  for (size_t f = 0; f < neutral.trimesh.n_faces(); ++f)
+    drawn +=
+        f >= neutral.face_material.size() || neutral.materials.at(neutral.face_material[f]).visible;
+  EXPECT_EQ(back.rig.neutral().trimesh.n_faces(), drawn);
   // Every shape is a target of the same name, in order.
   EXPECT_EQ(back.rig.shapes.size(), r.shapes.size());
   for (size_t s = 0; s < std::min(back.rig.shapes.size(), r.shapes.size()); ++s)
@@ -128,6 +135,16 @@ TEST(RigGltfExport, IctFaceKitIsSparseValidAndReadsBack) {
   // the dense size (51%).
   EXPECT_EQ(stats.sparse_targets, r.shapes.size());
   EXPECT_LT(double(stats.target_bytes), 0.6 * double(stats.dense_target_bytes));
+  // The materials as the renderer draws them: the eye cards left out, the eyelashes blended.
+  const gltf_test::ReadBack back(path);
+  std::map<std::string, float> opacity;
+  for (const rig::Material& m : back.rig.neutral().materials) opacity[m.name] = m.opacity;
+  EXPECT_EQ(opacity.count("M_EyeOcclusion") + opacity.count("M_LacrimalFluid") +
+                opacity.count("M_EyeBlend"),
+            0u);
+  ASSERT_EQ(opacity.count("M_EyeLashes"), 1u);
+  EXPECT_LT(opacity["M_EyeLashes"], 1.0f);
+  EXPECT_EQ(opacity["M_Face"], 1.0f);
   nlohmann::json report;
   gltf_test::validate(path, report);
   if (IsSkipped() || HasFailure()) return;

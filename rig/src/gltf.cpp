@@ -354,6 +354,7 @@ Rig import_gltf(const std::string& path, const LoadOptions& options) {
       m.name = gm.name.empty() ? "material" + std::to_string(material) : gm.name;
       const auto& bc = gm.pbrMetallicRoughness.baseColorFactor;
       if (bc.size() >= 3) m.color = {float(bc[0]), float(bc[1]), float(bc[2])};
+      if (gm.alphaMode == "BLEND" && bc.size() >= 4) m.opacity = float(bc[3]);
       m.specular = float(0.5 * (1.0 - gm.pbrMetallicRoughness.roughnessFactor) + 0.05);
     } else {
       m.name = "default";

@@ -241,6 +241,23 @@ GltfClipStats write_gltf_clip(const Rig& rig, const Eigen::MatrixXd& parameters,
     attributes["WEIGHTS_0"] = b.floats(weights, 4, "VEC4", false, kArrayBuffer);
   }
 
+  // Painted regions (Mesh::vertex_tint): glTF's COLOR_0 multiplies the base colour as the tint
+  // multiplies the material's colour and opacity.
+  const auto& tint = rig.neutral_mesh.vertex_tint;
+  if (tint.size() == nv) {
+    std::vector<unsigned char> colors(nv * 4);
+    for (size_t v = 0; v < nv; ++v)
+      for (int c = 0; c < 4; ++c)
+        colors[4 * v + c] = static_cast<unsigned char>(
+            std::lround(255.0f * std::clamp(tint[v][static_cast<size_t>(c)], 0.0f, 1.0f)));
+    attributes["COLOR_0"] =
+        b.accessor({{"bufferView", b.view(colors.data(), colors.size(), kArrayBuffer)},
+                    {"componentType", kUnsignedByte},
+                    {"normalized", true},
+                    {"count", nv},
+                    {"type", "VEC4"}});
+  }
+
   // Morph targets, shared by every primitive.
   json targets = json::array();
   json names = json::array();
@@ -264,16 +281,23 @@ GltfClipStats write_gltf_clip(const Rig& rig, const Eigen::MatrixXd& parameters,
   json primitives = json::array();
   json materials = json::array();
   for (size_t m = 0; m < nm; ++m) {
-    if (indices[m].empty()) continue;
     Material mat;
     if (m < rig.neutral_mesh.materials.size()) mat = rig.neutral_mesh.materials[m];
+    // A part the renderer leaves out (a shading helper, rig/materials.h) is not exported either.
+    if (indices[m].empty() || !mat.visible) continue;
     // rigmap's importer reads specular = 0.5 (1 - roughness) + 0.05.
     const double roughness = std::clamp(1.0 - 2.0 * (mat.specular - 0.05), 0.0, 1.0);
-    materials.push_back({{"name", mat.name.empty() ? "material" + std::to_string(m) : mat.name},
-                         {"pbrMetallicRoughness",
-                          {{"baseColorFactor", {mat.color[0], mat.color[1], mat.color[2], 1.0}},
-                           {"metallicFactor", 0.0},
-                           {"roughnessFactor", roughness}}}});
+    // Blended as the renderer blends it: below full opacity, or painted partly clear.
+    bool blend = mat.opacity < 1.0f;
+    for (size_t k = 0; !blend && tint.size() == nv && k < indices[m].size(); ++k)
+      blend = tint[indices[m][k]][3] < 1.0f;
+    json material = {{"name", mat.name.empty() ? "material" + std::to_string(m) : mat.name},
+                     {"pbrMetallicRoughness",
+                      {{"baseColorFactor", {mat.color[0], mat.color[1], mat.color[2], mat.opacity}},
+                       {"metallicFactor", 0.0},
+                       {"roughnessFactor", roughness}}}};
+    if (blend) material["alphaMode"] = "BLEND";
+    materials.push_back(material);
     int index_accessor;
     if (nv <= 0xFFFF) {
       std::vector<uint16_t> small(indices[m].begin(), indices[m].end());
