@@ -98,9 +98,14 @@ EvalViews write_eval_views(const EvalOptions& o, const EvaluationInputs& in,
   const render::GlContext gl(gl_backend(o.gl));
   render::ClipRenderer clip(gl, std::move(panels), timeline, options);
   render::FigureGrid grid = render::clip_figure(clip, shown);
+  // With --every k the source is renumbered (retarget::every_kth_frame): name the take's row too.
+  const auto take_row = [&](size_t k) {
+    return std::to_string(timeline.frames[static_cast<size_t>(shown[k])] * o.every);
+  };
   for (size_t k = 0; k < shown.size(); ++k) {
+    if (o.every > 1) grid.row_captions[k] += " (take row " + take_row(k) + ")";
     const double e = flag(shown[k]);
-    if (e > 1.0) grid.row_captions[k] += " (extrapolating: " + render::format_tick(e, 0.1) + ")";
+    if (e > 1.0) grid.row_captions[k] += ", extrapolating: " + render::format_tick(e, 0.1);
   }
   const std::string selection =
       view.selection == "suggested" ? "suggested" : "random, seed " + std::to_string(view.seed);
@@ -112,9 +117,14 @@ EvalViews write_eval_views(const EvalOptions& o, const EvaluationInputs& in,
   if (global.verbose)
     std::fprintf(stderr, "rigmap: eval: error views of %zu frames\n", shown.size());
 
-  std::string frames;
-  for (size_t k = 0; k < shown.size(); ++k)
+  std::string frames, take_rows;
+  for (size_t k = 0; k < shown.size(); ++k) {
     frames += (k ? ", " : "") + std::to_string(timeline.frames[static_cast<size_t>(shown[k])]);
+    take_rows += (k ? ", " : "") + take_row(k);
+  }
+  if (o.every > 1)
+    frames +=
+        " (of every " + std::to_string(o.every) + "th frame: the take's rows " + take_rows + ")";
   std::string names;
   for (size_t m = 0; m < view.methods.size(); ++m) names += (m ? ", " : "") + view.methods[m];
   return {
@@ -124,7 +134,8 @@ EvalViews write_eval_views(const EvalOptions& o, const EvaluationInputs& in,
            " labels (" + selection + "), on the frames where " + view.methods.front() +
            " is farthest from the truth in " + (mesh ? "controls" : "parameters") +
            " (RMS): " + frames +
-           ". A row marked \"extrapolating\" is farther from every label than the labels " +
+           ". A row marked \"extrapolating\" (with its flag) is farther from every label than the "
+           "labels " +
            "are from each other.",
        "", "![views.png](views.png) (vector: [views.svg](views.svg))"}};
 }

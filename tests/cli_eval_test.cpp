@@ -181,6 +181,7 @@ TEST(CliEval, TheMeshProtocolShowsTheCharactersErrorViews) {
   // label-mean is the floor, not a view; the frames are named.
   EXPECT_NE(md.find("The truth, rls-none-linear and each", views), std::string::npos) << md;
   EXPECT_NE(md.find("in controls (RMS): ", views), std::string::npos) << md;
+  EXPECT_NE(md.find("(of every 24th frame: the take's rows ", views), std::string::npos) << md;
   const render::Image figure = render::read_image(dir + "/views.png");
   EXPECT_GT(figure.width, 3 * 64);   // truth, the method, its error view
   EXPECT_GT(figure.height, 2 * 64);  // 2 frames
