@@ -1,9 +1,12 @@
 // Image sinks, the threaded sink, the H.264 sink (checked with ffprobe) and the video reader.
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -210,6 +213,38 @@ TEST(RenderVideo, OddSizesArePaddedToEven) {
   EXPECT_EQ(probe(path, "width"), "34");
   EXPECT_EQ(probe(path, "height"), "22");
   EXPECT_EQ(probe(path, "nb_read_frames", true), "5");
+}
+
+// Encodes 12 test cards with the calling thread (and so the encoder's) limited to `cpus` CPUs.
+std::string encode_on_cpus(const std::string& path, int cpus) {
+  cpu_set_t all, some;
+  EXPECT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
+  CPU_ZERO(&some);
+  for (int c = 0, taken = 0; c < CPU_SETSIZE && taken < cpus; ++c)
+    if (CPU_ISSET(c, &all)) {
+      CPU_SET(c, &some);
+      ++taken;
+    }
+  EXPECT_EQ(sched_setaffinity(0, sizeof some, &some), 0);
+  render::VideoOptions options;
+  options.path = path;
+  options.fps = {30, 1};
+  auto sink = render::make_video_sink(96, 64, options);
+  for (int f = 0; f < 12; ++f) sink->write(card(96, 64, f), f);
+  sink->finish();
+  sched_setaffinity(0, sizeof all, &all);
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(RenderVideo, TheSameFramesGiveTheSameBytesOnAnyNumberOfCores) {
+  // x264 picks its thread count from the CPUs it may use, and writes it into the stream: a fixed
+  // count (VideoOptions::threads) keeps a clip's bytes the same on a laptop and a farm node.
+  const std::string dir = render_test::output_dir("video_cores");
+  const std::string one = encode_on_cpus(dir + "/one.mp4", 1);
+  const std::string all = encode_on_cpus(dir + "/all.mp4", CPU_SETSIZE);
+  ASSERT_GT(one.size(), 1000u);
+  EXPECT_TRUE(one == all) << "the encoded bytes depend on the CPUs the encoder may use";
 }
 
 TEST(RenderVideo, UnfinishedVideoLeavesNoFile) {

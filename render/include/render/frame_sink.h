@@ -51,7 +51,10 @@ struct VideoOptions {
   Rational fps;                     // constant frame rate of the output
   int crf = 18;                     // x264 constant rate factor (0 lossless .. 51)
   std::string preset = "veryfast";  // x264 preset (ultrafast .. veryslow)
-  int threads = 0;                  // encoder threads; 0 = FFmpeg's choice
+  // Encoder threads. A fixed count, not the machine's: x264 writes its thread count into the
+  // stream and frame threads shape its decisions, so a clip's bytes then stay the same on any
+  // machine (tested). 0 = FFmpeg's choice (x264: 1.5 x the CPUs it may use).
+  int threads = 4;
   // Sound: an audio file (a WAV, or any file FFmpeg reads with an audio stream), encoded as AAC
   // (FFmpeg's native encoder; its rate when AAC has it, else 48 kHz; mono or stereo) from time
   // `audio_start` of the file (seconds; negative: that much silence first) at the first frame,
