@@ -7,6 +7,7 @@
 #include "progress.h"
 #include "retarget/evaluation_inputs.h"
 #include "retarget/sequence_io.h"
+#include "rig/bind.h"
 #include "rig/builtin_performance.h"
 #include "rig/rig.h"
 #include "rig/sequence_source.h"
@@ -59,6 +60,7 @@ EvaluationInputs parameter_protocol(const EvalOptions& o, const GlobalOptions& g
     rig::LoadOptions load_options;
     load_options.data_root = data_root_or_default(o.data_root);
     in.rig = std::make_unique<rig::Rig>(rig::load_rig(rig, load_options));
+    rig::bind_track(truth, *in.rig, o.truth);  // refuses a truth that drives nothing of the rig
     in.setup_lines.push_back("truth's rig (the error views): " + rig);
   }
   say(global, "eval: parameter protocol, " + std::to_string(in.source.num_frames()) + " frames, " +

@@ -59,15 +59,8 @@ EvalViews write_eval_views(const EvalOptions& o, const EvaluationInputs& in,
     runs.push_back(retarget::evaluation_run(X, in.truth, setup, method, view.selection, view.labels,
                                             view.seed));
   const std::vector<int>& labelled = runs.front().labelled;
-  std::vector<uint8_t> is_label(static_cast<size_t>(X.rows()), 0);
-  for (int r : labelled) is_label[static_cast<size_t>(r)] = 1;
-  std::vector<int> candidates;
-  for (int r = 0; r < X.rows(); ++r)
-    if (!is_label[static_cast<size_t>(r)] &&
-        (setup.valid.empty() || setup.valid[static_cast<size_t>(r)]))
-      candidates.push_back(r);
   const std::vector<int> shown =
-      retarget::farthest_rows(runs.front().predicted, in.truth, candidates, o.views);
+      retarget::farthest_rows(runs.front().predicted, in.truth, runs.front().unlabelled, o.views);
 
   const rig::Rig& rig = *in.rig;
   render::ClipPanel truth;
@@ -87,7 +80,12 @@ EvalViews write_eval_views(const EvalOptions& o, const EvaluationInputs& in,
   options.panel_width = options.panel_height = o.view_size;
   options.error.unit_mm = o.unit_mm;
   const render::ClipTimeline timeline = render::timeline_of(in.source);
-  const Eigen::VectorXd flag = retarget::extrapolation(X, labelled, setup.valid);
+  // The extrapolation flag needs two labels that differ; without it no row is marked.
+  Eigen::VectorXd flag = Eigen::VectorXd::Zero(X.rows());
+  try {
+    flag = retarget::extrapolation(X, labelled, setup.valid);
+  } catch (const rigmap::InputError&) {
+  }
   std::vector<int64_t> labelled_frames;
   for (int r : labelled) labelled_frames.push_back(timeline.frames[static_cast<size_t>(r)]);
   render::mark_guessing(timeline, std::vector<double>(flag.data(), flag.data() + flag.size()),

@@ -161,6 +161,13 @@ TEST(CliEval, BadInvocationsFailWithoutFiles) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--view-methods: 'svr-lle-rbf'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/v/results.csv"));
+  // A truth rig the truth drives nothing of.
+  r = rigmap(std::string(kReduced) + " --truth-rig builtin:actor -o '" + dir + "/t'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("none of its channels names a parameter of the rig 'builtin:actor'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/t/results.csv"));
   r = rigmap(std::string(kReduced) + " --gl vulkan -o '" + dir + "/g'");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--gl"), std::string::npos) << r.output;

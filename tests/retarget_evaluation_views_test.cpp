@@ -50,6 +50,7 @@ TEST(EvaluationViews, TheRunReproducesWhatEvaluateMethodsScored) {
     for (int r = 0; r < 90; ++r)
       if (r != 40 && std::find(run.labelled.begin(), run.labelled.end(), r) == run.labelled.end())
         unlabelled.push_back(r);
+    EXPECT_EQ(run.unlabelled, unlabelled);
     const retarget::ErrorStats e = retarget::compare_rows(run.predicted, T, unlabelled);
     EXPECT_DOUBLE_EQ(e.rmse, row.rmse) << row.method << " " << row.selection << " " << row.labels;
     EXPECT_DOUBLE_EQ(e.max_abs, row.max_error) << row.method;

@@ -145,6 +145,18 @@ Eigen::MatrixXd predict(const ParsedMethod& method, const Eigen::MatrixXd& X,
   return model.apply(X);
 }
 
+// The valid rows of an N-row track that are not among `labelled`, in order.
+std::vector<int> unlabelled_rows(int N, const std::vector<int>& labelled,
+                                 const std::vector<uint8_t>& valid) {
+  std::vector<uint8_t> is_label(static_cast<size_t>(N), 0);
+  for (int r : labelled) is_label[static_cast<size_t>(r)] = 1;
+  std::vector<int> rows;
+  for (int r = 0; r < N; ++r)
+    if (!is_label[static_cast<size_t>(r)] && (valid.empty() || valid[static_cast<size_t>(r)]))
+      rows.push_back(r);
+  return rows;
+}
+
 // The first l rows of the selection's label order.
 std::vector<int> selection_rows(const Eigen::MatrixXd& X, const EvaluationSetup& setup,
                                 const std::string& selection, int l, uint64_t seed) {
@@ -223,13 +235,7 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
   for (int l : setup.label_counts) {
     for (size_t d = 0; d < draws.size(); ++d) {
       std::vector<int> labelled(orders[d].begin(), orders[d].begin() + l);
-      std::vector<uint8_t> is_label(static_cast<size_t>(N), 0);
-      for (int r : labelled) is_label[static_cast<size_t>(r)] = 1;
-      std::vector<int> unlabelled;
-      for (int r = 0; r < N; ++r)
-        if (!is_label[static_cast<size_t>(r)] &&
-            (setup.valid.empty() || setup.valid[static_cast<size_t>(r)]))
-          unlabelled.push_back(r);
+      const std::vector<int> unlabelled = unlabelled_rows(N, labelled, setup.valid);
       Eigen::MatrixXd Y_L(l, T.cols());
       for (int i = 0; i < l; ++i) Y_L.row(i) = T.row(labelled[static_cast<size_t>(i)]);
       for (size_t m = 0; m < methods.size(); ++m) {
@@ -286,6 +292,7 @@ EvaluationRun evaluation_run(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
     throw InputError("--labels", 0, 0, "found " + std::to_string(labels) + ", out of range");
   EvaluationRun run;
   run.labelled = selection_rows(X, setup, selection, labels, seed);
+  run.unlabelled = unlabelled_rows(static_cast<int>(X.rows()), run.labelled, setup.valid);
   Eigen::MatrixXd Y_L(labels, T.cols());
   for (int i = 0; i < labels; ++i) Y_L.row(i) = T.row(run.labelled[static_cast<size_t>(i)]);
   double seconds = 0.0;

@@ -124,11 +124,13 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
                                             const EvaluationSetup& setup);
 
 // One run of evaluate_methods reproduced: the label rows it took (the first `labels` of the
-// selection's order; seed ignored for "suggested") and the method's prediction F (N x n, invalid
-// rows filled), the matrix its row was scored on. Throws InputError as check_evaluation_setup
+// selection's order; seed ignored for "suggested"), the rows it was scored on (the valid rows
+// that are not labels, in order) and the method's prediction F (N x n, invalid rows filled), the
+// matrix its row was scored on. Throws InputError as check_evaluation_setup
 // does, and for an unknown selection or a label count out of range.
 struct EvaluationRun {
   std::vector<int> labelled;
+  std::vector<int> unlabelled;
   Eigen::MatrixXd predicted;
 };
 EvaluationRun evaluation_run(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
