@@ -153,4 +153,27 @@ TEST(RigBuiltin, MouthOpensEyesTurnLidsClose) {
   EXPECT_EQ(seen_from_front(ea.mesh(), -pupil.x(), pupil.y()), "pupil");
 }
 
+TEST(RigBuiltin, ABlinkMovesOnlyTheLidsSkin) {
+  // The lids come down over the eyeball by a few millimetres; the back of the head, which has
+  // the socket's (x, y), stays where it is (it was pulled through the head to the lid).
+  for (const rig::Rig& r : {rig::builtin_actor(), rig::builtin_character()}) {
+    const bool actor = r.name == "actor";
+    rig::Evaluator ev(r);
+    Eigen::VectorXd p = r.default_parameters();
+    p[r.parameter_index(actor ? "eyeBlinkLeft" : "blink_L")] = 1.0;
+    const rig::Mesh& closed = ev.evaluate(p);
+    const auto& before = r.neutral().trimesh.points();
+    const auto& after = closed.trimesh.points();
+    float largest = 0.0f, lowest_z_moved = 1e9f;
+    for (size_t v = 0; v < r.neutral().trimesh.n_vertices(); ++v) {
+      const float d = (after[v] - before[v]).norm();
+      largest = std::max(largest, d);
+      if (d > 1e-4f) lowest_z_moved = std::min(lowest_z_moved, before[v][2]);
+    }
+    EXPECT_GT(largest, 0.2f) << r.name;  // the lid moves
+    EXPECT_LT(largest, 1.0f) << r.name;  // by less than a centimetre
+    EXPECT_GT(lowest_z_moved, 0.0f) << r.name << ": a vertex behind the face moved";
+  }
+}
+
 }  // namespace

@@ -104,6 +104,8 @@ Eigen::Vector3d Face::blink_delta(int v, int eye) const {
   const FaceParams& p = params;
   Socket s{eye_center[eye], p.eye_radius, p.eye_open_w, p.eye_open_h};
   const Eigen::Vector3d& q = positions[v];
+  // Only the skin in front of the eye: the back of the head shares the socket's (x, y).
+  if (q.z() < s.c.z()) return Eigen::Vector3d::Zero();
   double ell, sz, b;
   if (!s.ell_at(q.x(), q.y(), &ell, &sz, &b)) return Eigen::Vector3d::Zero();
   if (b >= 1.0) return Eigen::Vector3d::Zero();
