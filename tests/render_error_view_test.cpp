@@ -206,8 +206,8 @@ TEST(RenderErrorView, ColoursEachVertexByItsDistanceToTheTruth) {
 }
 
 TEST(RenderErrorView, AFewFarVerticesDoNotSetTheScale) {
-  // Every vertex 1 mm off the truth and 0.5% of them 100 mm more (a lid tucked inside the head,
-  // say): the automatic scale is the 99th percentile's, 1 mm; the far ones take its top colour.
+  // Every vertex 1 mm off the truth and 0.5% of them 100 mm more (stray vertices): the automatic
+  // scale is the 99th percentile's, 1 mm; the far ones take its top colour.
   rig::Rig rig = shifted_character();
   rig::Blendshape spike;
   spike.name = "spike";

@@ -104,8 +104,7 @@ struct ClipOptions {
     // The top of the colour scale in mm (farther vertices take its top colour); 0: nice_scale
     // (render/colormap.h) of the largest 99th percentile of an error view's vertex distances
     // over the timeline (every row, or 240 spread evenly over it: the same scale for every run
-    // and shard of the clip), so that the few vertices of a rig's hidden parts (a lid tucked
-    // inside the head until it blinks) do not wash out the face.
+    // and shard of the clip), so that a few stray vertices do not wash out the face.
     double max_mm = 0.0;
     // Behind the face and legend of an error view: a mid grey that both ends of the colour map
     // stand out from (the clip's dark background would hide the dark end), with dark text.
