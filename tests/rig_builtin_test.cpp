@@ -176,4 +176,18 @@ TEST(RigBuiltin, ABlinkMovesOnlyTheLidsSkin) {
   }
 }
 
+TEST(RigBuiltin, NoShapeMovesTheBackOfTheHead) {
+  // The shapes' footprints are drawn in x and y, which the back of the head shares with the face:
+  // every shape of both faces keeps the back half (z < -5 cm; the heads reach about -9) still.
+  for (const rig::Rig& r : {rig::builtin_actor(), rig::builtin_character()}) {
+    const auto& points = r.neutral().trimesh.points();
+    for (const rig::Blendshape& shape : r.shapes) {
+      int moved = 0;
+      for (size_t k = 0; k < shape.vertices.size(); ++k)
+        moved += points[shape.vertices[k]][2] < -5.0f && shape.deltas[k].norm() > 1e-4f;
+      EXPECT_EQ(moved, 0) << r.name << " " << shape.name;
+    }
+  }
+}
+
 }  // namespace

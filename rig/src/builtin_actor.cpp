@@ -67,7 +67,8 @@ V3 brow_delta(const Face& f, int v, double side, double inner, double outer, dou
 V3 cavity_delta(const Face& f, int v) {
   // The mouth band sinks into the head (pairs with a jaw opening).
   const auto& vi = f.info[v];
-  if (!vi.band) return V3::Zero();
+  // The band's rows go round the head; only its front is the mouth.
+  if (!vi.band || std::cos(vi.azimuth) < 0.0) return V3::Zero();
   const double prof = f.mouth_profile(vi.base.x());
   return V3(0.0, 0.0, -2.2 * prof * std::sin(M_PI * vi.band_t));
 }
@@ -102,7 +103,11 @@ Rig builtin_actor() {
   rig.neutral_mesh = face_mesh(f);
   const double jd = p.jaw_degrees;
   const V3 ux = V3::UnitX(), uy = V3::UnitY();
-  auto head = [&](int v) -> bool { return f.info[v].part == Part::kHead; };
+  // The skin of the face: the head's front half (the shapes' footprints are in x and y, which the
+  // back of the head shares).
+  auto head = [&](int v) -> bool {
+    return f.info[v].part == Part::kHead && std::cos(f.info[v].azimuth) >= 0.0;
+  };
 
   add_shape(rig, f, "jawOpen",
             [&](int v) -> V3 { return f.jaw_rotation_delta(v, jd) + cavity_delta(f, v); });
