@@ -55,6 +55,18 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
   const Mesh ict = read_mesh(neutral_path);
   const TriMesh& src = ict.trimesh;
 
+  // The lips become faces of their own: the skin's faces whose corners' mean lip weight (the
+  // region rig/materials.h paints on the full mesh) is at least 0.5 take M_Lips, added after
+  // ICT's materials.
+  const std::vector<float> lip = ict_lip_weights(ict);
+  if (lip.empty())
+    throw InputError(neutral_path, "", "no lip region (M_Face and ICT's lip landmarks) found");
+  std::vector<Material> materials = ict.materials;
+  uint16_t skin = 0;
+  while (materials[skin].name != "M_Face") ++skin;
+  const auto lips = static_cast<uint16_t>(materials.size());
+  materials.push_back(*known_material("M_Lips"));
+
   // The kept faces (drawn materials) into a fresh mesh that remembers each vertex's ICT index.
   TriMesh tm;
   OpenMesh::VPropHandleT<int> original;
@@ -63,10 +75,12 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
   tm.add_property(material);
   std::vector<int> new_index(src.n_vertices(), -1);
   for (const auto f : src.faces()) {
-    const uint16_t m = ict.face_material[static_cast<size_t>(f.idx())];
+    uint16_t m = ict.face_material[static_cast<size_t>(f.idx())];
     if (!ict.materials[m].visible) continue;
     std::vector<TriMesh::VertexHandle> corners;
+    float lip_sum = 0.0f;
     for (const auto v : src.fv_range(f)) {
+      lip_sum += lip[static_cast<size_t>(v.idx())];
       int& k = new_index[static_cast<size_t>(v.idx())];
       if (k < 0) {
         const TriMesh::VertexHandle h = tm.add_vertex(src.point(v));
@@ -75,6 +89,7 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
       }
       corners.push_back(TriMesh::VertexHandle(k));
     }
+    if (m == skin && lip_sum >= 0.5f * static_cast<float>(corners.size())) m = lips;
     const TriMesh::FaceHandle nf = tm.add_face(corners);
     if (nf.is_valid()) tm.property(material, nf) = m;
   }
@@ -83,6 +98,24 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
   tm.request_halfedge_status();
   tm.request_face_status();
   tm.update_face_normals();
+  // The eyes' painted fronts (pupil, limbal ring, clear cornea) keep every vertex: decimated, the
+  // flat iris disk loses the rings its painting needs.
+  for (const int v : painted_eye_vertices(ict)) {
+    const int k = new_index[static_cast<size_t>(v)];
+    if (k >= 0) tm.status(TriMesh::VertexHandle(k)).set_locked(true);
+  }
+  // The lips' outline is a feature: the decimater moves no vertex off it, so it stays a line of
+  // the full mesh's edges rather than a zigzag across the coarser triangles.
+  for (const auto e : tm.edges()) {
+    if (tm.is_boundary(e)) continue;
+    const auto h = tm.halfedge_handle(e, 0);
+    const bool a = tm.property(material, tm.face_handle(h)) == lips;
+    const bool b = tm.property(material, tm.opposite_face_handle(h)) == lips;
+    if (a == b) continue;
+    tm.status(e).set_feature(true);
+    tm.status(tm.from_vertex_handle(h)).set_feature(true);
+    tm.status(tm.to_vertex_handle(h)).set_feature(true);
+  }
   {
     OpenMesh::Decimater::DecimaterT<TriMesh> decimater(tm);
     OpenMesh::Decimater::ModQuadricT<TriMesh>::Handle quadric;
@@ -96,7 +129,7 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
   tm.garbage_collection();
 
   Mesh out;
-  out.materials = ict.materials;
+  out.materials = materials;
   for (const auto v : tm.vertices()) out.trimesh.add_vertex(tm.point(v));
   for (const auto f : tm.faces()) {
     std::vector<TriMesh::VertexHandle> corners;
@@ -117,7 +150,8 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
       "builtin:ict-actor, a human actor: ICT-FaceKit (MIT, LICENSE beside this file) decimated "
       "to " +
       std::to_string(out.trimesh.n_vertices()) +
-      " vertices with its ARKit-named expression shapes carried over by vertex correspondence "
+      " vertices (its lips as faces of their own, M_Lips) with its ARKit-named expression shapes "
+      "carried over by vertex correspondence "
       "(rig/compact_actor.h; made by `make actor`).";
   rig["neutral"] = "ict-actor.obj";
   // The ICT shapes' positions at the kept vertices, read on a few threads (each file into its

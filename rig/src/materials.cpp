@@ -30,6 +30,7 @@ const std::vector<Material>& table() {
   static const std::vector<Material> t = {
       entry("M_Face", {0.72f, 0.50f, 0.40f}, 0.10f, 16.0f),
       entry("M_BackHead", {0.72f, 0.50f, 0.40f}, 0.10f, 16.0f),
+      entry("M_Lips", {0.62f, 0.30f, 0.28f}, 0.10f, 16.0f),
       entry("M_GumsTongue", {0.50f, 0.14f, 0.15f}, 0.30f, 40.0f),
       entry("M_Teeth", {0.86f, 0.83f, 0.74f}, 0.40f, 48.0f),
       entry("M_ScleraLeft", {0.88f, 0.86f, 0.82f}, 0.60f, 64.0f),
@@ -94,38 +95,59 @@ void ensure_tint(Mesh& mesh) {
     mesh.vertex_tint.assign(mesh.trimesh.n_vertices(), {1.0f, 1.0f, 1.0f, 1.0f});
 }
 
-void paint_eye(Mesh& mesh, const std::string& side) {
-  const std::vector<int> iris = vertices_of(mesh, material_index(mesh, "M_Iris" + side));
-  const std::vector<int> sclera = vertices_of(mesh, material_index(mesh, "M_Sclera" + side));
-  if (iris.size() < 8 || sclera.empty()) return;
-  V3 lo = point(mesh, iris[0]), hi = lo;
-  for (const int v : iris) {
+// One eye's iris and sclera vertices and its axis (from the iris mesh's centre to the centroid of
+// its flat front disk); `found` is false when the mesh has no such eye.
+struct Eye {
+  std::vector<int> iris, sclera;
+  V3 centre = V3::Zero(), axis = V3::UnitZ();
+  bool found = false;
+};
+
+Eye eye_of(const Mesh& mesh, const std::string& side) {
+  Eye eye;
+  eye.iris = vertices_of(mesh, material_index(mesh, "M_Iris" + side));
+  eye.sclera = vertices_of(mesh, material_index(mesh, "M_Sclera" + side));
+  if (eye.iris.size() < 8 || eye.sclera.empty()) return eye;
+  V3 lo = point(mesh, eye.iris[0]), hi = lo;
+  for (const int v : eye.iris) {
     lo = lo.cwiseMin(point(mesh, v));
     hi = hi.cwiseMax(point(mesh, v));
   }
-  const V3 centre = 0.5f * (lo + hi);
+  eye.centre = 0.5f * (lo + hi);
   // The front disk: the iris vertices within 0.1 cm of its frontmost depth (+z faces forward).
   V3 disk = V3::Zero();
   int n = 0;
-  for (const int v : iris)
+  for (const int v : eye.iris)
     if (point(mesh, v).z() > hi.z() - 0.1f) {
       disk += point(mesh, v);
       ++n;
     }
-  const V3 axis = (disk / static_cast<float>(n) - centre).normalized();
-  auto radius = [&](int v, bool& front) {
-    const V3 d = point(mesh, v) - centre;
-    front = d.dot(axis) > 0.0f;
-    return (d - d.dot(axis) * axis).norm();
-  };
+  eye.axis = (disk / static_cast<float>(n) - eye.centre).normalized();
+  eye.found = true;
+  return eye;
+}
+
+// The distance of vertex v from the eye's axis; `front`: whether it lies in front of the centre.
+float axis_radius(const Mesh& mesh, const Eye& eye, int v, bool& front) {
+  const V3 d = point(mesh, v) - eye.centre;
+  front = d.dot(eye.axis) > 0.0f;
+  return (d - d.dot(eye.axis) * eye.axis).norm();
+}
+
+// The painted eye reaches this far from the axis (the sclera's ramp ends at 0.65 cm).
+constexpr float kEyePaintRadius = 0.7f;
+
+void paint_eye(Mesh& mesh, const std::string& side) {
+  const Eye eye = eye_of(mesh, side);
+  if (!eye.found) return;
   ensure_tint(mesh);
   bool front = false;
-  for (const int v : sclera) {
-    const float r = radius(v, front);
+  for (const int v : eye.sclera) {
+    const float r = axis_radius(mesh, eye, v, front);
     if (front) mesh.vertex_tint[static_cast<size_t>(v)][3] = ramp(r, 0.55f, 0.65f);
   }
-  for (const int v : iris) {
-    const float r = radius(v, front);
+  for (const int v : eye.iris) {
+    const float r = axis_radius(mesh, eye, v, front);
     if (!front) continue;
     const float k = 0.08f + 0.92f * ramp(r, 0.18f, 0.24f) - 0.45f * ramp(r, 0.40f, 0.56f);
     auto& t = mesh.vertex_tint[static_cast<size_t>(v)];
@@ -154,29 +176,11 @@ float polygon_distance(const std::vector<Eigen::Vector2f>& poly, const Eigen::Ve
 }
 
 void paint_lips(Mesh& mesh) {
-  const int face = material_index(mesh, "M_Face");
-  if (face < 0 || mesh.trimesh.n_vertices() < kIctFaceVertices) return;
-  std::vector<Eigen::Vector2f> contour;
-  float depth = 0.0f;
-  for (const int v : kLipContour) {
-    const V3 p = point(mesh, v);
-    contour.emplace_back(p.x(), p.y());
-    depth = std::max(depth, p.z());
-  }
-  float min_depth = depth;
-  for (const int v : kLipContour) min_depth = std::min(min_depth, point(mesh, v).z());
-  const std::array<float, 3>& skin = mesh.materials[static_cast<size_t>(face)].color;
-  const std::array<float, 3> lips{0.62f, 0.30f, 0.28f};
-  bool any = false;
-  std::vector<float> weight(mesh.trimesh.n_vertices(), 0.0f);
-  for (const int v : vertices_of(mesh, face)) {
-    const V3 p = point(mesh, v);
-    if (p.z() < min_depth - 1.2f) continue;
-    const float w = 1.0f - ramp(polygon_distance(contour, {p.x(), p.y()}), 0.0f, 0.15f);
-    weight[static_cast<size_t>(v)] = w;
-    any = any || w > 0.0f;
-  }
-  if (!any) return;
+  const std::vector<float> weight = ict_lip_weights(mesh);
+  if (weight.empty()) return;
+  const std::array<float, 3>& skin =
+      mesh.materials[static_cast<size_t>(material_index(mesh, "M_Face"))].color;
+  const std::array<float, 3>& lips = known_material("M_Lips")->color;
   ensure_tint(mesh);
   for (size_t v = 0; v < weight.size(); ++v) {
     if (weight[v] <= 0.0f) continue;
@@ -188,6 +192,44 @@ void paint_lips(Mesh& mesh) {
 }
 
 }  // namespace
+
+std::vector<float> ict_lip_weights(const Mesh& mesh) {
+  const int face = material_index(mesh, "M_Face");
+  if (face < 0 || mesh.trimesh.n_vertices() < kIctFaceVertices) return {};
+  std::vector<Eigen::Vector2f> contour;
+  float min_depth = 1e30f;
+  for (const int v : kLipContour) {
+    const V3 p = point(mesh, v);
+    contour.emplace_back(p.x(), p.y());
+    min_depth = std::min(min_depth, p.z());
+  }
+  bool any = false;
+  std::vector<float> weight(mesh.trimesh.n_vertices(), 0.0f);
+  for (const int v : vertices_of(mesh, face)) {
+    const V3 p = point(mesh, v);
+    if (p.z() < min_depth - 1.2f) continue;
+    const float w = 1.0f - ramp(polygon_distance(contour, {p.x(), p.y()}), 0.0f, 0.15f);
+    weight[static_cast<size_t>(v)] = w;
+    any = any || w > 0.0f;
+  }
+  if (!any) weight.clear();
+  return weight;
+}
+
+std::vector<int> painted_eye_vertices(const Mesh& mesh) {
+  std::vector<int> out;
+  for (const char* side : {"Left", "Right"}) {
+    const Eye eye = eye_of(mesh, side);
+    if (!eye.found) continue;
+    bool front = false;
+    for (const std::vector<int>* part : {&eye.iris, &eye.sclera})
+      for (const int v : *part)
+        if (axis_radius(mesh, eye, v, front) < kEyePaintRadius && front) out.push_back(v);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 void paint_known_regions(Mesh& mesh) {
   mesh.vertex_tint.clear();
