@@ -92,7 +92,7 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
 // ---- compare ----
 
 struct CompareCommand {
-  std::string source, source_rig = "builtin:actor", frames, truth, truth_rig, examples;
+  std::string source, source_rig = "builtin:ict-actor", frames, truth, truth_rig, examples;
   double error_max = 0.0;
   std::vector<std::string> panels, plot;
   int every = 1;
@@ -212,7 +212,7 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
     CLI::App* cmd = app.add_subcommand(
         "render", "Render a rig driven by a parameter track: frame_%05d.png and an optional MP4");
     cmd->add_option("--rig", command->rig,
-                    "Rig: *.rig.json, an OBJ folder, builtin:actor|character")
+                    "Rig: *.rig.json, an OBJ folder, builtin:ict-actor|actor|character")
         ->required();
     cmd->add_option("--params", command->params, "Parameter track (CSV, Live Link Face, .anim)")
         ->required();

@@ -196,7 +196,8 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
       "actor", "Make the built-in actor (rig/data/ict-actor) from the ICT-FaceKit folder");
   actor_cmd->add_option("ICT_DIR", *ict, "The ICT-FaceKit folder")->required();
   actor_cmd->add_option("-o,--output", *actor_dir, "Output folder")->required();
-  actor_cmd->add_option("--vertices", actor->target_vertices, "Vertices after decimation");
+  actor_cmd->add_option("--vertices", actor->target_vertices, "Vertices after decimation")
+      ->capture_default_str();
   actor_cmd->callback([ict, actor_dir, actor, &global]() {
     rig::make_compact_actor(*ict, *actor_dir, *actor);
     if (!global.quiet) std::printf("wrote %s\n", actor_dir->c_str());

@@ -106,10 +106,7 @@ void add_solve_command(CLI::App& app, const GlobalOptions& global) {
   auto options = std::make_shared<SolveCommandOptions>();
   CLI::App* solve = app.add_subcommand(
       "solve", "Control values whose posed mesh is closest to a target mesh (rig-space solve)");
-  solve
-      ->add_option("--rig", options->rig,
-                   "Rig: .rig.json, OBJ folder, .glb, builtin:actor, builtin:character")
-      ->required();
+  solve->add_option("--rig", options->rig, kRigOptionHelp)->required();
   solve->add_option("--mesh", options->mesh, "One posed mesh (OBJ/PLY/OFF) of the rig's topology");
   solve->add_option("--meshes", options->meshes,
                     "A folder of posed meshes, one frame each in name order");

@@ -104,6 +104,104 @@ TEST_F(CompareSheet, CompareWritesOneFramePerSelectedFrameWithTheSourceBesideEac
   EXPECT_NE(method_b[0].pixels, method_b[2].pixels);  // b moves over the clip
 }
 
+// A Live Link Face take (its 52 blendshape channels, tongueOut among them, and the head and eye
+// rotations) as --source without --source-rig is shown on builtin:ict-actor, the compact ICT
+// actor, which binds every channel it has a shape for and leaves tongueOut out.
+TEST_F(CompareSheet, ASourceTakeIsShownOnTheIctActorByDefault) {
+  const char* const names[] = {"EyeBlinkLeft",
+                               "EyeLookDownLeft",
+                               "EyeLookInLeft",
+                               "EyeLookOutLeft",
+                               "EyeLookUpLeft",
+                               "EyeSquintLeft",
+                               "EyeWideLeft",
+                               "EyeBlinkRight",
+                               "EyeLookDownRight",
+                               "EyeLookInRight",
+                               "EyeLookOutRight",
+                               "EyeLookUpRight",
+                               "EyeSquintRight",
+                               "EyeWideRight",
+                               "JawForward",
+                               "JawRight",
+                               "JawLeft",
+                               "JawOpen",
+                               "MouthClose",
+                               "MouthFunnel",
+                               "MouthPucker",
+                               "MouthRight",
+                               "MouthLeft",
+                               "MouthSmileLeft",
+                               "MouthSmileRight",
+                               "MouthFrownLeft",
+                               "MouthFrownRight",
+                               "MouthDimpleLeft",
+                               "MouthDimpleRight",
+                               "MouthStretchLeft",
+                               "MouthStretchRight",
+                               "MouthRollLower",
+                               "MouthRollUpper",
+                               "MouthShrugLower",
+                               "MouthShrugUpper",
+                               "MouthPressLeft",
+                               "MouthPressRight",
+                               "MouthLowerDownLeft",
+                               "MouthLowerDownRight",
+                               "MouthUpperUpLeft",
+                               "MouthUpperUpRight",
+                               "BrowDownLeft",
+                               "BrowDownRight",
+                               "BrowInnerUp",
+                               "BrowOuterUpLeft",
+                               "BrowOuterUpRight",
+                               "CheekPuff",
+                               "CheekSquintLeft",
+                               "CheekSquintRight",
+                               "NoseSneerLeft",
+                               "NoseSneerRight",
+                               "TongueOut"};
+  {
+    std::ofstream out(path("take.csv"));
+    out << "Timecode,BlendShapeCount";
+    for (const char* n : names) out << "," << n;
+    out << ",HeadYaw,HeadPitch,HeadRoll,LeftEyeYaw,LeftEyePitch,LeftEyeRoll,RightEyeYaw,"
+           "RightEyePitch,RightEyeRoll\n";
+    for (int i = 0; i < 3; ++i) {
+      out << "10:00:00:0" << i << ".000,61";
+      for (const char* n : names)
+        out << ","
+            << (std::string(n) == "JawOpen"     ? 0.3 * i
+                : std::string(n) == "TongueOut" ? 1.0
+                                                : 0.0);
+      out << ",0.1,0,0,0,0,0,0,0,0\n";
+    }
+  }
+  const auto result = rigmap("compare --source " + path("take.csv") +
+                             " --panel a=builtin:ict-actor:" + path("take.csv") +
+                             " --size 64x64 -v -o " + path("clip"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  // Both the source and panel a: every shape driven.
+  const std::string bound = "drives 51 of 51 parameters of builtin:ict-actor";
+  const size_t first = result.output.find(bound);
+  ASSERT_NE(first, std::string::npos) << result.output;
+  EXPECT_NE(result.output.find(bound, first + 1), std::string::npos) << result.output;
+
+  render::CompositorOptions options;
+  options.panel_width = options.panel_height = 64;
+  options.captions = {"source: ict-actor", "a"};
+  const render::Compositor layout(options, nullptr);
+  std::vector<render::Image> shown;
+  for (int frame : frame_files(path("clip"))) {
+    const render::Image image =
+        render::read_image(path("clip/frame_0000" + std::to_string(frame) + ".png"));
+    ASSERT_EQ(image.width, layout.width());
+    shown.push_back(panel_of(image, layout, 0, 64, 64));
+    EXPECT_EQ(shown.back().pixels, panel_of(image, layout, 1, 64, 64).pixels) << "frame " << frame;
+  }
+  ASSERT_EQ(shown.size(), 3u);
+  EXPECT_NE(shown.front().pixels, shown.back().pixels);  // the jaw opens
+}
+
 // The largest Oklab lightness inside the face (pixels whose 3x3 neighbourhood is off the error
 // views' background) in the top `rows` rows of a panel (above an error view's legend).
 double brightest(const render::Image& panel, int rows) {

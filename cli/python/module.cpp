@@ -35,7 +35,7 @@ Retargeting: which frames to pose, fit, apply.
     track = model.apply(take)                      # a Sequence: frames x rig parameters
     model.save("model.json"); model = rigmap.load_model("model.json")
 
-Rigs: any rig spec (builtin:actor, builtin:character, *.rig.json, an OBJ folder, .glb/.gltf).
+Rigs: any rig spec (builtin:ict-actor, builtin:actor, builtin:character, *.rig.json, an OBJ folder, .glb/.gltf).
 
     face = rigmap.load_rig("builtin:character")
     face.parameter_names, face.parameter_min, face.parameter_max, face.parameter_defaults

@@ -167,7 +167,7 @@ void bind_comparison(py::module_& m) {
 
 panels: [(caption, rig, track), ...], each track bound to its rig by channel name; the clip's
 frames are the first track's (frames="A-B" or (A, B) keeps a range, every=N every Nth).
-source: a performance (shown on source_rig, default builtin:actor), a folder or pattern of
+source: a performance (shown on source_rig, default builtin:ict-actor), a folder or pattern of
 numbered images, or a video. plot: channels of the first track drawn in the strip under the
 panels. render(frame) -> H x W x 3 uint8; write(out_dir, video=...) renders every frame to
 files, as `rigmap compare -o DIR --video clip.mp4`. Releases the GIL while drawing.)")
@@ -176,7 +176,7 @@ files, as `rigmap compare -o DIR --video clip.mp4`. Releases the GIL while drawi
                     const std::vector<std::string>&, const py::object&, int, const std::string&,
                     const Path&>(),
            py::arg("panels"), py::kw_only(), py::arg("source") = py::none(),
-           py::arg("source_rig") = "builtin:actor", py::arg("size") = 512,
+           py::arg("source_rig") = "builtin:ict-actor", py::arg("size") = 512,
            py::arg("view") = "front", py::arg("ortho") = false, py::arg("wireframe") = false,
            py::arg("plot") = std::vector<std::string>{}, py::arg("frames") = py::none(),
            py::arg("every") = 1, py::arg("gl") = "osmesa", py::arg("data_root") = "")

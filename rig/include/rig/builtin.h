@@ -12,7 +12,8 @@
 // Both have materials skin, lips, brow, sclera, iris, pupil, teeth and mouth (the dark interior).
 // builtin_ict_actor(): the compact human actor derived from ICT-FaceKit (rig/compact_actor.h),
 //   read from the checked-in rig/data/ict-actor/ict-actor.rig.json (under rig_data_dir()), with
-//   the 51 ARKit-named shapes ICT has.
+//   the 51 ARKit-named shapes ICT has (no tongueOut) and ICT's materials plus M_Lips
+//   (rig/materials.h); the command line's default face for a source performance.
 
 #include <string>
 

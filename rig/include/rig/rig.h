@@ -136,7 +136,8 @@ struct LoadOptions {
 };
 
 // spec: a *.rig.json path, a folder of OBJs (neutral + one OBJ per shape, the ICT-FaceKit layout),
-// a .glb/.gltf file, or "builtin:actor" / "builtin:character". Throws rig::InputError.
+// a .glb/.gltf file, or "builtin:ict-actor" / "builtin:actor" / "builtin:character"
+// (rig/builtin.h). Throws rig::InputError.
 Rig load_rig(const std::string& spec, const LoadOptions& options = {});
 
 }  // namespace rig
