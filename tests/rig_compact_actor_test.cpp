@@ -162,6 +162,7 @@ TEST(RigCompactActor, ALiveLinkFaceTakeBindsEveryShape) {
   EXPECT_TRUE(bound.undriven_parameters().empty());
   const auto& unmatched = bound.unmatched_channels();
   EXPECT_NE(std::find(unmatched.begin(), unmatched.end(), "TongueOut"), unmatched.end());
+  EXPECT_EQ(unmatched.size(), take.channels.size() - 51u);  // TongueOut and the rotations
   rig::Evaluator evaluator(actor);
   const Eigen::Index row = bound.parameters.rows() / 2;
   const rig::TriMesh& posed = evaluator.evaluate(bound.parameters.row(row).transpose()).trimesh;
