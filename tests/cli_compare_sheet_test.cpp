@@ -14,6 +14,7 @@
 #include "render/colormap.h"
 #include "render/compositor.h"
 #include "render/image_io.h"
+#include "retarget/channel_names.h"
 
 namespace fs = std::filesystem;
 
@@ -108,71 +109,17 @@ TEST_F(CompareSheet, CompareWritesOneFramePerSelectedFrameWithTheSourceBesideEac
 // rotations) as --source without --source-rig is shown on builtin:ict-actor, the compact ICT
 // actor, which binds every channel it has a shape for and leaves tongueOut out.
 TEST_F(CompareSheet, ASourceTakeIsShownOnTheIctActorByDefault) {
-  const char* const names[] = {"EyeBlinkLeft",
-                               "EyeLookDownLeft",
-                               "EyeLookInLeft",
-                               "EyeLookOutLeft",
-                               "EyeLookUpLeft",
-                               "EyeSquintLeft",
-                               "EyeWideLeft",
-                               "EyeBlinkRight",
-                               "EyeLookDownRight",
-                               "EyeLookInRight",
-                               "EyeLookOutRight",
-                               "EyeLookUpRight",
-                               "EyeSquintRight",
-                               "EyeWideRight",
-                               "JawForward",
-                               "JawRight",
-                               "JawLeft",
-                               "JawOpen",
-                               "MouthClose",
-                               "MouthFunnel",
-                               "MouthPucker",
-                               "MouthRight",
-                               "MouthLeft",
-                               "MouthSmileLeft",
-                               "MouthSmileRight",
-                               "MouthFrownLeft",
-                               "MouthFrownRight",
-                               "MouthDimpleLeft",
-                               "MouthDimpleRight",
-                               "MouthStretchLeft",
-                               "MouthStretchRight",
-                               "MouthRollLower",
-                               "MouthRollUpper",
-                               "MouthShrugLower",
-                               "MouthShrugUpper",
-                               "MouthPressLeft",
-                               "MouthPressRight",
-                               "MouthLowerDownLeft",
-                               "MouthLowerDownRight",
-                               "MouthUpperUpLeft",
-                               "MouthUpperUpRight",
-                               "BrowDownLeft",
-                               "BrowDownRight",
-                               "BrowInnerUp",
-                               "BrowOuterUpLeft",
-                               "BrowOuterUpRight",
-                               "CheekPuff",
-                               "CheekSquintLeft",
-                               "CheekSquintRight",
-                               "NoseSneerLeft",
-                               "NoseSneerRight",
-                               "TongueOut"};
+  const std::vector<std::string>& names = retarget::arkit_blendshape_names();
   {
     std::ofstream out(path("take.csv"));
     out << "Timecode,BlendShapeCount";
-    for (const char* n : names) out << "," << n;
+    for (const std::string& n : names) out << "," << n;
     out << ",HeadYaw,HeadPitch,HeadRoll,LeftEyeYaw,LeftEyePitch,LeftEyeRoll,RightEyeYaw,"
            "RightEyePitch,RightEyeRoll\n";
     for (int i = 0; i < 3; ++i) {
       out << "10:00:00:0" << i << ".000,61";
-      for (const char* n : names)
-        out << ","
-            << (std::string(n) == "JawOpen"     ? 0.3 * i
-                : std::string(n) == "TongueOut" ? 1.0
-                                                : 0.0);
+      for (const std::string& n : names)
+        out << "," << (n == "JawOpen" ? 0.3 * i : n == "TongueOut" ? 1.0 : 0.0);
       out << ",0.1,0,0,0,0,0,0,0,0\n";
     }
   }
