@@ -19,15 +19,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A track bound to its rig; the channels that drive nothing are listed under --verbose.
+// A track bound to its rig; the binding's summary (the channels that drive nothing among it)
+// under --verbose.
 rig::BoundTrack bind_for_panel(const retarget::Sequence& track, const rig::Rig& rig,
                                const std::string& what, const RunOptions& options) {
   rig::BoundTrack bound = rig::bind_track(track, rig, what);
-  if (options.global.verbose && !bound.unmatched_channels().empty()) {
-    std::string list;
-    for (const auto& name : bound.unmatched_channels()) list += " " + name;
-    say(options, what + ": channels that drive nothing on " + rig.source + ":" + list);
-  }
+  if (options.global.verbose) say(options, what + " " + bound.summary(rig));
   return bound;
 }
 

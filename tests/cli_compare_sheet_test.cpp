@@ -127,8 +127,9 @@ TEST_F(CompareSheet, ASourceTakeIsShownOnTheIctActorByDefault) {
                              " --panel a=builtin:ict-actor:" + path("take.csv") +
                              " --size 64x64 -v -o " + path("clip"));
   ASSERT_EQ(result.status, 0) << result.output;
-  // Both the source and panel a: every shape driven.
-  const std::string bound = "drives 51 of 51 parameters of builtin:ict-actor";
+  // Both the source and panel a: every shape driven; -v names the columns the actor lacks.
+  const std::string bound =
+      "drives 51 of 51 parameters of builtin:ict-actor; channels that drive nothing: TongueOut";
   const size_t first = result.output.find(bound);
   ASSERT_NE(first, std::string::npos) << result.output;
   EXPECT_NE(result.output.find(bound, first + 1), std::string::npos) << result.output;

@@ -69,7 +69,8 @@ TEST(RigBind, ChannelsDriveTheirParametersByCanonicalNameAndTheRestStayAtDefault
       std::find(bound.undriven_parameters().begin(), bound.undriven_parameters().end(), "brows"),
       bound.undriven_parameters().end());
   EXPECT_EQ(bound.summary(rig), "drives 2 of " + std::to_string(rig.parameter_names().size()) +
-                                    " parameters of builtin:character");
+                                    " parameters of builtin:character; channels that drive "
+                                    "nothing: TongueOut HeadYaw");
 }
 
 TEST(RigBind, ATrackThatDrivesNothingIsBadInputNamingTheTrackAndTheRig) {

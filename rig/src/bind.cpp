@@ -1,5 +1,6 @@
 #include "rig/bind.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "rigmap/error.h"
@@ -7,8 +8,16 @@
 namespace rig {
 
 std::string BoundTrack::summary(const Rig& rig) const {
-  return "drives " + std::to_string(num_bound()) + " of " +
-         std::to_string(rig.parameter_names().size()) + " parameters of " + rig.source;
+  std::string line = "drives " + std::to_string(num_bound()) + " of " +
+                     std::to_string(rig.parameter_names().size()) + " parameters of " + rig.source;
+  const std::vector<std::string>& unmatched = unmatched_channels();
+  if (unmatched.empty()) return line;
+  line += "; channels that drive nothing:";
+  const size_t shown = std::min<size_t>(unmatched.size(), 12);
+  for (size_t i = 0; i < shown; ++i) line += " " + unmatched[i];
+  if (shown < unmatched.size())
+    line += " and " + std::to_string(unmatched.size() - shown) + " more";
+  return line;
 }
 
 BoundTrack bind_track(const retarget::Sequence& track, const Rig& rig,

@@ -27,7 +27,8 @@ struct BoundTrack {
   int num_bound() const { return binding.num_bound(); }
   const std::vector<std::string>& unmatched_channels() const { return binding.unmatched_source; }
   const std::vector<std::string>& undriven_parameters() const { return binding.unmatched_target; }
-  // "drives 12 of 53 parameters of builtin:character", for a verbose line.
+  // "drives 12 of 53 parameters of builtin:character", then "; channels that drive nothing:"
+  // and the first 12 of them ("and N more") when there are any, for a verbose line.
   std::string summary(const Rig& rig) const;
 };
 
