@@ -95,7 +95,9 @@ TEST(RenderImageIo, PngExrJpegRoundTripAndAtomicNames) {
 }
 
 TEST(RenderImageIo, PngCompressionLevelIsApplied) {
-  const std::string dir = render_test::output_dir("image_io");
+  // Its own folder: ctest runs tests side by side, and the round trip above checks that its
+  // folder holds no temporary file.
+  const std::string dir = render_test::output_dir("png_compression");
   render::Image image = card(256, 256, 3);
   render::ImageWriteOptions fast, small;
   fast.png_compression = 0;
@@ -201,7 +203,7 @@ TEST(RenderVideo, H264Mp4AgreesWithFfprobe) {
 }
 
 TEST(RenderVideo, OddSizesArePaddedToEven) {
-  const std::string dir = render_test::output_dir("video");
+  const std::string dir = render_test::output_dir("video_odd");  // see PngCompressionLevelIsApplied
   const std::string path = dir + "/odd.mp4";
   render::VideoOptions options;
   options.path = path;
