@@ -16,7 +16,7 @@ option(RIGMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(RIGMAP_FUZZ "Build the libFuzzer targets (clang; `make fuzz`)" OFF)
 option(RIGMAP_FUZZ_REPLAY "Build the fuzz targets as replayers of their seeds, a ctest"
        ${RIGMAP_SANITIZE})
-option(RIGMAP_PYTHON "Build the Python module (cli/python) when pybind11 is found" ON)
+option(RIGMAP_PYTHON "Build the Python module (python/) when pybind11 is found" ON)
 
 # Real data beside the checkout (tests skip when it is missing).
 set(RIGMAP_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Path to shared/data")
@@ -34,7 +34,7 @@ if(RIGMAP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The Python module `rigmap` (cli/python): built when pybind11 and Python's headers are found, for
+# The Python module `rigmap` (python/): built when pybind11 and Python's headers are found, for
 # Debian's interpreter by default (python3-numpy, python3-pytest and pybind11-dev are built for
 # it; a pyenv `python3` earlier on PATH is not). Not in a sanitizer build: an ASan-built extension
 # needs libasan preloaded into python, so `make test-asan` leaves the module and its tests out;
@@ -63,6 +63,9 @@ add_subdirectory(retarget)
 add_subdirectory(rig)
 add_subdirectory(render)
 add_subdirectory(cli)
+if(RIGMAP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(RIGMAP_BUILD_TESTS)
   enable_testing()

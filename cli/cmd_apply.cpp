@@ -8,7 +8,7 @@
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"

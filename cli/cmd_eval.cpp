@@ -25,7 +25,7 @@
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
 #include "rig/mesh_protocol.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 #include "sequence_options.h"
 
 namespace cli {

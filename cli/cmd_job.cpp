@@ -6,7 +6,7 @@
 #include "frame_selection.h"
 #include "job.h"
 #include "pipeline.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/bind.h"
 #include "rig/compact_actor.h"
 #include "rig/error.h"

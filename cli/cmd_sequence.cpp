@@ -7,10 +7,10 @@
 #include <memory>
 
 #include "commands.h"
-#include "retarget/anim.h"
-#include "retarget/error.h"
-#include "retarget/livelinkface.h"
-#include "retarget/sequence_io.h"
+#include "sequence/anim.h"
+#include "sequence/error.h"
+#include "sequence/livelinkface.h"
+#include "sequence/sequence_io.h"
 #include "rig/sequence_source.h"
 #include "sequence_options.h"
 

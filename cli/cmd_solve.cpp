@@ -10,7 +10,7 @@
 
 #include "commands.h"
 #include "progress.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig.h"

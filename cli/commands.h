@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace cli {
 
@@ -29,7 +29,7 @@ struct GlobalOptions {
 };
 
 // Bad input found by cli/ itself (an option that names nothing, a mismatch between files) and a
-// stage that failed for another reason: rigmap's one error hierarchy (<rigmap/error.h>).
+// stage that failed for another reason: rigmap's one error hierarchy (<base/error.h>).
 using UsageError = rigmap::InputError;
 using StageError = rigmap::StageError;
 // A comparison that found a difference beyond its thresholds (exit kExitDifferent).

@@ -8,9 +8,9 @@
 
 #include "render/clip_diff.h"
 #include "render/diff_report.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "retarget/track_diff.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 
 #include "progress.h"
 #include "retarget/evaluation_inputs.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/bind.h"
 #include "rig/builtin_performance.h"
 #include "rig/rig.h"

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "retarget/sequence.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence.h"
+#include "sequence/sequence_io.h"
 #include "rig/mesh_protocol.h"
 #include "rig/rig.h"
 

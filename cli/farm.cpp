@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "commands.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

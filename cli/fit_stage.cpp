@@ -7,12 +7,12 @@
 #include <filesystem>
 
 #include "manifest.h"
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/extrapolation.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"

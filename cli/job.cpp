@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "commands.h"
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 
 namespace cli {
 

@@ -11,7 +11,7 @@
 #include "job_paths.h"
 #include "render/audio.h"
 #include "render/frame_sink.h"
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/method.h"
 
 namespace cli {

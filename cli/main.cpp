@@ -3,8 +3,8 @@
 #include <exception>
 
 #include "commands.h"
-#include "rigmap/atomic_file.h"
-#include "rigmap/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 int main(int argc, char** argv) {
   // A farm cancelling a task (SIGTERM), Ctrl-C: no temporary file is left behind.

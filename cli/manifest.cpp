@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "rigmap/atomic_file.h"
-#include "sha256.h"
+#include "base/atomic_file.h"
+#include "base/sha256.h"
 
 namespace cli {
 namespace fs = std::filesystem;
@@ -22,7 +22,7 @@ void Manifest::add_input(const std::string& role, const std::string& path) {
     std::error_code error;
     if (fs::is_regular_file(path, error)) {
       entry["bytes"] = fs::file_size(path, error);
-      entry["sha256"] = sha256_file(path);
+      entry["sha256"] = rigmap::sha256_file(path);
     } else if (fs::is_directory(path, error)) {
       // A folder input (an OBJ blendshape set): every file in it, in name order.
       std::vector<fs::path> files;
@@ -34,7 +34,7 @@ void Manifest::add_input(const std::string& role, const std::string& path) {
       for (const auto& file : files) {
         list.push_back({{"name", file.filename().string()},
                         {"bytes", fs::file_size(file, error)},
-                        {"sha256", sha256_file(file.string())}});
+                        {"sha256", rigmap::sha256_file(file.string())}});
       }
       entry["files"] = std::move(list);
     }
@@ -47,7 +47,7 @@ void Manifest::add_output(const std::string& path, const std::string& relative_t
   const std::string shown =
       relative_to.empty() ? path : fs::relative(path, relative_to, error).generic_string();
   json_["outputs"].push_back(
-      {{"path", shown}, {"bytes", fs::file_size(path, error)}, {"sha256", sha256_file(path)}});
+      {{"path", shown}, {"bytes", fs::file_size(path, error)}, {"sha256", rigmap::sha256_file(path)}});
 }
 
 void Manifest::set(const std::string& key, nlohmann::json value) { json_[key] = std::move(value); }

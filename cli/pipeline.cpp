@@ -10,7 +10,7 @@
 #include "manifest.h"
 #include "progress.h"
 #include "render/clip.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/sequence_source.h"
 #include "stages.h"
 

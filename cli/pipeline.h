@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "frame_selection.h"
 #include "job.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 
 namespace cli {
 

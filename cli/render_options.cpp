@@ -6,7 +6,7 @@
 
 #include "render/audio.h"
 #include "render/camera.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/sequence_source.h"
 #include "stages.h"
 

@@ -10,7 +10,7 @@
 #include "commands.h"
 #include "render/clip.h"
 #include "render/gl_context.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "retarget/sequence.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence.h"
+#include "sequence/sequence_io.h"
 
 namespace cli {
 

@@ -8,7 +8,7 @@
 #include "job_paths.h"
 #include "render/audio.h"
 #include "render/clip.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

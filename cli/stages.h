@@ -13,7 +13,7 @@
 #include "manifest.h"
 #include "pipeline.h"
 #include "render/clip.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/rig.h"
 
 namespace cli {

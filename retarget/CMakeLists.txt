@@ -1,5 +1,5 @@
 add_subdirectory(base)
-add_subdirectory(formats)
+add_subdirectory(sequence)
 
 # rigmap::retarget: kernels and feature maps, graphs, solvers, selection, suggestion, metrics.
 # Eigen (and the sequences it fits); nlohmann_json privately, for the model file.

@@ -19,7 +19,8 @@ else()
 endif()
 
 # One test executable per module area: tests/<area>_*.cpp -> rigmap_tests_<area>.
-set(_areas retarget rig render cli)
+set(_areas base retarget rig render cli)
+set(_libs_base rigmap::base)
 set(_libs_retarget rigmap::retarget)
 set(_libs_rig rigmap::rig rigmap::retarget)
 set(_libs_render rigmap::render)

@@ -12,9 +12,9 @@
 
 #include "cli_test_util.h"
 #include "retarget/auto_method.h"
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/model_io.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 #include "rig/builtin_performance.h"
 

@@ -14,7 +14,7 @@
 #include "render/colormap.h"
 #include "render/compositor.h"
 #include "render/image_io.h"
-#include "retarget/channel_names.h"
+#include "sequence/channel_names.h"
 
 namespace fs = std::filesystem;
 

@@ -15,7 +15,7 @@
 
 #include "cli_test_util.h"
 #include "render/image_io.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/builtin.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"

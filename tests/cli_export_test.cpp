@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "gltf_test_util.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "rig/builtin.h"
 #include "rig/mesh_io.h"
 

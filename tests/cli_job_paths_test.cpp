@@ -16,7 +16,7 @@
 #include "cli_test_util.h"
 #include "job_paths.h"
 #include "rig/rig.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

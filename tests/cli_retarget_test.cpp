@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "cli_test_util.h"
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/model_io.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "cli_test_util.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "test_names.h"
 
 namespace fs = std::filesystem;

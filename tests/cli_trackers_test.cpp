@@ -10,7 +10,7 @@
 #include <string>
 
 #include "cli_test_util.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "cli_test_util.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/evaluator.h"
 #include "rig/gltf_export.h"
 #include "rig/rig.h"

@@ -10,7 +10,7 @@
 #include "audio_test_util.h"
 #include "render/audio.h"
 #include "render/frame_sink.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 

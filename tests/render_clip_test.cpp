@@ -13,7 +13,7 @@
 #include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 

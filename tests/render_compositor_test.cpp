@@ -5,7 +5,7 @@
 
 #include "render/compositor.h"
 #include "render/text.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace {
 

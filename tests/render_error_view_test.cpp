@@ -12,7 +12,7 @@
 #include "render/compositor.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace {
 

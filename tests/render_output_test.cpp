@@ -14,7 +14,7 @@
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "render_test_util.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 

@@ -15,7 +15,7 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render_test_util.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <ostream>
 #include <sstream>
 
-#include "retarget/anim.h"
-#include "retarget/sequence_io.h"
+#include "sequence/anim.h"
+#include "sequence/sequence_io.h"
 #include "retarget_sequence_test_util.h"
 #include "test_names.h"
 

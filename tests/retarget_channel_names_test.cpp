@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "retarget/channel_names.h"
+#include "sequence/channel_names.h"
 #include "retarget_sequence_test_util.h"
 
 using retarget::bind_channels;

@@ -3,7 +3,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "retarget/csv.h"
+#include "sequence/csv.h"
 #include "retarget_sequence_test_util.h"
 #include "test_names.h"
 

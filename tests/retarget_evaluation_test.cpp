@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/evaluation.h"
 
 namespace {

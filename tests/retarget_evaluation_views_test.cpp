@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/evaluation.h"
 #include "retarget/evaluation_report.h"
 #include "retarget/evaluation_views.h"

@@ -4,7 +4,7 @@
 
 #include <limits>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/extrapolation.h"
 
 namespace {

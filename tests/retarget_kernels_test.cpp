@@ -6,7 +6,7 @@
 #include <numeric>
 #include <random>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/features.h"
 #include "retarget/graph.h"
 #include "retarget/kernels.h"

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/labelled_frames.h"
 
 namespace {

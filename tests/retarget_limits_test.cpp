@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "cli_test_util.h"
-#include "retarget/anim.h"
-#include "retarget/csv.h"
-#include "retarget/error.h"
-#include "retarget/livelinkface.h"
-#include "retarget/sequence_io.h"
+#include "sequence/anim.h"
+#include "sequence/csv.h"
+#include "sequence/error.h"
+#include "sequence/livelinkface.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 

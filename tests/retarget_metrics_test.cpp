@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/metrics.h"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
 #include "retarget/tracks.h"

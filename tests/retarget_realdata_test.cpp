@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "retarget/model.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 
 namespace {

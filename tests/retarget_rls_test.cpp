@@ -8,12 +8,12 @@
 #include <numeric>
 #include <random>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/features.h"
 #include "retarget/graph.h"
 #include "retarget/knn.h"
 #include "retarget/model.h"
-#include "retarget/parallel.h"
+#include "base/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/select.h"
 
@@ -305,10 +305,10 @@ TEST(Model, SameNumbersWhateverTheThreadCount) {
     o.landmarks = 300;
     std::vector<Eigen::MatrixXd> F;
     for (int threads : {1, 2, 3, 7}) {
-      retarget::set_worker_threads(threads);
+      rigmap::set_worker_threads(threads);
       F.push_back(retarget::fit(X, labels, Y, o).apply(X));
     }
-    retarget::set_worker_threads(0);
+    rigmap::set_worker_threads(0);
     for (size_t i = 1; i < F.size(); ++i) {
       EXPECT_TRUE(F[i] == F[0]) << name << ": run " << i << " differs by "
                                 << (F[i] - F[0]).cwiseAbs().maxCoeff();

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "retarget/sequence.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence.h"
+#include "sequence/sequence_io.h"
 #include "retarget_sequence_test_util.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 

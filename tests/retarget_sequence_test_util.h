@@ -7,7 +7,7 @@
 #include <iterator>
 #include <string>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 struct CaughtError {
   bool thrown = false;

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/farthest_point.h"
 #include "retarget/suggest.h"
 

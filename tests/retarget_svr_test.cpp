@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/svr.h"
 
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "retarget/channel_names.h"
-#include "retarget/livelinkface.h"
-#include "retarget/sequence_io.h"
-#include "retarget/trackers.h"
+#include "sequence/channel_names.h"
+#include "sequence/livelinkface.h"
+#include "sequence/sequence_io.h"
+#include "sequence/trackers.h"
 #include "retarget_sequence_test_util.h"
 #include "test_names.h"
 

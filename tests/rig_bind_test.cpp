@@ -6,10 +6,10 @@
 #include <limits>
 #include <string>
 
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace {
 

@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "rig/builtin_performance.h"
 #include "rig/error.h"
 #include "rig/sequence_source.h"

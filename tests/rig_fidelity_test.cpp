@@ -8,10 +8,10 @@
 
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
-#include "retarget/csv.h"
-#include "retarget/error.h"
+#include "sequence/csv.h"
+#include "sequence/error.h"
 #include "retarget/metrics.h"
-#include "retarget/parallel.h"
+#include "base/parallel.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
@@ -83,11 +83,11 @@ TEST(SuggestStrategies, NeverInvalidNeverLabelledAndExtendTheExamples) {
       EXPECT_TRUE(seen.insert(row).second) << s << " repeated row " << row;
     }
     // Deterministic, and the same whatever the thread count.
-    retarget::set_worker_threads(1);
+    rigmap::set_worker_threads(1);
     EXPECT_EQ(suggest(perf.values, 12, s, valid, existing), r) << s;
-    retarget::set_worker_threads(3);
+    rigmap::set_worker_threads(3);
     EXPECT_EQ(suggest(perf.values, 12, s, valid, existing), r) << s;
-    retarget::set_worker_threads(0);
+    rigmap::set_worker_threads(0);
   }
   EXPECT_THROW(retarget::parse_strategy("best"), retarget::InputError);
 }
@@ -165,11 +165,11 @@ TEST(AutoMethod, SameBitsWhateverTheThreadCount) {
   const Eigen::MatrixXd T = rig::builtin_artist_pose(perf).values;
   Eigen::MatrixXd Y(12, T.cols());
   for (int i = 0; i < 12; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
-  retarget::set_worker_threads(1);
+  rigmap::set_worker_threads(1);
   const Eigen::MatrixXd F1 = retarget::fit_auto(perf.values, rows, Y).apply(perf.values);
-  retarget::set_worker_threads(3);
+  rigmap::set_worker_threads(3);
   const Eigen::MatrixXd F3 = retarget::fit_auto(perf.values, rows, Y).apply(perf.values);
-  retarget::set_worker_threads(0);
+  rigmap::set_worker_threads(0);
   EXPECT_TRUE(F1 == F3);
 }
 

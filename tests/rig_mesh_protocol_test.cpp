@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/error.h"
 #include "rig/mesh_protocol.h"
 #include "rig/rig.h"

@@ -13,7 +13,7 @@
 #include "audio_track.h"
 #include "media.h"
 #include "render/text.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>

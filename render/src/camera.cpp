@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace render {
 

@@ -13,7 +13,7 @@
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "rig/evaluator.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace render {
 

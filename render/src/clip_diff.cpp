@@ -15,8 +15,8 @@
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "rig/error.h"
-#include "rigmap/atomic_file.h"
-#include "rigmap/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace render {
 

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "render/text.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace render {
 

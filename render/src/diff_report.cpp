@@ -15,7 +15,7 @@
 #include "render/plot.h"
 #include "render/svg.h"
 #include "rig/error.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace render {
 

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace render {
 

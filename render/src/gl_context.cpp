@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace render {
 

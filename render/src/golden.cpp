@@ -9,7 +9,7 @@
 
 #include "render/image_diff.h"
 #include "render/image_io.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace render {
 

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "rig/error.h"
-#include "rigmap/atomic_file.h"
-#include "rigmap/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace render {
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "render/compositor.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace render {
 

@@ -9,7 +9,7 @@
 #include "media.h"
 #include "render/frame_sink.h"
 #include "rig/error.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>

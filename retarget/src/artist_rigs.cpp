@@ -5,7 +5,7 @@
 #include <map>
 #include <sstream>
 
-#include "retarget/channel_names.h"
+#include "sequence/channel_names.h"
 #include "retarget/evaluation.h"
 
 namespace retarget {

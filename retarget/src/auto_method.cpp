@@ -8,8 +8,8 @@
 #include <map>
 
 #include "fit_detail.h"
-#include "retarget/channel_names.h"
-#include "retarget/error.h"
+#include "sequence/channel_names.h"
+#include "sequence/error.h"
 #include "retarget/rls.h"
 #include "retarget/suggest_strategies.h"
 

@@ -8,7 +8,7 @@
 #include <numeric>
 #include <set>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
 #include "retarget/select.h"

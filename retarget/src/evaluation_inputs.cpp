@@ -1,7 +1,7 @@
 #include "retarget/evaluation_inputs.h"
 
-#include "retarget/channel_names.h"
-#include "retarget/error.h"
+#include "sequence/channel_names.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

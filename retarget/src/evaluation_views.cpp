@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <numeric>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "retarget/farthest_point.h"
-#include "retarget/parallel.h"
+#include "base/parallel.h"
 
 namespace retarget {
 namespace {
@@ -39,7 +39,7 @@ bool cholesky_whitening(Eigen::MatrixXd& K, double cutoff, Eigen::MatrixXd& tran
   if (!K.diagonal().allFinite() || !(K.diagonal().minCoeff() > 0.0)) return false;
   constexpr long kBlock = 64;
   transform.setZero(m, m);
-  parallel_for_chunks(m, kBlock, [&](long c0, long c1) {
+  rigmap::parallel_for_chunks(m, kBlock, [&](long c0, long c1) {
     const long n = m - c0;
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, c1 - c0);
     for (long c = c0; c < c1; ++c) rhs(c - c0, c - c0) = 1.0;

@@ -3,7 +3,7 @@
 
 #include <utility>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/select.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"

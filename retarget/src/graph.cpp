@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "retarget/parallel.h"
+#include "base/parallel.h"
 
 namespace retarget {
 
@@ -128,7 +128,7 @@ SparseRowMatrix lle_weights(const Eigen::MatrixXd& X, const Neighbours& nb, doub
   const long N = X.rows();
   const int k = nb.k();
   Eigen::MatrixXd weights(k, N);
-  parallel_for_chunks(N, 512, [&](long i0, long i1) {
+  rigmap::parallel_for_chunks(N, 512, [&](long i0, long i1) {
     Eigen::MatrixXd C(k, X.cols());
     for (long i = i0; i < i1; ++i) {
       for (int c = 0; c < k; ++c) C.row(c) = X.row(nb.index(i, c)) - X.row(i);

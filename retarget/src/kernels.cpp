@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "retarget/error.h"
-#include "retarget/parallel.h"
+#include "sequence/error.h"
+#include "base/parallel.h"
 
 namespace retarget {
 
@@ -44,7 +44,7 @@ Eigen::MatrixXd kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B
 void kernel_matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const KernelParams& kernel,
                    Eigen::Ref<Eigen::MatrixXd> K) {
   const Eigen::RowVectorXd b2 = B.rowwise().squaredNorm().transpose();
-  parallel_for_chunks(A.rows(), 1024, [&](long r0, long r1) {
+  rigmap::parallel_for_chunks(A.rows(), 1024, [&](long r0, long r1) {
     const long n = r1 - r0;
     auto block = K.middleRows(r0, n);
     block.noalias() = A.middleRows(r0, n) * B.transpose();

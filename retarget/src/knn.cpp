@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "retarget/parallel.h"
+#include "base/parallel.h"
 
 namespace retarget {
 namespace {
@@ -235,7 +235,7 @@ Neighbours nearest_neighbours(const Eigen::MatrixXd& X, int k) {
   // answer does not change: every row is offered exactly once, and the k best of a set do not
   // depend on the order it is offered in.
   const int window = k;
-  parallel_for_chunks(N, 256, [&](long i0, long i1) {
+  rigmap::parallel_for_chunks(N, 256, [&](long i0, long i1) {
     for (long i = i0; i < i1; ++i) {
       Best best(k);
       const int lo = static_cast<int>(std::max<long>(0, i - window));

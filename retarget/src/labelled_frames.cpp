@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <set>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

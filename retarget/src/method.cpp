@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "big_matrix.h"
 #include "fit_detail.h"
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/knn.h"
-#include "retarget/parallel.h"
+#include "base/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/svr.h"
 
@@ -26,13 +26,13 @@ Eigen::MatrixXd graph_gram(const Problem& P, const Eigen::Ref<const Eigen::Matri
   const long p = Z.cols();
   constexpr long kBlock = 2048;
   const long blocks = (N + kBlock - 1) / kBlock;
-  const long group = std::min<long>(worker_threads(), blocks);
+  const long group = std::min<long>(rigmap::worker_threads(), blocks);
   Eigen::MatrixXd total = Eigen::MatrixXd::Zero(p, p);
   std::vector<BigMatrix> partial(static_cast<size_t>(group));
   std::vector<BigMatrix> scratch(static_cast<size_t>(group));
   for (long g0 = 0; g0 < blocks; g0 += group) {
     const long g1 = std::min(blocks, g0 + group);
-    parallel_for_chunks(g1 - g0, 1, [&](long c0, long c1) {
+    rigmap::parallel_for_chunks(g1 - g0, 1, [&](long c0, long c1) {
       for (long c = c0; c < c1; ++c) {
         const long r0 = (g0 + c) * kBlock;
         const long n = std::min(N, r0 + kBlock) - r0;
@@ -68,7 +68,7 @@ Eigen::MatrixXd congruence(const Eigen::MatrixXd& A, const FeatureMap& map) {
   const long r = T.cols();
   Eigen::MatrixXd R(r, r);
   constexpr long kBlock = 64;
-  parallel_for_chunks(r, kBlock, [&](long c0, long c1) {
+  rigmap::parallel_for_chunks(r, kBlock, [&](long c0, long c1) {
     const long n = c1 - c0;
     if (map.triangular) {
       Eigen::MatrixXd Y(m, n);
@@ -248,7 +248,7 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
   Eigen::MatrixXd F(X.rows(), output_dim());
   KernelParams k = detail::kernel_params(options, options.gamma);
   // Row blocks so that an N x m kernel matrix is never held at once.
-  parallel_for_chunks(X.rows(), 1024, [&](long r0, long r1) {
+  rigmap::parallel_for_chunks(X.rows(), 1024, [&](long r0, long r1) {
     const long n = r1 - r0;
     if (options.kernel == KernelType::kLinear) {
       F.middleRows(r0, n).noalias() = X.middleRows(r0, n) * weights;

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/suggest_strategies.h"
 
 namespace retarget {

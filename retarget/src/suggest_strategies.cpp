@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 #include "retarget/farthest_point.h"
 
 namespace retarget {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace {

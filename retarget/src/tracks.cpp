@@ -1,6 +1,6 @@
 #include "retarget/tracks.h"
 
-#include "retarget/error.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace rig {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "retarget/channel_names.h"
+#include "sequence/channel_names.h"
 #include "rig/error.h"
 
 namespace rig {

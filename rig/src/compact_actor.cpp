@@ -16,7 +16,7 @@
 #include "rig/error.h"
 #include "rig/materials.h"
 #include "rig/mesh_io.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 

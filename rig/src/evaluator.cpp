@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "rig_rules.h"
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace rig {
 

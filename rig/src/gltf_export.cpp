@@ -13,7 +13,7 @@
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig_rules.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

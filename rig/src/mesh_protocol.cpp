@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "retarget/channel_names.h"
+#include "sequence/channel_names.h"
 #include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/solve.h"

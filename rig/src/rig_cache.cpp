@@ -10,7 +10,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 

@@ -16,7 +16,7 @@
 #include "rig/mesh_io.h"
 #include "rig/rig_io.h"
 #include "rig_cache.h"
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -45,7 +45,7 @@
 #include "retarget/evaluation_inputs.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"

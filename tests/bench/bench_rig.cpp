@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "retarget/channel_names.h"
-#include "retarget/sequence_io.h"
+#include "sequence/channel_names.h"
+#include "sequence/sequence_io.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
 

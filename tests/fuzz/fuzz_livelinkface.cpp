@@ -6,8 +6,8 @@
 #include <string>
 
 #include "fuzz_util.h"
-#include "retarget/livelinkface.h"
-#include "retarget/sequence_io.h"
+#include "sequence/livelinkface.h"
+#include "sequence/sequence_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);

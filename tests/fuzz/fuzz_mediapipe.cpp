@@ -5,8 +5,8 @@
 #include <string>
 
 #include "fuzz_util.h"
-#include "retarget/sequence_io.h"
-#include "retarget/trackers.h"
+#include "sequence/sequence_io.h"
+#include "sequence/trackers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

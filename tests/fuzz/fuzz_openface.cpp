@@ -6,8 +6,8 @@
 #include <string>
 
 #include "fuzz_util.h"
-#include "retarget/sequence_io.h"
-#include "retarget/trackers.h"
+#include "sequence/sequence_io.h"
+#include "sequence/trackers.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   retarget::ReadOptions options;

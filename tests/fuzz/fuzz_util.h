@@ -14,7 +14,7 @@
 #include <fstream>
 #include <string>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace fuzz {
 

@@ -29,7 +29,7 @@
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/look.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/rig.h"
 
 namespace render {

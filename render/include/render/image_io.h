@@ -1,6 +1,6 @@
 #pragma once
 // Image files through OpenImageIO: PNG (8-bit), EXR (half float), JPEG, chosen by extension.
-// Every write goes through rigmap's atomic writer (<rigmap/atomic_file.h>): a unique temporary
+// Every write goes through rigmap's atomic writer (<base/atomic_file.h>): a unique temporary
 // name in the same directory, the real extension last so OpenImageIO picks the format, renamed
 // when complete.
 

@@ -1,4 +1,4 @@
-#include "rigmap/atomic_file.h"
+#include "base/atomic_file.h"
 
 #include <fcntl.h>
 #include <stdio.h>  // renameat2, RENAME_EXCHANGE (glibc)
@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <random>
 
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace rigmap {
 

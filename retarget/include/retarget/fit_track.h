@@ -14,7 +14,7 @@
 #include "retarget/method.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 
 namespace retarget {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 
 namespace retarget {
 

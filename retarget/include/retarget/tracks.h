@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "retarget/model.h"
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 
 namespace retarget {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "retarget/channel_names.h"
-#include "retarget/sequence.h"
+#include "sequence/channel_names.h"
+#include "sequence/sequence.h"
 #include "rig/rig.h"
 
 namespace rig {

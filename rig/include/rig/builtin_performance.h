@@ -18,7 +18,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 
 namespace rig {
 

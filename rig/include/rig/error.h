@@ -1,7 +1,7 @@
 #pragma once
-// rig/ raises rigmap's one error hierarchy (<rigmap/error.h>); the names are brought into this
+// rig/ raises rigmap's one error hierarchy (<base/error.h>); the names are brought into this
 // namespace so that code in it says InputError.
-#include "rigmap/error.h"
+#include "base/error.h"
 
 namespace rig {
 using rigmap::InputError;

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/rig.h"
 
 namespace rig {

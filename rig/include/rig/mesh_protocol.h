@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "retarget/sequence.h"
+#include "sequence/sequence.h"
 #include "rig/rig.h"
 #include "rig/solve.h"
 

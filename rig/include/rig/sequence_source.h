@@ -10,8 +10,8 @@
 
 #include <string>
 
-#include "retarget/sequence.h"
-#include "retarget/sequence_io.h"
+#include "sequence/sequence.h"
+#include "sequence/sequence_io.h"
 
 namespace rig {
 

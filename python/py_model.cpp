@@ -1,0 +1,147 @@
+// rigmap.Model and load_model: a fitted mapping applied, saved and loaded as `rigmap apply` and
+// `rigmap retarget --model-out` do (retarget/fit_track.h, retarget/model_io.h).
+#include <utility>
+
+#include "bindings.h"
+#include "sequence/error.h"
+#include "retarget/fit_track.h"
+#include "retarget/model_io.h"
+#include "retarget/tracks.h"
+
+namespace rigmap_python {
+
+// The notes `rigmap retarget --model-out` writes beside the model.
+retarget::ModelFileNotes notes_of(const PyModel& m) {
+  retarget::FittedMethod fitted;  // model_notes reads only what was chosen
+  fitted.choices = m.choices;
+  fitted.selection = m.selection;
+  return retarget::model_notes(fitted, m.smooth_seconds);
+}
+
+void bind_model(py::module_& m) {
+  py::class_<PyModel> model(m, "Model",
+                            R"(A fitted mapping from a take's channels to rig parameters.
+
+What rigmap.fit() returns and rigmap.load_model() reads: apply() needs no refit, and frames seen
+at fit time get exactly the fit's result. save() writes the file `rigmap retarget --model-out`
+writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)");
+  model.def(
+      "apply",
+      [](const PyModel& self, const py::object& source_arg, const py::object& smooth) {
+        const auto source = sequence_argument(source_arg);
+        const double seconds = smooth.is_none() ? self.smooth_seconds : smooth.cast<double>();
+        if (!(seconds >= 0)) throw retarget::InputError("smooth", 0, 0, "expected seconds >= 0");
+        auto track = std::make_shared<PySequence>();
+        track->name = "<track>";
+        py::gil_scoped_release release;
+        const retarget::Sequence& take = source->sequence;
+        retarget::check_solver_range(take, source->name);
+        const Eigen::MatrixXd X = retarget::model_inputs(self.model, take, source->name);
+        std::vector<std::string> channels = self.model.output_channels;
+        if (channels.empty()) {
+          for (int j = 0; j < self.model.output_dim(); ++j)
+            channels.push_back("p" + std::to_string(j));
+        }
+        track->sequence = retarget::output_track(
+            take, retarget::apply_to_track(self.model, X, take, seconds), channels);
+        return track;
+      },
+      py::arg("source"), py::arg("smooth") = py::none(),
+      R"(The rig-parameter track of a take (a Sequence or a path), as `rigmap apply` writes it:
+the model's channels taken by name, frames where tracking was lost given the nearest valid
+frame's result, smoothed with `smooth` seconds (default: what the model was fitted with).)");
+  model.def(
+      "predict",
+      [](const PyModel& self, const Eigen::MatrixXd& X) {
+        if (X.cols() != self.model.input_dim()) {
+          throw py::value_error("X has " + std::to_string(X.cols()) + " columns, the model " +
+                                std::to_string(self.model.input_dim()) + " inputs");
+        }
+        py::gil_scoped_release release;
+        return Eigen::MatrixXd(self.model.apply(X));
+      },
+      py::arg("X"),
+      "N x D inputs (the model's channel order) -> N x n outputs; no filling, no smoothing.");
+  model.def(
+      "save",
+      [](const PyModel& self, const Path& path) {
+        retarget::save_model(self.model, path, notes_of(self));
+      },
+      py::arg("path"),
+      "Writes the model JSON atomically (what `rigmap retarget --model-out` writes).");
+  model.def(
+      "to_json",
+      [](const PyModel& self) { return retarget::model_to_json_text(self.model, notes_of(self)); },
+      "The model file's text.");
+  model.def_property_readonly(
+      "method", [](const PyModel& self) { return self.model.method(); },
+      "\"auto\" or the contract method's name, e.g. \"rls-lle-rbf\".");
+  model.def_property_readonly(
+      "description",
+      [](const PyModel& self) {
+        return self.model.is_auto() ? std::string("auto")
+                                    : retarget::describe_method_options(self.model.options);
+      },
+      "The method and its hyperparameters, as `rigmap retarget` prints them.");
+  model.def_property_readonly("input_channels",
+                              [](const PyModel& self) { return self.model.input_channels; });
+  model.def_property_readonly("output_channels",
+                              [](const PyModel& self) { return self.model.output_channels; });
+  model.def_property_readonly("input_dim",
+                              [](const PyModel& self) { return self.model.input_dim(); });
+  model.def_property_readonly("output_dim",
+                              [](const PyModel& self) { return self.model.output_dim(); });
+  model.def_property_readonly("num_labels",
+                              [](const PyModel& self) { return self.model.num_labels; });
+  model.def_property_readonly("fit_frames",
+                              [](const PyModel& self) { return self.model.fit_frames; });
+  model.def_readonly("smooth_seconds", &PyModel::smooth_seconds,
+                     "The smoothing (seconds) apply() uses by default.");
+  model.def_readonly("labelled_frames", &PyModel::labelled_frames,
+                     "The source frames the fit was labelled on (empty for a loaded model).");
+  model.def_property_readonly(
+      "choices",
+      [](const PyModel& self) {
+        py::list list;
+        for (const auto& c : self.choices) list.append(py::make_tuple(c.candidate, c.loo_mse));
+        return list;
+      },
+      "Method auto: (candidate, LOO mse) per output, as `rigmap retarget` prints them.");
+  model.def_property_readonly(
+      "selection",
+      [](const PyModel& self) -> py::object {
+        if (!self.selection) return py::none();
+        py::dict d;
+        d["loo_mse"] = self.selection->loo_mse;
+        d["candidates"] = self.selection->candidates;
+        if (self.selection->chosen) {
+          const auto& o = *self.selection->chosen;
+          d["alpha"] = o.alpha, d["beta"] = o.beta, d["gamma"] = o.gamma, d["C"] = o.C,
+          d["epsilon"] = o.epsilon;
+        }
+        return std::move(d);
+      },
+      "select=\"loo\": the leave-one-out error, the grid size and the chosen values; else None.");
+  model.def("__repr__", [](const PyModel& self) {
+    return "<rigmap.Model " + self.model.method() + ": " + std::to_string(self.model.input_dim()) +
+           " -> " + std::to_string(self.model.output_dim()) + " channels>";
+  });
+
+  m.def(
+      "load_model",
+      [](const Path& path) {
+        PyModel result;
+        {
+          py::gil_scoped_release release;
+          result.model = retarget::load_model(path);
+        }
+        result.smooth_seconds = retarget::model_smooth_seconds(path);
+        return result;
+      },
+      py::arg("path"),
+      "Reads a model file (rigmap.InputError naming the file and key when bad). The notes "
+      "beside the model (auto's choices, a selection record, a caption) are not read back; "
+      "its smoothing is.");
+}
+
+}  // namespace rigmap_python

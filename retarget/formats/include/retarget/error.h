@@ -1,9 +1,0 @@
-#pragma once
-// retarget/ raises rigmap's one error hierarchy (<rigmap/error.h>); the names are brought into
-// this namespace so that code in it says InputError.
-#include "rigmap/error.h"
-
-namespace retarget {
-using rigmap::InputError;
-using rigmap::StageError;
-}  // namespace retarget
