@@ -8,12 +8,12 @@
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
-#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"
 #include "rig/builtin_performance.h"
 #include "rig/sequence_source.h"
+#include "sequence/sequence_io.h"
 #include "sequence_options.h"
 
 namespace cli {

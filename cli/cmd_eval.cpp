@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "base/atomic_file.h"
 #include "commands.h"
 #include "eval_inputs.h"
 #include "eval_views.h"
@@ -25,7 +26,6 @@
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
 #include "rig/mesh_protocol.h"
-#include "base/atomic_file.h"
 #include "sequence_options.h"
 
 namespace cli {

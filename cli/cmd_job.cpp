@@ -1,12 +1,12 @@
 // rigmap subcommands: demo, run, encode.
 #include <filesystem>
 
+#include "base/atomic_file.h"
 #include "commands.h"
 #include "diff.h"
 #include "frame_selection.h"
 #include "job.h"
 #include "pipeline.h"
-#include "base/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -10,11 +10,11 @@
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
-#include "sequence/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
 #include "rig/bind.h"
 #include "rig/sequence_source.h"
+#include "sequence/sequence_io.h"
 #include "sequence_options.h"
 
 namespace cli {

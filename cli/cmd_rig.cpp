@@ -7,7 +7,6 @@
 #include <memory>
 
 #include "commands.h"
-#include "sequence/sequence_io.h"
 #include "rig/bind.h"
 #include "rig/compact_actor.h"
 #include "rig/error.h"
@@ -16,6 +15,7 @@
 #include "rig/rig.h"
 #include "rig/rig_io.h"
 #include "rig/sequence_source.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 

@@ -7,11 +7,11 @@
 #include <memory>
 
 #include "commands.h"
+#include "rig/sequence_source.h"
 #include "sequence/anim.h"
 #include "sequence/error.h"
 #include "sequence/livelinkface.h"
 #include "sequence/sequence_io.h"
-#include "rig/sequence_source.h"
 #include "sequence_options.h"
 
 namespace cli {

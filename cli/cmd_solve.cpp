@@ -10,11 +10,11 @@
 
 #include "commands.h"
 #include "progress.h"
-#include "sequence/sequence_io.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig.h"
 #include "rig/solve.h"
+#include "sequence/sequence_io.h"
 
 namespace cli {
 

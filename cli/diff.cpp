@@ -6,11 +6,11 @@
 #include <fstream>
 #include <map>
 
+#include "base/atomic_file.h"
 #include "render/clip_diff.h"
 #include "render/diff_report.h"
-#include "sequence/sequence_io.h"
 #include "retarget/track_diff.h"
-#include "base/atomic_file.h"
+#include "sequence/sequence_io.h"
 
 namespace cli {
 namespace fs = std::filesystem;

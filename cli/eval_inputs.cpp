@@ -6,11 +6,11 @@
 
 #include "progress.h"
 #include "retarget/evaluation_inputs.h"
-#include "sequence/sequence_io.h"
 #include "rig/bind.h"
 #include "rig/builtin_performance.h"
 #include "rig/rig.h"
 #include "rig/sequence_source.h"
+#include "sequence/sequence_io.h"
 
 namespace cli {
 

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "commands.h"
-#include "sequence/sequence.h"
-#include "sequence/sequence_io.h"
 #include "rig/mesh_protocol.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
+#include "sequence/sequence_io.h"
 
 namespace cli {
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "commands.h"
 #include "base/atomic_file.h"
+#include "commands.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -7,12 +7,10 @@
 #include <filesystem>
 
 #include "manifest.h"
-#include "sequence/error.h"
 #include "retarget/extrapolation.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
-#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"
@@ -20,6 +18,8 @@
 #include "rig/builtin_performance.h"
 #include "rig/gltf_export.h"
 #include "rig/sequence_source.h"
+#include "sequence/error.h"
+#include "sequence/sequence_io.h"
 #include "stages.h"
 
 namespace cli {

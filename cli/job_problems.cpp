@@ -11,8 +11,8 @@
 #include "job_paths.h"
 #include "render/audio.h"
 #include "render/frame_sink.h"
-#include "sequence/error.h"
 #include "retarget/method.h"
+#include "sequence/error.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <exception>
 
-#include "commands.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "commands.h"
 
 int main(int argc, char** argv) {
   // A farm cancelling a task (SIGTERM), Ctrl-C: no temporary file is left behind.

@@ -46,8 +46,9 @@ void Manifest::add_output(const std::string& path, const std::string& relative_t
   std::error_code error;
   const std::string shown =
       relative_to.empty() ? path : fs::relative(path, relative_to, error).generic_string();
-  json_["outputs"].push_back(
-      {{"path", shown}, {"bytes", fs::file_size(path, error)}, {"sha256", rigmap::sha256_file(path)}});
+  json_["outputs"].push_back({{"path", shown},
+                              {"bytes", fs::file_size(path, error)},
+                              {"sha256", rigmap::sha256_file(path)}});
 }
 
 void Manifest::set(const std::string& key, nlohmann::json value) { json_[key] = std::move(value); }

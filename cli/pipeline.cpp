@@ -10,8 +10,8 @@
 #include "manifest.h"
 #include "progress.h"
 #include "render/clip.h"
-#include "sequence/sequence_io.h"
 #include "rig/sequence_source.h"
+#include "sequence/sequence_io.h"
 #include "stages.h"
 
 namespace cli {

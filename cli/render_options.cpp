@@ -6,8 +6,8 @@
 
 #include "render/audio.h"
 #include "render/camera.h"
-#include "sequence/sequence_io.h"
 #include "rig/sequence_source.h"
+#include "sequence/sequence_io.h"
 #include "stages.h"
 
 namespace cli {

@@ -10,9 +10,9 @@
 #include "commands.h"
 #include "render/clip.h"
 #include "render/gl_context.h"
-#include "sequence/sequence.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
 
 namespace cli {
 

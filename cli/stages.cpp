@@ -5,10 +5,10 @@
 #include <fstream>
 #include <map>
 
+#include "base/atomic_file.h"
 #include "job_paths.h"
 #include "render/audio.h"
 #include "render/clip.h"
-#include "base/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -13,8 +13,8 @@
 #include "manifest.h"
 #include "pipeline.h"
 #include "render/clip.h"
-#include "sequence/sequence.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
 
 namespace cli {
 

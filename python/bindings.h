@@ -18,9 +18,9 @@
 #include "retarget/auto_method.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
-#include "sequence/sequence.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
 
 namespace rigmap_python {
 

@@ -5,9 +5,9 @@
 #include <exception>
 #include <stdexcept>
 
+#include "base/error.h"
 #include "bindings.h"
 #include "commands.h"
-#include "base/error.h"
 
 namespace rigmap_python {
 namespace {

@@ -3,10 +3,10 @@
 #include <utility>
 
 #include "bindings.h"
-#include "sequence/error.h"
 #include "retarget/fit_track.h"
 #include "retarget/model_io.h"
 #include "retarget/tracks.h"
+#include "sequence/error.h"
 
 namespace rigmap_python {
 

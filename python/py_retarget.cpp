@@ -4,7 +4,6 @@
 #include <utility>
 
 #include "bindings.h"
-#include "sequence/error.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
@@ -13,6 +12,7 @@
 #include "retarget/tracks.h"
 #include "rig/builtin_performance.h"
 #include "rig/sequence_source.h"
+#include "sequence/error.h"
 
 namespace rigmap_python {
 

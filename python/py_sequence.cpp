@@ -4,9 +4,9 @@
 #include <vector>
 
 #include "bindings.h"
+#include "rig/sequence_source.h"
 #include "sequence/error.h"
 #include "sequence/sequence_io.h"
-#include "rig/sequence_source.h"
 
 namespace rigmap_python {
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "retarget_sequence_test_util.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "retarget_sequence_test_util.h"
 
 namespace fs = std::filesystem;
 

@@ -12,11 +12,11 @@
 
 #include "cli_test_util.h"
 #include "retarget/auto_method.h"
-#include "sequence/error.h"
 #include "retarget/model_io.h"
-#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
 #include "rig/builtin_performance.h"
+#include "sequence/error.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 

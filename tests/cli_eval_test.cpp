@@ -15,10 +15,10 @@
 
 #include "cli_test_util.h"
 #include "render/image_io.h"
-#include "sequence/sequence_io.h"
 #include "rig/builtin.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
+#include "sequence/sequence_io.h"
 #include "svg_test_util.h"
 
 namespace fs = std::filesystem;

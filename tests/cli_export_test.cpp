@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "gltf_test_util.h"
-#include "sequence/sequence_io.h"
 #include "rig/builtin.h"
 #include "rig/mesh_io.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -13,10 +13,10 @@
 #include <set>
 #include <string>
 
+#include "base/error.h"
 #include "cli_test_util.h"
 #include "job_paths.h"
 #include "rig/rig.h"
-#include "base/error.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "cli_test_util.h"
-#include "sequence/error.h"
 #include "retarget/model_io.h"
+#include "sequence/error.h"
 #include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "cli_test_util.h"
-#include "sequence/sequence.h"
 #include "rig/evaluator.h"
 #include "rig/gltf_export.h"
 #include "rig/rig.h"
 #include "rig/rig_io.h"
+#include "sequence/sequence.h"
 
 namespace gltf_test {
 

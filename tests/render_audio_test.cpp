@@ -8,9 +8,9 @@
 #include <string>
 
 #include "audio_test_util.h"
+#include "base/error.h"
 #include "render/audio.h"
 #include "render/frame_sink.h"
-#include "base/error.h"
 
 namespace fs = std::filesystem;
 

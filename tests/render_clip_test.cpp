@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "render/clip.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
-#include "base/error.h"
 
 namespace fs = std::filesystem;
 

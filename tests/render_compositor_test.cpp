@@ -3,9 +3,9 @@
 
 #include <cstring>
 
+#include "base/error.h"
 #include "render/compositor.h"
 #include "render/text.h"
-#include "base/error.h"
 
 namespace {
 

@@ -7,12 +7,12 @@
 #include <cmath>
 #include <vector>
 
+#include "base/error.h"
 #include "render/clip.h"
 #include "render/colormap.h"
 #include "render/compositor.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
-#include "base/error.h"
 
 namespace {
 

@@ -11,10 +11,10 @@
 #include <sstream>
 #include <string>
 
+#include "base/error.h"
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "render_test_util.h"
-#include "base/error.h"
 
 namespace fs = std::filesystem;
 

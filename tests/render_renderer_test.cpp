@@ -10,12 +10,12 @@
 #include <iterator>
 #include <string>
 
+#include "base/error.h"
 #include "render/camera.h"
 #include "render/gl_context.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "render_test_util.h"
-#include "base/error.h"
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <ostream>
 #include <sstream>
 
+#include "retarget_sequence_test_util.h"
 #include "sequence/anim.h"
 #include "sequence/sequence_io.h"
-#include "retarget_sequence_test_util.h"
 #include "test_names.h"
 
 namespace {

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sequence/channel_names.h"
 #include "retarget_sequence_test_util.h"
+#include "sequence/channel_names.h"
 
 using retarget::bind_channels;
 using retarget::canonical_channel_name;

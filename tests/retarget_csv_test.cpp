@@ -3,8 +3,8 @@
 #include <ostream>
 #include <sstream>
 
-#include "sequence/csv.h"
 #include "retarget_sequence_test_util.h"
+#include "sequence/csv.h"
 #include "test_names.h"
 
 using retarget::parse_csv;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <set>
 
-#include "sequence/error.h"
 #include "retarget/evaluation.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sequence/error.h"
 #include "retarget/evaluation.h"
 #include "retarget/evaluation_report.h"
 #include "retarget/evaluation_views.h"
 #include "retarget/metrics.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 
 #include <limits>
 
-#include "sequence/error.h"
 #include "retarget/extrapolation.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -6,12 +6,12 @@
 #include <numeric>
 #include <random>
 
-#include "sequence/error.h"
 #include "retarget/features.h"
 #include "retarget/graph.h"
 #include "retarget/kernels.h"
 #include "retarget/knn.h"
 #include "retarget/rls.h"
+#include "sequence/error.h"
 
 namespace {
 

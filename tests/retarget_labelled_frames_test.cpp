@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "sequence/error.h"
 #include "retarget/labelled_frames.h"
+#include "sequence/error.h"
 
 namespace {
 

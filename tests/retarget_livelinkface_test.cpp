@@ -5,10 +5,10 @@
 #include <fstream>
 #include <ostream>
 
+#include "retarget_sequence_test_util.h"
 #include "sequence/channel_names.h"
 #include "sequence/livelinkface.h"
 #include "sequence/sequence_io.h"
-#include "retarget_sequence_test_util.h"
 #include "test_names.h"
 
 using retarget::parse_livelinkface_timecode;

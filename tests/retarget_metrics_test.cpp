@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "sequence/error.h"
 #include "retarget/metrics.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <sstream>
 #include <string>
 
-#include "sequence/error.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
 #include "retarget/tracks.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "retarget/model.h"
-#include "sequence/sequence_io.h"
 #include "retarget/suggest.h"
+#include "sequence/sequence_io.h"
 
 namespace {
 

@@ -8,14 +8,14 @@
 #include <numeric>
 #include <random>
 
-#include "sequence/error.h"
+#include "base/parallel.h"
 #include "retarget/features.h"
 #include "retarget/graph.h"
 #include "retarget/knn.h"
 #include "retarget/model.h"
-#include "base/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/select.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <limits>
 
+#include "base/atomic_file.h"
+#include "retarget_sequence_test_util.h"
 #include "sequence/sequence.h"
 #include "sequence/sequence_io.h"
-#include "retarget_sequence_test_util.h"
-#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 

@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
-#include "sequence/error.h"
 #include "retarget/farthest_point.h"
 #include "retarget/suggest.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "sequence/error.h"
 #include "retarget/svr.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "retarget_sequence_test_util.h"
 #include "sequence/channel_names.h"
 #include "sequence/livelinkface.h"
 #include "sequence/sequence_io.h"
 #include "sequence/trackers.h"
-#include "retarget_sequence_test_util.h"
 #include "test_names.h"
 
 namespace {

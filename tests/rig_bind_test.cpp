@@ -6,10 +6,10 @@
 #include <limits>
 #include <string>
 
-#include "sequence/sequence.h"
+#include "base/error.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
-#include "base/error.h"
+#include "sequence/sequence.h"
 
 namespace {
 

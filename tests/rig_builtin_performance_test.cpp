@@ -2,10 +2,10 @@
 
 #include <cctype>
 
-#include "sequence/error.h"
 #include "rig/builtin_performance.h"
 #include "rig/error.h"
 #include "rig/sequence_source.h"
+#include "sequence/error.h"
 
 using rig::builtin_artist_pose;
 using rig::builtin_performance;

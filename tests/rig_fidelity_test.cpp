@@ -6,16 +6,16 @@
 #include <cmath>
 #include <set>
 
+#include "base/parallel.h"
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
-#include "sequence/csv.h"
-#include "sequence/error.h"
 #include "retarget/metrics.h"
-#include "base/parallel.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "rig/builtin_performance.h"
+#include "sequence/csv.h"
+#include "sequence/error.h"
 
 namespace {
 

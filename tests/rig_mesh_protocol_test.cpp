@@ -6,10 +6,10 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "sequence/sequence.h"
 #include "rig/error.h"
 #include "rig/mesh_protocol.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
 
 namespace {
 

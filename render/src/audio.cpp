@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "audio_track.h"
+#include "base/error.h"
 #include "media.h"
 #include "render/text.h"
-#include "base/error.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>

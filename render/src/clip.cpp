@@ -8,12 +8,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "base/error.h"
 #include "render/audio.h"
 #include "render/colormap.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
 #include "rig/evaluator.h"
-#include "base/error.h"
 
 namespace render {
 

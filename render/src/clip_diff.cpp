@@ -12,11 +12,11 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "rig/error.h"
-#include "base/atomic_file.h"
-#include "base/error.h"
 
 namespace render {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "render/text.h"
 #include "base/error.h"
+#include "render/text.h"
 
 namespace render {
 

@@ -10,12 +10,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/atomic_file.h"
 #include "render/frame_sink.h"
 #include "render/image_io.h"
 #include "render/plot.h"
 #include "render/svg.h"
 #include "rig/error.h"
-#include "base/atomic_file.h"
 
 namespace render {
 

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "base/atomic_file.h"
 #include "render/image_diff.h"
 #include "render/image_io.h"
-#include "base/atomic_file.h"
 
 namespace render {
 

@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rig/error.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "rig/error.h"
 
 namespace render {
 

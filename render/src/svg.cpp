@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "render/compositor.h"
 #include "base/atomic_file.h"
+#include "render/compositor.h"
 
 namespace render {
 

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "audio_track.h"
+#include "base/atomic_file.h"
 #include "media.h"
 #include "render/frame_sink.h"
 #include "rig/error.h"
-#include "base/atomic_file.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>

@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "sequence/channel_names.h"
 #include "retarget/evaluation.h"
+#include "sequence/channel_names.h"
 
 namespace retarget {
 namespace {

@@ -8,10 +8,10 @@
 #include <map>
 
 #include "fit_detail.h"
-#include "sequence/channel_names.h"
-#include "sequence/error.h"
 #include "retarget/rls.h"
 #include "retarget/suggest_strategies.h"
+#include "sequence/channel_names.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace {

@@ -8,11 +8,11 @@
 #include <numeric>
 #include <set>
 
-#include "sequence/error.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
 #include "retarget/select.h"
 #include "retarget/suggest.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "retarget/farthest_point.h"
 #include "base/parallel.h"
+#include "retarget/farthest_point.h"
 
 namespace retarget {
 namespace {

@@ -3,10 +3,10 @@
 
 #include <utility>
 
-#include "sequence/error.h"
 #include "retarget/select.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

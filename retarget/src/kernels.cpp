@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "sequence/error.h"
 #include "base/parallel.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

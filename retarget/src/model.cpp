@@ -6,13 +6,13 @@
 #include <set>
 #include <string>
 
+#include "base/parallel.h"
 #include "big_matrix.h"
 #include "fit_detail.h"
-#include "sequence/error.h"
 #include "retarget/knn.h"
-#include "base/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/svr.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace detail {

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sequence/error.h"
 #include "base/atomic_file.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace {

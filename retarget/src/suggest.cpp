@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "sequence/error.h"
 #include "retarget/suggest_strategies.h"
+#include "sequence/error.h"
 
 namespace retarget {
 

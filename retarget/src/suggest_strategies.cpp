@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "sequence/error.h"
 #include "retarget/farthest_point.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace {

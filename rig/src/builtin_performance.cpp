@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "sequence/channel_names.h"
 #include "rig/error.h"
+#include "sequence/channel_names.h"
 
 namespace rig {
 

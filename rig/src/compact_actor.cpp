@@ -13,10 +13,10 @@
 #include <thread>
 #include <vector>
 
+#include "base/atomic_file.h"
 #include "rig/error.h"
 #include "rig/materials.h"
 #include "rig/mesh_io.h"
-#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 

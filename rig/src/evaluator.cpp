@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "rig_rules.h"
 #include "base/error.h"
+#include "rig_rules.h"
 
 namespace rig {
 

@@ -9,11 +9,11 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "base/atomic_file.h"
 #include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig_rules.h"
-#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

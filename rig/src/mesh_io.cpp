@@ -13,10 +13,10 @@
 #include <sstream>
 #include <string>
 
+#include "base/atomic_file.h"
 #include "obj_subset.h"
 #include "rig/error.h"
 #include "rig/materials.h"
-#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 

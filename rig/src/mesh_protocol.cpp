@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "sequence/channel_names.h"
 #include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/solve.h"
+#include "sequence/channel_names.h"
 
 namespace rig {
 

@@ -10,13 +10,13 @@
 #include <set>
 #include <thread>
 
+#include "base/atomic_file.h"
 #include "obj_subset.h"
 #include "rig/builtin.h"
 #include "rig/error.h"
 #include "rig/mesh_io.h"
 #include "rig/rig_io.h"
 #include "rig_cache.h"
-#include "base/atomic_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

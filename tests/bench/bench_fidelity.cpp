@@ -45,7 +45,6 @@
 #include "retarget/evaluation_inputs.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
-#include "sequence/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
@@ -54,6 +53,7 @@
 #include "rig/builtin_performance.h"
 #include "rig/mesh_protocol.h"
 #include "rig/rig.h"
+#include "sequence/sequence_io.h"
 
 namespace {
 

@@ -16,11 +16,11 @@
 #include "render/frame_sink.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
-#include "sequence/channel_names.h"
-#include "sequence/sequence_io.h"
 #include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
+#include "sequence/channel_names.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

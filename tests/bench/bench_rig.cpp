@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "sequence/channel_names.h"
-#include "sequence/sequence_io.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
+#include "sequence/channel_names.h"
+#include "sequence/sequence_io.h"
 
 namespace fs = std::filesystem;
 

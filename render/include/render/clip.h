@@ -29,8 +29,8 @@
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/look.h"
-#include "sequence/sequence.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
 
 namespace render {
 

@@ -6,13 +6,13 @@
 #include <set>
 #include <sstream>
 
+#include "base/atomic_file.h"
 #include "sequence/anim.h"
 #include "sequence/channel_names.h"
 #include "sequence/csv.h"
 #include "sequence/error.h"
 #include "sequence/livelinkface.h"
 #include "sequence/trackers.h"
-#include "base/atomic_file.h"
 #include "text_input.h"
 
 namespace retarget {

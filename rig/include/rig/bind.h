@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "rig/rig.h"
 #include "sequence/channel_names.h"
 #include "sequence/sequence.h"
-#include "rig/rig.h"
 
 namespace rig {
 

@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "sequence/sequence.h"
 #include "rig/rig.h"
+#include "sequence/sequence.h"
 
 namespace rig {
 

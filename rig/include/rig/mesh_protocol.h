@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "sequence/sequence.h"
 #include "rig/rig.h"
 #include "rig/solve.h"
+#include "sequence/sequence.h"
 
 namespace rig {
 
