@@ -133,7 +133,7 @@ test-farm: build
 
 # Formatting (.clang-format): `make format` rewrites, `make format-check` (CI) fails naming each
 # file that `make format` would change.
-FORMAT_FILES = $(shell find retarget rig render cli tests -name '*.cpp' -o -name '*.h' | sort)
+FORMAT_FILES = $(shell find retarget rig render cli python tests -name '*.cpp' -o -name '*.h' | sort)
 
 format format-check: PACKAGES += clang-format
 
