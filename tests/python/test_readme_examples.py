@@ -1,4 +1,4 @@
-"""The README's Python examples, taken from the README itself: the notebook runs, the Blender
+"""The manual's Python examples, taken from docs/python.md itself: the notebook runs, the Blender
 script runs under `blender -b` where Blender is installed, the Maya snippet is only compiled."""
 import os
 import re
@@ -12,10 +12,8 @@ from conftest import SOURCE_DIR
 
 
 def examples():
-    text = (SOURCE_DIR / "README.md").read_text()
-    section = text[text.index("\n## Python\n"):]
-    section = section[:section.index("\n## ", 1)]
-    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    text = (SOURCE_DIR / "docs" / "python.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
     named = {}
     for block in blocks:
         first = block.splitlines()[0]
@@ -27,7 +25,7 @@ def examples():
 
 def test_the_notebook_fits_plots_and_renders(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    exec(compile(examples()["notebook"], "README.md (notebook)", "exec"), {})
+    exec(compile(examples()["notebook"], "docs/python.md (notebook)", "exec"), {})
     track = rigmap.read_sequence("track.anim")
     assert track.channels[:2] == ["mouth_open", "smile"]
     assert rigmap.load_model("model.json").method == "auto"
@@ -55,7 +53,7 @@ def test_the_blender_script_keys_shape_keys(tmp_path):
 
 
 def test_the_maya_snippet_compiles():
-    compile(examples()["maya"], "README.md (maya)", "exec")
+    compile(examples()["maya"], "docs/python.md (maya)", "exec")
 
 
 def test_help_reads_like_the_readme():
