@@ -81,7 +81,7 @@ void add_farm_subcommand(CLI::App* farm, const std::string& scheduler, const std
                          const GlobalOptions& global) {
   auto args = std::make_shared<FarmArgs>();
   CLI::App* cmd = farm->add_subcommand(scheduler, help);
-  cmd->add_option("job", args->job, "The job file (JSON; see README, Job files)")->required();
+  cmd->add_option("job", args->job, "The job file (JSON; see docs/jobs.md)")->required();
   cmd->add_option("--shards", args->shards, "Number of render shards (tasks)")
       ->required()
       ->check(CLI::Range(1, 100000));

@@ -127,7 +127,7 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         "comparison clip (stage render). On a farm: run `--stage fit` once, then `--stage render "
         "--shard I/N` as N tasks, then `rigmap encode DIR -o clip.mp4`. A rerun skips frames that "
         "are complete.");
-    cmd->add_option("job", args->job, "The job file (JSON; see README, Job files)")->required();
+    cmd->add_option("job", args->job, "The job file (JSON; see docs/jobs.md)")->required();
     cmd->add_option("-o,--output", args->out, "Output folder (default: the job file's folder)");
     cmd->add_option("--stage", args->stage, "fit, render or all")
         ->check(CLI::IsMember({"fit", "render", "all"}))

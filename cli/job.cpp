@@ -35,7 +35,7 @@ void get(const json& obj, const char* key, T& out, const std::string& where,
   }
 }
 
-// source.fps, .scale, .min_confidence, .face (README, "Job files").
+// source.fps, .scale, .min_confidence, .face (docs/jobs.md).
 void read_source_options(const json& source, retarget::ReadOptions& read,
                          std::vector<std::string>& problems) {
   for (auto it = source.begin(); it != source.end(); ++it) {

@@ -1,7 +1,7 @@
 #pragma once
 // A job file: the whole pipeline (source -> examples -> fitted methods -> rig -> render -> sinks)
 // in one JSON description, what `rigmap run` executes and `rigmap demo` writes. Paths resolve
-// relative to the job file's folder. See README.md, "Job files", for the format.
+// relative to the job file's folder. See docs/jobs.md for the format.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>

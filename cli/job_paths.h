@@ -2,7 +2,7 @@
 // Confinement of a job written by someone else: where it may write (relative paths inside the
 // output folder, nothing through a symbolic link leading out), what it may read (everything
 // under --inputs-under, when given), and whether the output folders can be written at all. All
-// of it is checked before any work. See README.md, "Running jobs from others".
+// of it is checked before any work. See docs/jobs.md, "Running jobs from others".
 
 #include <functional>
 #include <string>

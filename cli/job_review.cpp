@@ -1,4 +1,4 @@
-// A job's review and paper keys (README, "Job files"): render.slate, render.burnins and
+// A job's review and paper keys (docs/jobs.md; docs/rendering.md): render.slate, render.burnins and
 // outputs.figure, read and checked with the job's other problems before any work starts.
 #include <algorithm>
 #include <ctime>

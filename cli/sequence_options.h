@@ -12,7 +12,7 @@
 
 namespace cli {
 
-// The one set of flags for reading a source (README, "Options for reading a source"):
+// The one set of flags for reading a source (docs/sequences.md, "Options for reading a source"):
 //   --fps F               the frame rate where the file does not say (generic CSV: default 30),
 //                         or an override of the inferred / declared one
 //   --scale auto|F        the value scale of the shape channels (retarget::apply_scale); `read`

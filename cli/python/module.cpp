@@ -51,7 +51,7 @@ Rendering, offscreen (OSMesa by default, no display), as `rigmap render` / `comp
 
 Jobs: rigmap.run_job("job.json", out_dir, progress=lambda stage, done, total: ...).
 
-The README's "Python" section has the whole tour, a Blender and a Maya example.)";
+docs/python.md has the whole tour, a Blender and a Maya example.)";
 
 // A Python exception class rigmap.NAME deriving from `base`, with a docstring. The module holds
 // it; the handle returned is kept for the module's life (never released at exit).

@@ -15,7 +15,7 @@
 
 namespace retarget {
 
-// The default of retarget / apply / jobs: 0 = off (see the README's fidelity benchmark).
+// The default of retarget / apply / jobs: 0 = off (see docs/benchmarks.md, the fidelity benchmark).
 constexpr double kDefaultSmoothSeconds = 0.0;
 
 struct SmoothOptions {

@@ -39,7 +39,7 @@ std::vector<std::string> strategy_names();
 
 // The strategies' own parameters.
 struct SuggestOptions {
-  SuggestStrategy strategy = SuggestStrategy::kMedoids;  // the default (README: fidelity)
+  SuggestStrategy strategy = SuggestStrategy::kMedoids;  // the default (docs/benchmarks.md)
   double ted_mu = 0.01;  // ted: mu relative to the mean squared norm of the centred features
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// glTF 2.0 out: a rig's mesh and one animation baked from a parameter track (README, "Rigs",
+// glTF 2.0 out: a rig's mesh and one animation baked from a parameter track (docs/rigs.md,
 // `rigmap export`).
 //
 // What the file holds:

@@ -130,8 +130,8 @@ struct LoadOptions {
   // an OBJ's material library, a glTF's external buffers and images); it throws to refuse the
   // file, which is then not opened. `rigmap run --inputs-under` confines a job's rigs with it.
   std::function<void(const std::string& path)> check_read;
-  // Where a folder of OBJs keeps its cached import (see the README, "Rig cache"); empty: the
-  // environment variable RIGMAP_CACHE_DIR, and no cache when that is unset too.
+  // Where a folder of OBJs keeps its cached import (see docs/rigs.md, "Loading OBJs and the rig
+  // cache"); empty: the environment variable RIGMAP_CACHE_DIR, and no cache when that is unset too.
   std::string cache_dir;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// Rig importers and the rig description file (*.rig.json; the format is documented in the
-// README, section "Rig description").
+// Rig importers and the rig description file (*.rig.json; the format is documented in
+// docs/rigs.md, section "The rig description").
 
 #include <string>
 #include <utility>
