@@ -152,7 +152,7 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* eval = app.add_subcommand(
       "eval", "Score the retargeting methods against ground truth (report.md, results.csv, plots)");
   eval->add_option("--source", options->source,
-                   "Source performance (CSV, Live Link Face, .anim) or builtin:performance")
+                   "Source performance (any sequence format) or builtin:performance")
       ->required();
   eval->add_option(
       "--truth", options->truth,

@@ -78,10 +78,11 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
     auto args = std::make_shared<DemoArgs>();
     CLI::App* cmd = app.add_subcommand(
         "demo",
-        "Run the main job on built-in data: the built-in actor performs a built-in take, 10 "
+        "Run the main job on built-in data: the compact ICT actor performs a built-in take, 10 "
         "frames are suggested and posed by a built-in artist, svr, svr+laplacian, svr+lle and "
-        "rls+lle are fitted, and a comparison clip is rendered (comparison.mp4, PNG frames, "
-        "tracks as CSV and .anim, models, a contact sheet, job.json and manifest.json). "
+        "auto (rigmap's default) are fitted, and a comparison clip is rendered (comparison.mp4, "
+        "PNG frames, tracks as CSV and .anim, models, a contact sheet, job.json and "
+        "manifest.json). "
         "`rigmap run DIR/job.json` reproduces it.");
     cmd->add_option("-o,--output", args->out, "Output folder")->capture_default_str();
     cmd->add_option("--data", args->data,
@@ -134,10 +135,11 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     add_selection_options(cmd, args->frames, args->shard, args->every);
     cmd->add_flag("--force", args->force, "Redo frames that are already complete");
-    cmd->add_option("--inputs-under", args->inputs_under,
-                    "Refuse the job unless every input it names (sequences, rigs and their meshes, "
-                    "examples, data_root, video) resolves under this folder; nothing outside it "
-                    "is read");
+    cmd->add_option(
+        "--inputs-under", args->inputs_under,
+        "Refuse the job unless every input it names (sequences, rigs and their meshes, "
+        "examples, data_root, video, audio) resolves under this folder; nothing outside it "
+        "is read");
     cmd->callback([args, &global] {
       JobSpec job = read_job(args->job);
       job.inputs_under = args->inputs_under;

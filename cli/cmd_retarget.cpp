@@ -161,7 +161,8 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         "retarget",
         "Learn the mapping from the source's channels to rig parameters from a few example "
         "frames and all the unlabelled frames, and write the rig parameters of every frame");
-    cmd->add_option("--source", opt->source, "Performance (generic CSV, Live Link Face CSV, .anim)")
+    cmd->add_option("--source", opt->source,
+                    "Performance (any sequence format, or builtin:performance)")
         ->required();
     cmd->add_option("--examples", opt->examples,
                     "Examples CSV: frame,<param>,... (frame = a frame index of the source)")
@@ -170,9 +171,10 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         ->required();
     std::vector<std::string> methods = retarget::method_names();
     methods.insert(methods.begin(), "auto");
-    cmd->add_option("--method", opt->method_name,
-                    "auto (per output channel, the candidate of least leave-one-out error) or "
-                    "one of the 18 <solver>-<regularizer>-<kernel>")
+    cmd->add_option(
+           "--method", opt->method_name,
+           "auto (the default: per output channel, a candidate chosen by leave-one-out) or "
+           "one of the 18 <solver>-<regularizer>-<kernel>")
         ->check(CLI::IsMember(methods))
         ->capture_default_str();
     auto contract = [opt](const std::string&) { opt->contract_method = true; };

@@ -168,7 +168,7 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
       "mesh with normals as OBJ");
   pose->add_option("--rig", pose_opts->rig, kRigOptionHelp)->required();
   pose->add_option("--params", pose_opts->params,
-                   "Parameter sequence (CSV, Live Link Face CSV, .anim), bound to the rig's "
+                   "Parameter sequence (any sequence format), bound to the rig's "
                    "parameters by channel name");
   pose->add_option("--frame", pose_opts->frame, "Frame index in --params (default 0)");
   pose->add_option("--set", pose_opts->set,
@@ -177,7 +177,8 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   pose->add_option("--data-root", pose_opts->data_root, kDataRootOptionHelp);
   pose->callback([pose_opts, &global]() { run_pose(*pose_opts, global); });
 
-  CLI::App* rigcmd = app.add_subcommand("rig", "Make rig descriptions");
+  CLI::App* rigcmd =
+      app.add_subcommand("rig", "Make rigs: an OBJ folder's description, the compact actor");
   rigcmd->require_subcommand(1);
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
@@ -193,7 +194,8 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   auto actor_dir = std::make_shared<std::string>();
   auto actor = std::make_shared<rig::CompactActorOptions>();
   CLI::App* actor_cmd = rigcmd->add_subcommand(
-      "actor", "Make the built-in actor (rig/data/ict-actor) from the ICT-FaceKit folder");
+      "actor",
+      "Make the compact ICT actor (builtin:ict-actor, rig/data/ict-actor) from ICT-FaceKit");
   actor_cmd->add_option("ICT_DIR", *ict, "The ICT-FaceKit folder")->required();
   actor_cmd->add_option("-o,--output", *actor_dir, "Output folder")->required();
   actor_cmd->add_option("--vertices", actor->target_vertices, "Vertices after decimation")
