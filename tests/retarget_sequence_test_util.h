@@ -7,7 +7,7 @@
 #include <iterator>
 #include <string>
 
-#include "sequence/error.h"
+#include "base/error.h"
 
 struct CaughtError {
   bool thrown = false;
@@ -20,7 +20,7 @@ CaughtError catch_input_error(F&& f) {
   CaughtError c;
   try {
     f();
-  } catch (const retarget::InputError& e) {
+  } catch (const rigmap::InputError& e) {
     c.thrown = true;
     c.file = e.file();
     c.line = e.line();
