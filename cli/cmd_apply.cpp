@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "pipeline/sequence_options.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
@@ -14,9 +15,12 @@
 #include "rig/builtin_performance.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
-#include "sequence_options.h"
+#include "source_flags.h"
 
 namespace cli {
+
+using pipeline::check_track_output;
+using pipeline::load_source_sequence;
 
 namespace {
 

@@ -2,9 +2,12 @@
 #include <memory>
 
 #include "commands.h"
-#include "diff.h"
+#include "pipeline/diff.h"
 
 namespace cli {
+
+using pipeline::DiffOptions;
+using pipeline::run_diff;
 
 void add_diff_commands(CLI::App& app, const GlobalOptions& global) {
   auto o = std::make_shared<DiffOptions>();

@@ -16,8 +16,8 @@
 
 #include "base/atomic_file.h"
 #include "commands.h"
-#include "eval_inputs.h"
-#include "eval_views.h"
+#include "pipeline/eval_inputs.h"
+#include "pipeline/eval_views.h"
 #include "progress.h"
 #include "render/image_io.h"
 #include "render/plot.h"
@@ -26,9 +26,17 @@
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
 #include "rig/mesh_protocol.h"
-#include "sequence_options.h"
+#include "source_flags.h"
 
 namespace cli {
+
+using pipeline::check_eval_views;
+using pipeline::EvalOptions;
+using pipeline::EvaluationInputs;
+using pipeline::EvalViews;
+using pipeline::mesh_protocol;
+using pipeline::parameter_protocol;
+using pipeline::write_eval_views;
 
 namespace {
 

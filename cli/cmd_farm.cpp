@@ -6,11 +6,21 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "farm.h"
-#include "job.h"
-#include "job_paths.h"
+#include "pipeline/farm.h"
+#include "pipeline/job.h"
+#include "pipeline/job_paths.h"
 
 namespace cli {
+
+using pipeline::check_job;
+using pipeline::check_job_outputs;
+using pipeline::farm_log_dir;
+using pipeline::farm_script_dir;
+using pipeline::FarmSpec;
+using pipeline::JobSpec;
+using pipeline::read_job;
+using pipeline::shell_quote;
+using pipeline::write_farm_scripts;
 namespace fs = std::filesystem;
 
 namespace {

@@ -3,12 +3,22 @@
 
 #include "base/atomic_file.h"
 #include "commands.h"
-#include "diff.h"
-#include "frame_selection.h"
-#include "job.h"
-#include "pipeline.h"
+#include "pipeline/diff.h"
+#include "pipeline/frame_selection.h"
+#include "pipeline/job.h"
+#include "pipeline/run_job.h"
 
 namespace cli {
+
+using pipeline::encode_clip;
+using pipeline::EncodeOptions;
+using pipeline::JobSpec;
+using pipeline::parse_frame_range;
+using pipeline::parse_shard;
+using pipeline::read_job;
+using pipeline::run_job;
+using pipeline::run_job_check;
+using pipeline::RunOptions;
 namespace fs = std::filesystem;
 
 namespace {
@@ -166,7 +176,7 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--preset", args->options.preset, "x264 preset")->capture_default_str();
     cmd->callback([args, &global] {
-      args->options.quiet = global.quiet;
+      args->options.global = global;
       encode_clip(args->dir, args->out, args->options);
       if (!global.quiet) std::printf("encode: wrote %s\n", args->out.c_str());
     });

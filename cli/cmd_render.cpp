@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "commands.h"
-#include "frame_selection.h"
+#include "pipeline/frame_selection.h"
 #include "progress.h"
 #include "render/clip.h"
-#include "render_options.h"
+#include "render_flags.h"
 #include "retarget/extrapolation.h"
 #include "retarget/labelled_frames.h"
 #include "rig/sequence_source.h"
@@ -20,6 +20,21 @@
 namespace fs = std::filesystem;
 
 namespace cli {
+
+using pipeline::add_clip_audio;
+using pipeline::apply_review_flags;
+using pipeline::clip_options;
+using pipeline::clip_output_options;
+using pipeline::DrivenRig;
+using pipeline::FrameSelection;
+using pipeline::gl_backend;
+using pipeline::load_driven;
+using pipeline::method_panels;
+using pipeline::PanelSpec;
+using pipeline::parse_frame_range;
+using pipeline::parse_panel;
+using pipeline::rig_panel;
+using pipeline::select_rows;
 
 namespace {
 

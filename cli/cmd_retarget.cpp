@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "pipeline/sequence_options.h"
 #include "retarget/extrapolation.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
@@ -15,9 +16,12 @@
 #include "rig/bind.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
-#include "sequence_options.h"
+#include "source_flags.h"
 
 namespace cli {
+
+using pipeline::check_track_output;
+using pipeline::load_source_sequence;
 
 namespace {
 

@@ -229,13 +229,3 @@ bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global
 }
 
 }  // namespace cli
-
-namespace cli {
-std::string data_root_or_default(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("RIGMAP_DATA_ROOT")) return env;
-  std::error_code ec;
-  if (std::filesystem::is_directory("../shared/data", ec)) return "../shared/data";
-  return "";
-}
-}  // namespace cli

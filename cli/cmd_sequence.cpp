@@ -7,14 +7,17 @@
 #include <memory>
 
 #include "commands.h"
+#include "pipeline/sequence_options.h"
 #include "rig/sequence_source.h"
 #include "sequence/anim.h"
 #include "sequence/error.h"
 #include "sequence/livelinkface.h"
 #include "sequence/sequence_io.h"
-#include "sequence_options.h"
+#include "source_flags.h"
 
 namespace cli {
+
+using pipeline::load_source_sequence;
 
 namespace {
 

@@ -8,9 +8,14 @@
 
 #include "commands.h"
 #include "render/clip.h"
-#include "render_options.h"
+#include "render_flags.h"
 
 namespace cli {
+
+using pipeline::clip_options;
+using pipeline::DrivenRig;
+using pipeline::gl_backend;
+using pipeline::load_driven;
 
 namespace {
 // ---- sheet ----

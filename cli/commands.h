@@ -7,10 +7,9 @@
 // check) found frames or tracks that differ beyond the thresholds.
 
 #include <CLI/CLI.hpp>
-#include <stdexcept>
 #include <string>
 
-#include "base/error.h"
+#include "pipeline/global.h"
 
 namespace cli {
 
@@ -22,20 +21,14 @@ inline constexpr const char* kDataRootOptionHelp =
     "Folder that \"data:\" paths in a rig description refer to (default $RIGMAP_DATA_ROOT, else "
     "../shared/data)";
 
-// Options every subcommand sees.
-struct GlobalOptions {
-  bool quiet = false;    // errors only
-  bool verbose = false;  // extra detail (renderer string, timings per stage)
-};
-
-// Bad input found by cli/ itself (an option that names nothing, a mismatch between files) and a
-// stage that failed for another reason: rigmap's one error hierarchy (<base/error.h>).
-using UsageError = rigmap::InputError;
-using StageError = rigmap::StageError;
-// A comparison that found a difference beyond its thresholds (exit kExitDifferent).
-struct DifferenceFound : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// The options every subcommand sees, the errors and the data root: the pipeline's
+// (pipeline/global.h).
+using pipeline::data_root_or_default;
+using pipeline::DifferenceFound;
+using pipeline::GlobalOptions;
+using pipeline::StageError;
+using pipeline::UsageError;
+// A comparison that found a difference beyond its thresholds (DifferenceFound) exits with this.
 constexpr int kExitDifferent = 4;
 
 void add_sequence_commands(CLI::App& app, const GlobalOptions& global);  // info, convert
@@ -55,9 +48,5 @@ void add_export_command(CLI::App& app, const GlobalOptions& global);     // expo
 // Returns false when the file is not of a kind that rig/ reads.
 bool print_mesh_or_rig_info(const std::string& path, const GlobalOptions& global,
                             const std::string& data_root = "");
-
-// The data root for "data:" paths in rig descriptions: `given` (--data-root), else
-// $RIGMAP_DATA_ROOT, else ../shared/data when it exists, else "".
-std::string data_root_or_default(const std::string& given);
 
 }  // namespace cli

@@ -5,6 +5,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "commands.h"
+#include "progress.h"
 
 int main(int argc, char** argv) {
   // A farm cancelling a task (SIGTERM), Ctrl-C: no temporary file is left behind.
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // -q and -v work after the subcommand too
   cli::GlobalOptions global;
+  global.reporter = &cli::terminal_reporter();  // the pipeline's lines and progress
   app.add_flag("-q,--quiet", global.quiet, "Print errors only")->configurable(false);
   app.add_flag("-v,--verbose", global.verbose, "Print more detail");
 

@@ -4,31 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include "commands.h"
+#include <memory>
 
 namespace cli {
-
-void say(const GlobalOptions& global, const std::string& message) {
-  if (!global.quiet) std::fprintf(stderr, "rigmap: %s\n", message.c_str());
-}
-
-std::string format_duration(double seconds) {
-  char text[32];
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  if (seconds < 60.0) {
-    std::snprintf(text, sizeof text, "%.1f s", seconds);
-  } else {
-    const long whole = std::lround(seconds);
-    if (whole >= 3600) {
-      std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", whole / 3600, (whole / 60) % 60,
-                    whole % 60);
-    } else {
-      std::snprintf(text, sizeof text, "%ld:%02ld", whole / 60, whole % 60);
-    }
-  }
-  return text;
-}
 
 Progress::Progress(std::string label, int64_t total, bool quiet, std::FILE* out)
     : Progress(std::move(label), total, quiet, out, isatty(fileno(out)) != 0) {}
@@ -97,6 +75,38 @@ void Progress::finish() {
   if (finished_) return;
   finished_ = true;
   if (!quiet_) print(true);
+}
+
+namespace {
+
+class TerminalMeter : public pipeline::ProgressMeter {
+ public:
+  TerminalMeter(const std::string& label, int64_t total, const std::string& unit)
+      : progress_(label, total, false) {
+    progress_.set_unit(unit);
+  }
+  void update(int64_t done) override { progress_.update(done); }
+  void finish() override { progress_.finish(); }
+
+ private:
+  Progress progress_;
+};
+
+class TerminalReporter : public pipeline::Reporter {
+ public:
+  void note(const std::string& line) override { std::fprintf(stderr, "%s\n", line.c_str()); }
+  void result(const std::string& line) override { std::printf("%s\n", line.c_str()); }
+  std::unique_ptr<pipeline::ProgressMeter> progress(const std::string& label, int64_t total,
+                                                    const std::string& unit) override {
+    return std::make_unique<TerminalMeter>(label, total, unit);
+  }
+};
+
+}  // namespace
+
+pipeline::Reporter& terminal_reporter() {
+  static TerminalReporter reporter;
+  return reporter;
 }
 
 }  // namespace cli

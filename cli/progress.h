@@ -1,6 +1,7 @@
 #pragma once
 // Progress on long work: a bar with frames done, frames/s and time left on a terminal; plain
-// periodic lines when the stream is not a terminal (farm logs); nothing with --quiet.
+// periodic lines when the stream is not a terminal (farm logs); nothing with --quiet. The
+// pipeline's lines and progress reach them through terminal_reporter().
 
 #include <chrono>
 #include <cstdint>
@@ -8,12 +9,9 @@
 #include <string>
 #include <utility>
 
+#include "pipeline/report.h"
+
 namespace cli {
-
-struct GlobalOptions;
-
-// A line of what a command is doing, "rigmap: <message>" on stderr; nothing with --quiet.
-void say(const GlobalOptions& global, const std::string& message);
 
 class Progress {
  public:
@@ -48,7 +46,10 @@ class Progress {
   int64_t last_logged_done_ = 0;
 };
 
-// "1:05" / "12.3 s" style durations for humans.
-std::string format_duration(double seconds);
+using pipeline::format_duration;
+
+// The command line's pipeline::Reporter: notes on stderr, results on stdout, progress as a
+// Progress on stderr (a bar on a terminal, log lines otherwise).
+pipeline::Reporter& terminal_reporter();
 
 }  // namespace cli

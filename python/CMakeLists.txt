@@ -5,7 +5,7 @@ file(GLOB PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # NO_EXTRAS: no link-time optimisation (it made linking the module minutes long on 2 cores).
 pybind11_add_module(rigmap_python NO_EXTRAS ${PYTHON_SOURCES})
 set_target_properties(rigmap_python PROPERTIES OUTPUT_NAME rigmap)
-target_link_libraries(rigmap_python PRIVATE rigmap_cli)
+target_link_libraries(rigmap_python PRIVATE rigmap::pipeline)
 rigmap_warnings(rigmap_python)
 # The interpreter's own site-packages for local installs (sysconfig's platlib: on Debian
 # /usr/local/lib/python3.11/dist-packages, not the distribution's /usr/lib/python3/dist-packages).

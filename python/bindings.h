@@ -73,7 +73,7 @@ std::shared_ptr<const rig::Rig> rig_argument(const py::object& value,
 Eigen::VectorXd parameter_argument(const rig::Rig& rig, const py::object& value);
 
 // Panel size (256 or (W, H)), view, camera and look as `rigmap render --size --view --ortho
-// --wireframe` set them (cli/render_options.h; InputError naming the option when bad).
+// --wireframe` set them (pipeline/render_options.h; InputError naming the option when bad).
 render::ClipOptions clip_options_of(const py::object& size, const std::string& view, bool ortho,
                                     bool wireframe, const std::string& gl);
 

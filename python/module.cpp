@@ -7,7 +7,7 @@
 
 #include "base/error.h"
 #include "bindings.h"
-#include "commands.h"
+#include "pipeline/global.h"
 
 namespace rigmap_python {
 namespace {
@@ -109,7 +109,7 @@ PYBIND11_MODULE(rigmap, m) {
       raise(stage_error, e.what());
     } catch (const rigmap::Error& e) {
       raise(error, e.what());
-    } catch (const cli::DifferenceFound& e) {
+    } catch (const pipeline::DifferenceFound& e) {
       raise(difference, e.what());
     }
   });

@@ -1,13 +1,13 @@
 // rigmap.Comparison: a comparison clip as `rigmap compare` builds and renders it (render/clip.h,
-// the options through cli/render_options.h): render(frame) to an array, write() to files.
+// the options through pipeline/render_options.h): render(frame) to an array, write() to files.
 #include <memory>
 #include <mutex>
 #include <utility>
 
 #include "bindings.h"
-#include "frame_selection.h"
+#include "pipeline/frame_selection.h"
+#include "pipeline/render_options.h"
 #include "render/clip.h"
-#include "render_options.h"
 #include "rig/bind.h"
 
 namespace rigmap_python {
@@ -24,7 +24,7 @@ class Comparison {
              const py::object& frames, int every, const std::string& gl, const Path& data_root) {
     if (panels.empty()) throw py::value_error("give at least one panel (caption, rig, track)");
     render::ClipOptions options = clip_options_of(size, view, ortho, wireframe, gl);
-    const render::GlBackend backend = cli::gl_backend(gl);
+    const render::GlBackend backend = pipeline::gl_backend(gl);
     for (const py::tuple& p : panels) {
       if (p.size() != 3) throw py::value_error("a panel is (caption, rig, track)");
       captions_.push_back(p[0].cast<std::string>());
@@ -38,17 +38,17 @@ class Comparison {
                                  "has other frames than " + tracks_.front()->name);
       }
     }
-    cli::FrameSelection selection;
+    pipeline::FrameSelection selection;
     if (!frames.is_none()) {
       const std::string text = py::isinstance<py::str>(frames) ? frames.cast<std::string>() : [&] {
         const auto ab = frames.cast<std::pair<int64_t, int64_t>>();
         return std::to_string(ab.first) + "-" + std::to_string(ab.second);
       }();
-      cli::parse_frame_range(text, selection);
+      pipeline::parse_frame_range(text, selection);
     }
     if (every < 1) throw py::value_error("every must be >= 1");
     selection.every = every;
-    rows_ = cli::select_rows(clip_track.frames, selection);
+    rows_ = pipeline::select_rows(clip_track.frames, selection);
     if (rows_.empty()) throw rigmap::InputError("frames", 0, 0, "selects no frame of the track");
 
     std::vector<render::ClipPanel> clip_panels;
@@ -114,7 +114,7 @@ class Comparison {
   // Every frame into frame_%05d.png files and / or an MP4, as `rigmap compare -o DIR --video`.
   void write(const Path& out_dir, const Path& video, bool no_frames, int png_compression, int crf,
              const std::string& preset, const std::function<void(int64_t, int64_t)>& progress) {
-    cli::OutputOptions output;
+    pipeline::OutputOptions output;
     output.out_dir = out_dir;
     output.video = video;
     output.no_frames = no_frames;
@@ -124,7 +124,7 @@ class Comparison {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
     const render::ClipOutputs outputs =
-        render::make_clip_outputs(cli::clip_output_options(output, clip_->timeline().fps, 1),
+        render::make_clip_outputs(pipeline::clip_output_options(output, clip_->timeline().fps, 1),
                                   clip_->width(), clip_->height());
     render::ClipRun run;
     run.rows = rows_;

@@ -1,29 +1,46 @@
-// rigmap.run_job: a job file run as `rigmap run` runs it (cli/pipeline.h), with a progress
+// rigmap.run_job: a job file run as `rigmap run` runs it (pipeline/run_job.h), with a progress
 // callback, and the job's check afterwards (exit 4 there, rigmap.DifferenceFound here).
+#include <cstdio>
+#include <memory>
+
 #include "bindings.h"
-#include "diff.h"
-#include "job.h"
-#include "pipeline.h"
+#include "pipeline/diff.h"
+#include "pipeline/job.h"
+#include "pipeline/report.h"
+#include "pipeline/run_job.h"
 
 namespace rigmap_python {
 
 namespace {
+
+// quiet=False: the command's lines on stderr, its progress as plain lines there (a log).
+class StderrReporter : public pipeline::Reporter {
+ public:
+  void note(const std::string& line) override { std::fprintf(stderr, "%s\n", line.c_str()); }
+  void result(const std::string& line) override { std::fprintf(stderr, "%s\n", line.c_str()); }
+  std::unique_ptr<pipeline::ProgressMeter> progress(const std::string&, int64_t,
+                                                    const std::string&) override {
+    return nullptr;  // the progress callback reports progress
+  }
+};
 
 void run_job(const Path& path, const Path& out_dir, const std::string& stage,
              const std::string& frames, const std::string& shard, int every, bool force,
              const Path& inputs_under, bool quiet,
              const std::function<void(const std::string&, int64_t, int64_t)>& progress) {
   py::gil_scoped_release release;
-  cli::JobSpec job = cli::read_job(path);
+  pipeline::JobSpec job = pipeline::read_job(path);
   job.inputs_under = inputs_under;
-  cli::RunOptions options;
+  pipeline::RunOptions options;
   options.out_dir = out_dir.empty() ? (job.base_dir.empty() ? "." : job.base_dir)
                                     : static_cast<const std::string&>(out_dir);
   options.stage = stage;
   options.force = force;
   options.global.quiet = quiet;
-  if (!frames.empty()) cli::parse_frame_range(frames, options.selection);
-  if (!shard.empty()) cli::parse_shard(shard, options.selection);
+  static StderrReporter stderr_reporter;
+  options.global.reporter = &stderr_reporter;
+  if (!frames.empty()) pipeline::parse_frame_range(frames, options.selection);
+  if (!shard.empty()) pipeline::parse_shard(shard, options.selection);
   if (every < 1) throw rigmap::InputError("every", 0, 0, "expected a number >= 1");
   options.selection.every = every;
   if (progress) {
@@ -32,8 +49,9 @@ void run_job(const Path& path, const Path& out_dir, const std::string& stage,
       progress(what, done, total);
     };
   }
-  cli::run_job(job, options);
-  if (stage != "fit" && shard.empty()) cli::run_job_check(job, options.out_dir, options.global);
+  pipeline::run_job(job, options);
+  if (stage != "fit" && shard.empty())
+    pipeline::run_job_check(job, options.out_dir, options.global);
 }
 
 }  // namespace

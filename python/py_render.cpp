@@ -1,17 +1,16 @@
 // rigmap.render, Comparison, line_plot, read_image, write_image: offscreen frames as H x W x 3
 // uint8 arrays, drawn by the clip renderer exactly as `rigmap render` and `rigmap compare` draw
-// them (render/clip.h; the options through cli/render_options.h).
+// them (render/clip.h; the options through pipeline/render_options.h).
 #include <memory>
 #include <mutex>
 #include <utility>
 
 #include "bindings.h"
-#include "frame_selection.h"
-#include "progress.h"
+#include "pipeline/frame_selection.h"
+#include "pipeline/render_options.h"
 #include "render/clip.h"
 #include "render/image_io.h"
 #include "render/plot.h"
-#include "render_options.h"
 #include "rig/bind.h"
 
 namespace rigmap_python {
@@ -32,13 +31,13 @@ std::string size_text(const py::object& size) {
 
 render::ClipOptions clip_options_of(const py::object& size, const std::string& view, bool ortho,
                                     bool wireframe, const std::string& gl) {
-  cli::ViewOptions options;
+  pipeline::ViewOptions options;
   options.size = size_text(size);
   options.view = view;
   options.orthographic = ortho;
   options.wireframe = wireframe;
   options.gl = gl;
-  return cli::clip_options(options);
+  return pipeline::clip_options(options);
 }
 
 namespace {
@@ -61,7 +60,7 @@ py::array_t<uint8_t> render_one(const py::object& rig_arg, const py::object& par
                                 bool wireframe, const std::string& gl) {
   render::ClipOptions options = clip_options_of(size, view, ortho, wireframe, gl);
   options.compose = false;
-  const render::GlBackend backend = cli::gl_backend(gl);
+  const render::GlBackend backend = pipeline::gl_backend(gl);
   const std::shared_ptr<const rig::Rig> r = rig_argument(rig_arg);
   std::vector<render::ClipPanel> panels(1);
   panels[0].rig = r.get();

@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "bindings.h"
-#include "commands.h"
+#include "pipeline/global.h"
 #include "rig/bind.h"
 #include "rig/error.h"
 #include "rig/evaluator.h"
@@ -38,7 +38,7 @@ py::array_t<int32_t> triangles(const rig::Mesh& mesh) {
 
 rig::LoadOptions load_options(const std::string& data_root, const std::string& cache_dir) {
   rig::LoadOptions options;
-  options.data_root = cli::data_root_or_default(data_root);
+  options.data_root = pipeline::data_root_or_default(data_root);
   options.cache_dir = cache_dir;
   return options;
 }

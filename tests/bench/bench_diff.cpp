@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "diff.h"
+#include "pipeline/diff.h"
 #include "render/clip_diff.h"
 #include "render/frame_sink.h"
 #include "render/image_io.h"
@@ -107,15 +107,15 @@ int main(int argc, char** argv) {
                 1e3 * all, 1e3 * s);
   }
 
-  cli::GlobalOptions quiet;
+  pipeline::GlobalOptions quiet;
   quiet.quiet = true;
-  cli::DiffOptions o;
+  pipeline::DiffOptions o;
   o.expected = (dir / "expected").string();
   o.actual = (dir / "same").string();
   o.report_dir = (dir / "report_same").string();
   o.threads = threads;
   t = Clock::now();
-  cli::run_diff(o, quiet);
+  pipeline::run_diff(o, quiet);
   const double same = since(t);
 
   o.actual = (dir / "changed").string();
@@ -124,9 +124,9 @@ int main(int argc, char** argv) {
   t = Clock::now();
   int code = 0;
   try {
-    cli::run_diff(o, quiet);
-  } catch (const cli::DifferenceFound&) {
-    code = cli::kExitDifferent;
+    pipeline::run_diff(o, quiet);
+  } catch (const pipeline::DifferenceFound&) {
+    code = 4;  // rigmap diff's exit code for a difference
   }
   const double changed = since(t);
 
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
   o.junit.clear();
   o.thresholds.fail = 0.01;  // the nudges pass: compared, decoded, not shown
   t = Clock::now();
-  cli::run_diff(o, quiet);
+  pipeline::run_diff(o, quiet);
   const double all = since(t);
 
   std::printf("decode only (baseline)               %6.2f s  %6.1f frames/s\n", decode,

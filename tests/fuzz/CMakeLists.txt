@@ -3,7 +3,6 @@
 # also assembles the seed corpora. RIGMAP_FUZZ_REPLAY (any compiler; on in sanitizer builds): the
 # same targets linked with replay_main.cpp instead of libFuzzer, run by ctest over the assembled
 # seeds and saved findings (run_fuzz.sh --replay), so CI replays them under ASan + UBSan.
-find_package(CLI11 REQUIRED)
 
 if(RIGMAP_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -17,9 +16,9 @@ if(RIGMAP_FUZZ)
     # Anything else linking them in this build (the unit tests, rigmap) needs the runtimes too.
     target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
   endforeach()
-  # The cli/ readers (job files, which check a job's "check" block and its paths too) come from
-  # the cli library itself, instrumented like the readers.
-  foreach(lib rigmap_sequence rigmap_cli)
+  # The pipeline's readers (job files, which check a job's "check" block and its paths too) come
+  # from the pipeline library itself, instrumented like the readers.
+  foreach(lib rigmap_sequence rigmap_pipeline)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_sanitizers})
     target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
   endforeach()
@@ -34,13 +33,13 @@ foreach(src IN LISTS _fuzzers)
   else()
     add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
   endif()
-  # Sequence readers need only the sequence library; the rest need rig/ and the cli/ readers.
+  # Sequence readers need only the sequence library; the rest need rig/ and the pipeline's readers.
   if(name MATCHES "^fuzz_(csv|livelinkface|anim|audio2face|openface|mediapipe)$")
     target_link_libraries(${name} PRIVATE rigmap::sequence)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/rig/include
       ${PROJECT_SOURCE_DIR}/cli)
   else()
-    target_link_libraries(${name} PRIVATE rigmap_cli)
+    target_link_libraries(${name} PRIVATE rigmap::pipeline)
   endif()
   if(RIGMAP_FUZZ)
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${_fuzz_sanitizers})

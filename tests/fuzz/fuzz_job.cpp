@@ -1,11 +1,11 @@
-// libFuzzer target: job files (cli::read_job, path only: the input is written to a scratch
+// libFuzzer target: job files (pipeline::read_job, path only: the input is written to a scratch
 // folder that also holds a small sequence and examples file, so that paths in a job can resolve).
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
 
 #include "fuzz_util.h"
-#include "job.h"
+#include "pipeline/job.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const bool ready = [] {
@@ -15,6 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   (void)ready;
   const std::string path = fuzz::write_file("job.json", data, size);
-  fuzz::expect_clean([&] { (void)cli::read_job(path); });
+  fuzz::expect_clean([&] { (void)pipeline::read_job(path); });
   return 0;
 }

@@ -1,9 +1,9 @@
 #pragma once
 // Helpers shared by the libFuzzer targets: a private scratch folder (in $TMPDIR, else /dev/shm,
 // else /tmp) for readers that only take a path, and the rule every target enforces: a reader
-// either returns or throws rigmap::InputError (retarget::, rig:: and cli::UsageError alias it).
-// Anything else that escapes (std::bad_alloc from a hostile size, std::out_of_range, a JSON library
-// exception) is reported as a finding by aborting, so libFuzzer saves the input.
+// either returns or throws rigmap::InputError (retarget::, rig:: and pipeline::UsageError alias
+// it). Anything else that escapes (std::bad_alloc from a hostile size, std::out_of_range, a JSON
+// library exception) is reported as a finding by aborting, so libFuzzer saves the input.
 
 #include <unistd.h>
 
@@ -68,7 +68,7 @@ template <typename F>
 void expect_clean(F&& body) {
   try {
     body();
-  } catch (const rigmap::InputError&) {  // retarget::, rig:: and cli::UsageError are this one
+  } catch (const rigmap::InputError&) {  // retarget::, rig:: and pipeline::UsageError are this one
   } catch (const std::exception& e) {
     unexpected(e.what());
   } catch (...) {

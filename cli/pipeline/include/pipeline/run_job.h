@@ -1,0 +1,45 @@
+#pragma once
+// The main job: fit the methods of a job on its source and examples, then render the comparison
+// clip (source | one panel per method) into frames, a video and a contact sheet. Stages can run
+// apart (`--stage fit` once, then `--stage render` on any number of shards), and a rerun skips
+// frames that are already complete.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "pipeline/frame_selection.h"
+#include "pipeline/global.h"
+#include "pipeline/job.h"
+#include "sequence/sequence.h"
+
+namespace pipeline {
+
+struct RunOptions {
+  std::string out_dir;        // where every output goes (created when missing)
+  std::string stage = "all";  // "fit", "render" or "all"
+  FrameSelection selection;   // --frames, --every, --shard (render stage)
+  bool force = false;         // redo frames that exist
+  GlobalOptions global;
+  // Called as work completes: ("fit", methods fitted, methods) after each method, ("render",
+  // frames done, frames) as the clip renders. Besides the progress line, not instead of it.
+  std::function<void(const std::string& stage, int64_t done, int64_t total)> progress;
+};
+
+// The job's source performance (a file, or builtin:performance).
+retarget::Sequence load_source(const JobSpec& job);
+
+// Runs the stages of `options.stage`, writing `manifest.json` (or manifest-<stage>[-shard].json)
+// into the output folder. Prints what was written and how long each stage took unless quiet.
+void run_job(const JobSpec& job, const RunOptions& options);
+
+// Joins the frames of a rendered clip (all shards) into an H.264 MP4. `dir` is the run's output
+// folder (it holds clip.json). Throws UsageError listing the missing frames when any is missing.
+struct EncodeOptions {
+  int crf = 20;
+  std::string preset = "veryfast";
+  GlobalOptions global;
+};
+void encode_clip(const std::string& dir, const std::string& out_path, const EncodeOptions& options);
+
+}  // namespace pipeline

@@ -1,0 +1,200 @@
+// The fit stage of `rigmap run`: the examples (a file, or frames suggested and posed by the
+// built-in artist), each method fitted and applied to the source, its model and track written,
+// and clip.json for the render stage.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "pipeline/manifest.h"
+#include "pipeline/stages.h"
+#include "retarget/extrapolation.h"
+#include "retarget/fit_track.h"
+#include "retarget/labelled_frames.h"
+#include "retarget/model_io.h"
+#include "retarget/suggest.h"
+#include "retarget/suggest_strategies.h"
+#include "retarget/tracks.h"
+#include "rig/bind.h"
+#include "rig/builtin_performance.h"
+#include "rig/gltf_export.h"
+#include "rig/sequence_source.h"
+#include "sequence/error.h"
+#include "sequence/sequence_io.h"
+
+namespace pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// A job method as the library fits it: its name and "options" (hyperparameters, "select": "loo",
+// "smooth": seconds).
+retarget::FitSpec fit_spec(const JobMethod& method, double& smooth_seconds) {
+  retarget::FitSpec spec;
+  spec.method = method.name;
+  smooth_seconds = 0;
+  if (!method.options.is_object()) return spec;
+  const json& given = method.options;
+  retarget::MethodOptions& parsed = spec.options;
+  auto num = [&](const char* key, double& out) {
+    if (given.contains(key)) out = given.at(key).get<double>();
+  };
+  auto integer = [&](const char* key, int& out) {
+    if (given.contains(key)) out = given.at(key).get<int>();
+  };
+  try {
+    if (method.name != "auto") parsed = retarget::parse_method(method.name);
+    num("alpha", parsed.alpha);
+    num("beta", parsed.beta);
+    num("gamma", parsed.gamma);
+    num("coef0", parsed.coef0);
+    num("C", parsed.C);
+    num("epsilon", parsed.epsilon);
+    num("tol", parsed.tol);
+    integer("degree", parsed.degree);
+    integer("landmarks", parsed.landmarks);
+    integer("neighbors", parsed.neighbors);
+    num("smooth", smooth_seconds);
+    if (given.contains("select")) {
+      const std::string criterion = given.at("select").get<std::string>();
+      if (criterion != "loo" && criterion != "none") {
+        throw UsageError("method " + method.name + ": options.select '" + criterion +
+                         "' (expected loo)");
+      }
+      spec.select_loo = criterion == "loo";
+    }
+  } catch (const json::exception& e) {
+    throw UsageError("method " + method.name + ": bad options: " + e.what());
+  }
+  if (!(smooth_seconds >= 0)) {
+    throw UsageError("method " + method.name + ": options.smooth must be >= 0 seconds");
+  }
+  if (method.name != "auto") retarget::check_method_options(parsed);
+  return spec;
+}
+
+struct Examples {
+  std::vector<int> rows;   // rows of the source
+  Eigen::MatrixXd values;  // l x n
+  std::vector<std::string> channels;
+};
+
+Examples load_examples(const JobSpec& job, const retarget::Sequence& src, const RunOptions& options,
+                       Manifest& manifest) {
+  Examples examples;
+  retarget::Sequence labels;
+  if (job.suggest_examples > 0) {
+    examples.rows = retarget::suggest_frames(src.values, job.suggest_examples, src.valid, {},
+                                             retarget::SuggestOptions{});  // the default strategy
+    // The artist's poses come in frame order.
+    std::sort(examples.rows.begin(), examples.rows.end());
+    labels = rig::builtin_artist_pose(src, examples.rows);
+    const std::string path = (fs::path(options.out_dir) / "examples.csv").string();
+    retarget::write_sequence(labels, path);
+    manifest.add_output(path, options.out_dir);
+    std::string list;
+    for (int r : examples.rows) list += " " + std::to_string(src.frames[r]);
+    say(options, "suggest: posed frames" + list + " (" + job.artist + ")");
+  } else {
+    const std::string path = resolve(job, job.examples);
+    retarget::ReadOptions any_order;
+    any_order.any_frame_order = true;  // as posed, in any order
+    labels = rig::load_sequence(path, any_order);
+    retarget::check_solver_range(labels, path);
+    manifest.add_input("examples", path);
+    examples.rows = retarget::labelled_rows(src, labels, path, resolve(job, job.source));
+  }
+  examples.values = labels.values;
+  examples.channels = labels.channels;
+  return examples;
+}
+
+}  // namespace
+
+void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Sequence& src,
+               Manifest& manifest) {
+  const auto start = std::chrono::steady_clock::now();
+  const Examples examples = load_examples(job, src, options, manifest);
+  const auto slugs = method_slugs(job);
+  fs::create_directories(fs::path(options.out_dir) / job.models_dir);
+  fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
+  // The character, for the glTF clips (outputs.gltf).
+  rig::Rig character;
+  if (!job.gltf_dir.empty()) {
+    fs::create_directories(fs::path(options.out_dir) / job.gltf_dir);
+    character = rig::load_rig(resolve(job, job.character), rig_options(job));
+  }
+  json fitted = json::array();
+  // auto knows the character: its outputs clamp to the controls' ranges.
+  rig::ChannelRanges ranges;
+  for (const JobMethod& m : job.methods) {
+    if (m.name != "auto" || !ranges.min.empty()) continue;
+    ranges = rig::channel_ranges(rig::load_rig(resolve(job, job.character), rig_options(job)),
+                                 examples.channels);
+  }
+  for (size_t i = 0; i < job.methods.size(); ++i) {
+    const auto method_start = std::chrono::steady_clock::now();
+    double smooth_seconds = 0;
+    retarget::FitSpec spec = fit_spec(job.methods[i], smooth_seconds);
+    spec.auto_options.rig_min = ranges.min;
+    spec.auto_options.rig_max = ranges.max;
+    const retarget::FittedMethod result =
+        retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec);
+    const retarget::Model& model = result.model;
+    const Eigen::MatrixXd applied =
+        retarget::apply_to_track(model, src.values, src, smooth_seconds);
+    const retarget::ModelFileNotes notes =
+        retarget::model_notes(result, smooth_seconds, job.methods[i].caption);
+
+    // Invalid frames hold the nearest valid frame's result.
+    const retarget::Sequence track = retarget::output_track(src, applied, examples.channels);
+    const fs::path base = fs::path(options.out_dir);
+    const std::string model_path = (base / job.models_dir / (slugs[i] + ".json")).string();
+    const std::string csv_path = (base / job.tracks_dir / (slugs[i] + ".csv")).string();
+    const std::string anim_path = (base / job.tracks_dir / (slugs[i] + ".anim")).string();
+    retarget::save_model(model, model_path, notes);
+    retarget::write_sequence(track, csv_path);
+    retarget::WriteOptions anim;
+    anim.node = "rig";
+    retarget::write_sequence(track, anim_path, anim);
+    for (const auto& path : {model_path, csv_path, anim_path}) {
+      manifest.add_output(path, options.out_dir);
+    }
+    if (!job.gltf_dir.empty()) {
+      const std::string glb_path = (base / job.gltf_dir / (slugs[i] + ".glb")).string();
+      rig::write_gltf_clip(character, track, csv_path, glb_path);
+      manifest.add_output(glb_path, options.out_dir);
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "fit: %-20s %6.2f s%s", slugs[i].c_str(),
+                  seconds_since(method_start),
+                  model.svr_converged ? "" : "  (SMO stopped before --tol)");
+    say(options, line);
+    fitted.push_back({{"method", job.methods[i].name}, {"model", model_path}, {"track", csv_path}});
+    if (options.progress) {
+      options.progress("fit", static_cast<int64_t>(i + 1),
+                       static_cast<int64_t>(job.methods.size()));
+    }
+  }
+  ClipInfo clip;
+  clip.fps = src.fps;
+  try {
+    const Eigen::VectorXd flag = retarget::extrapolation(src.values, examples.rows, src.valid);
+    clip.extrapolation.assign(flag.data(), flag.data() + flag.size());
+  } catch (const retarget::InputError& e) {
+    // Too few distinct labelled frames to measure a spread: no flags, nothing is marked.
+    say(options, std::string("fit: no extrapolation flags: ") + e.what());
+  }
+  for (int r : examples.rows) clip.labelled.push_back(src.frames[r]);
+  for (int r : job_rows(job, src.frames, clip.extrapolation, job_selection(job)))
+    clip.frames.push_back(src.frames[r]);
+  clip.frames_dir = job.frames_dir.empty() ? "frames" : job.frames_dir;
+  set_clip_sound(job, src, clip);
+  write_clip_info(clip, (fs::path(options.out_dir) / "clip.json").string());
+  manifest.set(
+      "fit",
+      {{"seconds", seconds_since(start)}, {"methods", fitted}, {"labelled_frames", clip.labelled}});
+}
+
+}  // namespace pipeline

@@ -1,0 +1,264 @@
+#include "pipeline/job.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pipeline/global.h"
+#include "sequence/error.h"
+
+namespace pipeline {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Reads `key` of `obj` into `out` when present; wrong types become a problem, not an exception.
+template <typename T>
+void get(const json& obj, const char* key, T& out, const std::string& where,
+         std::vector<std::string>& problems) {
+  if (!obj.contains(key)) return;
+  try {
+    // nlohmann converts 1.5 to 1 without a word: an integer key takes integers only.
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (!obj.at(key).is_number_integer()) throw json::type_error::create(302, "", nullptr);
+    }
+    out = obj.at(key).get<T>();
+  } catch (const json::exception&) {
+    problems.push_back(where + key + ": expected " +
+                       (std::is_same_v<T, std::string> ? "a string"
+                        : std::is_same_v<T, bool>      ? "true or false"
+                        : std::is_integral_v<T>        ? "an integer"
+                        : std::is_floating_point_v<T>  ? "a number"
+                                                       : "a list of strings") +
+                       ", found " + obj.at(key).dump());
+  }
+}
+
+// source.fps, .scale, .min_confidence, .face (README, "Job files").
+void read_source_options(const json& source, retarget::ReadOptions& read,
+                         std::vector<std::string>& problems) {
+  for (auto it = source.begin(); it != source.end(); ++it) {
+    static const char* const known[] = {"sequence", "rig",   "video",        "fps",
+                                        "scale",    "audio", "audio_offset", "min_confidence",
+                                        "face"};
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) problems.push_back("source." + it.key() + ": unknown key");
+  }
+  auto number = [&](const char* key, double low, double high, const char* expected, double& out) {
+    if (!source.contains(key)) return;
+    const json& v = source[key];
+    if (v.is_number() && v.get<double>() >= low && v.get<double>() <= high) {
+      out = v.get<double>();
+    } else {
+      problems.push_back(std::string("source.") + key + ": expected " + expected + ", found " +
+                         v.dump());
+    }
+  };
+  number("fps", 1e-6, 1e6, "a frame rate above 0", read.fps);
+  number("min_confidence", 0.0, 1.0, "a confidence in 0..1", read.min_confidence);
+  if (source.contains("scale")) {
+    const json& v = source["scale"];
+    try {
+      read.scale = retarget::parse_scale(v.is_string() ? v.get<std::string>() : v.dump(), "");
+    } catch (const retarget::InputError&) {
+      problems.push_back("source.scale: expected \"auto\" or a factor above 0, found " + v.dump());
+    }
+  }
+  if (source.contains("face")) {
+    const json& v = source["face"];
+    if (v.is_number_integer() && v.get<long long>() >= 0) {
+      read.face = v.get<long long>();
+    } else {
+      problems.push_back("source.face: expected a face_id (an integer >= 0), found " + v.dump());
+    }
+  }
+}
+
+}  // namespace
+
+std::string resolve(const JobSpec& job, const std::string& path) {
+  if (path.empty() || is_builtin_spec(path) || fs::path(path).is_absolute()) return path;
+  return (fs::path(job.base_dir.empty() ? "." : job.base_dir) / path).lexically_normal().string();
+}
+
+retarget::ReadOptions JobSpec::default_source_read() {
+  retarget::ReadOptions options;
+  options.scale = retarget::kAutoScale;
+  return options;
+}
+
+json JobSpec::to_json() const {
+  json j;
+  j["version"] = 1;
+  json source = {{"sequence", this->source}};
+  if (!source_rig.empty()) source["rig"] = source_rig;
+  if (!source_video.empty()) source["video"] = source_video;
+  if (!audio.empty()) source["audio"] = audio;
+  if (has_audio_offset) source["audio_offset"] = audio_offset;
+  const retarget::ReadOptions defaults = default_source_read();
+  if (source_read.fps > 0) source["fps"] = source_read.fps;
+  if (source_read.scale != defaults.scale) source["scale"] = source_read.scale;
+  if (source_read.min_confidence != defaults.min_confidence) {
+    source["min_confidence"] = source_read.min_confidence;
+  }
+  if (source_read.face >= 0) source["face"] = source_read.face;
+  j["source"] = source;
+  if (!data_root.empty()) j["data_root"] = data_root;
+  j["character"] = character;
+  if (suggest_examples > 0) {
+    j["examples"] = {{"suggest", suggest_examples}, {"artist", artist}};
+  } else {
+    j["examples"] = {{"file", examples}};
+  }
+  json methods_json = json::array();
+  for (const auto& m : methods) {
+    json mj = {{"name", m.name}, {"caption", m.caption}};
+    if (!m.options.is_null() && !m.options.empty()) mj["options"] = m.options;
+    methods_json.push_back(mj);
+  }
+  j["methods"] = methods_json;
+  j["outputs"] = {{"video", video},
+                  {"frames", frames_dir},
+                  {"sheet", sheet},
+                  {"tracks", tracks_dir},
+                  {"models", models_dir}};
+  if (!gltf_dir.empty()) j["outputs"]["gltf"] = gltf_dir;
+  j["render"] = {{"size", {width, height}},
+                 {"view", view},
+                 {"plot", plot},
+                 {"crf", crf},
+                 {"preset", preset},
+                 {"sheet_frames", sheet_frames},
+                 {"png_compression", png_compression},
+                 {"gl", gl}};
+  if (!frames.empty()) j["render"]["frames"] = frames;
+  if (!truth.empty()) j["render"]["truth"] = truth;
+  if (error_max_mm > 0.0) j["render"]["error_max_mm"] = error_max_mm;
+  review_keys_to_json(*this, j);
+  if (!check.is_null()) j["check"] = check;
+  return j;
+}
+
+JobSpec read_job(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw UsageError(path + ": the job file does not exist");
+  if (fs::is_directory(path, ec)) throw UsageError(path + ": is a directory, not a job file");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    throw UsageError(path + ": not valid JSON: " + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
+    throw UsageError(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object()) throw UsageError(path + ": expected a JSON object at the top");
+
+  JobSpec job;
+  job.path = path;
+  job.base_dir = fs::path(path).parent_path().string();
+  std::vector<std::string> problems;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    static const char* const known[] = {"version", "source",  "data_root", "character", "examples",
+                                        "methods", "outputs", "render",    "check"};
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) problems.push_back(it.key() + ": unknown key");
+  }
+  get(j, "data_root", job.data_root, "", problems);
+  if (!job.data_root.empty()) job.data_root = resolve(job, job.data_root);
+  get(j, "character", job.character, "", problems);
+  if (j.contains("source")) {
+    const json& s = j["source"];
+    if (s.is_string()) {
+      job.source = s.get<std::string>();
+    } else if (s.is_object()) {
+      get(s, "sequence", job.source, "source.", problems);
+      get(s, "rig", job.source_rig, "source.", problems);
+      get(s, "video", job.source_video, "source.", problems);
+      get(s, "audio", job.audio, "source.", problems);
+      job.has_audio_offset = s.contains("audio_offset");
+      get(s, "audio_offset", job.audio_offset, "source.", problems);
+      read_source_options(s, job.source_read, problems);
+    } else {
+      problems.push_back("source: expected a path or {\"sequence\": ..., \"rig\": ...}");
+    }
+  }
+  if (j.contains("examples")) {
+    const json& e = j["examples"];
+    if (e.is_string()) {
+      job.examples = e.get<std::string>();
+    } else if (e.is_object()) {
+      get(e, "file", job.examples, "examples.", problems);
+      get(e, "suggest", job.suggest_examples, "examples.", problems);
+      get(e, "artist", job.artist, "examples.", problems);
+    } else {
+      problems.push_back("examples: expected a path or {\"suggest\": N, \"artist\": ...}");
+    }
+  }
+  if (j.contains("methods")) {
+    if (!j["methods"].is_array()) {
+      problems.push_back("methods: expected a list");
+    } else {
+      for (size_t i = 0; i < j["methods"].size(); ++i) {
+        const json& m = j["methods"][i];
+        JobMethod method;
+        const std::string where = "methods[" + std::to_string(i) + "].";
+        if (m.is_string()) {
+          method.name = m.get<std::string>();
+        } else if (m.is_object()) {
+          get(m, "name", method.name, where, problems);
+          get(m, "caption", method.caption, where, problems);
+          if (m.contains("options")) method.options = m["options"];
+        } else {
+          problems.push_back(where + ": expected a method name or an object");
+        }
+        if (method.caption.empty()) method.caption = method.name;
+        job.methods.push_back(method);
+      }
+    }
+  }
+  if (j.contains("outputs")) {
+    const json& o = j["outputs"];
+    get(o, "video", job.video, "outputs.", problems);
+    get(o, "frames", job.frames_dir, "outputs.", problems);
+    get(o, "sheet", job.sheet, "outputs.", problems);
+    get(o, "tracks", job.tracks_dir, "outputs.", problems);
+    get(o, "models", job.models_dir, "outputs.", problems);
+    get(o, "gltf", job.gltf_dir, "outputs.", problems);
+  }
+  read_review_keys(j.value("render", json()), j.value("outputs", json()), job, problems);
+  if (j.contains("render")) {
+    const json& r = j["render"];
+    if (r.contains("size")) {
+      const json& size = r["size"];
+      if (size.is_array() && size.size() == 2 && size[0].is_number_integer() &&
+          size[1].is_number_integer()) {
+        job.width = size[0].get<int>();
+        job.height = size[1].get<int>();
+      } else {
+        problems.push_back("render.size: expected [width, height], found " + size.dump());
+      }
+    }
+    get(r, "view", job.view, "render.", problems);
+    get(r, "plot", job.plot, "render.", problems);
+    get(r, "crf", job.crf, "render.", problems);
+    get(r, "preset", job.preset, "render.", problems);
+    get(r, "sheet_frames", job.sheet_frames, "render.", problems);
+    get(r, "png_compression", job.png_compression, "render.", problems);
+    get(r, "gl", job.gl, "render.", problems);
+    get(r, "frames", job.frames, "render.", problems);
+    get(r, "truth", job.truth, "render.", problems);
+    get(r, "error_max_mm", job.error_max_mm, "render.", problems);
+  }
+  if (j.contains("check")) job.check = j["check"];
+  collect_job_problems(job, problems);  // every problem, structural or not, listed at once
+  if (!problems.empty()) throw_job_problems(job, problems);
+  return job;
+}
+
+}  // namespace pipeline

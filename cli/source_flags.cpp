@@ -1,0 +1,27 @@
+#include "source_flags.h"
+
+namespace cli {
+
+void add_source_flags(CLI::App* cmd, retarget::ReadOptions& read) {
+  cmd->add_option("--fps", read.fps,
+                  "Frame rate of the source: generic CSV carries none (default 30); for the other "
+                  "formats it overrides the inferred or declared rate (0: the file's)")
+      ->check(CLI::NonNegativeNumber);
+  read.scale = retarget::kAutoScale;
+  cmd->add_option_function<std::string>(
+      "--scale",
+      [&read](const std::string& text) { read.scale = retarget::parse_scale(text, "--scale"); },
+      "Value scale of the source's shape channels (blendshapes, AU intensities; never head or "
+      "eye angles): auto (default: 0-100 -> x0.01, OpenFace's 0-5 -> x0.2, 0-1 as written, "
+      "with a note) or a factor");
+  cmd->add_option("--min-confidence", read.min_confidence,
+                  "OpenFace source: rows whose confidence is below this are invalid frames "
+                  "(default 0.8)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--face", read.face,
+                  "OpenFace source with several faces: the face_id to read (default: the first "
+                  "row's)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+}  // namespace cli
