@@ -163,6 +163,70 @@ TEST_F(JobRun, AMethodSmoothsItsTrackWhenItsOptionsSaySo) {
   EXPECT_NE(bad.output.find("smooth"), std::string::npos) << bad.output;
 }
 
+namespace {
+
+// Whether `panel` appears, pixel for pixel (RGB), somewhere inside `frame`.
+bool contains_panel(const render::Image& frame, const render::Image& panel) {
+  for (int y = 0; y + panel.height <= frame.height; ++y) {
+    for (int x = 0; x + panel.width <= frame.width; ++x) {
+      bool same = true;
+      for (int py = 0; same && py < panel.height; ++py) {
+        for (int px = 0; same && px < panel.width; ++px) {
+          same =
+              std::equal(panel.pixel(px, py), panel.pixel(px, py) + 3, frame.pixel(x + px, y + py));
+        }
+      }
+      if (same) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_F(JobRun, ASmoothedMethodsPanelsShowTheTrackItsFitStageWrote) {
+  // The same method twice, once smoothed: the smoothed panel is what `rigmap render` draws of
+  // tracks/rls-none-linear-2.csv (the smoothed track), not the unsmoothed model's output.
+  nlohmann::json job = {
+      {"source", "builtin:performance"},
+      {"character", "builtin:character"},
+      {"examples", {{"suggest", 8}, {"artist", "builtin:artist"}}},
+      {"methods",
+       {{{"name", "rls-none-linear"}, {"caption", "plain"}},
+        {{"name", "rls-none-linear"}, {"caption", "smoothed"}, {"options", {{"smooth", 0.5}}}}}},
+      {"outputs", {{"video", ""}, {"sheet", ""}}},
+      {"render", {{"size", {64, 64}}, {"frames", "30-89"}}}};
+  const std::string path = (dir_ / "smooth.json").string();
+  std::ofstream(path) << job.dump(2);
+  const fs::path out = dir_ / "out";
+  cli_test::RunResult r = rigmap("run " + path + " -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string render_args = " --rig builtin:character --frames 30-89 --size 64x64 -o ";
+  r = rigmap("render --params " + (out / "tracks" / "rls-none-linear.csv").string() + render_args +
+             (dir_ / "plain").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = rigmap("render --params " + (out / "tracks" / "rls-none-linear-2.csv").string() +
+             render_args + (dir_ / "smoothed").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Frames where the mapping does not guess (no outline over the panels), the two tracks apart.
+  const nlohmann::json clip = nlohmann::json::parse(slurp(out / "clip.json"));
+  const auto flags = clip["extrapolation"].get<std::vector<double>>();
+  int checked = 0;
+  for (int frame = 30; frame < 90 && checked < 6; frame += 3) {
+    if (flags.at(static_cast<size_t>(frame)) > 1.0) continue;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", frame);
+    const render::Image plain = render::read_image((dir_ / "plain" / name).string());
+    const render::Image smoothed = render::read_image((dir_ / "smoothed" / name).string());
+    if (plain.pixels == smoothed.pixels) continue;
+    const render::Image composed = render::read_image((out / "frames" / name).string());
+    EXPECT_TRUE(contains_panel(composed, smoothed)) << name << ": the smoothed track is not shown";
+    EXPECT_TRUE(contains_panel(composed, plain)) << name;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0) << "no frame where smoothing changes the panel";
+}
+
 TEST_F(JobRun, ATruthAddsErrorViewsOnOneScaleForEveryShard) {
   // A truth for the character: the mouth opens and the smile fades over the first frames.
   const fs::path truth = dir_ / "truth.csv";

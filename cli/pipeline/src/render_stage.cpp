@@ -9,8 +9,10 @@
 #include "pipeline/report.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
+#include "retarget/fit_track.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
+#include "retarget/tracks.h"
 #include "rig/bind.h"
 #include "rig/sequence_source.h"
 
@@ -28,18 +30,17 @@ rig::BoundTrack bind_for_panel(const retarget::Sequence& track, const rig::Rig& 
   return bound;
 }
 
-// The track a method's saved model makes of the source.
+// The track a method's saved model makes of the source, as the fit stage made the track it wrote
+// (retarget::apply_to_track with the model's own smoothing), so that the panels show that track.
 retarget::Sequence method_track(const std::string& model_path, const retarget::Sequence& src) {
   const retarget::Model model = retarget::load_model(model_path);
   if (model.input_dim() != src.num_channels()) {
     throw UsageError(model_path + ": fitted on " + std::to_string(model.input_dim()) +
                      " source channels, the source has " + std::to_string(src.num_channels()));
   }
-  retarget::Sequence track;
-  track.channels = model.output_channels;
-  track.values = model.apply(src.values);
-  retarget::fill_invalid_rows(track.values, src.valid);
-  return track;
+  const Eigen::MatrixXd values =
+      retarget::apply_to_track(model, src.values, src, retarget::model_smooth_seconds(model_path));
+  return retarget::output_track(src, values, model.output_channels);
 }
 
 bool is_whole_clip(const FrameSelection& selection) {
