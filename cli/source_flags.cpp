@@ -1,5 +1,7 @@
 #include "source_flags.h"
 
+#include "pipeline/sequence_options.h"
+
 namespace cli {
 
 void add_source_flags(CLI::App* cmd, retarget::ReadOptions& read) {
@@ -7,7 +9,7 @@ void add_source_flags(CLI::App* cmd, retarget::ReadOptions& read) {
                   "Frame rate of the source: generic CSV carries none (default 30); for the other "
                   "formats it overrides the inferred or declared rate (0: the file's)")
       ->check(CLI::NonNegativeNumber);
-  read.scale = retarget::kAutoScale;
+  read = pipeline::default_source_read();
   cmd->add_option_function<std::string>(
       "--scale",
       [&read](const std::string& text) { read.scale = retarget::parse_scale(text, "--scale"); },

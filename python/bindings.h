@@ -61,8 +61,12 @@ struct PyRig {
 };
 void bind_rig_solve(py::class_<PyRig, std::shared_ptr<PyRig>>& cls);
 
-// A Sequence, or a path / "builtin:performance" to read (with the default options).
+// A Sequence, or a path / "builtin:performance" to read as the commands read a track (--params,
+// --panel, --examples: values as written).
 std::shared_ptr<PySequence> sequence_argument(const py::object& value);
+// A Sequence, or a path / "builtin:performance" read as every front door reads a source
+// performance (pipeline::default_source_read: scale auto; --source of retarget, apply, suggest).
+std::shared_ptr<PySequence> source_argument(const py::object& value);
 
 // A rig: a Rig object, or a spec for rig::load_rig (data_root "" = the command line's default).
 std::shared_ptr<const rig::Rig> rig_argument(const py::object& value,

@@ -28,7 +28,7 @@ writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)")
   model.def(
       "apply",
       [](const PyModel& self, const py::object& source_arg, const py::object& smooth) {
-        const auto source = sequence_argument(source_arg);
+        const auto source = source_argument(source_arg);
         const double seconds = smooth.is_none() ? self.smooth_seconds : smooth.cast<double>();
         if (!(seconds >= 0)) throw retarget::InputError("smooth", 0, 0, "expected seconds >= 0");
         auto track = std::make_shared<PySequence>();

@@ -33,7 +33,7 @@ std::vector<int> rows_of_frames(const PySequence& s, const std::vector<int64_t>&
 
 std::vector<int64_t> suggest(const py::object& source_arg, int k, const py::object& examples_arg,
                              const std::string& strategy) {
-  const auto source = sequence_argument(source_arg);
+  const auto source = source_argument(source_arg);
   std::shared_ptr<PySequence> examples;
   if (!examples_arg.is_none()) examples = sequence_argument(examples_arg);
   retarget::SuggestOptions options;
@@ -91,7 +91,7 @@ retarget::MethodOptions method_options(const std::string& method, const py::kwar
 
 PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::string method,
             const py::object& select, double smooth, const py::kwargs& kwargs) {
-  const auto source = sequence_argument(source_arg);
+  const auto source = source_argument(source_arg);
   std::shared_ptr<PySequence> examples;
   if (py::isinstance<PySequence>(examples_arg)) {
     examples = examples_arg.cast<std::shared_ptr<PySequence>>();
@@ -168,7 +168,7 @@ Sequence or a path); the new frames extend that set. Releases the GIL.)");
   m.def(
       "builtin_artist_pose",
       [](const py::object& source_arg, const std::vector<int64_t>& frames) {
-        const auto source = sequence_argument(source_arg);
+        const auto source = source_argument(source_arg);
         const std::vector<int> rows = rows_of_frames(*source, frames);
         auto examples = std::make_shared<PySequence>();
         examples->name = "<builtin:artist>";

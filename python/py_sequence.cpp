@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "pipeline/sequence_options.h"
 #include "rig/sequence_source.h"
 #include "sequence/error.h"
 #include "sequence/sequence_io.h"
@@ -62,9 +63,19 @@ std::shared_ptr<PySequence> make_sequence(const Eigen::MatrixXd& values,
   return s;
 }
 
+// "auto" or a factor, as --scale takes it.
+double scale_argument(const py::object& scale) {
+  if (py::isinstance<py::str>(scale))
+    return retarget::parse_scale(scale.cast<std::string>(), "scale");
+  const double factor = scale.cast<double>();
+  if (!(factor > 0)) throw py::value_error("scale: expected \"auto\" or a factor > 0");
+  return factor;
+}
+
 std::shared_ptr<PySequence> read(const Path& path, double fps, const std::string& node,
-                                 bool any_frame_order) {
-  retarget::ReadOptions options;
+                                 bool any_frame_order, const py::object& scale) {
+  retarget::ReadOptions options = pipeline::default_source_read();  // as every front door
+  options.scale = scale_argument(scale);
   options.fps = fps;
   options.node = node;
   options.any_frame_order = any_frame_order;
@@ -92,9 +103,17 @@ void write(const PySequence& s, const Path& path, const std::string& node, bool 
 std::shared_ptr<PySequence> sequence_argument(const py::object& value) {
   if (py::isinstance<PySequence>(value)) return value.cast<std::shared_ptr<PySequence>>();
   if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
-    return read(value.cast<Path>(), 0.0, "", false);
+    return read(value.cast<Path>(), 0.0, "", false, py::float_(1.0));  // as --params reads it
   }
   throw py::type_error("expected a rigmap.Sequence or the path of a sequence file");
+}
+
+std::shared_ptr<PySequence> source_argument(const py::object& value) {
+  if (py::isinstance<PySequence>(value)) return value.cast<std::shared_ptr<PySequence>>();
+  if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
+    return read(value.cast<Path>(), 0.0, "", false, py::str("auto"));
+  }
+  throw py::type_error("expected a rigmap.Sequence or the path of a performance file");
 }
 
 void bind_sequences(py::module_& m) {
@@ -209,10 +228,13 @@ frame rate.)");
   });
 
   m.def("read_sequence", &read, py::arg("path"), py::arg("fps") = 0.0, py::arg("node") = "",
-        py::arg("any_frame_order") = false,
+        py::arg("any_frame_order") = false, py::arg("scale") = "auto",
         R"(Reads a sequence: generic CSV, Live Link Face CSV or Maya .anim (by content, then
 extension), or "builtin:performance". fps overrides the file's rate (generic CSV: 0 = 30);
 node keeps one .anim node's curves; any_frame_order sorts a CSV's rows by frame (examples).
+scale: the shape channels' value scale as `rigmap --scale` reads it, "auto" (0-100 -> x0.01,
+OpenFace's 0-5 -> x0.2, 0-1 as written; a "scale: ..." note says what it did) or a factor (1:
+as written).
 Raises rigmap.InputError naming the file, line and column on bad input.)");
   m.def(
       "write_sequence",

@@ -80,3 +80,17 @@ def test_picking_channels(tmp_path, take):
     two = rigmap.read_sequence(tmp_path / "two.csv")
     assert two.channels == ["jawOpen", "eyeBlinkLeft"] or len(two.channels) == 2
     assert np.array_equal(two.values[:, 0], take.channel("jawOpen"))
+
+
+def test_a_0_to_100_take_reads_as_the_cli_reads_it(tmp_path, cli):
+    # iFacialMocap-style values (0-100): every front door scales them x0.01 by default.
+    values = np.array([[0.0, 12.5], [48.5, 3.0], [20.0, 0.5]])
+    rigmap.Sequence(values, ["jawOpen", "mouthSmileLeft"]).write(tmp_path / "take.csv")
+    cli("convert", tmp_path / "take.csv", tmp_path / "converted.csv")
+    converted = rigmap.read_sequence(tmp_path / "converted.csv", scale=1)
+    take = rigmap.read_sequence(tmp_path / "take.csv")
+    assert np.array_equal(take.values, converted.values)
+    assert np.allclose(take.values, values * 0.01)
+    assert np.array_equal(rigmap.read_sequence(tmp_path / "take.csv", scale=1).values, values)
+    assert np.array_equal(rigmap.read_sequence(tmp_path / "take.csv", scale="auto").values,
+                          take.values)

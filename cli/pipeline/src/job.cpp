@@ -83,12 +83,6 @@ std::string resolve(const JobSpec& job, const std::string& path) {
   return (fs::path(job.base_dir.empty() ? "." : job.base_dir) / path).lexically_normal().string();
 }
 
-retarget::ReadOptions JobSpec::default_source_read() {
-  retarget::ReadOptions options;
-  options.scale = retarget::kAutoScale;
-  return options;
-}
-
 json JobSpec::to_json() const {
   json j;
   j["version"] = 1;

@@ -9,6 +9,12 @@
 
 namespace pipeline {
 
+retarget::ReadOptions default_source_read() {
+  retarget::ReadOptions options;
+  options.scale = retarget::kAutoScale;
+  return options;
+}
+
 retarget::Sequence load_source_sequence(const std::string& spec, const retarget::ReadOptions& read,
                                         const GlobalOptions& global) {
   retarget::Sequence sequence = rig::load_sequence(spec, read);

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/sequence_options.h"
 #include "sequence/sequence_io.h"
 
 namespace pipeline {
@@ -92,9 +93,6 @@ struct JobSpec {
   std::string inputs_under;
 
   nlohmann::json to_json() const;  // the job as a file would hold it (paths as given)
-
-  // A source's read options when nothing is said: scale auto, the rest ReadOptions' defaults.
-  static retarget::ReadOptions default_source_read();
 };
 
 // Reads and checks a job file. Every problem (a missing file, an unknown method, a bad size) is

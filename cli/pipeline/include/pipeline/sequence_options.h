@@ -11,6 +11,12 @@
 
 namespace pipeline {
 
+// How a source performance is read when nothing is said, by every front door (the commands'
+// --fps / --scale / --min-confidence / --face, a job's source.*, rigmap.read_sequence): the
+// shape channels' scale detected (retarget::kAutoScale: 0-100 -> x0.01, OpenFace's 0-5 -> x0.2,
+// 0-1 as written), the file's own frame rate (generic CSV: 30), ReadOptions' other defaults.
+retarget::ReadOptions default_source_read();
+
 // rig::load_sequence(spec, read), saying on stderr (unless --quiet) what the scale rule did:
 // the sequence's notes that start "scale: ".
 retarget::Sequence load_source_sequence(const std::string& spec, const retarget::ReadOptions& read,
