@@ -9,6 +9,7 @@
 #include "retarget/extrapolation.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
+#include "retarget/method_options.h"
 #include "retarget/model_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
@@ -23,34 +24,36 @@ namespace {
 
 struct RetargetOptions {
   std::string source, examples, output, model_out, select, extrapolation_out, rig, data_root;
-  std::string solver = "rls", regularizer = "lle", kernel = "rbf", gamma = "scale";
+  std::string solver = "rls", regularizer = "lle", kernel = "rbf";
   std::string method_name =
       "auto";                    // or one of the 18; --solver/--regularizer/--kernel pick one too
   bool contract_method = false;  // set when --solver, --regularizer or --kernel is given
   double smooth = -1;            // seconds; < 0: the default (kDefaultSmoothSeconds)
   retarget::ReadOptions read;
-  retarget::MethodOptions method;
+  // The hyperparameter flags given (--alpha 0.5 ...), as typed: retarget's option parser reads
+  // them (retarget/method_options.h), as it reads a job's options and Python's keywords.
+  std::vector<std::pair<std::string, std::string>> method_flags;
 };
 
 // --method NAME (one of the 18) or --solver/--regularizer/--kernel pick a contract method;
 // --select loo tunes one. Otherwise: auto.
 retarget::FitSpec fit_spec(RetargetOptions& o) {
-  retarget::FitSpec spec;
-  retarget::MethodOptions& method = o.method;
+  retarget::MethodOptions method;
   method.solver = retarget::parse_solver(o.solver);
   method.regularizer = retarget::parse_regularizer(o.regularizer);
   method.kernel = retarget::parse_kernel(o.kernel);
-  if (o.method_name != "auto") {
-    method = retarget::parse_method(o.method_name, method);
-  } else if (o.contract_method || !o.select.empty()) {
+  if (o.method_name == "auto" && (o.contract_method || !o.select.empty())) {
     o.method_name = retarget::method_name(method);
   }
-  method.gamma = retarget::parse_gamma(o.gamma);
-  retarget::check_method_options(method);
-  spec.method = o.method_name;
-  spec.options = method;
-  spec.select_loo = o.select == "loo";
-  return spec;
+  retarget::MethodSettings settings = retarget::method_settings(o.method_name, "--method");
+  for (const auto& [key, text] : o.method_flags) {
+    retarget::set_method_option(settings, key, retarget::MethodOptionValue::text(text), "--" + key);
+  }
+  if (!o.select.empty()) {
+    retarget::set_method_option(settings, "select", retarget::MethodOptionValue::word(o.select),
+                                "--select");
+  }
+  return settings.spec;
 }
 
 void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
@@ -190,22 +193,33 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         ->check(CLI::IsMember({"linear", "rbf", "poly"}))
         ->each(contract)
         ->capture_default_str();
-    retarget::MethodOptions& method = opt->method;
-    cmd->add_option("--neighbors", method.neighbors, "k of the neighbour graph")
-        ->capture_default_str();
-    cmd->add_option("--alpha", method.alpha, "Weight of |w|^2 (> 0)")->capture_default_str();
-    cmd->add_option("--beta", method.beta, "Weight of the graph term (times labels / frames)")
-        ->capture_default_str();
-    cmd->add_option("--gamma", opt->gamma, "rbf/poly gamma, or \"scale\" = 1 / (D var(X))")
-        ->capture_default_str();
-    cmd->add_option("--degree", method.degree, "poly degree")->capture_default_str();
-    cmd->add_option("--coef0", method.coef0, "poly coef0")->capture_default_str();
-    cmd->add_option("--C", method.C, "svr box constraint")->capture_default_str();
-    cmd->add_option("--epsilon", method.epsilon, "svr tube width")->capture_default_str();
-    cmd->add_option("--tol", method.tol, "svr stopping tolerance on the KKT gap")
-        ->capture_default_str();
-    cmd->add_option("--landmarks", method.landmarks, "Nystroem landmarks for rbf/poly")
-        ->capture_default_str();
+    // The hyperparameters, each read by retarget's one option parser; the defaults shown are
+    // MethodOptions'.
+    const retarget::MethodOptions defaults;
+    auto number = [](double v) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%g", v);
+      return std::string(buffer);
+    };
+    const std::pair<const char*, std::pair<std::string, const char*>> flags[] = {
+        {"neighbors", {std::to_string(defaults.neighbors), "k of the neighbour graph"}},
+        {"alpha", {number(defaults.alpha), "Weight of |w|^2 (> 0)"}},
+        {"beta", {number(defaults.beta), "Weight of the graph term (times labels / frames)"}},
+        {"gamma", {"scale", "rbf/poly gamma, or \"scale\" = 1 / (D var(X))"}},
+        {"degree", {std::to_string(defaults.degree), "poly degree"}},
+        {"coef0", {number(defaults.coef0), "poly coef0"}},
+        {"C", {number(defaults.C), "svr box constraint"}},
+        {"epsilon", {number(defaults.epsilon), "svr tube width"}},
+        {"tol", {number(defaults.tol), "svr stopping tolerance on the KKT gap"}},
+        {"landmarks", {std::to_string(defaults.landmarks), "Nystroem landmarks for rbf/poly"}}};
+    for (const auto& [key, shown] : flags) {
+      const std::string name = key;
+      cmd->add_option_function<std::string>(
+             "--" + name,
+             [opt, name](const std::string& text) { opt->method_flags.emplace_back(name, text); },
+             shown.second)
+          ->default_str(shown.first);
+    }
     cmd->add_option("--select", opt->select,
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")
         ->check(CLI::IsMember({"loo"}));

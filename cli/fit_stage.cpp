@@ -28,52 +28,6 @@ using nlohmann::json;
 
 namespace {
 
-// A job method as the library fits it: its name and "options" (hyperparameters, "select": "loo",
-// "smooth": seconds).
-retarget::FitSpec fit_spec(const JobMethod& method, double& smooth_seconds) {
-  retarget::FitSpec spec;
-  spec.method = method.name;
-  smooth_seconds = 0;
-  if (!method.options.is_object()) return spec;
-  const json& given = method.options;
-  retarget::MethodOptions& parsed = spec.options;
-  auto num = [&](const char* key, double& out) {
-    if (given.contains(key)) out = given.at(key).get<double>();
-  };
-  auto integer = [&](const char* key, int& out) {
-    if (given.contains(key)) out = given.at(key).get<int>();
-  };
-  try {
-    if (method.name != "auto") parsed = retarget::parse_method(method.name);
-    num("alpha", parsed.alpha);
-    num("beta", parsed.beta);
-    num("gamma", parsed.gamma);
-    num("coef0", parsed.coef0);
-    num("C", parsed.C);
-    num("epsilon", parsed.epsilon);
-    num("tol", parsed.tol);
-    integer("degree", parsed.degree);
-    integer("landmarks", parsed.landmarks);
-    integer("neighbors", parsed.neighbors);
-    num("smooth", smooth_seconds);
-    if (given.contains("select")) {
-      const std::string criterion = given.at("select").get<std::string>();
-      if (criterion != "loo" && criterion != "none") {
-        throw UsageError("method " + method.name + ": options.select '" + criterion +
-                         "' (expected loo)");
-      }
-      spec.select_loo = criterion == "loo";
-    }
-  } catch (const json::exception& e) {
-    throw UsageError("method " + method.name + ": bad options: " + e.what());
-  }
-  if (!(smooth_seconds >= 0)) {
-    throw UsageError("method " + method.name + ": options.smooth must be >= 0 seconds");
-  }
-  if (method.name != "auto") retarget::check_method_options(parsed);
-  return spec;
-}
-
 struct Examples {
   std::vector<int> rows;   // rows of the source
   Eigen::MatrixXd values;  // l x n
@@ -136,7 +90,11 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const auto method_start = std::chrono::steady_clock::now();
     double smooth_seconds = 0;
-    retarget::FitSpec spec = fit_spec(job.methods[i], smooth_seconds);
+    std::vector<std::string> problems;
+    const retarget::MethodSettings settings = method_settings(job.methods[i], i, problems);
+    if (!problems.empty()) throw_job_problems(job, problems);
+    retarget::FitSpec spec = settings.spec;
+    smooth_seconds = settings.smooth_seconds;
     spec.auto_options.rig_min = ranges.min;
     spec.auto_options.rig_max = ranges.max;
     const retarget::FittedMethod result =

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "retarget/method_options.h"
 #include "sequence/sequence_io.h"
 
 namespace cli {
@@ -115,6 +116,15 @@ void review_keys_to_json(const JobSpec& job, nlohmann::json& j);
 std::vector<std::pair<std::string, std::string>> review_fields(const JobSpec& job);
 // "builtin:..." names a built-in (a face, the take, the artist), not a path.
 inline bool is_builtin_spec(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
+// The fit and smoothing of job.methods[i] through retarget's one option parser; each problem
+// (an unknown method or option, a wrong type, a value out of range) appended, named by its path
+// ("methods[0].options.alpha").
+retarget::MethodSettings method_settings(const JobMethod& method, size_t index,
+                                         std::vector<std::string>& problems);
+// Appends "<where><key>: unknown key" for each key of `object` not in `known` (`where` is the
+// object's path with its trailing dot: "", "render.", "methods[2].").
+void check_known_keys(const nlohmann::json& object, const std::string& where,
+                      const std::vector<const char*>& known, std::vector<std::string>& problems);
 // Throws UsageError listing `problems` as the job's (the format read_job and check_job use).
 [[noreturn]] void throw_job_problems(const JobSpec& job, const std::vector<std::string>& problems);
 // Resolves a path of the job against its folder (absolute and "builtin:" specs stay as they are).

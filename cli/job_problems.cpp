@@ -12,6 +12,7 @@
 #include "render/audio.h"
 #include "render/frame_sink.h"
 #include "retarget/method.h"
+#include "render/camera.h"
 #include "sequence/error.h"
 
 namespace cli {
@@ -20,9 +21,17 @@ using nlohmann::json;
 
 namespace {
 
-const char* const kMethodOptionKeys[] = {"alpha",     "beta",      "gamma",   "degree",
-                                         "coef0",     "C",         "epsilon", "tol",
-                                         "landmarks", "neighbors", "select",  "smooth"};
+// A job's option value as retarget's option parser takes it.
+retarget::MethodOptionValue option_value(const json& v) {
+  if (v.is_number_integer()) {
+    return v.is_number_unsigned() && v.get<unsigned long long>() > 1ull << 62
+               ? retarget::MethodOptionValue::number(v.get<double>())
+               : retarget::MethodOptionValue::integer(v.get<long long>());
+  }
+  if (v.is_number()) return retarget::MethodOptionValue::number(v.get<double>());
+  if (v.is_string()) return retarget::MethodOptionValue::word(v.get<std::string>());
+  return retarget::MethodOptionValue::other(v.dump());
+}
 
 [[noreturn]] void throw_problems(const std::string& at, const std::vector<std::string>& problems) {
   std::string msg = at + std::to_string(problems.size()) + " problem" +
@@ -70,6 +79,11 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
   }
   must_exist("examples.file", job.examples);
   must_exist("render.truth", job.truth);
+  try {
+    render::parse_view_preset(job.view);
+  } catch (const rigmap::InputError& e) {
+    problems.push_back(std::string("render.view: ") + e.what());
+  }
   if (!(job.error_max_mm >= 0.0))
     problems.push_back("render.error_max_mm: expected >= 0 (0: automatic)");
   if (!job.data_root.empty()) must_exist("data_root", job.data_root);
@@ -78,30 +92,7 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
     if (!preset.empty()) problems.push_back("render.preset: " + preset);
   }
   if (job.methods.empty()) problems.push_back("methods: at least one method");
-  for (size_t i = 0; i < job.methods.size(); ++i) {
-    const auto& m = job.methods[i];
-    const std::string where = "methods[" + std::to_string(i) + "]";
-    try {
-      if (m.name != "auto") retarget::parse_method(m.name);
-    } catch (const retarget::InputError&) {
-      problems.push_back(
-          where + ".name: '" + m.name +
-          "' is not a method (expected auto or <solver>-<regularizer>-<kernel>, e.g. "
-          "svr-lle-rbf)");
-    }
-    if (m.options.is_object()) {
-      for (auto it = m.options.begin(); it != m.options.end(); ++it) {
-        bool known = false;
-        for (const char* k : kMethodOptionKeys) known = known || it.key() == k;
-        if (!known) problems.push_back(where + ".options." + it.key() + ": unknown option");
-      }
-      if (m.options.contains("smooth") &&
-          !(m.options["smooth"].is_number() && m.options["smooth"].get<double>() >= 0)) {
-        problems.push_back(where + ".options.smooth: expected seconds >= 0, found " +
-                           m.options["smooth"].dump());
-      }
-    }
-  }
+  for (size_t i = 0; i < job.methods.size(); ++i) method_settings(job.methods[i], i, problems);
   if (job.width < 16 || job.height < 16 || job.width > 16384 || job.height > 16384) {
     problems.push_back("render.size: " + std::to_string(job.width) + "x" +
                        std::to_string(job.height) + " (expected 16..16384 pixels a side)");
@@ -123,6 +114,32 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
   }
   collect_check_problems(job, problems);
   collect_input_problems(job, problems);  // --inputs-under
+}
+
+retarget::MethodSettings method_settings(const JobMethod& method, size_t index,
+                                         std::vector<std::string>& problems) {
+  const std::string where = "methods[" + std::to_string(index) + "]";
+  retarget::MethodSettings settings;
+  try {
+    settings = retarget::method_settings(method.name, where + ".name");
+  } catch (const retarget::InputError& e) {
+    problems.push_back(e.what());
+  }
+  if (method.options.is_null()) return settings;
+  if (!method.options.is_object()) {
+    problems.push_back(where + ".options: expected an object of option: value, found " +
+                       method.options.dump());
+    return settings;
+  }
+  for (auto it = method.options.begin(); it != method.options.end(); ++it) {
+    try {
+      retarget::set_method_option(settings, it.key(), option_value(it.value()),
+                                  where + ".options." + it.key());
+    } catch (const retarget::InputError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  return settings;
 }
 
 void throw_job_problems(const JobSpec& job, const std::vector<std::string>& problems) {

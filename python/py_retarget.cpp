@@ -1,11 +1,13 @@
 // rigmap.suggest, fit, Model (apply, save, load), builtin_artist_pose: the steps of `rigmap
 // suggest`, `retarget` and `apply` (retarget/fit_track.h), so the same inputs give the same bits.
+#include <algorithm>
 #include <optional>
 #include <utility>
 
 #include "bindings.h"
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
+#include "retarget/method_options.h"
 #include "retarget/model_io.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
@@ -51,46 +53,25 @@ std::vector<int64_t> suggest(const py::object& source_arg, int k, const py::obje
   return frames;
 }
 
-// Keyword options of fit(): the hyperparameters of retarget/method.h.
-retarget::MethodOptions method_options(const std::string& method, const py::kwargs& kwargs) {
-  retarget::MethodOptions options =
-      method == "auto" ? retarget::MethodOptions{} : retarget::parse_method(method);
-  for (const auto& item : kwargs) {
-    const std::string key = item.first.cast<std::string>();
-    const py::handle value = item.second;
-    if (key == "neighbors")
-      options.neighbors = value.cast<int>();
-    else if (key == "alpha")
-      options.alpha = value.cast<double>();
-    else if (key == "beta")
-      options.beta = value.cast<double>();
-    else if (key == "gamma") {
-      options.gamma = py::isinstance<py::str>(value)
-                          ? retarget::parse_gamma(value.cast<std::string>())
-                          : value.cast<double>();
-    } else if (key == "degree")
-      options.degree = value.cast<int>();
-    else if (key == "coef0")
-      options.coef0 = value.cast<double>();
-    else if (key == "C")
-      options.C = value.cast<double>();
-    else if (key == "epsilon")
-      options.epsilon = value.cast<double>();
-    else if (key == "tol")
-      options.tol = value.cast<double>();
-    else if (key == "landmarks")
-      options.landmarks = value.cast<int>();
-    else {
-      throw py::type_error("fit() got an unexpected option '" + key +
-                           "' (expected neighbors, alpha, beta, gamma, degree, coef0, C, "
-                           "epsilon, tol, landmarks)");
-    }
+// A keyword's value as retarget's one option parser takes it (retarget/method_options.h).
+retarget::MethodOptionValue option_value(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) {
+    return retarget::MethodOptionValue::other(py::str(value).cast<std::string>());
   }
-  return options;
+  if (py::isinstance<py::int_>(value)) {
+    return retarget::MethodOptionValue::integer(value.cast<long long>());
+  }
+  if (py::isinstance<py::float_>(value)) {
+    return retarget::MethodOptionValue::number(value.cast<double>());
+  }
+  if (py::isinstance<py::str>(value)) {
+    return retarget::MethodOptionValue::word(value.cast<std::string>());
+  }
+  return retarget::MethodOptionValue::other(py::repr(value).cast<std::string>());
 }
 
 PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::string method,
-            const py::object& select, double smooth, const py::kwargs& kwargs) {
+            const py::object& select, const py::object& smooth, const py::kwargs& kwargs) {
   const auto source = sequence_argument(source_arg);
   std::shared_ptr<PySequence> examples;
   if (py::isinstance<PySequence>(examples_arg)) {
@@ -103,24 +84,30 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
     py::gil_scoped_release release;
     examples->sequence = rig::load_sequence(examples->name, any_order);
   }
-  retarget::FitSpec spec;
-  spec.select_loo = !select.is_none();
-  if (spec.select_loo && select.cast<std::string>() != "loo") {
-    throw retarget::InputError("select", 0, 0,
-                               "'" + select.cast<std::string>() + "', expected \"loo\" or None");
-  }
   // As the command line: select="loo" without a method tunes the contract's default method
   // (rls-lle-rbf). Auto has no hyperparameters to set.
-  if (method == "auto" && spec.select_loo) method = "rls-lle-rbf";
+  if (method == "auto" && !select.is_none()) method = "rls-lle-rbf";
   if (method == "auto" && kwargs.size() > 0) {
     throw retarget::InputError("method", 0, 0,
                                "auto takes no hyperparameters: name one of the 18 methods "
                                "(e.g. method=\"rls-lle-rbf\") to set them");
   }
-  spec.method = method;
-  spec.options = method_options(method, kwargs);
-  if (method != "auto") retarget::check_method_options(spec.options);
-  if (!(smooth >= 0)) throw retarget::InputError("smooth", 0, 0, "expected seconds >= 0");
+  retarget::MethodSettings settings = retarget::method_settings(method, "method");
+  if (!select.is_none())
+    retarget::set_method_option(settings, "select", option_value(select), "select");
+  retarget::set_method_option(settings, "smooth", option_value(smooth), "smooth");
+  const std::vector<std::string>& keys = retarget::method_option_keys();
+  for (const auto& item : kwargs) {
+    const std::string key = item.first.cast<std::string>();
+    if (std::find(keys.begin(), keys.end(), key) == keys.end() || key == "select" ||
+        key == "smooth") {  // Python's word for a keyword a function does not take
+      throw py::type_error("fit() got an unexpected option '" + key +
+                           "' (expected neighbors, alpha, beta, gamma, degree, coef0, C, "
+                           "epsilon, tol, landmarks)");
+    }
+    retarget::set_method_option(settings, key, option_value(item.second), key);
+  }
+  const retarget::FitSpec spec = settings.spec;
   PyModel result;
   {
     py::gil_scoped_release release;  // the steps of `rigmap retarget` (cli/cmd_retarget.cpp)
@@ -140,7 +127,7 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
     result.selection = fitted.selection;
     for (int row : rows) result.labelled_frames.push_back(take.frames[static_cast<size_t>(row)]);
   }
-  result.smooth_seconds = smooth;
+  result.smooth_seconds = settings.smooth_seconds;
   return result;
 }
 
