@@ -21,7 +21,7 @@ PACKAGES := cmake g++ make pkg-config \
   libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-numpy python3-sklearn ffmpeg chromium \
-  python3-dev pybind11-dev python3-pytest nodejs $(NPM_PACKAGE)
+  python3-dev pybind11-dev python3-pytest python3-jsonschema nodejs $(NPM_PACKAGE)
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

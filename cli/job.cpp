@@ -38,14 +38,10 @@ void get(const json& obj, const char* key, T& out, const std::string& where,
 // source.fps, .scale, .min_confidence, .face (docs/jobs.md).
 void read_source_options(const json& source, retarget::ReadOptions& read,
                          std::vector<std::string>& problems) {
-  for (auto it = source.begin(); it != source.end(); ++it) {
-    static const char* const known[] = {"sequence", "rig",   "video",        "fps",
-                                        "scale",    "audio", "audio_offset", "min_confidence",
-                                        "face"};
-    bool ok = false;
-    for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok) problems.push_back("source." + it.key() + ": unknown key");
-  }
+  check_known_keys(source, "source.",
+                   {"sequence", "rig", "video", "fps", "scale", "audio", "audio_offset",
+                    "min_confidence", "face"},
+                   problems);
   auto number = [&](const char* key, double low, double high, const char* expected, double& out) {
     if (!source.contains(key)) return;
     const json& v = source[key];
@@ -77,6 +73,16 @@ void read_source_options(const json& source, retarget::ReadOptions& read,
 }
 
 }  // namespace
+
+void check_known_keys(const json& object, const std::string& where,
+                      const std::vector<const char*>& known, std::vector<std::string>& problems) {
+  if (!object.is_object()) return;
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) problems.push_back(where + it.key() + ": unknown key");
+  }
+}
 
 std::string resolve(const JobSpec& job, const std::string& path) {
   if (path.empty() || is_builtin_spec(path) || fs::path(path).is_absolute()) return path;
@@ -162,13 +168,10 @@ JobSpec read_job(const std::string& path) {
   job.path = path;
   job.base_dir = fs::path(path).parent_path().string();
   std::vector<std::string> problems;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    static const char* const known[] = {"version", "source",  "data_root", "character", "examples",
-                                        "methods", "outputs", "render",    "check"};
-    bool ok = false;
-    for (const char* k : known) ok = ok || it.key() == k;
-    if (!ok) problems.push_back(it.key() + ": unknown key");
-  }
+  check_known_keys(j, "",
+                   {"$schema", "version", "source", "data_root", "character", "examples", "methods",
+                    "outputs", "render", "check"},
+                   problems);
   get(j, "data_root", job.data_root, "", problems);
   if (!job.data_root.empty()) job.data_root = resolve(job, job.data_root);
   get(j, "character", job.character, "", problems);
@@ -193,6 +196,7 @@ JobSpec read_job(const std::string& path) {
     if (e.is_string()) {
       job.examples = e.get<std::string>();
     } else if (e.is_object()) {
+      check_known_keys(e, "examples.", {"file", "suggest", "artist"}, problems);
       get(e, "file", job.examples, "examples.", problems);
       get(e, "suggest", job.suggest_examples, "examples.", problems);
       get(e, "artist", job.artist, "examples.", problems);
@@ -211,6 +215,7 @@ JobSpec read_job(const std::string& path) {
         if (m.is_string()) {
           method.name = m.get<std::string>();
         } else if (m.is_object()) {
+          check_known_keys(m, where, {"name", "caption", "options"}, problems);
           get(m, "name", method.name, where, problems);
           get(m, "caption", method.caption, where, problems);
           if (m.contains("options")) method.options = m["options"];
@@ -224,6 +229,9 @@ JobSpec read_job(const std::string& path) {
   }
   if (j.contains("outputs")) {
     const json& o = j["outputs"];
+    if (!o.is_object()) problems.push_back("outputs: expected an object, found " + o.dump());
+    check_known_keys(o, "outputs.",
+                     {"video", "frames", "sheet", "tracks", "models", "gltf", "figure"}, problems);
     get(o, "video", job.video, "outputs.", problems);
     get(o, "frames", job.frames_dir, "outputs.", problems);
     get(o, "sheet", job.sheet, "outputs.", problems);
@@ -234,6 +242,11 @@ JobSpec read_job(const std::string& path) {
   read_review_keys(j.value("render", json()), j.value("outputs", json()), job, problems);
   if (j.contains("render")) {
     const json& r = j["render"];
+    if (!r.is_object()) problems.push_back("render: expected an object, found " + r.dump());
+    check_known_keys(r, "render.",
+                     {"size", "view", "plot", "crf", "preset", "sheet_frames", "png_compression",
+                      "gl", "frames", "truth", "error_max_mm", "slate", "burnins"},
+                     problems);
     if (r.contains("size")) {
       const json& size = r["size"];
       if (size.is_array() && size.size() == 2 && size[0].is_number_integer() &&

@@ -22,11 +22,7 @@ void collect_check_problems(const JobSpec& job, std::vector<std::string>& proble
     problems.push_back("check: expected {\"expected\": PATH, thresholds...}");
     return;
   }
-  for (auto it = c.begin(); it != c.end(); ++it) {
-    bool known = false;
-    for (const char* k : kCheckKeys) known = known || it.key() == k;
-    if (!known) problems.push_back("check." + it.key() + ": unknown key");
-  }
+  check_known_keys(c, "check.", {std::begin(kCheckKeys), std::end(kCheckKeys)}, problems);
   if (!c.contains("expected") || !c["expected"].is_string()) {
     problems.push_back(
         "check.expected: missing (the reference frames: a folder, a pattern, a "

@@ -49,11 +49,7 @@ bool read_switch(const json& render, const char* name, const std::vector<const c
     problems.push_back(where + ": expected true, false or an object, found " + v.dump());
     return false;
   }
-  for (auto it = v.begin(); it != v.end(); ++it) {
-    bool ok = false;
-    for (const char* k : keys) ok = ok || it.key() == k;
-    if (!ok) problems.push_back(where + "." + it.key() + ": unknown key");
-  }
+  check_known_keys(v, where + ".", keys, problems);
   JobSpec::Review& r = job.review;
   string_at(v, "shot", r.shot, where + ".", problems);
   string_at(v, "version", r.version, where + ".", problems);
@@ -81,11 +77,7 @@ void read_figure(const json& figure, JobSpec::Figure& out, std::vector<std::stri
                        "\"frames\": ...}, found " + figure.dump());
     return;
   }
-  for (auto it = figure.begin(); it != figure.end(); ++it) {
-    if (it.key() != "png" && it.key() != "svg" && it.key() != "frames" && it.key() != "title") {
-      problems.push_back(where + "." + it.key() + ": unknown key");
-    }
-  }
+  check_known_keys(figure, where + ".", {"png", "svg", "frames", "title"}, problems);
   string_at(figure, "png", out.png, where + ".", problems);
   string_at(figure, "svg", out.svg, where + ".", problems);
   string_at(figure, "title", out.title, where + ".", problems);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cli_test_util.h"
 #include "commands.h"
 #include "job.h"
 
@@ -95,4 +96,51 @@ TEST(Job, WrongTypesSayWhatWasExpected) {
                                                        << msg;
     }
   }
+}
+
+// A key misspelt at any level of the job is refused before any work, named by its path, with
+// exit status 2; so is an option value that retarget's option parser refuses.
+TEST(Job, AMisspeltKeyAtAnyLevelIsExit2NamingItsPath) {
+  const struct {
+    const char* name;
+    const char* job;
+    const char* expected;
+  } cases[] = {
+      {"method.json", R"({"source": "builtin:performance", "character": "builtin:character",
+          "examples": {"suggest": 8, "artist": "builtin:artist"},
+          "methods": [{"name": "auto", "smoth": 0.5}]})",
+       "methods[0].smoth: unknown key"},
+      {"render.json", R"({"source": "builtin:performance", "character": "builtin:character",
+          "examples": {"suggest": 8, "artist": "builtin:artist"}, "methods": ["auto"],
+          "render": {"szie": 3}})",
+       "render.szie: unknown key"},
+      {"outputs.json", R"({"source": "builtin:performance", "character": "builtin:character",
+          "examples": {"suggest": 8, "artist": "builtin:artist"}, "methods": ["auto"],
+          "outputs": {"vidoe": "a.mp4"}})",
+       "outputs.vidoe: unknown key"},
+      {"examples.json", R"({"source": "builtin:performance", "character": "builtin:character",
+          "examples": {"suggest": 8, "artist": "builtin:artist", "count": 3}, "methods": ["auto"]})",
+       "examples.count: unknown key"},
+      {"option-type.json", R"({"source": "builtin:performance", "character": "builtin:character",
+          "examples": {"suggest": 8, "artist": "builtin:artist"},
+          "methods": [{"name": "rls-lle-rbf", "options": {"neighbors": 1.5, "gamma": "wide"}}]})",
+       "methods[0].options.neighbors: expected an integer >= 1, found 1.5"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = write_file(c.name, c.job);
+    const fs::path out = fs::path(RIGMAP_TEST_OUTPUT) / "job_test" / "typo-out";
+    fs::remove_all(out);
+    const cli_test::RunResult r = cli_test::rigmap("run '" + path + "' -o '" + out.string() + "'");
+    EXPECT_EQ(r.status, 2) << c.name << ":\n" << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.name << ":\n" << r.output;
+    EXPECT_FALSE(fs::exists(out / "tracks")) << c.name << ": work started";
+  }
+  // gamma's word is "scale"; anything else says so.
+  const std::string path = write_file("gamma.json", cases[4].job);
+  const cli_test::RunResult r =
+      cli_test::rigmap("run '" + path + "' -o '" + RIGMAP_TEST_OUTPUT + "/job_test/g'");
+  EXPECT_NE(r.output.find("methods[0].options.gamma: expected a number > 0 or \"scale\", found "
+                          "\"wide\""),
+            std::string::npos)
+      << r.output;
 }
