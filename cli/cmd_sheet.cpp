@@ -1,5 +1,5 @@
 // rigmap sheet: chosen frames of a rig driven by a track, tiled into one contact sheet through the
-// clip renderer (render/clip.h, render::ContactSheetSink).
+// clip renderer (render/clip.h, render::ContactSheetSink of render/contact_sheet.h).
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -8,6 +8,8 @@
 
 #include "commands.h"
 #include "render/clip.h"
+#include "render/contact_sheet.h"
+#include "render/timeline.h"
 #include "render_options.h"
 
 namespace cli {

@@ -9,6 +9,8 @@
 #include "render/figure.h"
 #include "render/gl_context.h"
 #include "render/plot.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "render_options.h"
 #include "retarget/evaluation_report.h"
 #include "retarget/evaluation_views.h"

@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "job.h"
+#include "render/clip.h"
 #include "render/compositor.h"
 #include "render/figure.h"
+#include "render/timeline.h"
 #include "stages.h"
 
 namespace cli {

@@ -9,7 +9,7 @@
 #include "job_paths.h"
 #include "manifest.h"
 #include "progress.h"
-#include "render/clip.h"
+#include "render/clip_outputs.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
 #include "stages.h"

@@ -6,6 +6,10 @@
 
 #include "render/audio.h"
 #include "render/camera.h"
+#include "render/clip.h"
+#include "render/clip_outputs.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
 #include "stages.h"

@@ -9,7 +9,9 @@
 
 #include "commands.h"
 #include "render/clip.h"
+#include "render/clip_outputs.h"
 #include "render/gl_context.h"
+#include "render/timeline.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
 #include "sequence/sequence.h"

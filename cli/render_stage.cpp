@@ -7,6 +7,10 @@
 
 #include "progress.h"
 #include "render/clip.h"
+#include "render/clip_outputs.h"
+#include "render/contact_sheet.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "render_options.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"

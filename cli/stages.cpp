@@ -8,7 +8,7 @@
 #include "base/atomic_file.h"
 #include "job_paths.h"
 #include "render/audio.h"
-#include "render/clip.h"
+#include "render/timeline.h"
 
 namespace cli {
 namespace fs = std::filesystem;

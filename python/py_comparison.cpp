@@ -7,6 +7,10 @@
 #include "bindings.h"
 #include "frame_selection.h"
 #include "render/clip.h"
+#include "render/clip_outputs.h"
+#include "render/clip_source.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "render_options.h"
 #include "rig/bind.h"
 

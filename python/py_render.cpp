@@ -11,6 +11,7 @@
 #include "render/clip.h"
 #include "render/image_io.h"
 #include "render/plot.h"
+#include "render/timeline.h"
 #include "render_options.h"
 #include "rig/bind.h"
 

@@ -13,6 +13,7 @@
 #include "render/clip.h"
 #include "render/colormap.h"
 #include "render/compositor.h"
+#include "render/contact_sheet.h"
 #include "render/image_io.h"
 #include "sequence/channel_names.h"
 

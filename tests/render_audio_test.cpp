@@ -11,6 +11,7 @@
 #include "base/error.h"
 #include "render/audio.h"
 #include "render/frame_sink.h"
+#include "render/timeline.h"
 
 namespace fs = std::filesystem;
 

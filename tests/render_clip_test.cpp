@@ -9,8 +9,12 @@
 
 #include "base/error.h"
 #include "render/clip.h"
+#include "render/clip_source.h"
+#include "render/contact_sheet.h"
 #include "render/image_io.h"
 #include "render/renderer.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"

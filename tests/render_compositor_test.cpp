@@ -5,7 +5,9 @@
 
 #include "base/error.h"
 #include "render/compositor.h"
+#include "render/contact_sheet.h"
 #include "render/text.h"
+#include "render/timeline.h"
 
 namespace {
 

@@ -11,6 +11,8 @@
 #include "render/clip.h"
 #include "render/colormap.h"
 #include "render/compositor.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
 

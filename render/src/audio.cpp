@@ -13,7 +13,7 @@
 #include "audio_track.h"
 #include "base/error.h"
 #include "media.h"
-#include "render/text.h"
+#include "render/timeline.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -27,9 +27,6 @@ extern "C" {
 namespace render {
 
 namespace {
-
-// Frames a second as timecode counts them: the rate rounded (29.97 counts 30), 30 when unknown.
-long timecode_rate(double fps) { return std::max(1L, std::lround(fps > 0 ? fps : 30.0)); }
 
 std::string seconds_text(double seconds) {
   char buf[32];
@@ -110,13 +107,6 @@ struct AudioInput {
   }
 };
 
-double row_seconds(const ClipTimeline& take, int row) {
-  const size_t r = static_cast<size_t>(row);
-  if (take.timecodes.size() == take.frames.size() && r < take.timecodes.size())
-    return take.timecodes[r];
-  return r < take.frames.size() ? static_cast<double>(take.frames[r]) / take.fps : 0.0;
-}
-
 }  // namespace
 
 std::string audio_problem(const std::string& path) {
@@ -169,32 +159,6 @@ double align_audio(const AudioPlacement& placement, const ClipTimeline& take, in
                                  " s after the clip's last frame; expected sound during the clip");
   }
   return start;
-}
-
-bool parse_timecode(const std::string& text, double fps, long long& frames) {
-  int h = 0, m = 0, s = 0, f = 0;
-  char sep1 = 0, sep2 = 0, sep3 = 0, tail = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c%d%c%d%c", &h, &sep1, &m, &sep2, &s, &sep3, &f, &tail) !=
-          7 ||
-      h < 0 || m < 0 || s < 0 || f < 0)
-    return false;
-  frames = ((h * 60LL + m) * 60LL + s) * timecode_rate(fps) + f;
-  return true;
-}
-
-std::string timecode_frames_before(const std::string& timecode, int frames, double fps) {
-  long long n = 0;
-  if (frames == 0 || !parse_timecode(timecode, fps, n)) return timecode;
-  const long long rate = timecode_rate(fps), day = 86400LL * rate;
-  n = ((n - frames) % day + day) % day;
-  char text[96];
-  std::snprintf(text, sizeof text, "%02lld:%02lld:%02lld:%02lld", n / (3600 * rate),
-                n / (60 * rate) % 60, n / rate % 60, n % rate);
-  return text;
-}
-
-std::string row_timecode(const ClipTimeline& take, int row, double fps) {
-  return format_timecode(std::fmod(std::max(0.0, row_seconds(take, row)), 86400.0), fps);
 }
 
 // ---- the AAC track ----

@@ -83,17 +83,4 @@ std::string fit_text(const std::string& text, int max_width, int font_size,
   return lo == 0 ? ellipsis : shortened(cuts[lo - 1]);
 }
 
-std::string format_timecode(double seconds, double fps) {
-  if (!(seconds >= 0.0) || !std::isfinite(seconds)) seconds = 0.0;
-  if (!(fps > 0.0)) fps = 30.0;
-  const auto whole = static_cast<long long>(std::floor(seconds + 1e-9));
-  int ff = static_cast<int>(std::floor((seconds - static_cast<double>(whole)) * fps + 1e-6));
-  const int max_ff = static_cast<int>(std::ceil(fps)) - 1;
-  if (ff > max_ff) ff = max_ff;
-  char s[48];
-  std::snprintf(s, sizeof s, "%02lld:%02lld:%02lld:%02d", whole / 3600, (whole / 60) % 60,
-                whole % 60, ff);
-  return s;
-}
-
 }  // namespace render

@@ -12,10 +12,12 @@
 
 #include "render/camera.h"
 #include "render/clip.h"
+#include "render/clip_outputs.h"
 #include "render/compositor.h"
 #include "render/frame_sink.h"
 #include "render/gl_context.h"
 #include "render/renderer.h"
+#include "render/timeline.h"
 #include "rig/bind.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"

@@ -17,7 +17,7 @@
 
 #include <string>
 
-#include "render/clip.h"
+#include "render/timeline.h"
 
 namespace render {
 
@@ -44,18 +44,5 @@ struct AudioPlacement {
 // so, holds no sound during the clip (it ends before the first frame or starts after the last).
 double align_audio(const AudioPlacement& placement, const ClipTimeline& take, int first_row,
                    double clip_seconds);
-
-// The timecode HH:MM:SS:FF of timeline row `row` at `fps` (the video's rate): its time on the
-// take's clock (above), wrapped at midnight.
-std::string row_timecode(const ClipTimeline& take, int row, double fps);
-
-// "HH:MM:SS:FF" (any one-character separators, as FFmpeg writes drop-frame ';') as a count of
-// frames since midnight at `fps` rounded to whole frames a second, as timecode counts. False when
-// `text` is not a timecode.
-bool parse_timecode(const std::string& text, double fps, long long& frames);
-// `timecode` (HH:MM:SS:FF at `fps`) `frames` earlier, wrapped at midnight: the timecode of a
-// video's first frame when `frames` lead-in frames (a slate) come before the clip's first.
-// Empty stays empty; text that is not a timecode is returned as it is.
-std::string timecode_frames_before(const std::string& timecode, int frames, double fps);
 
 }  // namespace render

@@ -7,6 +7,9 @@
 // A panel shows a rig posed by a parameter matrix (rig::bind_track), a video, a numbered image
 // sequence, or nothing. Frames are composed with captions, frame number and timecode and an
 // optional curve strip (render/compositor.h), or, for a single panel, are the panel's own image.
+// Around it: the timeline (render/timeline.h), what a source path is (render/clip_source.h),
+// the truth / error-view layout, guess marks and curves of a review (render/review.h), its files
+// (render/clip_outputs.h) and the contact sheet (render/contact_sheet.h).
 // The loop reuses its panel images, the composed frame and the parameter rows (only a resumed
 // run builds each frame's file name), and the sinks hold a few frames at most, never the clip.
 //
@@ -25,22 +28,15 @@
 
 #include "render/camera.h"
 #include "render/compositor.h"
+#include "render/contact_sheet.h"
 #include "render/frame_sink.h"
 #include "render/gl_context.h"
 #include "render/image.h"
 #include "render/look.h"
+#include "render/timeline.h"
 #include "rig/rig.h"
-#include "sequence/sequence.h"
 
 namespace render {
-
-// The frames of a clip: frame numbers, their times and the rate (a track's).
-struct ClipTimeline {
-  std::vector<int64_t> frames;    // frame number of each row
-  std::vector<double> timecodes;  // seconds of each row; empty: frame / fps
-  double fps = 30.0;
-};
-ClipTimeline timeline_of(const retarget::Sequence& track);
 
 struct ClipPanel {
   std::string caption;
@@ -67,13 +63,6 @@ struct ClipPanel {
   bool guesses = false;
   // None of them: a blank panel.
 };
-
-// What a path given as a clip's source is: a video (.mov, .mp4, .mkv, .avi, .m4v), numbered
-// images (a folder of frame_%05d.png, or a pattern holding a '%'), or else a track.
-enum class SourceKind { video, images, track };
-SourceKind source_kind(const std::string& path);
-// The pattern of an images source: DIR/frame_%05d.png for a folder, else the path itself.
-std::string image_source_pattern(const std::string& path);
 
 struct ClipOptions {
   int panel_width = 512;
@@ -113,50 +102,6 @@ struct ClipOptions {
   } error;
 };
 
-// The panels of a clip with a known truth: `leading` (a source, say), `truth`, `methods`, then a
-// second row with each method's error view (caption "error: " + the method's) under it, blank
-// cells under the leading panels and the truth. Sets options.columns to the row's length. Each
-// method must be a rig panel with the truth's vertex count (checked by ClipRenderer).
-// Where the mapping guesses: `flag` (per timeline row, retarget::extrapolation) into
-// options.extrapolation, and the curve strip's shading (rows over 1) and ticks (the rows of
-// `labelled`, frame numbers) over `rows`, the strip's frames (empty: every timeline row). Throws
-// std::invalid_argument when `flag` is not one value per timeline row.
-void mark_guessing(const ClipTimeline& timeline, std::vector<double> flag,
-                   const std::vector<int64_t>& labelled, const std::vector<int>& rows,
-                   ClipOptions& options);
-
-std::vector<ClipPanel> truth_error_panels(std::vector<ClipPanel> leading, ClipPanel truth,
-                                          std::vector<ClipPanel> methods, ClipOptions& options);
-
-// Collects chosen frames as tiles (caption "frame N") and writes them as one contact sheet
-// (render::make_contact_sheet) when finished; writes nothing when no frame came.
-class ContactSheetSink : public FrameSink {
- public:
-  // `frames`: the frame numbers it keeps; empty: every frame written.
-  ContactSheetSink(std::string path, std::vector<int64_t> frames, ContactSheetOptions options);
-  bool wants(int64_t frame) const;
-  void write(const Image& image, int64_t frame) override;
-  void finish() override;
-  size_t tiles() const { return tiles_.size(); }
-
- private:
-  std::string path_;
-  std::vector<int64_t> frames_;
-  ContactSheetOptions options_;
-  std::vector<Image> tiles_;
-  std::vector<std::string> captions_;
-};
-
-// `count` rows evenly spread over `rows` (first and last included), at most rows.size().
-std::vector<int> spread_rows(const std::vector<int>& rows, int count);
-
-// Appends the channels `names` of `track` to `curves`, each over `rows` (empty: every row) and
-// named name + label_suffix. Throws rigmap::InputError(option, ...) for a name that is not a
-// channel of the track (`track_name` in the message).
-void add_track_curves(const retarget::Sequence& track, const std::vector<std::string>& names,
-                      const std::vector<int>& rows, const std::string& label_suffix,
-                      const std::string& option, const std::string& track_name, CurveSet& curves);
-
 // What one run of a clip renders and where it goes.
 struct ClipRun {
   std::vector<int> rows;  // timeline rows, in order
@@ -172,45 +117,10 @@ struct ClipRun {
   std::function<void(int64_t done, int64_t total)> progress;
 };
 
-// The files of a clip: a frame sequence (PNG, EXR or JPEG by the pattern's extension) and an
-// H.264 MP4, each written on its own thread.
-struct ClipOutputOptions {
-  std::string frames_directory;  // empty: no frames (created when missing)
-  std::string frame_pattern = "frame_%05d.png";
-  ImageWriteOptions write;
-  std::string video;  // empty: no video (its folder is created when missing)
-  double video_fps = 30.0;
-  int crf = 18;
-  std::string preset = "veryfast";
-  // The video's sound and start timecode (VideoOptions; render/audio.h places the audio).
-  std::string audio;
-  double audio_start = 0.0;
-  std::string timecode;
-  // Frames the video holds before the run's first row (ClipRun::lead_in, a slate): `audio_start`
-  // and `timecode` are those of the first row, so the sound and the timecode track start that
-  // many frames earlier and the first row keeps its sound and its timecode.
-  int lead_in_frames = 0;
-};
-struct ClipOutputs {
-  std::unique_ptr<FrameSink> frames, video;
-  // The frames take what this run renders (frames kept from an earlier run are on disk already),
-  // the video every frame of the run.
-  void attach(ClipRun& run) const;
-};
-ClipOutputs make_clip_outputs(const ClipOutputOptions& options, int width, int height);
-
 struct ClipStats {
   int64_t rendered = 0, kept = 0;
   double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
 };
-
-// Joins the numbered images `frames` of DIRECTORY/PATTERN (a clip rendered in shards) into a
-// video of the first image's size, streaming one image at a time. Throws rigmap::InputError
-// naming the folder and listing the missing frames (as runs, 12-40) when any is missing, or when
-// `frames` is empty.
-void encode_image_sequence(const std::string& directory, const std::string& pattern,
-                           const std::vector<int64_t>& frames, const VideoOptions& video,
-                           const std::function<void(int64_t done, int64_t total)>& progress = {});
 
 class ClipRenderer {
  public:

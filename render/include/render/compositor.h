@@ -124,18 +124,4 @@ class Compositor {
 // Scales `src` to fit inside a w x h image (aspect kept, centred, the rest `background`).
 void fit_image(const Image& src, int w, int h, const Color& background, Image& out);
 
-struct ContactSheetOptions {
-  int columns = 4;
-  std::string title;  // optional line above the tiles
-  std::string font;   // empty = default_font_path()
-  int font_size = 14;
-  Color background{0.07f, 0.07f, 0.08f};
-  Color text_color{0.92f, 0.92f, 0.92f};
-};
-
-// Tiles `tiles` (all the size of the first; others are fitted) in rows of `columns`, each with
-// its caption below. Throws std::invalid_argument for no tiles or a caption count mismatch.
-Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
-                         const ContactSheetOptions& options = {});
-
 }  // namespace render

@@ -31,7 +31,4 @@ int text_width(const std::string& text, int font_size, const std::string& font_p
 std::string fit_text(const std::string& text, int max_width, int font_size,
                      const std::string& font_path);
 
-// "HH:MM:SS:FF" for a time in seconds at `fps` frames per second (FF rounds down).
-std::string format_timecode(double seconds, double fps);
-
 }  // namespace render
