@@ -176,180 +176,201 @@ std::vector<size_t> worst_first(const ClipDiff& diff) {
   return order;
 }
 
-DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actual,
-                                  const ClipDiff& diff, const std::vector<DiffReportTrack>& tracks,
-                                  const DiffReportOptions& options) {
-  DiffReportFiles files;
-  const fs::path out(options.out_dir);
-  const std::vector<size_t> order = worst_first(diff);
-  if (!order.empty()) files.worst_frame = diff.frames[order.front()].frame;
+namespace {
 
-  // JUnit
-  if (!options.junit_path.empty()) {
-    int cases = 0, failures = 0, skipped = 0;
-    std::ostringstream cs;
-    for (const FrameDiff& f : diff.frames) {
-      ++cases;
-      cs << "    <testcase classname=\"rigmap.diff.frames\" name=\"" << frame_name(f.frame)
-         << "\" time=\"0\">\n";
-      const std::string figures =
-          f.status == FrameStatus::compared ? figures_text(f.stats) : f.reason;
-      if (f.verdict == Verdict::fail) {
-        ++failures;
-        cs << "      <failure type=\"" << frame_status_name(f.status) << "\" message=\""
-           << escape(f.reason) << "\">" << escape(figures) << "</failure>\n";
-      } else if (f.status != FrameStatus::compared) {
-        ++skipped;
-        cs << "      <skipped message=\"" << escape(f.reason) << "\"/>\n";
-      } else {
-        cs << "      <system-out>"
-           << escape(std::string(verdict_name(f.verdict)) +
-                     (f.reason.empty() ? "" : ": " + f.reason) + "; " + figures)
-           << "</system-out>\n";
-      }
-      cs << "    </testcase>\n";
-    }
-    for (const DiffReportTrack& tr : tracks) {
-      ++cases;
-      cs << "    <testcase classname=\"rigmap.diff.tracks\" name=\"" << escape(tr.name)
-         << "\" time=\"0\">\n";
-      if (tr.verdict == Verdict::fail) {
-        ++failures;
-        cs << "      <failure type=\"track\" message=\"" << escape(tr.reason) << "\">";
-        for (const auto& c : tr.channels) {
-          if (c.first_failing_frame >= 0) {
-            cs << escape(c.name + ": max |diff| " + num(c.max_abs) + " at frame " +
-                         std::to_string(c.max_frame) + ", first over " + num(tr.tolerance) +
-                         " at frame " + std::to_string(c.first_failing_frame))
-               << "\n";
-          }
-        }
-        cs << "</failure>\n";
-      }
-      cs << "    </testcase>\n";
-    }
-    std::ostringstream x;
-    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<testsuites name=\"rigmap diff\" tests=\"" << cases << "\" failures=\"" << failures
-      << "\" skipped=\"" << skipped << "\">\n"
-      << "  <testsuite name=\"" << escape("rigmap diff " + expected.spec + " " + actual.spec)
-      << "\" tests=\"" << cases << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\""
-      << skipped << "\">\n"
-      << cs.str() << "  </testsuite>\n</testsuites>\n";
-    if (!fs::path(options.junit_path).parent_path().empty()) {
-      fs::create_directories(fs::path(options.junit_path).parent_path());
-    }
-    write_text(options.junit_path, x.str());
-    files.junit = options.junit_path;
-  }
+// What every output of the report is made from: the comparison, the order of its rows, the
+// frames shown with images and the overall verdict (the frames' and the tracks').
+struct Report {
+  const FrameSet& expected;
+  const FrameSet& actual;
+  const ClipDiff& diff;
+  const std::vector<DiffReportTrack>& tracks;
+  const DiffReportOptions& options;
+  std::vector<size_t> order;     // worst_first(diff)
+  std::vector<size_t> shown;     // indices into diff.frames, worst first
+  std::vector<bool> has_images;  // per diff.frames
+  Verdict overall = Verdict::pass;
+};
 
-  if (options.out_dir.empty()) return files;
-  fs::create_directories(out);
-
-  // Which frames get images: the worst compared ones.
+// The worst compared frames that did not pass, at most options.image_frames (0: all of them).
+std::vector<size_t> frames_shown(const ClipDiff& diff, const std::vector<size_t>& order,
+                                 int image_frames) {
   std::vector<size_t> shown;
   for (size_t i : order) {
     if (diff.frames[i].status != FrameStatus::compared) continue;
     if (diff.frames[i].verdict == Verdict::pass) break;  // rows are worst first
-    if (options.image_frames > 0 && static_cast<int>(shown.size()) >= options.image_frames) break;
+    if (image_frames > 0 && static_cast<int>(shown.size()) >= image_frames) break;
     shown.push_back(i);
   }
-  std::vector<bool> has_images(diff.frames.size(), false);
-  for (size_t i : shown) has_images[i] = true;
-  files.frames_with_images = static_cast<int>(shown.size());
+  return shown;
+}
+
+// The JUnit XML: a test case per frame and per track.
+std::string junit_xml(const Report& r) {
+  const ClipDiff& diff = r.diff;
+  const std::vector<DiffReportTrack>& tracks = r.tracks;
+  int cases = 0, failures = 0, skipped = 0;
+  std::ostringstream cs;
+  for (const FrameDiff& f : diff.frames) {
+    ++cases;
+    cs << "    <testcase classname=\"rigmap.diff.frames\" name=\"" << frame_name(f.frame)
+       << "\" time=\"0\">\n";
+    const std::string figures =
+        f.status == FrameStatus::compared ? figures_text(f.stats) : f.reason;
+    if (f.verdict == Verdict::fail) {
+      ++failures;
+      cs << "      <failure type=\"" << frame_status_name(f.status) << "\" message=\""
+         << escape(f.reason) << "\">" << escape(figures) << "</failure>\n";
+    } else if (f.status != FrameStatus::compared) {
+      ++skipped;
+      cs << "      <skipped message=\"" << escape(f.reason) << "\"/>\n";
+    } else {
+      cs << "      <system-out>"
+         << escape(std::string(verdict_name(f.verdict)) +
+                   (f.reason.empty() ? "" : ": " + f.reason) + "; " + figures)
+         << "</system-out>\n";
+    }
+    cs << "    </testcase>\n";
+  }
+  for (const DiffReportTrack& tr : tracks) {
+    ++cases;
+    cs << "    <testcase classname=\"rigmap.diff.tracks\" name=\"" << escape(tr.name)
+       << "\" time=\"0\">\n";
+    if (tr.verdict == Verdict::fail) {
+      ++failures;
+      cs << "      <failure type=\"track\" message=\"" << escape(tr.reason) << "\">";
+      for (const auto& c : tr.channels) {
+        if (c.first_failing_frame >= 0) {
+          cs << escape(c.name + ": max |diff| " + num(c.max_abs) + " at frame " +
+                       std::to_string(c.max_frame) + ", first over " + num(tr.tolerance) +
+                       " at frame " + std::to_string(c.first_failing_frame))
+             << "\n";
+        }
+      }
+      cs << "</failure>\n";
+    }
+    cs << "    </testcase>\n";
+  }
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<testsuites name=\"rigmap diff\" tests=\"" << cases << "\" failures=\"" << failures
+    << "\" skipped=\"" << skipped << "\">\n"
+    << "  <testsuite name=\"" << escape("rigmap diff " + r.expected.spec + " " + r.actual.spec)
+    << "\" tests=\"" << cases << "\" failures=\"" << failures << "\" errors=\"0\" skipped=\""
+    << skipped << "\">\n"
+    << cs.str() << "  </testsuite>\n</testsuites>\n";
+  return x.str();
+}
+
+// The top of the heat scale: the largest error of the frames shown (at least one 8-bit step).
+double heat_scale_top(const Report& r) {
   double heat_max = 1.0 / 255.0;
-  for (size_t i : shown) {
-    if (!diff.frames[i].stats.size_mismatch) {
-      heat_max = std::max(heat_max, diff.frames[i].stats.max_error);
+  for (size_t i : r.shown) {
+    if (!r.diff.frames[i].stats.size_mismatch) {
+      heat_max = std::max(heat_max, r.diff.frames[i].stats.max_error);
     }
   }
-  if (!shown.empty()) {
-    for (const char* d : {"expected", "actual", "diff", "heat"}) fs::create_directories(out / d);
-    std::vector<size_t> by_number = shown;
-    std::sort(by_number.begin(), by_number.end());  // frames are in increasing number order
-    SideReader re(expected), ra(actual);
-    ImageWriteOptions fast;
-    fast.png_compression = 1;
-    for (size_t i : by_number) {
-      const FrameDiff& f = diff.frames[i];
-      const Image ie = re.read(f.frame), ia = ra.read(f.frame);
-      const std::string name = frame_file(f.frame);
-      write_image(ie, (out / "expected" / name).string(), fast);
-      write_image(ia, (out / "actual" / name).string(), fast);
-      if (!f.stats.size_mismatch) {
-        write_image(abs_diff_image(ie, ia, options.diff_scale), (out / "diff" / name).string(),
-                    fast);
-        write_image(heat_map_image(ie, ia, heat_max), (out / "heat" / name).string(), fast);
-      }
-    }
-    write_image(heat_scale_image(heat_max, 640, 56), (out / "heat_scale.png").string());
-  }
+  return heat_max;
+}
 
-  // The error over the clip.
-  bool plotted = false;
-  {
-    PlotSeries rms{"RMS error", {}, {}, {}}, mx{"max error", {}, {}, {}};
-    for (const FrameDiff& f : diff.frames) {
-      if (f.status != FrameStatus::compared || f.stats.size_mismatch) continue;
-      rms.x.push_back(static_cast<double>(f.frame));
-      rms.y.push_back(f.stats.rms_error);
-      mx.x.push_back(static_cast<double>(f.frame));
-      mx.y.push_back(f.stats.max_error);
-    }
-    if (!rms.x.empty()) {
-      std::vector<PlotSeries> series = {mx, rms};
-      if (options.thresholds.fail > 1e-5 && options.thresholds.fail < 1) {
-        series.push_back({"-fail threshold",
-                          {rms.x.front(), rms.x.back() + (rms.x.size() == 1 ? 1 : 0)},
-                          {options.thresholds.fail, options.thresholds.fail},
-                          {}});
-      }
-      PlotOptions po;
-      po.title = "Error over the clip";
-      po.x_label = "frame";
-      po.y_label = "error (0-1)";
-      po.width = 1000;
-      po.height = 320;
-      po.font_size = 14;
-      write_image(line_plot(series, po), (out / "error_plot.png").string());
-      plotted = true;
+// expected/ actual/ diff/ heat/ of the frames shown, and heat_scale.png.
+void write_frame_images(const Report& r, const fs::path& out) {
+  if (r.shown.empty()) return;
+  const ClipDiff& diff = r.diff;
+  const DiffReportOptions& options = r.options;
+  const double heat_max = heat_scale_top(r);
+  for (const char* d : {"expected", "actual", "diff", "heat"}) fs::create_directories(out / d);
+  std::vector<size_t> by_number = r.shown;
+  std::sort(by_number.begin(), by_number.end());  // frames are in increasing number order
+  SideReader re(r.expected), ra(r.actual);
+  ImageWriteOptions fast;
+  fast.png_compression = 1;
+  for (size_t i : by_number) {
+    const FrameDiff& f = diff.frames[i];
+    const Image ie = re.read(f.frame), ia = ra.read(f.frame);
+    const std::string name = frame_file(f.frame);
+    write_image(ie, (out / "expected" / name).string(), fast);
+    write_image(ia, (out / "actual" / name).string(), fast);
+    if (!f.stats.size_mismatch) {
+      write_image(abs_diff_image(ie, ia, options.diff_scale), (out / "diff" / name).string(), fast);
+      write_image(heat_map_image(ie, ia, heat_max), (out / "heat" / name).string(), fast);
     }
   }
+  write_image(heat_scale_image(heat_max, 640, 56), (out / "heat_scale.png").string());
+}
 
-  // The failing frames side by side.
-  if (options.video) {
-    std::vector<int64_t> failing;
-    for (const FrameDiff& f : diff.frames) {
-      if (f.status == FrameStatus::compared && f.verdict == Verdict::fail &&
-          !f.stats.size_mismatch && static_cast<int>(failing.size()) < kMaxVideoFrames) {
-        failing.push_back(f.frame);
-      }
-    }
-    if (!failing.empty()) {
-      SideReader re(expected), ra(actual);
-      const Image first = re.read(failing.front());
-      const int w = first.width, h = first.height;
-      VideoOptions vo;
-      vo.path = (out / "failing.mp4").string();
-      vo.fps = fps_to_rational(options.video_fps);
-      vo.crf = 18;
-      auto sink = make_video_sink(3 * w, h, vo);
-      Image frame(3 * w, h);
-      for (int64_t n : failing) {
-        const Image ie = n == failing.front() ? first : re.read(n);
-        const Image ia = ra.read(n);
-        if (ie.width != w || ie.height != h) continue;  // one video, one size
-        blit(ie, frame, 0, 0);
-        blit(ia, frame, w, 0);
-        blit(abs_diff_image(ie, ia, options.diff_scale), frame, 2 * w, 0);
-        sink->write(frame, n);
-      }
-      sink->finish();
-      files.video = vo.path;
+// error_plot.png: the RMS and largest error of every compared frame. False when no frame was
+// measured (nothing written).
+bool write_error_plot(const Report& r, const fs::path& out) {
+  const ClipDiff& diff = r.diff;
+  const DiffReportOptions& options = r.options;
+  PlotSeries rms{"RMS error", {}, {}, {}}, mx{"max error", {}, {}, {}};
+  for (const FrameDiff& f : diff.frames) {
+    if (f.status != FrameStatus::compared || f.stats.size_mismatch) continue;
+    rms.x.push_back(static_cast<double>(f.frame));
+    rms.y.push_back(f.stats.rms_error);
+    mx.x.push_back(static_cast<double>(f.frame));
+    mx.y.push_back(f.stats.max_error);
+  }
+  if (rms.x.empty()) return false;
+  std::vector<PlotSeries> series = {mx, rms};
+  if (options.thresholds.fail > 1e-5 && options.thresholds.fail < 1) {
+    series.push_back({"-fail threshold",
+                      {rms.x.front(), rms.x.back() + (rms.x.size() == 1 ? 1 : 0)},
+                      {options.thresholds.fail, options.thresholds.fail},
+                      {}});
+  }
+  PlotOptions po;
+  po.title = "Error over the clip";
+  po.x_label = "frame";
+  po.y_label = "error (0-1)";
+  po.width = 1000;
+  po.height = 320;
+  po.font_size = 14;
+  write_image(line_plot(series, po), (out / "error_plot.png").string());
+  return true;
+}
+
+// failing.mp4: the first failing frames (in frame order) as expected | actual | diff. Its path,
+// or "" when no frame failed.
+std::string write_failing_video(const Report& r, const fs::path& out) {
+  const ClipDiff& diff = r.diff;
+  const DiffReportOptions& options = r.options;
+  std::vector<int64_t> failing;
+  for (const FrameDiff& f : diff.frames) {
+    if (f.status == FrameStatus::compared && f.verdict == Verdict::fail && !f.stats.size_mismatch &&
+        static_cast<int>(failing.size()) < kMaxVideoFrames) {
+      failing.push_back(f.frame);
     }
   }
+  if (failing.empty()) return "";
+  SideReader re(r.expected), ra(r.actual);
+  const Image first = re.read(failing.front());
+  const int w = first.width, h = first.height;
+  VideoOptions vo;
+  vo.path = (out / "failing.mp4").string();
+  vo.fps = fps_to_rational(options.video_fps);
+  vo.crf = 18;
+  auto sink = make_video_sink(3 * w, h, vo);
+  Image frame(3 * w, h);
+  for (int64_t n : failing) {
+    const Image ie = n == failing.front() ? first : re.read(n);
+    const Image ia = ra.read(n);
+    if (ie.width != w || ie.height != h) continue;  // one video, one size
+    blit(ie, frame, 0, 0);
+    blit(ia, frame, w, 0);
+    blit(abs_diff_image(ie, ia, options.diff_scale), frame, 2 * w, 0);
+    sink->write(frame, n);
+  }
+  sink->finish();
+  return vo.path;
+}
 
-  // report.json
+// report.json: every frame's figures and verdict, the tracks, reg-suit's item lists.
+json report_json(const Report& r, int64_t worst_frame) {
+  const ClipDiff& diff = r.diff;
+  const std::vector<DiffReportTrack>& tracks = r.tracks;
+  const std::vector<bool>& has_images = r.has_images;
   json frames = json::array();
   json failed_items = json::array(), passed_items = json::array(), new_items = json::array(),
        deleted_items = json::array(), diff_items = json::array(), expected_items = json::array(),
@@ -387,7 +408,7 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
     }
     frames.push_back(j);
   }
-  const DiffThresholds& t = options.thresholds;
+  const DiffThresholds& t = r.options.thresholds;
   json tracks_json = json::array();
   for (const DiffReportTrack& tr : tracks) {
     json ch = json::array();
@@ -403,13 +424,11 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
                            {"tolerance", tr.tolerance},
                            {"channels", ch}});
   }
-  Verdict overall = diff.verdict;
-  for (const DiffReportTrack& tr : tracks) overall = std::max(overall, tr.verdict);
   const json report = {{"format", "rigmap-diff"},
                        {"version", 1},
-                       {"expected", expected.spec},
-                       {"actual", actual.spec},
-                       {"verdict", verdict_name(overall)},
+                       {"expected", r.expected.spec},
+                       {"actual", r.actual.spec},
+                       {"verdict", verdict_name(r.overall)},
                        {"thresholds",
                         {{"fail", t.fail},
                          {"failpercent", t.fail_percent},
@@ -426,7 +445,7 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
                          {"failed", diff.failed},
                          {"missing", diff.missing},
                          {"extra", diff.extra}}},
-                       {"worst_frame", files.worst_frame},
+                       {"worst_frame", worst_frame},
                        {"frames", frames},
                        {"tracks", tracks_json},
                        {"expectedItems", expected_items},
@@ -439,64 +458,39 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
                        {"expectedDir", "expected"},
                        {"actualDir", "actual"},
                        {"diffDir", "diff"}};
-  files.json = (out / "report.json").string();
-  write_text(files.json, report.dump(2) + "\n");
+  return report;
+}
 
-  // report.html
-  std::ostringstream h;
-  const std::string v = verdict_name(overall);
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
-    << escape(options.title) << ": " << v << "</title>\n<style>" << kStyle
-    << "</style></head>\n<body>\n<h1>" << escape(options.title) << ": <span class=\"" << v << "\">"
-    << v << "</span></h1>\n";
-  h << "<p>expected <code>" << escape(expected.spec) << "</code>, actual <code>"
-    << escape(actual.spec) << "</code></p>\n";
-  h << "<p id=\"summary\">" << diff.frames.size() << " frames: " << diff.compared << " compared ("
-    << diff.passed << " passed, " << diff.warned << " warned, " << diff.failed << " failed), "
-    << diff.missing << " missing from actual, " << diff.extra
-    << " only in actual. Thresholds (idiff's): <code>" << escape(thresholds_text(t))
-    << "</code>. Images for the " << shown.size()
-    << " worst frames that did not pass; every frame's "
-    << "figures are in <a href=\"report.json\">report.json</a>."
-    << (files.video.empty()
-            ? ""
-            : " Failing frames side by side: <a href=\"failing.mp4\">failing.mp4</a>.")
-    << "</p>\n";
-  if (overall != Verdict::pass && !options.rebless_command.empty()) {
-    h << "<p class=\"hint\">If the change is intended, accept the actual frames as the new "
-         "reference: <code>"
-      << escape(options.rebless_command) << "</code></p>\n";
-  }
-  if (plotted) h << "<p><img id=\"plot\" src=\"error_plot.png\" alt=\"error over the clip\"></p>\n";
-  if (!shown.empty()) {
-    h << "<p>Heat map scale (largest channel error of a pixel):<br><img id=\"heat-scale\" "
-         "src=\"heat_scale.png\" alt=\"heat scale\"></p>\n";
-  }
-  if (!tracks.empty()) {
-    h << "<h2>Parameter tracks</h2>\n<table id=\"tracks\"><thead><tr><th>track</th><th>verdict"
-         "</th><th>channel</th><th>max |diff|</th><th>at frame</th><th>first frame over "
-         "tolerance</th></tr></thead><tbody>\n";
-    for (const DiffReportTrack& tr : tracks) {
-      const std::string tv = verdict_name(tr.verdict);
-      h << "<tr class=\"" << tv << "\"><td>" << escape(tr.name) << "</td><td class=\"v-" << tv
-        << "\">" << tv << (tr.reason.empty() ? "" : ": " + escape(tr.reason))
-        << "</td><td colspan=\"4\">tolerance " << num(tr.tolerance) << "</td></tr>\n";
-      for (const auto& c : tr.channels) {
-        if (c.max_abs <= 0 && c.first_failing_frame < 0) continue;
-        h << "<tr><td></td><td></td><td>" << escape(c.name) << "</td><td>" << num(c.max_abs)
-          << "</td><td>" << c.max_frame << "</td><td>"
-          << (c.first_failing_frame >= 0 ? std::to_string(c.first_failing_frame) : "-")
-          << "</td></tr>\n";
-      }
+// The table of the parameter tracks (none without tracks).
+void html_tracks(const Report& r, std::ostream& h) {
+  if (r.tracks.empty()) return;
+  h << "<h2>Parameter tracks</h2>\n<table id=\"tracks\"><thead><tr><th>track</th><th>verdict"
+       "</th><th>channel</th><th>max |diff|</th><th>at frame</th><th>first frame over "
+       "tolerance</th></tr></thead><tbody>\n";
+  for (const DiffReportTrack& tr : r.tracks) {
+    const std::string tv = verdict_name(tr.verdict);
+    h << "<tr class=\"" << tv << "\"><td>" << escape(tr.name) << "</td><td class=\"v-" << tv
+      << "\">" << tv << (tr.reason.empty() ? "" : ": " + escape(tr.reason))
+      << "</td><td colspan=\"4\">tolerance " << num(tr.tolerance) << "</td></tr>\n";
+    for (const auto& c : tr.channels) {
+      if (c.max_abs <= 0 && c.first_failing_frame < 0) continue;
+      h << "<tr><td></td><td></td><td>" << escape(c.name) << "</td><td>" << num(c.max_abs)
+        << "</td><td>" << c.max_frame << "</td><td>"
+        << (c.first_failing_frame >= 0 ? std::to_string(c.first_failing_frame) : "-")
+        << "</td></tr>\n";
     }
-    h << "</tbody></table>\n";
   }
+  h << "</tbody></table>\n";
+}
+
+// The table of the frames, worst first, with their images.
+void html_frames(const Report& r, std::ostream& h) {
   h << "<h2>Frames, worst first</h2>\n<p>Click <em>show expected</em> (or hover over a frame) to "
        "swap actual and expected.</p>\n<table id=\"frames\"><thead><tr><th>frame</th><th>verdict"
        "</th><th>actual / expected</th><th>diff (|a-b| x "
-    << num(options.diff_scale) << ")</th><th>heat</th><th>figures</th></tr></thead><tbody>\n";
-  for (size_t i : order) {
-    const FrameDiff& f = diff.frames[i];
+    << num(r.options.diff_scale) << ")</th><th>heat</th><th>figures</th></tr></thead><tbody>\n";
+  for (size_t i : r.order) {
+    const FrameDiff& f = r.diff.frames[i];
     const std::string fv = verdict_name(f.verdict);
     const std::string name = frame_file(f.frame);
     const bool measured = f.status == FrameStatus::compared && !f.stats.size_mismatch;
@@ -506,7 +500,7 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
       << (f.status != FrameStatus::compared ? std::string(" (") + frame_status_name(f.status) + ")"
                                             : "")
       << (f.reason.empty() ? "" : ": " + escape(f.reason)) << "</td>";
-    if (has_images[i]) {
+    if (r.has_images[i]) {
       h << "<td class=\"swap\" data-showing=\"actual\"><img class=\"frame\" src=\"actual/" << name
         << "\" data-actual=\"actual/" << name << "\" data-expected=\"expected/" << name
         << "\" alt=\"frame " << f.frame << "\"><br><button class=\"toggle\">show expected</button>"
@@ -524,9 +518,76 @@ DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actu
       << escape(f.status == FrameStatus::compared ? figures_text(f.stats) : f.reason)
       << "</td></tr>\n";
   }
+}
+
+// report.html: the page (summary, plot, heat scale, tracks, frames worst first).
+std::string report_html(const Report& r, bool plotted, const std::string& video) {
+  const ClipDiff& diff = r.diff;
+  const DiffReportOptions& options = r.options;
+  const DiffThresholds& t = options.thresholds;
+  std::ostringstream h;
+  const std::string v = verdict_name(r.overall);
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
+    << escape(options.title) << ": " << v << "</title>\n<style>" << kStyle
+    << "</style></head>\n<body>\n<h1>" << escape(options.title) << ": <span class=\"" << v << "\">"
+    << v << "</span></h1>\n";
+  h << "<p>expected <code>" << escape(r.expected.spec) << "</code>, actual <code>"
+    << escape(r.actual.spec) << "</code></p>\n";
+  h << "<p id=\"summary\">" << diff.frames.size() << " frames: " << diff.compared << " compared ("
+    << diff.passed << " passed, " << diff.warned << " warned, " << diff.failed << " failed), "
+    << diff.missing << " missing from actual, " << diff.extra
+    << " only in actual. Thresholds (idiff's): <code>" << escape(thresholds_text(t))
+    << "</code>. Images for the " << r.shown.size()
+    << " worst frames that did not pass; every frame's "
+    << "figures are in <a href=\"report.json\">report.json</a>."
+    << (video.empty() ? ""
+                      : " Failing frames side by side: <a href=\"failing.mp4\">failing.mp4</a>.")
+    << "</p>\n";
+  if (r.overall != Verdict::pass && !options.rebless_command.empty()) {
+    h << "<p class=\"hint\">If the change is intended, accept the actual frames as the new "
+         "reference: <code>"
+      << escape(options.rebless_command) << "</code></p>\n";
+  }
+  if (plotted) h << "<p><img id=\"plot\" src=\"error_plot.png\" alt=\"error over the clip\"></p>\n";
+  if (!r.shown.empty()) {
+    h << "<p>Heat map scale (largest channel error of a pixel):<br><img id=\"heat-scale\" "
+         "src=\"heat_scale.png\" alt=\"heat scale\"></p>\n";
+  }
+  html_tracks(r, h);
+  html_frames(r, h);
   h << "</tbody></table>\n<script>" << kScript << "</script>\n</body></html>\n";
+  return h.str();
+}
+
+}  // namespace
+
+DiffReportFiles write_diff_report(const FrameSet& expected, const FrameSet& actual,
+                                  const ClipDiff& diff, const std::vector<DiffReportTrack>& tracks,
+                                  const DiffReportOptions& options) {
+  Report report{expected, actual, diff, tracks, options, worst_first(diff), {}, {}, diff.verdict};
+  for (const DiffReportTrack& tr : tracks) report.overall = std::max(report.overall, tr.verdict);
+  DiffReportFiles files;
+  if (!report.order.empty()) files.worst_frame = diff.frames[report.order.front()].frame;
+  if (!options.junit_path.empty()) {
+    const fs::path parent = fs::path(options.junit_path).parent_path();
+    if (!parent.empty()) fs::create_directories(parent);
+    write_text(options.junit_path, junit_xml(report));
+    files.junit = options.junit_path;
+  }
+  if (options.out_dir.empty()) return files;
+  const fs::path out(options.out_dir);
+  fs::create_directories(out);
+  report.shown = frames_shown(diff, report.order, options.image_frames);
+  report.has_images.assign(diff.frames.size(), false);
+  for (size_t i : report.shown) report.has_images[i] = true;
+  files.frames_with_images = static_cast<int>(report.shown.size());
+  write_frame_images(report, out);
+  const bool plotted = write_error_plot(report, out);
+  if (options.video) files.video = write_failing_video(report, out);
+  files.json = (out / "report.json").string();
+  write_text(files.json, report_json(report, files.worst_frame).dump(2) + "\n");
   files.html = (out / "report.html").string();
-  write_text(files.html, h.str());
+  write_text(files.html, report_html(report, plotted, files.video));
   return files;
 }
 
