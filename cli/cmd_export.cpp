@@ -1,9 +1,9 @@
-// rigmap export: a rig and a parameter track as a glTF clip (rig/gltf_export.h).
+// rigmap export: a rig and a parameter track as a glTF clip (rig/gltf_clip.h).
 #include <cstdio>
 #include <memory>
 
 #include "commands.h"
-#include "rig/gltf_export.h"
+#include "rig/gltf_clip.h"
 #include "rig/rig.h"
 #include "rig/sequence_source.h"
 

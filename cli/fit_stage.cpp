@@ -16,7 +16,7 @@
 #include "retarget/tracks.h"
 #include "rig/bind.h"
 #include "rig/builtin_performance.h"
-#include "rig/gltf_export.h"
+#include "rig/gltf_clip.h"
 #include "rig/sequence_source.h"
 #include "sequence/error.h"
 #include "sequence/sequence_io.h"

@@ -14,7 +14,7 @@
 
 #include "cli_test_util.h"
 #include "rig/evaluator.h"
-#include "rig/gltf_export.h"
+#include "rig/gltf_clip.h"
 #include "rig/rig.h"
 #include "rig/rig_io.h"
 #include "sequence/sequence.h"

@@ -1,6 +1,5 @@
-// glTF 2.0 out (rig/gltf_export.h): the JSON with nlohmann::json, the binary chunk by hand.
-#include "rig/gltf_export.h"
-
+// A glTF clip out (write_gltf_clip, rig/gltf_clip.h): the JSON with nlohmann::json, the binary
+// chunk by hand.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -12,6 +11,7 @@
 #include "base/atomic_file.h"
 #include "rig/bind.h"
 #include "rig/error.h"
+#include "rig/gltf_clip.h"
 #include "rig/mesh_io.h"
 #include "rig_rules.h"
 

@@ -1,6 +1,8 @@
 #pragma once
-// glTF 2.0 out: a rig's mesh and one animation baked from a parameter track (README, "Rigs",
-// `rigmap export`).
+// A glTF clip: a rig's mesh and one animation baked from a parameter track, written as glTF 2.0
+// (write_gltf_clip, `rigmap export`; gltf_clip_write.cpp) and read back the way a viewer plays it
+// (read_gltf_clip, for checks; gltf_clip_read.cpp). Importing a glTF rig is import_gltf
+// (rig/rig_io.h).
 //
 // What the file holds:
 //   - the neutral mesh (POSITION, the neutral's area-weighted NORMAL, one primitive per material
