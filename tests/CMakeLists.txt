@@ -50,6 +50,15 @@ foreach(area IN LISTS _areas)
   gtest_discover_tests(rigmap_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# The layers of docs/architecture.md: no library includes a layer above its own (a script over
+# the #include lines), and the checker itself finds the faults of a fixture tree.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py
+           --root ${PROJECT_SOURCE_DIR})
+  add_test(NAME layers.self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py --self-test)
+endif()
+
 # Benchmarks: tests/bench/bench_<name>.cpp -> bench_<name>; they print their figures.
 if(RIGMAP_BUILD_BENCH)
   find_package(benchmark)
