@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "base/error.h"
+#include "line_raster.h"
 #include "render/text.h"
 #include "render/timeline.h"
 
@@ -23,18 +24,10 @@ int even_up(int v) { return v + (v & 1); }
 
 const Color kGuessColor{1.0f, 0.55f, 0.10f};  // the mark of frames where the mapping guesses
 
-// A 1-pixel line from (x0, y0) to (x1, y1), clipped (DDA: deterministic, no library needed).
+// A 1-pixel line from (x0, y0) to (x1, y1), clipped (line_raster.h, in float).
 void draw_line(Image& image, float x0, float y0, float x1, float y1, const Color& color) {
-  const float steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
-  const int n = std::max(1, static_cast<int>(std::ceil(steps)));
-  const uint8_t rgba[4] = {to_byte(color[0]), to_byte(color[1]), to_byte(color[2]), 255};
-  for (int i = 0; i <= n; ++i) {
-    const float t = static_cast<float>(i) / n;
-    const int x = static_cast<int>(std::lround(x0 + t * (x1 - x0)));
-    const int y = static_cast<int>(std::lround(y0 + t * (y1 - y0)));
-    if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
-    std::copy(rgba, rgba + 4, image.pixel(x, y));
-  }
+  const uint8_t rgb[3] = {to_byte(color[0]), to_byte(color[1]), to_byte(color[2])};
+  detail::step_line(x0, y0, x1, y1, detail::hairline_pen(image, rgb));
 }
 
 }  // namespace

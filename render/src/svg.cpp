@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "line_raster.h"
 #include "render/compositor.h"
 
 namespace render {
@@ -51,34 +52,6 @@ std::vector<double> marker_polygon(MarkerShape shape, double cx, double cy, doub
   return {};
 }
 
-void put(Image& im, int x, int y, const uint8_t* rgb) {
-  if (x < 0 || y < 0 || x >= im.width || y >= im.height) return;
-  uint8_t* p = im.pixel(x, y);
-  p[0] = rgb[0];
-  p[1] = rgb[1];
-  p[2] = rgb[2];
-  p[3] = 255;
-}
-
-// A line with a round pen of diameter `thick` pixels, by stepping along its longer axis.
-void raster_line(Image& im, double x0, double y0, double x1, double y1, const uint8_t* rgb,
-                 double thick) {
-  const double dx = x1 - x0, dy = y1 - y0;
-  const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(dx), std::abs(dy)))));
-  const double r = std::max(0.5, thick / 2.0);
-  const int ri = static_cast<int>(std::ceil(r));
-  for (int i = 0; i <= steps; ++i) {
-    const double t = static_cast<double>(i) / steps;
-    const double cx = x0 + t * dx, cy = y0 + t * dy;
-    const int bx = static_cast<int>(std::floor(cx)), by = static_cast<int>(std::floor(cy));
-    for (int y = by - ri; y <= by + ri + 1; ++y)
-      for (int x = bx - ri; x <= bx + ri + 1; ++x) {
-        const double ox = x + 0.5 - cx, oy = y + 0.5 - cy;
-        if (ox * ox + oy * oy <= r * r) put(im, x, y, rgb);
-      }
-  }
-}
-
 // Pixel centres inside a convex polygon (or a circle when `polygon` is empty).
 void raster_marker(Image& im, MarkerShape shape, double cx, double cy, double r,
                    const uint8_t* rgb) {
@@ -100,7 +73,7 @@ void raster_marker(Image& im, MarkerShape shape, double cx, double cy, double r,
           in = (bx - ax) * (py - ay) - (by - ay) * (px - ax) >= 0.0;
         }
       }
-      if (in) put(im, x, y, rgb);
+      if (in) detail::put_pixel(im, x, y, rgb);
     }
 }
 
@@ -326,8 +299,8 @@ Image rasterize(const VectorScene& scene, int supersample) {
       case VectorItem::Kind::line:
       case VectorItem::Kind::polyline:
         for (size_t i = 0; i + 3 < it.points.size(); i += 2) {
-          raster_line(im, it.points[i] * s, it.points[i + 1] * s, it.points[i + 2] * s,
-                      it.points[i + 3] * s, rgb, it.stroke * s);
+          detail::step_line(it.points[i] * s, it.points[i + 1] * s, it.points[i + 2] * s,
+                            it.points[i + 3] * s, detail::round_pen(im, rgb, it.stroke * s));
         }
         break;
       case VectorItem::Kind::rect: {
