@@ -98,34 +98,66 @@ double nice_scale(double value) {
   return 10.0 * decade;
 }
 
+std::array<uint8_t, 3> heat_color(double t) {
+  // Control points (t, r, g, b), dark to bright.
+  static constexpr float kHeat[][4] = {{0.00f, 0, 0, 4},      {0.20f, 66, 10, 104},
+                                       {0.40f, 147, 38, 103}, {0.60f, 221, 81, 58},
+                                       {0.80f, 252, 165, 10}, {1.00f, 252, 255, 164}};
+  t = std::clamp(t, 0.0, 1.0);
+  size_t i = 0;
+  while (i + 2 < std::size(kHeat) && t > kHeat[i + 1][0]) ++i;
+  const float* p = kHeat[i];
+  const float* q = kHeat[i + 1];
+  const double u = (t - p[0]) / (q[0] - p[0]);
+  std::array<uint8_t, 3> c{};
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<uint8_t>(std::lround(p[k + 1] + u * (q[k + 1] - p[k + 1])));
+  return c;
+}
+
+void draw_legend(Image& image, int x, int y, int width, int height,
+                 const std::function<Color(double)>& color_of,
+                 const std::array<std::string, 3>& labels, const LegendStyle& style) {
+  const std::string font = style.font.empty() ? default_font_path() : style.font;
+  for (int i = 0; i < width; ++i) {
+    fill_rect(image, x + i, y, 1, height,
+              color_of(static_cast<double>(i) / std::max(1, width - 1)));
+  }
+  bool middle = true;
+  if (style.drop_crowded_middle) {
+    // The middle label only where it clears the ends (a gap of a font size each side).
+    const int room = width / 2 - std::max(text_width(labels[0], style.font_size, font),
+                                          text_width(labels[2], style.font_size, font));
+    middle = text_width(labels[1], style.font_size, font) / 2 + style.font_size <= room;
+  }
+  for (int k = 0; k <= 2; ++k) {
+    const int tick_x = x + (width - 1) * k / 2;
+    fill_rect(image, tick_x, y + height, 1, style.tick, style.text);
+    const std::string& label = k == 1 && !middle ? std::string() : labels[static_cast<size_t>(k)];
+    const TextAlign align = k == 0   ? TextAlign::left
+                            : k == 2 ? TextAlign::right
+                                     : TextAlign::center;
+    draw_text(image, tick_x, y + height + style.tick + style.font_size, label, style.font_size,
+              style.text, font, align);
+  }
+}
+
 void draw_error_legend(Image& image, int x, int y, int width, int height, double max_value,
                        const std::string& unit, int font_size, const Color& text_color,
                        const std::string& font) {
   if (width < 2 || height < 1) return;
-  const std::string font_path = font.empty() ? default_font_path() : font;
-  for (int i = 0; i < width; ++i) {
-    fill_rect(image, x + i, y, 1, height, error_color(static_cast<double>(i) / (width - 1)));
-  }
-  std::string labels[3];
+  std::array<std::string, 3> labels;
   for (int k = 0; k <= 2; ++k) {
     char number[32];
     std::snprintf(number, sizeof number, "%.3g", max_value * k / 2.0);
-    labels[k] = k == 2 ? std::string(number) + " " + unit : std::string(number);
+    labels[static_cast<size_t>(k)] =
+        k == 2 ? std::string(number) + " " + unit : std::string(number);
   }
-  // The middle label only where it clears the ends (a gap of a font size each side).
-  const int room = width / 2 - std::max(text_width(labels[0], font_size, font_path),
-                                        text_width(labels[2], font_size, font_path));
-  if (text_width(labels[1], font_size, font_path) / 2 + font_size > room) labels[1].clear();
-  for (int k = 0; k <= 2; ++k) {
-    const int tick_x = x + (width - 1) * k / 2;
-    fill_rect(image, tick_x, y + height, 1, 3, text_color);
-    const std::string& label = labels[k];
-    const TextAlign align = k == 0   ? TextAlign::left
-                            : k == 2 ? TextAlign::right
-                                     : TextAlign::center;
-    draw_text(image, tick_x, y + height + 3 + font_size, label, font_size, text_color, font_path,
-              align);
-  }
+  LegendStyle style;
+  style.font_size = font_size;
+  style.text = text_color;
+  style.font = font;
+  draw_legend(image, x, y, width, height, error_color, labels, style);
 }
 
 }  // namespace render

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "render/colormap.h"
 #include "render/text.h"
 
 namespace render {
@@ -223,27 +224,6 @@ Image abs_diff_image(const Image& a, const Image& b, double scale) {
   return out;
 }
 
-namespace {
-
-// Control points of the heat colour map (t, r, g, b), dark to bright.
-constexpr float kHeat[][4] = {{0.00f, 0, 0, 4},     {0.20f, 66, 10, 104},  {0.40f, 147, 38, 103},
-                              {0.60f, 221, 81, 58}, {0.80f, 252, 165, 10}, {1.00f, 252, 255, 164}};
-
-std::array<uint8_t, 3> heat_color(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  size_t i = 0;
-  while (i + 2 < std::size(kHeat) && t > kHeat[i + 1][0]) ++i;
-  const float* p = kHeat[i];
-  const float* q = kHeat[i + 1];
-  const double u = (t - p[0]) / (q[0] - p[0]);
-  std::array<uint8_t, 3> c{};
-  for (int k = 0; k < 3; ++k)
-    c[k] = static_cast<uint8_t>(std::lround(p[k + 1] + u * (q[k + 1] - p[k + 1])));
-  return c;
-}
-
-}  // namespace
-
 Image heat_map_image(const Image& a, const Image& b, double max_value) {
   require_same_size(a, b, "heat_map_image");
   std::array<std::array<uint8_t, 3>, 256> lut;
@@ -270,24 +250,23 @@ Image heat_scale_image(double max_value, int width, int height) {
   check_font(font);
   Image out(width, height, {1.0f, 1.0f, 1.0f});
   const int margin = 16, bar_h = std::max(8, height / 3);
-  const int bar_w = width - 2 * margin;
-  for (int x = 0; x < bar_w; ++x) {
-    const auto c = heat_color(static_cast<double>(x) / std::max(1, bar_w - 1));
-    fill_rect(out, margin + x, 4, 1, bar_h, {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f});
-  }
-  const int font_size = std::max(10, height / 4);
-  for (int k = 0; k <= 2; ++k) {
+  std::array<std::string, 3> labels = {"0", "", ""};
+  for (int k = 1; k <= 2; ++k) {
     const double v = max_value * k / 2.0;
-    const int x = margin + (bar_w - 1) * k / 2;
-    fill_rect(out, x, 4 + bar_h, 1, 4, {0, 0, 0});
     char label[64];
     std::snprintf(label, sizeof label, "%.3g (%.0f/255)", v, v * 255.0);
-    const TextAlign align = k == 0   ? TextAlign::left
-                            : k == 2 ? TextAlign::right
-                                     : TextAlign::center;
-    draw_text(out, x, 8 + bar_h + font_size, k == 0 ? "0" : label, font_size, {0, 0, 0}, font,
-              align);
+    labels[static_cast<size_t>(k)] = label;
   }
+  LegendStyle style;
+  style.font_size = std::max(10, height / 4);
+  style.font = font;
+  style.tick = 4;
+  style.drop_crowded_middle = false;
+  const auto color_of = [](double t) {
+    const auto c = heat_color(t);
+    return Color{c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f};
+  };
+  draw_legend(out, margin, 4, width - 2 * margin, bar_h, color_of, labels, style);
   return out;
 }
 
