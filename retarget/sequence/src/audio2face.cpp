@@ -80,7 +80,10 @@ Sequence parse_audio2face(const std::string& text, const std::string& file,
         json.begin_array(row);
         size_t width = 0;
         while (json.next_item()) {
-          weights.push_back(json.number(row + "[" + std::to_string(width) + "]"));
+          // The key path of a message only for a value that fails (a long take has millions).
+          double weight = 0;
+          if (!json.try_number(weight)) json.number(row + "[" + std::to_string(width) + "]");
+          weights.push_back(weight);
           ++width;
         }
         row_widths.push_back(width);

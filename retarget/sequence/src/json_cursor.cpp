@@ -251,14 +251,10 @@ std::string JsonCursor::string(const std::string& what) {
   }
 }
 
-double JsonCursor::number(const std::string& what) {
+size_t JsonCursor::scan_number(double& value, std::string_view& token, int& problem) {
   if (peek() != '0') {
-    // NaN / Infinity are not JSON, but some writers emit them: say so.
-    if (text_.compare(pos_, 3, "NaN") == 0 || text_.compare(pos_, 8, "Infinity") == 0) {
-      fail(what + ": found " + quote(text_.substr(pos_, 8)) +
-           " (not finite, and not JSON), expected a finite number");
-    }
-    expected(what, "a number");
+    problem = 1;
+    return 0;
   }
   // -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?
   size_t end = pos_;
@@ -278,13 +274,43 @@ double JsonCursor::number(const std::string& what) {
     if (end < text_.size() && (text_[end] == '+' || text_[end] == '-')) ++end;
     ok = digits();
   }
-  const std::string_view token = text_.substr(pos_, end - pos_);
-  if (!ok) fail(what + ": " + quote(token) + " is not a JSON number");
-  double v = 0;
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
-  if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(v)) {
-    fail(what + ": " + quote(token) + " is out of range, expected a finite number");
+  token = text_.substr(pos_, end - pos_);
+  if (!ok) {
+    problem = 2;
+    return 0;
   }
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(value)) {
+    problem = 3;
+    return 0;
+  }
+  return end;
+}
+
+bool JsonCursor::try_number(double& value) {
+  std::string_view token;
+  int problem = 0;
+  const size_t end = scan_number(value, token, problem);
+  if (end == 0) return false;
+  pos_ = end;
+  return true;
+}
+
+double JsonCursor::number(const std::string& what) {
+  double v = 0;
+  std::string_view token;
+  int problem = 0;
+  const size_t end = scan_number(v, token, problem);
+  if (problem == 1) {
+    // NaN / Infinity are not JSON, but some writers emit them: say so.
+    if (text_.compare(pos_, 3, "NaN") == 0 || text_.compare(pos_, 8, "Infinity") == 0) {
+      fail(what + ": found " + quote(text_.substr(pos_, 8)) +
+           " (not finite, and not JSON), expected a finite number");
+    }
+    expected(what, "a number");
+  }
+  if (problem == 2) fail(what + ": " + quote(token) + " is not a JSON number");
+  if (problem == 3) fail(what + ": " + quote(token) + " is out of range, expected a finite number");
   pos_ = end;
   return v;
 }

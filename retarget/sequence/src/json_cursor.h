@@ -32,7 +32,11 @@ class JsonCursor {
   void begin_array(const std::string& what);
   bool next_item();
 
-  double number(const std::string& what);      // a finite number
+  double number(const std::string& what);  // a finite number
+  // The same without a message: false (the cursor left where it was) where number() would
+  // throw, so that a hot loop builds the key path of its message only when it fails (call
+  // number(what) then for the message).
+  bool try_number(double& value);
   long long integer(const std::string& what);  // a number with an integral value, |v| < 2^53
   std::string string(const std::string& what);
   void skip_value();  // any value, nested ones included
@@ -51,6 +55,9 @@ class JsonCursor {
   std::string found();  // what the next token is, for messages
   void close_nested();
   void enter();
+  // Scans the number at the cursor into `value` and `token` (its text) and returns its end, or
+  // 0 with `problem` set: 1 not a number token, 2 not a JSON number, 3 out of range.
+  size_t scan_number(double& value, std::string_view& token, int& problem);
 
   std::string_view text_;
   std::string file_;
