@@ -8,6 +8,10 @@
 #include "pipeline/frame_selection.h"
 #include "pipeline/render_options.h"
 #include "render/clip.h"
+#include "render/clip_outputs.h"
+#include "render/clip_source.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "rig/bind.h"
 
 namespace rigmap_python {

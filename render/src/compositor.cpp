@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "base/error.h"
+#include "line_raster.h"
 #include "render/text.h"
+#include "render/timeline.h"
 
 namespace render {
 
@@ -22,18 +24,10 @@ int even_up(int v) { return v + (v & 1); }
 
 const Color kGuessColor{1.0f, 0.55f, 0.10f};  // the mark of frames where the mapping guesses
 
-// A 1-pixel line from (x0, y0) to (x1, y1), clipped (DDA: deterministic, no library needed).
+// A 1-pixel line from (x0, y0) to (x1, y1), clipped (line_raster.h, in float).
 void draw_line(Image& image, float x0, float y0, float x1, float y1, const Color& color) {
-  const float steps = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
-  const int n = std::max(1, static_cast<int>(std::ceil(steps)));
-  const uint8_t rgba[4] = {to_byte(color[0]), to_byte(color[1]), to_byte(color[2]), 255};
-  for (int i = 0; i <= n; ++i) {
-    const float t = static_cast<float>(i) / n;
-    const int x = static_cast<int>(std::lround(x0 + t * (x1 - x0)));
-    const int y = static_cast<int>(std::lround(y0 + t * (y1 - y0)));
-    if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
-    std::copy(rgba, rgba + 4, image.pixel(x, y));
-  }
+  const uint8_t rgb[3] = {to_byte(color[0]), to_byte(color[1]), to_byte(color[2])};
+  detail::step_line(x0, y0, x1, y1, detail::hairline_pen(image, rgb));
 }
 
 }  // namespace
@@ -344,46 +338,6 @@ Image make_slate(int width, int height, const SlateOptions& options) {
     y += step;
   }
   return slate;
-}
-
-Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
-                         const ContactSheetOptions& options) {
-  if (tiles.empty())
-    throw rigmap::InputError("", "contact sheet", "no frames, expected at least one");
-  if (captions.size() != tiles.size()) {
-    throw std::invalid_argument("contact sheet: " + std::to_string(captions.size()) +
-                                " captions for " + std::to_string(tiles.size()) + " tiles");
-  }
-  const std::string font = options.font.empty() ? default_font_path() : options.font;
-  check_font(font);
-  const int n = static_cast<int>(tiles.size());
-  const int cols = std::max(1, std::min(options.columns, n));
-  const int rows = (n + cols - 1) / cols;
-  const int tw = tiles[0].width, th = tiles[0].height;
-  const int fs = options.font_size;
-  const int m = std::max(4, fs / 2);
-  const int caption = fs + m;
-  const int title = options.title.empty() ? 0 : fs + 2 * m;
-  Image sheet(even_up(m + cols * (tw + m)), even_up(title + m + rows * (th + caption + m)),
-              options.background);
-  if (!options.title.empty()) {
-    draw_text(sheet, m, m + fs, fit_text(options.title, sheet.width - 2 * m, fs, font), fs,
-              options.text_color, font);
-  }
-  Image fitted;
-  for (int i = 0; i < n; ++i) {
-    const int x = m + (i % cols) * (tw + m);
-    const int y = title + m + (i / cols) * (th + caption + m);
-    if (tiles[i].width == tw && tiles[i].height == th) {
-      blit(tiles[i], sheet, x, y);
-    } else {
-      fit_image(tiles[i], tw, th, options.background, fitted);
-      blit(fitted, sheet, x, y);
-    }
-    draw_text(sheet, x + tw / 2, y + th + fs, fit_text(captions[i], tw, fs, font), fs,
-              options.text_color, font, TextAlign::center);
-  }
-  return sheet;
 }
 
 }  // namespace render

@@ -8,8 +8,10 @@
 
 #include "pipeline/job.h"
 #include "pipeline/stages.h"
+#include "render/clip.h"
 #include "render/compositor.h"
 #include "render/figure.h"
+#include "render/timeline.h"
 
 namespace pipeline {
 using nlohmann::json;

@@ -8,6 +8,10 @@
 #include "pipeline/stages.h"
 #include "render/audio.h"
 #include "render/camera.h"
+#include "render/clip.h"
+#include "render/clip_outputs.h"
+#include "render/review.h"
+#include "render/timeline.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
 

@@ -11,6 +11,7 @@
 #include "pipeline/report.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
+#include "render/clip_outputs.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
 

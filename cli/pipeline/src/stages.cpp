@@ -9,7 +9,7 @@
 #include "pipeline/job_paths.h"
 #include "pipeline/report.h"
 #include "render/audio.h"
-#include "render/clip.h"
+#include "render/timeline.h"
 
 namespace pipeline {
 namespace fs = std::filesystem;
