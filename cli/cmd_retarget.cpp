@@ -10,6 +10,7 @@
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
+#include "retarget/model_map.h"
 #include "retarget/sequence_io.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
@@ -55,7 +56,7 @@ retarget::FitSpec fit_spec(RetargetOptions& o) {
 
 void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
                    const retarget::Sequence& examples, const retarget::FittedMethod& fitted,
-                   double smooth, long extrapolating, int rig_bound) {
+                   double smooth, long extrapolating, int rig_bound, bool verbose) {
   const retarget::Model& model = fitted.model;
   std::printf("%s: %d frames (%d valid), %d labels, %d -> %d channels\n", o.source.c_str(),
               source.num_frames(), source.num_valid(), model.num_labels, source.num_channels(),
@@ -81,6 +82,12 @@ void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
     if (model.options.kernel != retarget::KernelType::kLinear) {
       std::printf("landmarks: %d (feature rank %d)\n", static_cast<int>(model.landmarks.rows()),
                   model.feature_rank);
+    }
+  }
+  if (verbose) {
+    std::printf("what each output learnt:\n");
+    for (const std::string& line : retarget::output_map_lines(model)) {
+      std::printf("  %s\n", line.c_str());
     }
   }
   if (smooth > 0) std::printf("smoothed: RTS, tau = %g s\n", smooth);
@@ -148,7 +155,8 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     retarget::save_model(fitted.model, o.model_out, retarget::model_notes(fitted, smooth));
   }
   if (!global.quiet) {
-    print_summary(o, source, examples, fitted, smooth, (distance.array() > 1.0).count(), rig_bound);
+    print_summary(o, source, examples, fitted, smooth, (distance.array() > 1.0).count(), rig_bound,
+                  global.verbose);
   }
 }
 

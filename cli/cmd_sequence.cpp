@@ -10,6 +10,8 @@
 #include "retarget/anim.h"
 #include "retarget/error.h"
 #include "retarget/livelinkface.h"
+#include "retarget/model_io.h"
+#include "retarget/model_map.h"
 #include "retarget/sequence_io.h"
 #include "rig/sequence_source.h"
 #include "sequence_options.h"
@@ -92,7 +94,35 @@ void print_sequence_info(const std::string& path, const retarget::Sequence& sequ
   }
 }
 
+// A rigmap model file (retarget --model-out): a .json whose text names the model format.
+bool is_model_file(const std::string& path) {
+  if (std::filesystem::path(path).extension() != ".json") return false;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  char buf[4096];
+  const size_t got = std::fread(buf, 1, sizeof buf, f);
+  std::fclose(f);
+  return std::string(buf, got).find("\"rigmap-model\"") != std::string::npos;
+}
+
+void print_model_info(const std::string& path) {
+  const retarget::Model model = retarget::load_model(path);
+  std::printf("%s\n", path.c_str());
+  std::printf("  format:       rigmap model (%s)\n", model.method().c_str());
+  std::printf("  inputs:       %d channels\n", model.input_dim());
+  std::printf("  outputs:      %d channels\n", model.output_dim());
+  std::printf("  labels:       %d (fitted on %d frames)\n", model.num_labels, model.fit_frames);
+  std::printf("  what each output learnt:\n");
+  for (const std::string& line : retarget::output_map_lines(model)) {
+    std::printf("    %s\n", line.c_str());
+  }
+}
+
 void run_info(const InfoOptions& options, const GlobalOptions& global) {
+  if (is_model_file(options.path)) {
+    if (!global.quiet) print_model_info(options.path);
+    return;
+  }
   if (rig::is_builtin_sequence(options.path)) {
     const retarget::Sequence sequence = rig::load_sequence(options.path);
     if (!global.quiet) print_sequence_info(options.path, sequence);
@@ -156,7 +186,8 @@ void add_sequence_commands(CLI::App& app, const GlobalOptions& global) {
         "Describe a file. For a sequence (generic CSV, Live Link Face CSV, Maya .anim, "
         "Audio2Face JSON, OpenFace CSV, MediaPipe JSON): format, "
         "frames, valid frames, channels, frame rate, duration and each channel's min / max / "
-        "mean over the valid frames. For a mesh or a rig: its summary.");
+        "mean over the valid frames. For a mesh or a rig: its summary. For a model file "
+        "(retarget --model-out): its method and each output's map as a readable line.");
     info->add_option("FILE", info_options->path, "The file to describe (or builtin:performance)")
         ->required();
     add_source_flags(info, info_options->read);

@@ -150,6 +150,7 @@ TEST(AutoMethod, BaselineKeptUnlessAnotherIsClearlyBetter) {
   for (int i = 0; i < 8; ++i) Y.row(i) = T.row(rows[static_cast<size_t>(i)]);
   retarget::AutoOptions o;
   o.switch_margin = 1;
+  o.sparse_switch_margin = 1;
   o.clamp_margin = -1;
   std::vector<retarget::AutoChoice> choices;
   const retarget::Model m = retarget::fit_auto(perf.values, rows, Y, {}, o, &choices);
@@ -358,6 +359,7 @@ TEST(AutoMethod, SafetyRulesKeepTheBaseline) {
   // A standard-error rule no candidate can pass, or a search that starts above l: ridge.
   for (int rule = 0; rule < 2; ++rule) {
     retarget::AutoOptions o;
+    o.sparse_raw = o.sparse_scaled = false;  // the sparse rules: rig_auto_sparse_test.cpp
     o.clamp_margin = -1;
     o.switch_margin = 0;
     o.switch_se = rule == 0 ? 1e9 : 0.0;

@@ -1,16 +1,22 @@
+// Method auto (retarget/auto_method.h) in four steps: the candidates (each with its leave-one-out
+// residuals over the labels and a way to fit it), their scores, the choice per output, and the
+// composite model of the winners.
 #include "retarget/auto_method.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include "fit_detail.h"
 #include "retarget/channel_names.h"
 #include "retarget/error.h"
+#include "retarget/parallel.h"
 #include "retarget/rls.h"
+#include "retarget/sparse.h"
 #include "retarget/suggest_strategies.h"
 
 namespace retarget {
@@ -22,12 +28,424 @@ std::string fmt(double v) {
   return buf;
 }
 
-}  // namespace
+// One candidate: its LOO residuals per output and how to fit it.
+struct Candidate {
+  std::string label;                       // the part's label
+  std::vector<std::string> output_labels;  // per output (empty: label for every output)
+  Eigen::MatrixXd loo;                     // l x n LOO residuals
+  std::vector<uint8_t> eligible;           // per output (empty: every output)
+  std::vector<int> prior_col;              // per output: + 1 at this source channel (-1: none)
+  bool scaled = false;                     // fitted on the range-scaled source
+  bool pooled = false;                     // per_output off: scored by the sum over outputs
+  bool sparse = false;                     // the sparse rules for leaving the baseline
+  std::function<Model()> fit;              // all n outputs; called only for winners
 
-Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
-               const Eigen::MatrixXd& Y_L, const std::vector<uint8_t>& valid,
-               const AutoOptions& options, std::vector<AutoChoice>* choices,
-               const std::vector<std::string>& input_names) {
+  bool eligible_for(long j) const {
+    return eligible.empty() || eligible[static_cast<size_t>(j)] != 0;
+  }
+  const std::string& label_for(long j) const {
+    return output_labels.empty() ? label : output_labels[static_cast<size_t>(j)];
+  }
+};
+
+// What every candidate family needs.
+struct Setup {
+  Setup(const Eigen::MatrixXd& X, const std::vector<int>& rows, const Eigen::MatrixXd& Y,
+        const std::vector<uint8_t>& v, const AutoOptions& o, const std::vector<std::string>& names)
+      : X_all(X), labelled(rows), Y_L(Y), valid(v), options(o), input_names(names) {}
+  const Eigen::MatrixXd& X_all;
+  const std::vector<int>& labelled;
+  const Eigen::MatrixXd& Y_L;
+  const std::vector<uint8_t>& valid;
+  const AutoOptions& options;
+  const std::vector<std::string>& input_names;
+  long n = 0;
+  bool search = false;       // the wider search (min_labels_for_search)
+  Eigen::RowVectorXd scale;  // range scale of the source's channels
+  Eigen::MatrixXd X_scaled;
+  std::vector<int> prior_col;  // per output: the source column of its name, or -1
+  bool any_prior = false;
+  MethodOptions lin;  // rls-none-linear at the contract's alpha
+};
+
+using ProblemPtr = std::shared_ptr<const detail::Problem>;
+using FeaturesPtr = std::shared_ptr<const detail::Features>;
+
+// ---- Candidates ----
+
+// A closed-form rls candidate on a prepared problem; prior_col: add 1 at (prior_col[j], j).
+Candidate rls_candidate(const Setup& s, const ProblemPtr& P, const FeaturesPtr& f, MethodOptions o,
+                        const std::string& label, bool scaled, bool with_prior = false) {
+  const double beta_eff = o.regularizer == Regularizer::kNone ? 0.0 : o.beta * P->beta_factor();
+  Candidate c;
+  c.label = label;
+  c.loo = solve_rls(f->Phi_L, P->Y, f->G, o.alpha, beta_eff, true).loo_residual;
+  c.scaled = scaled;
+  c.pooled = !with_prior && !s.options.per_output;
+  if (with_prior) {
+    c.prior_col = s.prior_col;
+    c.eligible.resize(static_cast<size_t>(s.n));
+    for (long j = 0; j < s.n; ++j)
+      c.eligible[static_cast<size_t>(j)] = s.prior_col[static_cast<size_t>(j)] >= 0;
+  }
+  c.fit = [P, f, o]() { return detail::fit_prepared(*P, *f, o); };
+  return c;
+}
+
+void add_ridge_candidates(const Setup& s, std::vector<Candidate>& out) {
+  if (!s.options.raw) return;
+  auto P = std::make_shared<const detail::Problem>(
+      detail::prepare(s.X_all, s.labelled, s.Y_L, s.lin, s.valid));
+  auto f = std::make_shared<const detail::Features>(
+      detail::featurize(*P, detail::kernel_params(s.lin, P->scale_gamma)));
+  out.push_back(
+      rls_candidate(s, P, f, s.lin, "raw rls-none-linear alpha=" + fmt(s.lin.alpha), false));
+  for (double a : s.search ? s.options.alphas : std::vector<double>{}) {
+    MethodOptions o = s.lin;
+    o.alpha = a;
+    out.push_back(rls_candidate(s, P, f, o, "raw rls-none-linear alpha=" + fmt(a), false));
+  }
+}
+
+// The name-matched prior itself, and ridge on the residual y - x_c.
+void add_prior_candidates(const Setup& s, std::vector<Candidate>& out) {
+  if (!s.any_prior) return;
+  auto Pm = std::make_shared<detail::Problem>(
+      detail::prepare(s.X_all, s.labelled, s.Y_L, s.lin, s.valid));
+  const long l = Pm->Y.rows();
+  // R = Y - the prior at the labels; the LOO residuals of a fit to R are those of y.
+  Eigen::MatrixXd R = Pm->Y;
+  for (long j = 0; j < s.n; ++j) {
+    const int c = s.prior_col[static_cast<size_t>(j)];
+    if (c < 0) continue;
+    for (long i = 0; i < l; ++i) R(i, j) -= Pm->X(Pm->labelled[static_cast<size_t>(i)], c);
+  }
+  {
+    // The prior itself: no parameters, its residuals are its LOO residuals.
+    Candidate c;
+    c.label = "prior: the source channel of the same name";
+    c.loo = R;
+    c.eligible.resize(static_cast<size_t>(s.n));
+    for (long j = 0; j < s.n; ++j)
+      c.eligible[static_cast<size_t>(j)] = s.prior_col[static_cast<size_t>(j)] >= 0;
+    const long D = Pm->X.cols();
+    const int frames = static_cast<int>(Pm->X.rows());
+    const MethodOptions lin = s.lin;
+    const std::vector<int> cols = s.prior_col;
+    c.fit = [lin, frames, l, D, cols]() {
+      Model m;
+      m.options = lin;
+      m.fit_frames = frames;
+      m.num_labels = static_cast<int>(l);
+      m.weights = Eigen::MatrixXd::Zero(D, static_cast<long>(cols.size()));
+      m.bias = Eigen::RowVectorXd::Zero(static_cast<long>(cols.size()));
+      for (size_t j = 0; j < cols.size(); ++j) {
+        if (cols[j] >= 0) m.weights(cols[j], static_cast<long>(j)) = 1.0;
+      }
+      return m;
+    };
+    out.push_back(std::move(c));
+  }
+  Pm->Y = R;
+  const ProblemPtr P = Pm;
+  auto f = std::make_shared<const detail::Features>(
+      detail::featurize(*P, detail::kernel_params(s.lin, P->scale_gamma)));
+  for (double a : s.options.alphas) {
+    MethodOptions o = s.lin;
+    o.alpha = a;
+    out.push_back(rls_candidate(
+        s, P, f, o, "prior + raw rls-none-linear on the residual alpha=" + fmt(a), false, true));
+  }
+}
+
+void add_scaled_candidates(const Setup& s, std::vector<Candidate>& out) {
+  if (!s.options.scaled || !s.search) return;
+  bool graph = false;
+  for (double b : s.options.betas) graph = graph || b > 0;
+  MethodOptions g = s.lin;
+  g.regularizer = graph ? Regularizer::kLle : Regularizer::kNone;
+  auto P = std::make_shared<const detail::Problem>(
+      detail::prepare(s.X_scaled, s.labelled, s.Y_L, g, s.valid));
+  auto f = std::make_shared<const detail::Features>(
+      detail::featurize(*P, detail::kernel_params(g, P->scale_gamma)));
+  for (double a : s.options.alphas) {
+    for (double b : s.options.betas) {
+      MethodOptions o = g;
+      o.alpha = a;
+      o.beta = b;
+      if (b == 0) o.regularizer = Regularizer::kNone;
+      out.push_back(rls_candidate(s, P, f, o,
+                                  b == 0
+                                      ? "scaled rls-none-linear alpha=" + fmt(a)
+                                      : "scaled rls-lle-linear alpha=" + fmt(a) + " beta=" + fmt(b),
+                                  true));
+    }
+  }
+}
+
+void add_rbf_candidates(const Setup& s, std::vector<Candidate>& out) {
+  if (!s.options.rbf || !s.search) return;
+  MethodOptions r = s.lin;
+  r.kernel = KernelType::kRbf;
+  r.landmarks = 1;  // m = l: exact kernel ridge on the labels
+  auto P = std::make_shared<const detail::Problem>(
+      detail::prepare(s.X_scaled, s.labelled, s.Y_L, r, s.valid));
+  for (double gf : s.options.gamma_factors) {
+    MethodOptions o = r;
+    o.gamma = P->scale_gamma * gf;
+    auto f = std::make_shared<const detail::Features>(
+        detail::featurize(*P, detail::kernel_params(o, P->scale_gamma)));
+    for (double a : s.options.alphas) {
+      o.alpha = a;
+      out.push_back(rls_candidate(
+          s, P, f, o, "scaled rls-none-rbf gamma=" + fmt(o.gamma) + " alpha=" + fmt(a), true));
+    }
+  }
+}
+
+// One sparse family: per output the elastic net path at l1 ratio `ratio` on the labelled rows of
+// `X` (the source, or its range-scaled copy), the penalty by LOO refits; `centred`: the fit of
+// y - x_c for outputs with a prior (the others are not eligible).
+Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled, double ratio,
+                           bool centred) {
+  const AutoOptions& opt = s.options;
+  const long l = static_cast<long>(s.labelled.size()), D = X.cols(), n = s.n;
+  Eigen::MatrixXd XL(l, D);
+  for (long i = 0; i < l; ++i) XL.row(i) = X.row(s.labelled[static_cast<size_t>(i)]);
+  const ElasticNetProblem problem(XL);
+  std::string family = std::string(ratio == 1.0 ? "lasso" : "elastic net l1_ratio=" + fmt(ratio)) +
+                       (scaled ? " scaled" : " raw");
+  if (centred) family = "prior + " + family + " on the residual";
+  Candidate c;
+  c.label = family + " (penalty per output by leave-one-out)";
+  c.sparse = true;
+  c.scaled = scaled;
+  c.loo.resize(l, n);
+  c.output_labels.resize(static_cast<size_t>(n));
+  c.eligible.assign(static_cast<size_t>(n), true);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(D, n);
+  Eigen::RowVectorXd b = Eigen::RowVectorXd::Zero(n);
+  // Each output on its own: the same bits whatever the thread count.
+  parallel_for_chunks(n, 1, [&](long j0, long j1) {
+    for (long j = j0; j < j1; ++j) {
+      const size_t u = static_cast<size_t>(j);
+      const int prior = s.prior_col.empty() ? -1 : s.prior_col[u];
+      if (centred && prior < 0) {
+        c.eligible[u] = false;
+        c.loo.col(j).setConstant(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      Eigen::VectorXd y = s.Y_L.col(j);
+      if (centred) {
+        for (long i = 0; i < l; ++i) y(i) -= s.X_all(s.labelled[static_cast<size_t>(i)], prior);
+      }
+      ElasticNetOptions eo;
+      eo.l1_ratio = ratio;
+      eo.tol = opt.sparse_tol;
+      eo.max_sweeps = opt.sparse_max_sweeps;
+      if (opt.sparse_nonnegative && !centred) {
+        const double lo = opt.rig_min.empty() ? s.Y_L.col(j).minCoeff() : opt.rig_min[u];
+        eo.nonnegative = lo >= 0;
+      }
+      const std::vector<double> lambdas =
+          elastic_net_penalties(XL, y, eo, opt.sparse_penalties, opt.sparse_min_ratio);
+      const Eigen::MatrixXd loo = problem.loo_residuals(y, lambdas, eo);
+      const int k = choose_penalty(loo, lambdas, opt.sparse_se);
+      const ElasticNetPath path = problem.path(y, lambdas, eo);
+      c.loo.col(j) = loo.col(k);
+      W.col(j) = path.w.col(k);
+      b(j) = path.b(k);
+      int used = 0;
+      for (long d = 0; d < D; ++d) used += path.w(d, k) != 0.0;
+      c.output_labels[u] = family + (eo.nonnegative ? " non-negative" : "") +
+                           " lambda=" + fmt(lambdas[static_cast<size_t>(k)]) + " (" +
+                           std::to_string(used) + " channel" + (used == 1 ? "" : "s") + ")";
+    }
+  });
+  bool any = false;
+  for (bool e : c.eligible) any = any || e;
+  if (!any) return Candidate{};
+  if (centred) c.prior_col = s.prior_col;
+  const MethodOptions lin = s.lin;
+  const int frames = static_cast<int>(
+      std::count_if(s.valid.begin(), s.valid.end(), [](uint8_t v) { return v != 0; }));
+  const int fit_frames = s.valid.empty() ? static_cast<int>(X.rows()) : frames;
+  c.fit = [W, b, lin, fit_frames, l]() {
+    Model m;
+    m.options = lin;
+    m.fit_frames = fit_frames;
+    m.num_labels = static_cast<int>(l);
+    m.weights = W;
+    m.bias = b;
+    return m;
+  };
+  return c;
+}
+
+void add_sparse_candidates(const Setup& s, std::vector<Candidate>& out) {
+  const AutoOptions& o = s.options;
+  if (s.labelled.size() < 3) return;  // leave-one-out needs 3 labels
+  for (int scaled = 0; scaled < 2; ++scaled) {
+    if (!(scaled ? o.sparse_scaled : o.sparse_raw)) continue;
+    const Eigen::MatrixXd& X = scaled ? s.X_scaled : s.X_all;
+    for (double ratio : o.sparse_l1_ratios) {
+      Candidate c = sparse_candidate(s, X, scaled != 0, ratio, false);
+      if (c.fit) out.push_back(std::move(c));
+      if (o.sparse_prior && s.any_prior) {
+        Candidate p = sparse_candidate(s, X, scaled != 0, ratio, true);
+        if (p.fit) out.push_back(std::move(p));
+      }
+    }
+  }
+}
+
+// ---- Scoring ----
+
+// Per output: the mean squared LOO residual (the sum over outputs for a pooled candidate;
+// infinity where it is not eligible).
+std::vector<double> score(const Candidate& c, long n) {
+  std::vector<double> mse(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
+  double total = 0;
+  for (long j = 0; j < n; ++j) {
+    if (!c.eligible_for(j)) continue;
+    mse[static_cast<size_t>(j)] = c.loo.col(j).squaredNorm() / static_cast<double>(c.loo.rows());
+    total += mse[static_cast<size_t>(j)];
+  }
+  if (c.pooled) std::fill(mse.begin(), mse.end(), total);
+  return mse;
+}
+
+// ---- Choice ----
+
+struct Choice {
+  std::vector<int> candidate;  // per output
+  std::vector<double> loo_mse;
+};
+
+// In candidate order, an output takes a candidate of lower LOO error than its current one; it
+// leaves the baseline (candidate 0, when has_baseline) only past switch_margin and the
+// standard-error rule.
+Choice choose(const std::vector<Candidate>& candidates, long n, const AutoOptions& options,
+              bool has_baseline) {
+  Choice ch;
+  ch.candidate.assign(static_cast<size_t>(n), -1);
+  ch.loo_mse.assign(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
+  const Eigen::MatrixXd* baseline_loo = candidates.empty() ? nullptr : &candidates[0].loo;
+  auto beats = [&](long j, double e, const Eigen::VectorXd& r, bool sparse) {
+    const size_t u = static_cast<size_t>(j);
+    if (ch.candidate[u] < 0) return true;
+    if (!has_baseline || ch.candidate[u] != 0) return e < ch.loo_mse[u];
+    const double margin = sparse ? options.sparse_switch_margin : options.switch_margin;
+    const double se = sparse ? options.sparse_switch_se : options.switch_se;
+    if (!(e < (1.0 - margin) * ch.loo_mse[u])) return false;
+    if (se <= 0 || baseline_loo->rows() != r.size() || r.size() < 2) return true;
+    const Eigen::ArrayXd d = baseline_loo->col(j).array().square() - r.array().square();
+    const double k = static_cast<double>(d.size());
+    const double mean = d.mean();
+    const double sd = std::sqrt((d - mean).square().sum() / (k - 1.0));
+    return mean > se * sd / std::sqrt(k);
+  };
+  for (size_t id = 0; id < candidates.size(); ++id) {
+    const std::vector<double> mse = score(candidates[id], n);
+    for (long j = 0; j < n; ++j) {
+      const double e = mse[static_cast<size_t>(j)];
+      if (!candidates[id].eligible_for(j) || !std::isfinite(e)) continue;
+      if (beats(j, e, candidates[id].loo.col(j), candidates[id].sparse)) {
+        ch.candidate[static_cast<size_t>(j)] = static_cast<int>(id);
+        ch.loo_mse[static_cast<size_t>(j)] = e;
+      }
+    }
+  }
+  for (int& c : ch.candidate) c = std::max(c, 0);  // no finite LOO anywhere: the baseline
+  return ch;
+}
+
+// ---- The composite ----
+
+Model assemble(const Setup& s, const std::vector<Candidate>& candidates, const Choice& ch) {
+  const long n = s.n;
+  Model model;
+  model.options = s.lin;
+  model.num_labels = static_cast<int>(s.labelled.size());
+  model.bias = Eigen::RowVectorXd::Zero(n);
+  std::map<int, size_t> part_of;  // one part per winning candidate, in candidate order
+  for (long j = 0; j < n; ++j) part_of.emplace(ch.candidate[static_cast<size_t>(j)], 0);
+  for (auto& [id, p] : part_of) {
+    p = model.parts.size();
+    const Candidate& c = candidates[static_cast<size_t>(id)];
+    std::vector<int> outs;
+    for (long j = 0; j < n; ++j) {
+      if (ch.candidate[static_cast<size_t>(j)] == id) outs.push_back(static_cast<int>(j));
+    }
+    Model part = c.fit();
+    Eigen::MatrixXd w(part.weights.rows(), static_cast<long>(outs.size()));
+    Eigen::RowVectorXd b(static_cast<long>(outs.size()));
+    for (size_t q = 0; q < outs.size(); ++q) {
+      w.col(static_cast<long>(q)) = part.weights.col(outs[q]);
+      b(static_cast<long>(q)) = part.bias(outs[q]);
+    }
+    if (c.scaled) {
+      if (part.options.kernel == KernelType::kLinear) {
+        w = s.scale.transpose().asDiagonal() * w;  // x.(s w) = (x s).w
+      } else {
+        part.input_scale = s.scale;
+      }
+    }
+    // A prior candidate: + x_c, on the source as it is (after the scale is folded in).
+    for (size_t q = 0; q < outs.size() && !c.prior_col.empty(); ++q) {
+      const int col = c.prior_col[static_cast<size_t>(outs[q])];
+      if (col >= 0) w(col, static_cast<long>(q)) += 1.0;
+    }
+    part.weights = w;
+    part.bias = b;
+    model.fit_frames = part.fit_frames;
+    model.feature_rank = std::max(model.feature_rank, part.feature_rank);
+    model.parts.push_back(std::move(part));
+    model.part_outputs.push_back(outs);
+    model.part_labels.push_back(c.label);
+  }
+  // Input statistics over the valid frames (as fit() keeps them).
+  const detail::Problem P = detail::prepare(s.X_all, s.labelled, s.Y_L, s.lin, s.valid);
+  model.input_mean = P.X.colwise().mean();
+  model.input_std =
+      ((P.X.rowwise() - model.input_mean).array().square().colwise().mean()).sqrt().matrix();
+  for (Model& part : model.parts) {
+    part.input_mean = model.input_mean;
+    part.input_std = model.input_std;
+  }
+  return model;
+}
+
+// The labels' margin and the rig's ranges.
+void set_clamps(const Setup& s, Model& model) {
+  const AutoOptions& options = s.options;
+  const long n = s.n;
+  if (options.clamp_margin >= 0) {
+    const Eigen::RowVectorXd lo = s.Y_L.colwise().minCoeff(), hi = s.Y_L.colwise().maxCoeff();
+    const Eigen::RowVectorXd span = hi - lo;
+    model.output_lower = lo - options.clamp_margin * span;
+    model.output_upper = hi + options.clamp_margin * span;
+  }
+  const bool has_rig = !options.rig_min.empty() || !options.rig_max.empty();
+  if (!has_rig || !options.clamp_to_rig) return;
+  if (model.output_lower.size() == 0) {
+    model.output_lower = Eigen::RowVectorXd::Constant(n, -std::numeric_limits<double>::max());
+    model.output_upper = Eigen::RowVectorXd::Constant(n, std::numeric_limits<double>::max());
+  }
+  for (long j = 0; j < n; ++j) {
+    const double lo = options.rig_min[static_cast<size_t>(j)];
+    const double hi = options.rig_max[static_cast<size_t>(j)];
+    double a = std::max(model.output_lower(j), lo), b = std::min(model.output_upper(j), hi);
+    if (a > b) {  // the labels lie outside the rig's range: the rig's range alone
+      a = lo;
+      b = hi;
+    }
+    model.output_lower(j) = a;
+    model.output_upper(j) = b;
+  }
+}
+
+void check(const Eigen::MatrixXd& X_all, const Eigen::MatrixXd& Y_L, const AutoOptions& options) {
   if (!options.raw && (options.alphas.empty() || !(options.scaled || options.rbf))) {
     throw InputError("auto: no candidates");
   }
@@ -39,345 +457,71 @@ Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
                      " and " + std::to_string(options.rig_max.size()) + " values for " +
                      std::to_string(n) + " outputs");
   }
+  for (size_t j = 0; has_rig && j < options.rig_min.size(); ++j) {
+    if (!(options.rig_min[j] <= options.rig_max[j])) {
+      throw InputError("auto: output " + std::to_string(j) + " has the rig range [" +
+                       fmt(options.rig_min[j]) + ", " + fmt(options.rig_max[j]) + "]");
+    }
+  }
   if (!options.output_names.empty() && static_cast<long>(options.output_names.size()) != n) {
     throw InputError("auto: " + std::to_string(options.output_names.size()) + " output names for " +
                      std::to_string(n) + " outputs");
   }
-  const bool search = static_cast<int>(labelled.size()) >= options.min_labels_for_search;
-  const Eigen::RowVectorXd scale = valid.empty() || static_cast<long>(valid.size()) == X_all.rows()
-                                       ? range_scale(X_all, valid)
-                                       : Eigen::RowVectorXd::Ones(X_all.cols());
-  const Eigen::MatrixXd X_scaled = (X_all.array().rowwise() * scale.array()).matrix();
-
-  // Best per output so far, and the fitted part each candidate would give.
-  std::vector<double> best(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
-  std::vector<int> choice(static_cast<size_t>(n), -1);
-  std::vector<Model> candidates;
-  std::vector<std::string> labels;
-  std::vector<bool> is_scaled;
-
-  int baseline = -1;             // set below when the raw candidates run
-  Eigen::MatrixXd baseline_loo;  // l x n: the baseline's LOO residuals (the 1-SE rule)
-  // Whether output j may leave the baseline for a candidate of LOO mse e and LOO residuals r.
-  auto beats = [&](long j, double e, const Eigen::VectorXd& r) {
-    const size_t u = static_cast<size_t>(j);
-    if (choice[u] < 0) return true;
-    if (choice[u] != baseline) return e < best[u];
-    if (!(e < (1.0 - options.switch_margin) * best[u])) return false;
-    if (options.switch_se <= 0 || baseline_loo.rows() != r.size() || r.size() < 2) return true;
-    const Eigen::ArrayXd d = baseline_loo.col(j).array().square() - r.array().square();
-    const double k = static_cast<double>(d.size());
-    const double mean = d.mean();
-    const double sd = std::sqrt((d - mean).square().sum() / (k - 1.0));
-    return mean > options.switch_se * sd / std::sqrt(k);
-  };
-  // prior_col (prior candidates): per output the source column of its prior, or -1 (the output
-  // is not eligible); the fitted weights get 1 at (prior_col[j], j).
-  auto consider = [&](const detail::Problem& P, const detail::Features& f, MethodOptions o,
-                      const std::string& label, bool scaled,
-                      const std::vector<int>* prior_col = nullptr) {
-    const double beta_eff = o.regularizer == Regularizer::kNone ? 0.0 : o.beta * P.beta_factor();
-    const RlsSolution s = solve_rls(f.Phi_L, P.Y, f.G, o.alpha, beta_eff, true);
-    const int id = static_cast<int>(candidates.size());
-    if (id == 0) baseline_loo = s.loo_residual;
-    bool used = false;
-    std::vector<double> mse(static_cast<size_t>(n));
-    double total = 0;
-    for (long j = 0; j < n; ++j) {
-      mse[static_cast<size_t>(j)] =
-          s.loo_residual.col(j).squaredNorm() / static_cast<double>(P.Y.rows());
-      total += mse[static_cast<size_t>(j)];
-    }
-    if (!options.per_output && !prior_col) std::fill(mse.begin(), mse.end(), total);
-    for (long j = 0; j < n; ++j) {
-      if (prior_col && (*prior_col)[static_cast<size_t>(j)] < 0) continue;
-      const double e = mse[static_cast<size_t>(j)];
-      if (std::isfinite(e) && beats(j, e, s.loo_residual.col(j))) {
-        best[static_cast<size_t>(j)] = e;
-        choice[static_cast<size_t>(j)] = id;
-        used = true;
-      }
-    }
-    // Only candidates that win an output (so far) are fitted; the rest stay empty.
-    Model m = used || id == 0 ? detail::fit_prepared(P, f, o) : Model{};
-    if (used && prior_col) {
-      for (long j = 0; j < n; ++j) {
-        const int c = (*prior_col)[static_cast<size_t>(j)];
-        if (c >= 0) m.weights(c, j) += 1.0;
-      }
-    }
-    candidates.push_back(std::move(m));
-    labels.push_back(label);
-    is_scaled.push_back(scaled);
-  };
-
-  MethodOptions lin;
-  lin.solver = Solver::kRls;
-  lin.regularizer = Regularizer::kNone;
-  lin.kernel = KernelType::kLinear;
-  lin.neighbors = options.neighbors;
-  if (options.raw) {
-    const detail::Problem P = detail::prepare(X_all, labelled, Y_L, lin, valid);
-    const detail::Features f = detail::featurize(P, detail::kernel_params(lin, P.scale_gamma));
-    baseline = 0;
-    consider(P, f, lin, "raw rls-none-linear alpha=" + fmt(lin.alpha), false);
-    for (double a : search ? options.alphas : std::vector<double>{}) {
-      MethodOptions o = lin;
-      o.alpha = a;
-      consider(P, f, o, "raw rls-none-linear alpha=" + fmt(a), false);
-    }
+  for (double r : options.sparse_l1_ratios) {
+    if (!(r > 0 && r <= 1)) throw InputError("auto: sparse l1 ratios must be in (0, 1]");
   }
-  // The name-matched prior: outputs named like a source channel.
-  std::vector<int> prior_col(static_cast<size_t>(n), -1);
-  bool any_prior = false;
+  if ((options.sparse_raw || options.sparse_scaled) && !options.sparse_l1_ratios.empty() &&
+      (options.sparse_penalties < 1 ||
+       !(options.sparse_min_ratio > 0 && options.sparse_min_ratio <= 1))) {
+    throw InputError("auto: sparse_penalties must be >= 1 and sparse_min_ratio in (0, 1]");
+  }
+  (void)X_all;
+}
+
+}  // namespace
+
+Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
+               const Eigen::MatrixXd& Y_L, const std::vector<uint8_t>& valid,
+               const AutoOptions& options, std::vector<AutoChoice>* choices,
+               const std::vector<std::string>& input_names) {
+  check(X_all, Y_L, options);
+  Setup s(X_all, labelled, Y_L, valid, options, input_names);
+  s.n = Y_L.cols();
+  s.search = static_cast<int>(labelled.size()) >= options.min_labels_for_search;
+  s.scale = valid.empty() || static_cast<long>(valid.size()) == X_all.rows()
+                ? range_scale(X_all, valid)
+                : Eigen::RowVectorXd::Ones(X_all.cols());
+  s.X_scaled = (X_all.array().rowwise() * s.scale.array()).matrix();
+  s.lin.solver = Solver::kRls;
+  s.lin.regularizer = Regularizer::kNone;
+  s.lin.kernel = KernelType::kLinear;
+  s.lin.neighbors = options.neighbors;
+  s.prior_col.assign(static_cast<size_t>(s.n), -1);
   if (options.prior && !options.output_names.empty() &&
       static_cast<long>(input_names.size()) == X_all.cols()) {
     // Bound as a track binds to a rig (retarget::bind_channels: canonical names).
-    prior_col = bind_channels(input_names, options.output_names).source_of_target;
-    for (int c : prior_col) any_prior = any_prior || c >= 0;
-  }
-  if (any_prior) {
-    // R = Y - the prior at the labels; the LOO residuals of a fit to R are those of y.
-    detail::Problem P = detail::prepare(X_all, labelled, Y_L, lin, valid);
-    const long l = P.Y.rows();
-    Eigen::MatrixXd R = P.Y;
-    for (long j = 0; j < n; ++j) {
-      const int c = prior_col[static_cast<size_t>(j)];
-      if (c < 0) continue;
-      for (long i = 0; i < l; ++i) R(i, j) -= P.X(P.labelled[static_cast<size_t>(i)], c);
-    }
-    // The prior itself: no parameters, its residuals are its LOO residuals.
-    {
-      Model m;
-      m.options = lin;
-      m.fit_frames = static_cast<int>(P.X.rows());
-      m.num_labels = static_cast<int>(l);
-      m.weights = Eigen::MatrixXd::Zero(P.X.cols(), n);
-      m.bias = Eigen::RowVectorXd::Zero(n);
-      const int id = static_cast<int>(candidates.size());
-      bool used = false;
-      for (long j = 0; j < n; ++j) {
-        const int c = prior_col[static_cast<size_t>(j)];
-        if (c < 0) continue;
-        m.weights(c, j) = 1.0;
-        const double e = R.col(j).squaredNorm() / static_cast<double>(l);
-        if (std::isfinite(e) && beats(j, e, R.col(j))) {
-          best[static_cast<size_t>(j)] = e;
-          choice[static_cast<size_t>(j)] = id;
-          used = true;
-        }
-      }
-      candidates.push_back(used || id == 0 ? std::move(m) : Model{});
-      labels.push_back("prior: the source channel of the same name");
-      is_scaled.push_back(false);
-    }
-    P.Y = R;
-    const detail::Features f = detail::featurize(P, detail::kernel_params(lin, P.scale_gamma));
-    for (double a : options.alphas) {
-      MethodOptions o = lin;
-      o.alpha = a;
-      consider(P, f, o, "prior + raw rls-none-linear on the residual alpha=" + fmt(a), false,
-               &prior_col);
-    }
-  }
-  if (options.scaled && search) {
-    bool graph = false;
-    for (double b : options.betas) graph = graph || b > 0;
-    MethodOptions g = lin;
-    g.regularizer = graph ? Regularizer::kLle : Regularizer::kNone;
-    const detail::Problem P = detail::prepare(X_scaled, labelled, Y_L, g, valid);
-    const detail::Features f = detail::featurize(P, detail::kernel_params(g, P.scale_gamma));
-    for (double a : options.alphas) {
-      for (double b : options.betas) {
-        MethodOptions o = g;
-        o.alpha = a;
-        o.beta = b;
-        if (b == 0) o.regularizer = Regularizer::kNone;
-        consider(P, f, o,
-                 b == 0 ? "scaled rls-none-linear alpha=" + fmt(a)
-                        : "scaled rls-lle-linear alpha=" + fmt(a) + " beta=" + fmt(b),
-                 true);
-      }
-    }
-  }
-  if (options.rbf && search) {
-    MethodOptions r = lin;
-    r.kernel = KernelType::kRbf;
-    r.landmarks = 1;  // m = l: exact kernel ridge on the labels
-    const detail::Problem P = detail::prepare(X_scaled, labelled, Y_L, r, valid);
-    for (double gf : options.gamma_factors) {
-      MethodOptions o = r;
-      o.gamma = P.scale_gamma * gf;
-      const detail::Features f = detail::featurize(P, detail::kernel_params(o, P.scale_gamma));
-      for (double a : options.alphas) {
-        o.alpha = a;
-        consider(P, f, o, "scaled rls-none-rbf gamma=" + fmt(o.gamma) + " alpha=" + fmt(a), true);
-      }
-    }
+    s.prior_col = bind_channels(input_names, options.output_names).source_of_target;
+    for (int c : s.prior_col) s.any_prior = s.any_prior || c >= 0;
   }
 
-  if (options.sparse_max > 0 && search) {
-    // Per output: forward selection of up to sparse_max source channels, least squares with a
-    // bias (a tiny ridge for safety), each step the channel of least LOO error.
-    const detail::Problem P = detail::prepare(X_all, labelled, Y_L, lin, valid);
-    const long l = static_cast<long>(P.labelled.size());
-    Eigen::MatrixXd XL(l, P.X.cols());
-    for (long i = 0; i < l; ++i) XL.row(i) = P.X.row(P.labelled[static_cast<size_t>(i)]);
-    const Eigen::RowVectorXd mean_L = XL.colwise().mean();
-    const Eigen::MatrixXd XLc = XL.rowwise() - mean_L;
-    auto loo_of = [&](const std::vector<int>& S, long j, Eigen::VectorXd* coef,
-                      Eigen::VectorXd* residual) {
-      const long s1 = static_cast<long>(S.size()) + 1;
-      Eigen::MatrixXd Z(l, s1);
-      Z.col(0).setOnes();
-      for (size_t q = 0; q < S.size(); ++q) Z.col(static_cast<long>(q) + 1) = XLc.col(S[q]);
-      Eigen::MatrixXd A = Z.transpose() * Z;
-      A.diagonal().tail(s1 - 1).array() += 1e-9 * (A.trace() + 1.0);
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
-      const Eigen::VectorXd c = ldlt.solve(Z.transpose() * P.Y.col(j));
-      const Eigen::MatrixXd H = Z * ldlt.solve(Z.transpose());
-      double sum = 0;
-      if (residual) residual->resize(l);
-      for (long i = 0; i < l; ++i) {
-        const double e = (P.Y(i, j) - Z.row(i).dot(c)) / (1.0 - H(i, i));
-        sum += e * e;
-        if (residual) (*residual)(i) = e;
-      }
-      if (coef) *coef = c;
-      return sum / static_cast<double>(l);
-    };
-    for (long j = 0; j < n; ++j) {
-      std::vector<int> S;
-      for (int step = 0; step < options.sparse_max && l >= static_cast<long>(S.size()) + 4;
-           ++step) {
-        double best_here = std::numeric_limits<double>::infinity();
-        int pick = -1;
-        for (int c = 0; c < static_cast<int>(P.X.cols()); ++c) {
-          if (std::find(S.begin(), S.end(), c) != S.end()) continue;
-          if (XLc.col(c).squaredNorm() <= 1e-12) continue;
-          std::vector<int> T = S;
-          T.push_back(c);
-          const double e = loo_of(T, j, nullptr, nullptr);
-          if (std::isfinite(e) && e < best_here) {
-            best_here = e;
-            pick = c;
-          }
-        }
-        if (pick < 0) break;
-        S.push_back(pick);
-        Eigen::VectorXd c, residual;
-        loo_of(S, j, &c, &residual);
-        if (beats(j, best_here, residual)) {
-          Model m;
-          m.options = lin;
-          m.fit_frames = static_cast<int>(P.X.rows());
-          m.num_labels = static_cast<int>(l);
-          m.feature_rank = static_cast<int>(S.size());
-          m.weights = Eigen::MatrixXd::Zero(P.X.cols(), n);
-          m.bias = Eigen::RowVectorXd::Zero(n);
-          double b = c(0);
-          for (size_t q = 0; q < S.size(); ++q) {
-            m.weights(S[q], j) = c(static_cast<long>(q) + 1);
-            b -= c(static_cast<long>(q) + 1) * mean_L(S[q]);
-          }
-          m.bias(j) = b;
-          std::string label = "sparse least squares on";
-          for (int q : S) {
-            label += " " + (q < static_cast<int>(input_names.size())
-                                ? input_names[static_cast<size_t>(q)]
-                                : "#" + std::to_string(q));
-          }
-          best[static_cast<size_t>(j)] = best_here;
-          choice[static_cast<size_t>(j)] = static_cast<int>(candidates.size());
-          candidates.push_back(std::move(m));
-          labels.push_back(label);
-          is_scaled.push_back(false);
-        }
-      }
-    }
-  }
+  // The baseline must come first (the rules compare with candidate 0).
+  std::vector<Candidate> candidates;
+  add_ridge_candidates(s, candidates);
+  add_prior_candidates(s, candidates);
+  add_scaled_candidates(s, candidates);
+  add_rbf_candidates(s, candidates);
+  add_sparse_candidates(s, candidates);
+  if (candidates.empty()) throw InputError("auto: no candidates");
 
-  // The composite: one part per winning candidate, in candidate order.
-  Model model;
-  model.options = lin;
-  model.num_labels = static_cast<int>(labelled.size());
-  model.bias = Eigen::RowVectorXd::Zero(n);
-  for (long j = 0; j < n; ++j) {
-    if (choice[static_cast<size_t>(j)] < 0) choice[static_cast<size_t>(j)] = 0;  // no finite LOO
-  }
-  std::map<int, size_t> part_of;
-  for (long j = 0; j < n; ++j) part_of.emplace(choice[static_cast<size_t>(j)], 0);
-  for (auto& [id, p] : part_of) {
-    p = model.parts.size();
-    std::vector<int> outs;
-    for (long j = 0; j < n; ++j) {
-      if (choice[static_cast<size_t>(j)] == id) outs.push_back(static_cast<int>(j));
-    }
-    Model part = candidates[static_cast<size_t>(id)];
-    Eigen::MatrixXd w(part.weights.rows(), static_cast<long>(outs.size()));
-    Eigen::RowVectorXd b(static_cast<long>(outs.size()));
-    for (size_t q = 0; q < outs.size(); ++q) {
-      w.col(static_cast<long>(q)) = part.weights.col(outs[q]);
-      b(static_cast<long>(q)) = part.bias(outs[q]);
-    }
-    if (is_scaled[static_cast<size_t>(id)]) {
-      if (part.options.kernel == KernelType::kLinear) {
-        w = scale.transpose().asDiagonal() * w;  // x.(s w) = (x s).w
-      } else {
-        part.input_scale = scale;
-      }
-    }
-    part.weights = w;
-    part.bias = b;
-    model.fit_frames = part.fit_frames;
-    model.feature_rank = std::max(model.feature_rank, part.feature_rank);
-    model.parts.push_back(std::move(part));
-    model.part_outputs.push_back(outs);
-    model.part_labels.push_back(labels[static_cast<size_t>(id)]);
-  }
-  // Input statistics over the valid frames (as fit() keeps them).
-  {
-    const detail::Problem P = detail::prepare(X_all, labelled, Y_L, lin, valid);
-    model.input_mean = P.X.colwise().mean();
-    model.input_std =
-        ((P.X.rowwise() - model.input_mean).array().square().colwise().mean()).sqrt().matrix();
-    for (Model& part : model.parts) {
-      part.input_mean = model.input_mean;
-      part.input_std = model.input_std;
-    }
-  }
-  if (options.clamp_margin >= 0) {
-    const Eigen::RowVectorXd lo = Y_L.colwise().minCoeff(), hi = Y_L.colwise().maxCoeff();
-    const Eigen::RowVectorXd span = hi - lo;
-    model.output_lower = lo - options.clamp_margin * span;
-    model.output_upper = hi + options.clamp_margin * span;
-  }
-  if (has_rig && options.clamp_to_rig) {
-    if (model.output_lower.size() == 0) {
-      model.output_lower = Eigen::RowVectorXd::Constant(n, -std::numeric_limits<double>::max());
-      model.output_upper = Eigen::RowVectorXd::Constant(n, std::numeric_limits<double>::max());
-    }
-    for (long j = 0; j < n; ++j) {
-      const double lo = options.rig_min[static_cast<size_t>(j)];
-      const double hi = options.rig_max[static_cast<size_t>(j)];
-      if (!(lo <= hi)) {
-        throw InputError("auto: output " + std::to_string(j) + " has the rig range [" + fmt(lo) +
-                         ", " + fmt(hi) + "]");
-      }
-      double a = std::max(model.output_lower(j), lo), b = std::min(model.output_upper(j), hi);
-      if (a > b) {  // the labels lie outside the rig's range: the rig's range alone
-        a = lo;
-        b = hi;
-      }
-      model.output_lower(j) = a;
-      model.output_upper(j) = b;
-    }
-  }
+  const Choice ch = choose(candidates, s.n, options, options.raw);
+  Model model = assemble(s, candidates, ch);
+  set_clamps(s, model);
   if (choices) {
     choices->clear();
-    for (long j = 0; j < n; ++j) {
-      choices->push_back({labels[static_cast<size_t>(choice[static_cast<size_t>(j)])],
-                          best[static_cast<size_t>(j)]});
+    for (long j = 0; j < s.n; ++j) {
+      const int id = ch.candidate[static_cast<size_t>(j)];
+      choices->push_back(
+          {candidates[static_cast<size_t>(id)].label_for(j), ch.loo_mse[static_cast<size_t>(j)]});
     }
   }
   return model;

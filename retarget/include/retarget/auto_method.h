@@ -10,10 +10,14 @@
 //   rbf      rls-none-rbf on the scaled source with the labelled frames as the only landmarks
 //            (exact kernel ridge on the labels), gamma = g0 x `gamma_factors`, g0 = "scale" of
 //            the scaled frames, alpha in `alphas`.
+//   sparse   (retarget/sparse.h) per output, the elastic net path on the source as it is and
+//            range-scaled, the penalty by exact leave-one-out refits over the labels (see
+//            AutoOptions); an ordinary linear Model, most weights exactly 0.
 // Every output takes the candidate of least mean squared LOO residual (ties to the earlier
-// candidate, in the order above, grids ascending). Outputs that share a candidate share one
-// part of the model. A linear part on scaled channels is stored with the scale folded into its
-// weights (an ordinary linear Model); an rbf part keeps Model::input_scale.
+// candidate, in the order above, grids ascending) that passes the rules of AutoOptions. Outputs
+// that share a candidate share one part of the model. A linear part on scaled channels is stored
+// with the scale folded into its weights (an ordinary linear Model); an rbf part keeps
+// Model::input_scale.
 //   prior    (options.prior, output_names given) for an output whose canonical name
 //            (retarget/channel_names.h) is a source channel's, x_c: the prior f = x_c itself,
 //            and raw ridge on the residual y - x_c, alpha in `alphas` (a linear Model: the
@@ -49,9 +53,31 @@ struct AutoOptions {
   double switch_margin = 0.5;
   // false: one candidate for every output (least LOO summed over the outputs).
   bool per_output = true;
-  // sparse: per output, forward selection of up to sparse_max source channels by LOO (plain
-  // least squares with a bias on them); 0 = not a candidate.
-  int sparse_max = 0;
+  // Sparse candidates (retarget/sparse.h), tried at every label count: per output, the elastic
+  // net path (sparse_penalties penalties from where every weight is 0 down to sparse_min_ratio of
+  // that) at each l1 ratio of sparse_l1_ratios (1 = the lasso), on the source as it is
+  // (sparse_raw) and range-scaled (sparse_scaled); the penalty per output by exact leave-one-out
+  // over the labels with the sparse_se standard-error rule. Then, like every candidate, it must
+  // beat the baseline by switch_margin and switch_se.
+  bool sparse_raw = true;
+  bool sparse_scaled = true;
+  std::vector<double> sparse_l1_ratios = {1.0, 0.5};
+  int sparse_penalties = 20;
+  double sparse_min_ratio = 1e-2;
+  double sparse_se = 1.0;
+  // The sparse path centred at the name-matched prior (the fit of y - x_c, then + x_c): outputs
+  // with a prior only.
+  bool sparse_prior = false;
+  // Non-negative sparse weights for an output that only opens (its rig range, else its labels,
+  // >= 0).
+  bool sparse_nonnegative = false;
+  // The rules for leaving the baseline, for the sparse candidates (the others use switch_margin
+  // and switch_se).
+  double sparse_switch_margin = 0.5;
+  double sparse_switch_se = 1.0;
+  // Stop rule and cap of the coordinate descent (retarget/sparse.h).
+  double sparse_tol = 1e-6;
+  int sparse_max_sweeps = 200;
   // The name-matched prior candidates (see above); output_names: one per output (the
   // examples' channels; empty = no output has a prior), matched against input_names.
   bool prior = true;

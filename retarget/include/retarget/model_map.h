@@ -1,0 +1,25 @@
+#pragma once
+// What a fitted model learnt, one readable line per output:
+//   mouth_open = 0.93 JawOpen + 0.21 MouthLowerDownLeft - 0.05 BrowInnerUpLeft + 0.02
+// For a linear map (a contract method with the linear kernel, or a linear part of an `auto`
+// model, retarget/auto_method.h): the nonzero weights, largest magnitude first (ties to the
+// earlier channel), at most max_terms of them and then "+ ... (K more terms, each |w| < W)",
+// then the bias; weights printed to 3 significant digits. An output clamped to a range ends in
+// "  [clamped to LO..HI]". A kernel part is not a linear map: the line says what it is instead
+// ("mouth_open = rbf kernel ridge on 15 landmarks").
+// Channel names come from the model (input_channels, output_channels), else "x3" and "y1".
+
+#include <string>
+#include <vector>
+
+#include "retarget/model.h"
+
+namespace retarget {
+
+// Throws std::out_of_range for an output the model does not have.
+std::string output_map_line(const Model& model, int output, int max_terms = 8);
+
+// One line per output, in output order.
+std::vector<std::string> output_map_lines(const Model& model, int max_terms = 8);
+
+}  // namespace retarget
