@@ -9,6 +9,7 @@
 // retarget/evaluation_report.h composes: results.csv, report.md and the plots; and the error
 // views of the frames where the best methods are farthest from the truth (eval_views.h).
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -24,6 +25,7 @@
 #include "retarget/evaluation.h"
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
+#include "rig/bind.h"
 #include "rig/mesh_protocol.h"
 #include "rigmap/atomic_file.h"
 #include "sequence_options.h"
@@ -87,6 +89,15 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   setup.selections = o.selection;
   setup.seeds = o.seeds;
   setup.methods = o.methods;
+  setup.suggest.strategy = retarget::parse_strategy(o.strategy);
+  // auto as `retarget --rig` runs it: the outputs' names (the prior) and the rig's ranges.
+  setup.input_names = in.source.channels;
+  setup.auto_options.output_names = in.outputs;
+  if (in.rig) {
+    const rig::ChannelRanges ranges = rig::channel_ranges(*in.rig, in.outputs);
+    setup.auto_options.rig_min = ranges.min;
+    setup.auto_options.rig_max = ranges.max;
+  }
   setup.valid = in.source.valid;
   setup.frames = in.source.frames;
   setup.crosstalk.mouth_columns = retarget::mouth_or_brow_channels(in.source.channels, false);
@@ -118,6 +129,31 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   report.protocol = mesh ? "mesh" : "parameter";
   for (size_t i = 0; i < o.argv.size(); ++i) report.command += (i ? " " : "") + o.argv[i];
   report.setup = in.setup_lines;
+  report.setup.push_back("suggested selection: `rigmap suggest --strategy " + o.strategy + "`" +
+                         (o.strategy == "medoids" ? " (its default)" : ""));
+  report.setup.push_back(
+      std::string("auto: given the outputs' names (the name-matched prior)") +
+      (in.rig ? " and the rig's control ranges (the clamp)" : "; no rig known, no clamp"));
+  {
+    // What auto chose per output, on the suggested labels at the count nearest 12.
+    const retarget::EvaluationRow* shown = nullptr;
+    for (const auto& r : rows) {
+      if (r.method != "auto" || !r.ok || r.auto_choices.empty()) continue;
+      if (!shown || (r.selection == "suggested" && shown->selection != "suggested") ||
+          (r.selection == shown->selection &&
+           std::abs(r.labels - 12) < std::abs(shown->labels - 12))) {
+        shown = &r;
+      }
+    }
+    if (shown) {
+      report.setup.push_back("auto's choices (" + shown->selection +
+                             " labels, l = " + std::to_string(shown->labels) + "):");
+      for (size_t j = 0; j < shown->auto_choices.size(); ++j) {
+        report.setup.push_back("  " + (j < in.outputs.size() ? in.outputs[j] : std::to_string(j)) +
+                               ": " + shown->auto_choices[j]);
+      }
+    }
+  }
   report.evaluation = &setup;
   report.crosstalk_pairs = static_cast<int>(
       retarget::crosstalk_pairs(X, setup.crosstalk, setup.valid, setup.frames).size());
@@ -169,9 +205,13 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
       ->delimiter(',');
   eval->add_option("--selection", options->selection, "suggested and/or random (default both)")
       ->delimiter(',');
+  eval->add_option("--strategy", options->strategy,
+                   "The suggested selection's strategy: medoids (suggest's default), farthest, "
+                   "ted or coverage");
   eval->add_option("--seeds", options->seeds, "Random selections: seeds 1..S (default 10)");
-  eval->add_option("--methods", options->methods,
-                   "Methods <solver>-<regularizer>-<kernel>[-loo] or label-mean (default: all 37)")
+  eval->add_option(
+          "--methods", options->methods,
+          "Methods <solver>-<regularizer>-<kernel>[-loo], auto or label-mean (default: all 38)")
       ->delimiter(',');
   eval->add_option("--every", options->every, "Use every k-th frame of the source (default 1)");
   eval->add_option("--vertex-every", options->vertex_every,

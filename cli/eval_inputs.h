@@ -21,9 +21,10 @@ struct EvalOptions {
   std::vector<std::string> selection = {"suggested", "random"};
   int seeds = 10;
   std::vector<std::string> methods;
-  int every = 1;          // use every k-th source frame
-  int vertex_every = 1;   // mesh protocol: vertex errors on every k-th frame
-  double unit_mm = 10.0;  // mesh units in mm (ICT-FaceKit and the built-in faces: cm)
+  std::string strategy = "medoids";  // the "suggested" selection: suggest's default strategy
+  int every = 1;                     // use every k-th source frame
+  int vertex_every = 1;              // mesh protocol: vertex errors on every k-th frame
+  double unit_mm = 10.0;             // mesh units in mm (ICT-FaceKit and the built-in faces: cm)
   double smoothness = 0.0;
   retarget::ReadOptions read;  // --fps, --scale, --min-confidence, --face (add_source_flags)
   int lag = 5;

@@ -7,6 +7,7 @@
 
 #include "retarget/error.h"
 #include "retarget/evaluation.h"
+#include "retarget/suggest.h"
 
 namespace {
 
@@ -167,7 +168,37 @@ TEST(RetargetEvaluation, BadSetupsAreRejected) {
   EXPECT_THROW(retarget::evaluate_methods(X, T, s), retarget::InputError);
   s = small_setup();
   EXPECT_THROW(retarget::evaluate_methods(X, T.topRows(29), s), retarget::InputError);
-  EXPECT_EQ(retarget::default_evaluation_methods().size(), 37u);
+  EXPECT_EQ(retarget::default_evaluation_methods().size(), 38u);
+  EXPECT_EQ(retarget::default_evaluation_methods().front(), "auto");
+}
+
+TEST(RetargetEvaluation, SuggestedIsSuggestsDefaultAndAutoIsAMethod) {
+  const int N = 150;
+  const Eigen::MatrixXd X = source(N);
+  Eigen::MatrixXd T(N, 2);
+  T.col(0) = 0.9 * X.col(0);
+  T.col(1) = (0.5 * X.col(1).array() + 0.1).matrix();
+  retarget::EvaluationSetup s = small_setup();
+  s.selections = {"suggested"};
+  s.methods = {"auto", "rls-none-linear"};
+  const auto rows = retarget::evaluate_methods(X, T, s);
+  ASSERT_EQ(rows.size(), 4u);
+  // The suggested labels are `suggest`'s default strategy (medoids), as `rigmap suggest` prints.
+  const int l = rows[0].labels;
+  const retarget::EvaluationRun run = retarget::evaluation_run(X, T, s, "auto", "suggested", l, 0);
+  EXPECT_EQ(run.labelled, retarget::suggest_frames(X, l, {}, {}, retarget::SuggestOptions{}));
+  EXPECT_NE(run.labelled, retarget::suggest_frames(X, l, {}));  // not farthest-point sampling
+  // auto ran and says what it chose per output; the linear truth is recovered.
+  ASSERT_TRUE(rows[0].ok) << rows[0].error;
+  EXPECT_EQ(rows[0].method, "auto");
+  ASSERT_EQ(rows[0].auto_choices.size(), 2u);
+  for (const std::string& c : rows[0].auto_choices) EXPECT_FALSE(c.empty());
+  EXPECT_TRUE(rows[1].auto_choices.empty());
+  EXPECT_LT(rows[0].rmse, 0.01);
+  // Another strategy on request.
+  s.suggest.strategy = retarget::SuggestStrategy::kFarthest;
+  EXPECT_EQ(retarget::evaluation_run(X, T, s, "auto", "suggested", l, 0).labelled,
+            retarget::suggest_frames(X, l, {}));
 }
 
 TEST(RetargetEvaluation, SummaryHasMeanAndSpreadOverSeeds) {

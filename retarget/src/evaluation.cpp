@@ -78,7 +78,8 @@ double crosstalk(const Eigen::MatrixXd& F, const std::vector<std::pair<int, int>
 }
 
 std::vector<std::string> default_evaluation_methods() {
-  std::vector<std::string> out = method_names();
+  std::vector<std::string> out = {"auto"};
+  for (const std::string& m : method_names()) out.push_back(m);
   for (const std::string& m : method_names()) out.push_back(m + "-loo");
   out.push_back("label-mean");
   return out;
@@ -88,6 +89,7 @@ namespace {
 
 struct ParsedMethod {
   bool label_mean = false;
+  bool is_auto = false;
   bool loo = false;
   MethodOptions options;
 };
@@ -96,6 +98,10 @@ ParsedMethod parse_eval_method(const std::string& name, const MethodOptions& bas
   ParsedMethod m;
   if (name == "label-mean") {
     m.label_mean = true;
+    return m;
+  }
+  if (name == "auto") {
+    m.is_auto = true;
     return m;
   }
   std::string core = name;
@@ -110,7 +116,7 @@ ParsedMethod parse_eval_method(const std::string& name, const MethodOptions& bas
   } catch (const InputError& e) {
     throw InputError("--methods", 0, 0,
                      "found '" + name + "', expected <solver>-<regularizer>-<kernel> (e.g. " +
-                         "rls-lle-rbf), the same with -loo, or label-mean (" + e.what() + ")");
+                         "rls-lle-rbf), the same with -loo, auto or label-mean (" + e.what() + ")");
   }
   return m;
 }
@@ -125,7 +131,9 @@ int count_valid(int N, const std::vector<uint8_t>& valid) {
 // time of the fit into fit_seconds.
 Eigen::MatrixXd predict(const ParsedMethod& method, const Eigen::MatrixXd& X,
                         const std::vector<int>& labelled, const Eigen::MatrixXd& Y_L,
-                        const std::vector<uint8_t>& valid, double* fit_seconds) {
+                        const EvaluationSetup& setup, double* fit_seconds,
+                        std::vector<std::string>* auto_choices = nullptr) {
+  const std::vector<uint8_t>& valid = setup.valid;
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -134,6 +142,17 @@ Eigen::MatrixXd predict(const ParsedMethod& method, const Eigen::MatrixXd& X,
     Eigen::MatrixXd F = Y_L.colwise().mean().replicate(X.rows(), 1);
     *fit_seconds = elapsed();
     return F;
+  }
+  if (method.is_auto) {
+    std::vector<AutoChoice> choices;
+    const Model model =
+        fit_auto(X, labelled, Y_L, valid, setup.auto_options, &choices, setup.input_names);
+    *fit_seconds = elapsed();
+    if (auto_choices) {
+      auto_choices->clear();
+      for (const AutoChoice& c : choices) auto_choices->push_back(c.candidate);
+    }
+    return model.apply(X);
   }
   if (method.loo) {
     const Selection s = select_loo(X, labelled, Y_L, method.options, valid);
@@ -161,7 +180,7 @@ std::vector<int> unlabelled_rows(int N, const std::vector<int>& labelled,
 std::vector<int> selection_rows(const Eigen::MatrixXd& X, const EvaluationSetup& setup,
                                 const std::string& selection, int l, uint64_t seed) {
   std::vector<int> order = selection == "suggested"
-                               ? suggest_frames(X, l, setup.valid)
+                               ? suggest_frames(X, l, setup.valid, {}, setup.suggest)
                                : random_label_rows(static_cast<int>(X.rows()), setup.valid, seed);
   order.resize(static_cast<size_t>(l));
   return order;
@@ -220,7 +239,7 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
   for (const std::string& sel : setup.selections) {
     if (sel == "suggested") {
       draws.push_back({sel, 0});
-      orders.push_back(suggest_frames(X, max_l, setup.valid));
+      orders.push_back(suggest_frames(X, max_l, setup.valid, {}, setup.suggest));
     } else {
       for (int k = 0; k < setup.seeds; ++k) {
         const uint64_t seed = setup.first_seed + static_cast<uint64_t>(k);
@@ -245,7 +264,8 @@ std::vector<EvaluationRow> evaluate_methods(const Eigen::MatrixXd& X, const Eige
         row.seed = draws[d].second;
         row.labels = l;
         try {
-          Eigen::MatrixXd F = predict(parsed[m], X, labelled, Y_L, setup.valid, &row.fit_seconds);
+          Eigen::MatrixXd F =
+              predict(parsed[m], X, labelled, Y_L, setup, &row.fit_seconds, &row.auto_choices);
           fill_invalid_rows(F, setup.valid);
           const ErrorStats e = compare_rows(F, T, unlabelled);
           row.rmse = e.rmse;
@@ -297,7 +317,7 @@ EvaluationRun evaluation_run(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
   for (int i = 0; i < labels; ++i) Y_L.row(i) = T.row(run.labelled[static_cast<size_t>(i)]);
   double seconds = 0.0;
   run.predicted =
-      predict(parse_eval_method(method, setup.base), X, run.labelled, Y_L, setup.valid, &seconds);
+      predict(parse_eval_method(method, setup.base), X, run.labelled, Y_L, setup, &seconds);
   fill_invalid_rows(run.predicted, setup.valid);
   return run;
 }

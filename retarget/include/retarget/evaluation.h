@@ -12,14 +12,16 @@
 //     fit_seconds      wall time of the fit (the only column that is not deterministic).
 //
 // Selections:
-//   "suggested"  retarget::suggest_frames(X, l): farthest-point sampling; it does not depend on
-//                the seed, so it runs once per label count with seed 0. Prefixes are nested
-//                (the l = 6 labels contain the l = 4 ones).
+//   "suggested"  retarget::suggest_frames(X, l) with setup.suggest: `rigmap suggest`'s default
+//                strategy (medoids) unless another is set; it does not depend on the seed, so
+//                it runs once per label count with seed 0. Prefixes are nested (the l = 6
+//                labels contain the l = 4 ones).
 //   "random"     a uniformly random permutation of the valid rows by Fisher-Yates driven by
 //                SplitMix64(seed) (random_label_rows); the first l rows. Also nested per seed.
 // Methods: "<solver>-<regularizer>-<kernel>" (retarget/method.h), the same with "-loo"
-// (hyperparameters by retarget::select_loo), and "label-mean" (every frame gets the mean of the
-// labels: the floor any method must beat).
+// (hyperparameters by retarget::select_loo), "auto" (retarget::fit_auto with setup.auto_options
+// and setup.input_names: what `rigmap retarget` runs by default), and "label-mean" (every frame
+// gets the mean of the labels: the floor any method must beat).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -27,7 +29,9 @@
 #include <string>
 #include <vector>
 
+#include "retarget/auto_method.h"
 #include "retarget/method.h"
+#include "retarget/suggest_strategies.h"
 
 namespace retarget {
 
@@ -82,6 +86,9 @@ struct EvaluationSetup {
   uint64_t first_seed = 1;
   std::vector<std::string> methods;  // empty = all 18, their -loo variants and label-mean
   MethodOptions base;                // every hyperparameter other than solver, regularizer, kernel
+  SuggestOptions suggest;            // the "suggested" selection's strategy
+  AutoOptions auto_options;          // method "auto" (output_names: the prior; rig_min/max)
+  std::vector<std::string> input_names;  // the source's channels (auto's name-matched prior)
   CrosstalkOptions crosstalk;
   std::vector<uint8_t> valid;   // N (empty = all valid)
   std::vector<int64_t> frames;  // N frame numbers (empty = consecutive)
@@ -104,13 +111,14 @@ struct EvaluationRow {
   double roughness = 0.0;
   double crosstalk = 0.0;
   double fit_seconds = 0.0;
-  std::vector<double> extra;  // setup.extra_columns values
-  bool ok = true;             // false: the fit failed (error says why; the measures are 0)
+  std::vector<double> extra;              // setup.extra_columns values
+  std::vector<std::string> auto_choices;  // method "auto": its candidate per output
+  bool ok = true;  // false: the fit failed (error says why; the measures are 0)
   std::string error;
 };
 
-// All method names that an empty EvaluationSetup::methods means: the 18, the 18 with "-loo",
-// then "label-mean".
+// All method names that an empty EvaluationSetup::methods means: "auto", the 18, the 18 with
+// "-loo", then "label-mean".
 std::vector<std::string> default_evaluation_methods();
 
 // Throws InputError (file "--methods", "--labels", "--selection") for an unknown method or
