@@ -1,5 +1,6 @@
 #include "retarget/smoothing.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace retarget {
@@ -50,6 +51,38 @@ Eigen::MatrixXd smooth_track(const Eigen::MatrixXd& F, double fps, const SmoothO
     }
   }
   return out;
+}
+
+double noise_time_constant(const Eigen::MatrixXd& F, double fps, const std::vector<int64_t>& frames,
+                           const std::vector<uint8_t>& valid, double max_seconds) {
+  const long N = F.rows();
+  if (!(fps > 0) || N < 3) return 0.0;
+  auto ok = [&](long t) {
+    if (!valid.empty() && valid[static_cast<size_t>(t)] == 0) return false;
+    return frames.empty() || t == 0 ||
+           frames[static_cast<size_t>(t)] - frames[static_cast<size_t>(t - 1)] == 1;
+  };
+  // d_t exists when t and t-1 are valid and consecutive; pairs (d_t, d_{t-1}) need t-2 too.
+  double v = 0, c = 0;
+  long nv = 0, nc = 0;
+  for (long t = 1; t < N; ++t) {
+    if (!ok(t) || (!valid.empty() && valid[static_cast<size_t>(t - 1)] == 0)) continue;
+    const Eigen::RowVectorXd d = F.row(t) - F.row(t - 1);
+    v += d.squaredNorm();
+    ++nv;
+    if (t >= 2 && ok(t - 1) && (valid.empty() || valid[static_cast<size_t>(t - 2)] != 0)) {
+      c += d.dot(F.row(t - 1) - F.row(t - 2));
+      ++nc;
+    }
+  }
+  if (nv == 0 || nc == 0) return 0.0;
+  const double var_d = v / static_cast<double>(nv);
+  const double noise = std::max(0.0, -c / static_cast<double>(nc));
+  if (!(noise > 0)) return 0.0;
+  const double walk = var_d - 2.0 * noise;
+  const double dt = 1.0 / fps;
+  if (!(walk > 0)) return max_seconds;
+  return std::min(max_seconds, dt * std::sqrt(noise / walk));
 }
 
 }  // namespace retarget

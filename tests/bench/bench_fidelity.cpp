@@ -75,6 +75,9 @@ struct Case {
   std::vector<std::pair<int, int>> pairs;
   double truth_crosstalk = 0;
   std::shared_ptr<const rig::MeshProtocol> mesh;  // mesh cases
+  // A clean-truth case: the truth is the rig on the take smoothed by a zero-phase Gaussian, the
+  // input the take as recorded (the tracker's jitter is in the input only).
+  bool clean = false;
 };
 
 bool has_crosstalk(const Case& c) { return !c.brow_outputs.empty() && !c.pairs.empty(); }
@@ -110,12 +113,49 @@ Eigen::MatrixXd fit_auto(const Case& c, const std::vector<int>& rows, const Eige
       retarget::fit_auto(c.source.values, rows, Y, c.source.valid, o, nullptr, c.source.channels);
   Eigen::MatrixXd F = m.apply(c.source.values);
   retarget::fill_invalid_rows(F, c.source.valid);
+  if (smooth < 0) {  // data-driven: the time constant from the result's own noise
+    smooth = retarget::noise_time_constant(F, c.source.fps, c.source.frames, c.source.valid);
+  }
   if (smooth > 0) {
     retarget::SmoothOptions so;
     so.seconds = smooth;
     F = retarget::smooth_track(F, c.source.fps, so, c.source.frames);
   }
   return F;
+}
+
+// A zero-phase Gaussian smoother (sigma in frames, cut at 3 sigma) over the valid frames; the
+// weights are renormalized where frames are invalid or the take ends. Not the RTS smoother of
+// --smooth, so that the clean truth is not the smoother's own output.
+Eigen::MatrixXd gaussian_smooth(const retarget::Sequence& s, double sigma) {
+  const long N = s.num_frames(), h = static_cast<long>(std::ceil(3 * sigma));
+  Eigen::MatrixXd out = s.values;
+  for (long t = 0; t < N; ++t) {
+    if (!s.is_valid(static_cast<int>(t))) continue;
+    Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(s.values.cols());
+    double wsum = 0;
+    for (long k = std::max(0L, t - h); k <= std::min(N - 1, t + h); ++k) {
+      if (!s.is_valid(static_cast<int>(k))) continue;
+      const double w = std::exp(-0.5 * (k - t) * (k - t) / (sigma * sigma));
+      sum += w * s.values.row(k);
+      wsum += w;
+    }
+    out.row(t) = sum / wsum;
+  }
+  return out;
+}
+
+// The take's noise: the RMS over channels and valid frames of its high-frequency residual (the
+// take minus its Gaussian-smoothed self).
+double noise_rms(const retarget::Sequence& s, const Eigen::MatrixXd& smoothed) {
+  double sum = 0;
+  long count = 0;
+  for (int t = 0; t < s.num_frames(); ++t) {
+    if (!s.is_valid(t)) continue;
+    sum += (s.values.row(t) - smoothed.row(t)).squaredNorm();
+    count += s.values.cols();
+  }
+  return count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
 }
 
 std::vector<int> select_rows(const Case& c, const std::string& selection, int l) {
@@ -234,6 +274,8 @@ int main(int argc, char** argv) {
   bool ablations = false, old_ablations = false, mesh = true;
   std::string ablation_selection = "medoids";
   double smooth = 0;
+  bool sparse_ablations = false, smoothing = false, clean = true;
+  double clean_sigma = 2.0;  // frames of the take as recorded
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--data" && i + 1 < argc)
@@ -258,12 +300,21 @@ int main(int argc, char** argv) {
       ablation_selection = argv[++i];
     else if (a == "--smooth" && i + 1 < argc)
       smooth = std::atof(argv[++i]);
+    else if (a == "--sparse-ablations")
+      sparse_ablations = true;
+    else if (a == "--smoothing")
+      smoothing = true;
+    else if (a == "--no-clean")
+      clean = false;
+    else if (a == "--clean-sigma" && i + 1 < argc)
+      clean_sigma = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
                    "usage: bench_fidelity [--data DIR] [--every N] [--mesh-every N] "
                    "[--mesh-takes K] [--mesh-iterations N] [--no-mesh] [--mesh-only] "
                    "[--ablations] [--old-ablations] [--ablation-selection NAME] "
-                   "[--smooth SECONDS]\n");
+                   "[--smooth SECONDS] [--sparse-ablations] [--smoothing] [--no-clean] "
+                   "[--clean-sigma FRAMES]\n");
       return 2;
     }
   }
@@ -271,7 +322,8 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   const std::vector<std::string> takes = {"S07-001",    "S88-001", "alex_rom_3",
                                           "alex_rom_4", "apfel",   "facial"};
-  for (const std::string& take : mesh_only ? std::vector<std::string>{} : takes) {
+  for (size_t t = 0; t < (mesh_only ? 0 : takes.size()); ++t) {
+    const std::string& take = takes[t];
     const std::string path = data + "/livelinkface/" + take + ".csv";
     if (!std::filesystem::exists(path)) {
       std::printf("skipping %s (missing)\n", path.c_str());
@@ -281,6 +333,28 @@ int main(int argc, char** argv) {
     for (uint64_t seed = 1; seed <= 6; ++seed) {
       Case c = make_case(take, seed, src, every);
       add_artist_truth(c, retarget::generate_artist_rig(c.source.channels, seed));
+      cases.push_back(std::move(c));
+    }
+    if (!clean) continue;
+    // Clean truths: two rigs per take (one odd seed, one even), evaluated on the take smoothed
+    // at its recorded rate, then subsampled like the input.
+    retarget::Sequence smoothed = src;
+    smoothed.values = gaussian_smooth(src, clean_sigma);
+    const double noise = noise_rms(src, smoothed.values);
+    const double tau = retarget::noise_time_constant(src.values, src.fps, src.frames, src.valid);
+    std::printf(
+        "clean truth of %s: Gaussian sigma %.1f frames at %.0f fps; noise (RMS of the "
+        "take minus its smoothed self) %.4f; data-driven tau of the take %.3f s\n",
+        take.c_str(), clean_sigma, src.fps, noise, tau);
+    for (uint64_t seed = 31 + 2 * t; seed <= 32 + 2 * t; ++seed) {
+      Case c = make_case(take + " clean", seed, src, every);
+      const Case sm = make_case(take, seed, smoothed, every);
+      const retarget::ArtistRig rig = retarget::generate_artist_rig(c.source.channels, seed);
+      c.truth = rig.evaluate(sm.source.values);
+      c.outputs = rig.names();
+      rig.ranges(c.rig_min, c.rig_max);
+      set_crosstalk(c, rig.brow_controls());
+      c.clean = true;
       cases.push_back(std::move(c));
     }
   }
@@ -368,7 +442,51 @@ int main(int argc, char** argv) {
            return fit_auto(c, r, Y, base, smooth);
          }});
   }
+  if (smoothing) {
+    for (double sm : {0.05, 0.1, -1.0}) {
+      const std::string name = sm < 0 ? "auto + smooth (data-driven tau)"
+                                      : "auto + smooth " + std::to_string(sm).substr(0, 4);
+      pipes.push_back(
+          {ablation_selection, name,
+           [base, sm](const Case& c, const std::vector<int>& r, const Eigen::MatrixXd& Y) {
+             return fit_auto(c, r, Y, base, sm);
+           }});
+    }
+  }
   std::vector<std::pair<std::string, retarget::AutoOptions>> vars;
+  if (sparse_ablations) {
+    auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
+      retarget::AutoOptions o;
+      f(o);
+      vars.push_back({n, o});
+    };
+    add("auto without sparse (the previous default)",
+        [](retarget::AutoOptions& o) { o.sparse_raw = o.sparse_scaled = false; });
+    add("auto, sparse margin 0", [](retarget::AutoOptions& o) { o.sparse_switch_margin = 0; });
+    add("auto, sparse margin 0.2", [](retarget::AutoOptions& o) { o.sparse_switch_margin = 0.2; });
+    add("auto, sparse margin 0, no 1-SE", [](retarget::AutoOptions& o) {
+      o.sparse_switch_margin = 0;
+      o.sparse_switch_se = 0;
+    });
+    add("auto, sparse lasso only", [](retarget::AutoOptions& o) { o.sparse_l1_ratios = {1.0}; });
+    add("auto, sparse elastic net only",
+        [](retarget::AutoOptions& o) { o.sparse_l1_ratios = {0.5}; });
+    add("auto, sparse raw only", [](retarget::AutoOptions& o) { o.sparse_scaled = false; });
+    add("auto, sparse scaled only", [](retarget::AutoOptions& o) { o.sparse_raw = false; });
+    add("auto, sparse penalty by least LOO (no 1-SE)",
+        [](retarget::AutoOptions& o) { o.sparse_se = 0; });
+    add("auto, sparse centred at the prior too",
+        [](retarget::AutoOptions& o) { o.sparse_prior = true; });
+    add("auto, sparse non-negative where a control only opens",
+        [](retarget::AutoOptions& o) { o.sparse_nonnegative = true; });
+    add("lasso alone (raw, LOO penalty, rig's clamp)", [](retarget::AutoOptions& o) {
+      o.prior = false;
+      o.sparse_scaled = false;
+      o.sparse_l1_ratios = {1.0};
+      o.sparse_switch_margin = -1e300;
+      o.sparse_switch_se = 0;
+    });
+  }
   if (ablations) {
     // Each from the default, changing what its name says.
     auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
@@ -451,21 +569,6 @@ int main(int argc, char** argv) {
             o.clamp_margin = -1;
           });
     }
-    for (int sm : {1, 2, 3}) {
-      for (double mg : {0.0, 0.2, 0.5}) {
-        add("auto sparse " + std::to_string(sm) + " margin " + std::to_string(mg).substr(0, 3),
-            [sm, mg](retarget::AutoOptions& o) {
-              o.sparse_max = sm;
-              o.switch_margin = mg;
-            });
-      }
-    }
-    add("ridge + sparse 2 margin 0.2", [](retarget::AutoOptions& o) {
-      o.scaled = o.rbf = false;
-      o.alphas = {};
-      o.sparse_max = 2;
-      o.switch_margin = 0.2;
-    });
     add("ridge + clamp 0.25", [](retarget::AutoOptions& o) {
       o.scaled = o.rbf = false;
       o.switch_margin = 1;
@@ -527,13 +630,20 @@ int main(int argc, char** argv) {
   };
   const long today = find("farthest", "rls-lle-rbf (today)");
   const long ridge_today = find("farthest", "rls-none-linear");
-  for (int half = 0; half < 2; ++half) {
+  for (int group = 0; group < 4; ++group) {
+    const int half = group % 2;
+    const bool clean_group = group >= 2;
     std::vector<size_t> in;
     for (size_t ci = 0; ci < cases.size(); ++ci) {
-      if (static_cast<int>(cases[ci].seed % 2) == (half == 0 ? 1 : 0)) in.push_back(ci);
+      if (cases[ci].clean == clean_group &&
+          static_cast<int>(cases[ci].seed % 2) == (half == 0 ? 1 : 0)) {
+        in.push_back(ci);
+      }
     }
-    std::printf("\n%s half (%s seeds): %zu cases; mean over cases\n",
-                half == 0 ? "TUNING" : "HELD-OUT", half == 0 ? "odd" : "even", in.size());
+    if (in.empty()) continue;
+    std::printf("\n%s%s half (%s seeds): %zu cases; mean over cases\n",
+                clean_group ? "CLEAN-TRUTH cases, " : "", half == 0 ? "TUNING" : "HELD-OUT",
+                half == 0 ? "odd" : "even", in.size());
     double truth_xt = 0;
     int xt_cases = 0, mesh_cases = 0;
     for (size_t ci : in) {

@@ -28,4 +28,14 @@ Eigen::MatrixXd smooth_track(const Eigen::MatrixXd& F, double fps, const SmoothO
                              const std::vector<int64_t>& frames = {},
                              const std::vector<uint8_t>& valid = {});
 
+// A time constant for smooth_track() from the track's own noise, by the moments of the
+// local-level model above: with d_t = y_t - y_{t-1} over consecutive valid frames, pooled over
+// the channels, var(d) = var(w) + 2 var(v) and cov(d_t, d_{t-1}) = -var(v), so
+// var(v) = max(0, -cov) and tau = dt sqrt(var(v) / var(w)), dt = 1 / fps. 0 when the track shows
+// no frame-to-frame noise (or has fewer than 3 consecutive valid frames); max_seconds when the
+// increments are all noise.
+double noise_time_constant(const Eigen::MatrixXd& F, double fps,
+                           const std::vector<int64_t>& frames = {},
+                           const std::vector<uint8_t>& valid = {}, double max_seconds = 1.0);
+
 }  // namespace retarget
