@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "base/atomic_file.h"
 #include "commands.h"
 #include "eval_inputs.h"
 #include "eval_views.h"
@@ -27,7 +28,6 @@
 #include "retarget/evaluation_report.h"
 #include "rig/bind.h"
 #include "rig/mesh_protocol.h"
-#include "rigmap/atomic_file.h"
 #include "sequence_options.h"
 
 namespace cli {
@@ -188,7 +188,7 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* eval = app.add_subcommand(
       "eval", "Score the retargeting methods against ground truth (report.md, results.csv, plots)");
   eval->add_option("--source", options->source,
-                   "Source performance (CSV, Live Link Face, .anim) or builtin:performance")
+                   "Source performance (any sequence format) or builtin:performance")
       ->required();
   eval->add_option(
       "--truth", options->truth,

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "base/atomic_file.h"
 #include "commands.h"
-#include "rigmap/atomic_file.h"
 
 namespace cli {
 namespace fs = std::filesystem;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <set>
 
-#include "retarget/error.h"
 #include "retarget/evaluation.h"
 #include "retarget/suggest.h"
+#include "sequence/error.h"
 
 namespace {
 

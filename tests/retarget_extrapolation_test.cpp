@@ -4,8 +4,8 @@
 
 #include <limits>
 
-#include "retarget/error.h"
 #include "retarget/extrapolation.h"
+#include "sequence/error.h"
 
 namespace {
 

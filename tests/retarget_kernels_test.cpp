@@ -6,12 +6,12 @@
 #include <numeric>
 #include <random>
 
-#include "retarget/error.h"
 #include "retarget/features.h"
 #include "retarget/graph.h"
 #include "retarget/kernels.h"
 #include "retarget/knn.h"
 #include "retarget/rls.h"
+#include "sequence/error.h"
 
 namespace {
 

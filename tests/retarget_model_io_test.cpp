@@ -9,10 +9,10 @@
 #include <sstream>
 #include <string>
 
-#include "retarget/error.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
 #include "retarget/tracks.h"
+#include "sequence/error.h"
 
 namespace {
 

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "retarget/error.h"
 #include "retarget/sparse.h"
+#include "sequence/error.h"
 
 namespace fs = std::filesystem;
 

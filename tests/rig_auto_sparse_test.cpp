@@ -15,9 +15,9 @@
 #include "retarget/model_io.h"
 #include "retarget/model_map.h"
 #include "retarget/parallel.h"
-#include "retarget/sequence.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "sequence/sequence.h"
 
 namespace {
 

@@ -6,10 +6,10 @@
 #include <limits>
 #include <string>
 
-#include "retarget/sequence.h"
+#include "base/error.h"
 #include "rig/bind.h"
 #include "rig/rig.h"
-#include "rigmap/error.h"
+#include "sequence/sequence.h"
 
 namespace {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/error.h"
 #include "render/text.h"
-#include "rigmap/error.h"
 
 namespace render {
 

@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "rig/error.h"
-#include "rigmap/atomic_file.h"
-#include "rigmap/error.h"
 
 namespace render {
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "base/atomic_file.h"
 #include "render/compositor.h"
-#include "rigmap/atomic_file.h"
 
 namespace render {
 

@@ -12,12 +12,12 @@
 #include <memory>
 
 #include "fit_detail.h"
-#include "retarget/channel_names.h"
-#include "retarget/error.h"
 #include "retarget/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/sparse.h"
 #include "retarget/suggest_strategies.h"
+#include "sequence/channel_names.h"
+#include "sequence/error.h"
 
 namespace retarget {
 namespace {

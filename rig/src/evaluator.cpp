@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "base/error.h"
 #include "rig_rules.h"
-#include "rigmap/error.h"
 
 namespace rig {
 
