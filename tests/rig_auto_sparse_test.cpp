@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "base/parallel.h"
 #include "retarget/auto_method.h"
 #include "retarget/metrics.h"
 #include "retarget/model_io.h"
 #include "retarget/model_map.h"
-#include "retarget/parallel.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "sequence/sequence.h"

@@ -11,8 +11,8 @@
 #include <map>
 #include <memory>
 
+#include "base/parallel.h"
 #include "fit_detail.h"
-#include "retarget/parallel.h"
 #include "retarget/rls.h"
 #include "retarget/sparse.h"
 #include "retarget/suggest_strategies.h"
