@@ -119,11 +119,11 @@ TEST(AutoSparse, SameBitsWhateverTheThreadCount) {
   o.rig_min = {0, 0, -1};
   o.rig_max = {1, 1, 1};
   std::vector<retarget::AutoChoice> c1, c3;
-  retarget::set_worker_threads(1);
+  rigmap::set_worker_threads(1);
   const retarget::Model m1 = retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &c1);
-  retarget::set_worker_threads(3);
+  rigmap::set_worker_threads(3);
   const retarget::Model m3 = retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &c3);
-  retarget::set_worker_threads(0);
+  rigmap::set_worker_threads(0);
   EXPECT_TRUE(m1.apply(s.perf.values) == m3.apply(s.perf.values));
   ASSERT_EQ(c1.size(), c3.size());
   for (size_t j = 0; j < c1.size(); ++j) {

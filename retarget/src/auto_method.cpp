@@ -226,7 +226,7 @@ Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(D, n);
   Eigen::RowVectorXd b = Eigen::RowVectorXd::Zero(n);
   // Each output on its own: the same bits whatever the thread count.
-  parallel_for_chunks(n, 1, [&](long j0, long j1) {
+  rigmap::parallel_for_chunks(n, 1, [&](long j0, long j1) {
     for (long j = j0; j < j1; ++j) {
       const size_t u = static_cast<size_t>(j);
       const int prior = s.prior_col.empty() ? -1 : s.prior_col[u];
