@@ -477,8 +477,8 @@ int main(int argc, char** argv) {
         [](retarget::AutoOptions& o) { o.sparse_se = 0; });
     add("auto, sparse centred at the prior too",
         [](retarget::AutoOptions& o) { o.sparse_prior = true; });
-    add("auto, sparse non-negative where a control only opens",
-        [](retarget::AutoOptions& o) { o.sparse_nonnegative = true; });
+    add("auto, sparse signed (no non-negativity)",
+        [](retarget::AutoOptions& o) { o.sparse_nonnegative = false; });
     add("lasso alone (raw, LOO penalty, rig's clamp)", [](retarget::AutoOptions& o) {
       o.prior = false;
       o.sparse_scaled = false;

@@ -69,8 +69,9 @@ struct AutoOptions {
   // with a prior only.
   bool sparse_prior = false;
   // Non-negative sparse weights for an output that only opens (its rig range, else its labels,
-  // >= 0).
-  bool sparse_nonnegative = false;
+  // >= 0). On by default: lower error on the benchmark's tuning half at every l (l = 8: 0.0414
+  // against 0.0416 on the generated rigs, 0.0569 against 0.0612 on the clean-truth cases).
+  bool sparse_nonnegative = true;
   // The rules for leaving the baseline, for the sparse candidates (the others use switch_margin
   // and switch_se).
   double sparse_switch_margin = 0.5;
