@@ -10,9 +10,9 @@
 #include "pipeline/job.h"
 #include "pipeline/job_paths.h"
 #include "render/audio.h"
+#include "render/camera.h"
 #include "render/frame_sink.h"
 #include "retarget/method.h"
-#include "render/camera.h"
 #include "sequence/error.h"
 
 namespace pipeline {
