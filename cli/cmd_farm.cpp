@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "executables.h"
 #include "farm.h"
 #include "job.h"
 #include "job_paths.h"
@@ -46,8 +47,8 @@ FarmSpec farm_spec(const std::string& scheduler, const FarmArgs& args) {
   fs::path out_dir = fs::absolute(out).lexically_normal();
   if (out_dir.filename().empty()) out_dir = out_dir.parent_path();  // no trailing '/'
   spec.out_dir = out_dir.string();
-  std::error_code ec;
-  spec.rigmap = args.rigmap.empty() ? fs::read_symlink("/proc/self/exe", ec).string()
+  // The `rigmap` that ran this command (not its render part, which runs farm).
+  spec.rigmap = args.rigmap.empty() ? rigmap_executable()
                                     : fs::absolute(args.rigmap).lexically_normal().string();
   if (spec.rigmap.empty()) {
     throw UsageError("farm: cannot tell where this rigmap is (/proc/self/exe): give --rigmap PATH");

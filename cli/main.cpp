@@ -1,53 +1,23 @@
 // rigmap: facial performance retargeting and headless rendering of review clips.
-#include <cstdio>
-#include <exception>
-
+//
+// The light executable: the commands that neither render nor encode run here, linked without the
+// render stack; the others (command_groups.h) hand over to the render part, rigmap-render
+// (main_render.cpp), by exec with the same argv.
+#include "app.h"
 #include "base/atomic_file.h"
-#include "base/error.h"
+#include "command_groups.h"
 #include "commands.h"
+#include "render_part.h"
 
 int main(int argc, char** argv) {
+  if (cli::runs_in_render_part(argc, argv)) return cli::exec_render_part(argv);
   // A farm cancelling a task (SIGTERM), Ctrl-C: no temporary file is left behind.
   rigmap::remove_temporaries_on_termination();
-  CLI::App app{
-      "rigmap: learn a mapping from an actor's tracked expression coefficients (ARKit / Live Link "
-      "Face, any CSV) to a character's rig parameters from a few posed example frames and all the "
-      "unlabelled frames, write the parameters (CSV, Maya .anim), and render review clips "
-      "offscreen.\n\nExit codes: 0 done, 1 bad command line, 2 bad input, 3 a stage failed, 4 "
-      "`diff` (or a job's check) found a difference beyond its thresholds.",
-      "rigmap"};
-  app.set_version_flag("--version", std::string("rigmap ") + RIGMAP_VERSION);
-  app.require_subcommand(1);
-  app.fallthrough();  // -q and -v work after the subcommand too
+  CLI::App app;
   cli::GlobalOptions global;
-  app.add_flag("-q,--quiet", global.quiet, "Print errors only")->configurable(false);
-  app.add_flag("-v,--verbose", global.verbose, "Print more detail");
-
-  cli::add_sequence_commands(app, global);
-  cli::add_retarget_commands(app, global);
-  cli::add_apply_commands(app, global);
-  cli::add_rig_commands(app, global);
-  cli::add_render_commands(app, global);
-  cli::add_job_commands(app, global);
-  cli::add_eval_commands(app, global);
-  cli::add_solve_command(app, global);
-  cli::add_farm_commands(app, global);
-  cli::add_diff_commands(app, global);
-  cli::add_export_command(app, global);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;
-  } catch (const rigmap::InputError& e) {
-    std::fprintf(stderr, "rigmap: error: %s\n", e.what());
-    return 2;
-  } catch (const cli::DifferenceFound& e) {
-    std::fprintf(stderr, "rigmap: differs: %s\n", e.what());
-    return cli::kExitDifferent;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "rigmap: failed: %s\n", e.what());
-    return 3;
-  }
-  return 0;
+  cli::configure_app(app, global);
+#define RIGMAP_ADD_HERE(adder) cli::adder(app, global);
+#define RIGMAP_ADD_STAND_INS(adder) cli::add_render_part_commands(app, #adder, argv);
+  RIGMAP_COMMAND_GROUPS(RIGMAP_ADD_HERE, RIGMAP_ADD_STAND_INS)
+  return cli::run_app(app, argc, argv);
 }
