@@ -32,9 +32,11 @@ std::string random_suffix() {
 // path and a state (0 free, 1 being filled, 2 holds a path), no allocation, no lock.
 constexpr int kLiveSlots = 256;
 constexpr size_t kLivePathMax = 4096;
+// Every member initialized, so the table is constant-initialized (zeros in .bss): no code runs at
+// start-up to fill it, which would touch its 1 MB page by page in every process.
 struct LiveTemporary {
   std::atomic<int> state{0};
-  char path[kLivePathMax];
+  char path[kLivePathMax] = {};
 };
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
 LiveTemporary g_live[kLiveSlots];

@@ -1,7 +1,11 @@
 #include "sequence/csv.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cstdint>
 #include <ostream>
+#include <string>
+#include <string_view>
 #include <unordered_map>
 
 #include "sequence/error.h"
@@ -82,39 +86,42 @@ Sequence parse_csv(const std::string& text, const std::string& file, const ReadO
                      "the header names no channels, expected at least one column of values");
   }
 
-  // Rows.
-  const int expected_cells = static_cast<int>(header.size());
-  std::vector<std::vector<Cell>> rows;
-  std::vector<int> row_lines;
+  // Rows: first every row's cell count (a row of the wrong width is reported before a bad value
+  // on an earlier row), then the values, each row split into the same vector of cells.
+  const size_t expected_cells = header.size();
+  std::vector<size_t> row_lines;  // indices into `lines`
+  row_lines.reserve(lines.size() - first);
   for (size_t li = first + 1; li < lines.size(); ++li) {
-    if (detail::is_blank(lines[li].text)) continue;
-    std::vector<Cell> cells = detail::split_cells(lines[li]);
-    if (static_cast<int>(cells.size()) != expected_cells) {
-      const int column = static_cast<int>(cells.size()) > expected_cells
-                             ? cells[expected_cells].column
-                             : static_cast<int>(lines[li].text.size()) + 1;
+    const std::string_view row = lines[li].text;
+    if (detail::is_blank(row)) continue;
+    if (static_cast<size_t>(std::count(row.begin(), row.end(), ',')) + 1 != expected_cells) {
+      const std::vector<Cell> cells = detail::split_cells(lines[li]);
+      const int column = cells.size() > expected_cells ? cells[expected_cells].column
+                                                       : static_cast<int>(row.size()) + 1;
       throw InputError(file, lines[li].number, column,
                        "found " + std::to_string(cells.size()) + " cells, expected " +
                            std::to_string(expected_cells) + " (as many as the header on line " +
                            std::to_string(header_line.number) + ")");
     }
-    rows.push_back(std::move(cells));
-    row_lines.push_back(lines[li].number);
+    row_lines.push_back(li);
   }
-  if (rows.empty()) {
+  if (row_lines.empty()) {
     throw InputError(file, header_line.number, 0,
                      "no data rows after the header, expected at least one frame");
   }
 
-  const int n = static_cast<int>(rows.size());
+  const int n = static_cast<int>(row_lines.size());
   const int c = static_cast<int>(seq.channels.size());
   seq.values.resize(n, c);
   seq.frames.resize(n);
   seq.valid.assign(n, 1);
   std::unordered_map<int64_t, int> frame_line;
+  if (has_frame) frame_line.reserve(static_cast<size_t>(n));
+  std::vector<Cell> cells;
+  cells.reserve(expected_cells);
   for (int r = 0; r < n; ++r) {
-    const std::vector<Cell>& cells = rows[r];
-    const int line = row_lines[r];
+    detail::split_cells(lines[row_lines[r]], cells);
+    const int line = lines[row_lines[r]].number;
     if (has_frame) {
       long long f;
       if (!detail::parse_int64(cells[0].text, f)) {
@@ -180,16 +187,24 @@ Sequence read_csv(const std::string& path, const ReadOptions& options) {
 
 void write_csv(const Sequence& seq, std::ostream& out) {
   const bool write_valid = seq.num_valid() != seq.num_frames();
-  out << "frame";
-  for (const std::string& name : seq.channels) out << ',' << name;
-  if (write_valid) out << ",valid";
-  out << '\n';
+  std::string row = "frame";
+  for (const std::string& name : seq.channels) row += ',' + name;
+  if (write_valid) row += ",valid";
+  row += '\n';
+  out << row;
+  // A row at a time into one string, the numbers by std::to_chars: no stream formatting per cell.
   for (int r = 0; r < seq.num_frames(); ++r) {
-    out << (seq.frames.empty() ? static_cast<int64_t>(r) : seq.frames[r]);
-    for (int j = 0; j < seq.num_channels(); ++j)
-      out << ',' << detail::format_double(seq.values(r, j));
-    if (write_valid) out << ',' << (seq.is_valid(r) ? '1' : '0');
-    out << '\n';
+    row.clear();
+    char frame[24];
+    const int64_t f = seq.frames.empty() ? static_cast<int64_t>(r) : seq.frames[r];
+    row.append(frame, std::to_chars(frame, frame + sizeof frame, f).ptr);
+    for (int j = 0; j < seq.num_channels(); ++j) {
+      row += ',';
+      detail::append_double(row, seq.values(r, j));
+    }
+    if (write_valid) row += seq.is_valid(r) ? ",1" : ",0";
+    row += '\n';
+    out << row;
   }
 }
 

@@ -2,9 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include "sequence/error.h"
@@ -21,10 +21,23 @@ std::string read_text_file(const std::string& path) {
   if (fs::is_directory(st)) throw InputError(path, 0, 0, "is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, 0, "cannot open the file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Straight into the string, in one read where the size is known (a regular file; one byte more
+  // to meet its end), in blocks otherwise (a pipe) or when it grows meanwhile.
+  std::string text;
+  size_t block = size_t{1} << 16;
+  if (fs::is_regular_file(st)) {
+    const uintmax_t size = fs::file_size(path, ec);
+    if (!ec) block = static_cast<size_t>(size) + 1;
+  }
+  while (in) {
+    const size_t had = text.size();
+    text.resize(had + block);
+    in.read(&text[had], static_cast<std::streamsize>(block));
+    text.resize(had + static_cast<size_t>(in.gcount()));
+    block = size_t{1} << 16;
+  }
   if (in.bad()) throw InputError(path, 0, 0, "reading the file failed");
-  return ss.str();
+  return text;
 }
 
 std::vector<Line> split_lines(std::string_view text) {
@@ -61,8 +74,8 @@ static std::string_view trim(std::string_view s, size_t& offset) {
   return s;
 }
 
-std::vector<Cell> split_cells(const Line& line, char separator) {
-  std::vector<Cell> cells;
+void split_cells(const Line& line, std::vector<Cell>& cells, char separator) {
+  cells.clear();
   size_t start = 0;
   const std::string_view t = line.text;
   while (true) {
@@ -78,6 +91,11 @@ std::vector<Cell> split_cells(const Line& line, char separator) {
     if (end == t.size()) break;
     start = end + 1;
   }
+}
+
+std::vector<Cell> split_cells(const Line& line, char separator) {
+  std::vector<Cell> cells;
+  split_cells(line, cells, separator);
   return cells;
 }
 
@@ -101,6 +119,14 @@ static bool iequals(std::string_view a, std::string_view b) {
 
 bool parse_double(std::string_view s, double& out, bool& nan_or_inf) {
   nan_or_inf = false;
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') ++first;  // from_chars does not take a leading '+'
+  // The common case first: a finite number and nothing after it. NaN and infinity, which
+  // from_chars reads too, are told apart below.
+  const auto [ptr, ec] = std::from_chars(first, last, out, std::chars_format::general);
+  if (first != last && ec == std::errc() && ptr == last && std::isfinite(out)) return true;
+
   std::string_view body = s;
   if (!body.empty() && (body.front() == '+' || body.front() == '-')) body.remove_prefix(1);
   if (iequals(body, "nan") || iequals(body, "inf") || iequals(body, "infinity") ||
@@ -108,22 +134,14 @@ bool parse_double(std::string_view s, double& out, bool& nan_or_inf) {
     nan_or_inf = true;
     return false;
   }
-  if (s.empty()) return false;
-  const char* first = s.data();
-  const char* last = s.data() + s.size();
-  if (*first == '+') ++first;  // from_chars does not take a leading '+'
   if (first == last) return false;
-  const auto [ptr, ec] = std::from_chars(first, last, out, std::chars_format::general);
   if (ec == std::errc::result_out_of_range) {
     nan_or_inf = true;  // a literal too large for a double is an infinity in practice
     return false;
   }
   if (ec != std::errc() || ptr != last) return false;
-  if (!std::isfinite(out)) {
-    nan_or_inf = true;
-    return false;
-  }
-  return true;
+  nan_or_inf = true;  // parsed, not finite ("nan(...)", say)
+  return false;
 }
 
 bool parse_int64(std::string_view s, long long& out) {
@@ -136,12 +154,18 @@ bool parse_int64(std::string_view s, long long& out) {
   return ec == std::errc() && ptr == last;
 }
 
-std::string format_double(double v) {
+void append_double(std::string& out, double v) {
   char buf[64];
   if (v == 0.0) v = 0.0;  // no "-0"
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
   (void)ec;
-  return std::string(buf, ptr);
+  out.append(buf, ptr);
+}
+
+std::string format_double(double v) {
+  std::string text;
+  append_double(text, v);
+  return text;
 }
 
 std::string quote(std::string_view s) {

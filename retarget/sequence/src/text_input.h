@@ -29,6 +29,8 @@ struct Cell {
   int column = 0;         // 1-based character column where the cell starts
 };
 std::vector<Cell> split_cells(const Line& line, char separator = ',');
+// The same into `cells` (cleared first), which keeps its storage from line to line.
+void split_cells(const Line& line, std::vector<Cell>& cells, char separator = ',');
 
 bool is_blank(std::string_view s);
 
@@ -41,6 +43,8 @@ bool parse_int64(std::string_view s, long long& out);
 
 // Shortest decimal text that reads back to exactly `v` (std::to_chars); `v` must be finite.
 std::string format_double(double v);
+// The same text appended to `out`.
+void append_double(std::string& out, double v);
 
 // The most channels a sequence may hold (a hostile header is refused before anything is sized by
 // it); 61 for a Live Link Face take, a few hundred for large rigs.
