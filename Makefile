@@ -14,14 +14,23 @@ PYTHON     ?= /usr/bin/python3
 # npm for the glTF-Validator; a node that brings its own npm (NodeSource's) provides it already.
 NPM_PACKAGE := $(if $(wildcard /usr/bin/npm),,npm)
 
-# Build and runtime dependencies, Debian 12 package names.
-PACKAGES := cmake g++ make pkg-config \
+# Debian 12 package names. What `make demo` needs: the compilers and the libraries that the
+# `rigmap` target builds and links (and the font its captions use).
+DEMO_PACKAGES := cmake g++ make pkg-config \
   libeigen3-dev libopenmesh-dev libosmesa6-dev libegl-dev libegl-mesa0 \
-  libopenimageio-dev openimageio-tools libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libx264-dev \
-  libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core \
-  libgtest-dev libgmock-dev libbenchmark-dev \
-  python3 python3-numpy python3-sklearn ffmpeg chromium \
-  python3-dev pybind11-dev python3-pytest nodejs $(NPM_PACKAGE)
+  libopenimageio-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libx264-dev \
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core
+# What the tests and benchmarks need on top (`make build`, `make test`): GoogleTest and Google
+# Benchmark, the Python module's build and tests (pybind11, numpy, pytest; scikit-learn is the SVR
+# reference, jsonschema checks job files), the tools the tests check outputs with (ffmpeg/ffprobe,
+# oiiotool, pdftoppm, a headless Chromium for the diff report) and node/npm for the glTF-Validator.
+TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev \
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-sklearn python3-jsonschema \
+  ffmpeg openimageio-tools poppler-utils chromium nodejs $(NPM_PACKAGE)
+# `make test-farm` adds a one-node Slurm.
+FARM_PACKAGES := slurm-wlm munge
+
+PACKAGES := $(DEMO_PACKAGES) $(TEST_PACKAGES)
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -43,14 +52,23 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "rigmap: all Debian packages present"; fi
 
+# TESTS=ON: the tests and benchmarks are configured too (what `make build` and `make test`
+# build); `make demo` configures without them, so that it needs none of their packages.
+TESTS ?= ON
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) \
+	  -DRIGMAP_BUILD_TESTS=$(TESTS) -DRIGMAP_BUILD_BENCH=$(TESTS) \
 	  -DPython3_EXECUTABLE=$(PYTHON) $(LAUNCHER) $(CMAKE_ARGS)
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# The demo's packages only, and only the `rigmap` target (with rigmap-render, which it runs for
+# the commands that render): no test, benchmark or Python module is built.
+demo: PACKAGES = $(DEMO_PACKAGES)
+demo: TESTS = OFF
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target rigmap
 	./$(BUILD)/cli/rigmap demo -o $(BUILD)/demo
 
 # The built-in compact ICT actor (rig/data/ict-actor) made again from ../shared/data/ict-facekit;
@@ -127,7 +145,7 @@ test-asan: deps gltf-validator
 # configuration, key, ports and logs in a temporary folder (tests/farm/cluster.sh); the generated
 # scripts run a 4-shard job, a cancelled and requeued task, and a failing job (tests/farm/test_farm.sh).
 # Needs root (slurmd starts jobs as their user). Everything it started is stopped at the end.
-test-farm: PACKAGES += slurm-wlm munge
+test-farm: PACKAGES += $(FARM_PACKAGES)
 test-farm: build
 	tests/farm/test_farm.sh $(BUILD)
 
@@ -135,7 +153,7 @@ test-farm: build
 # file that `make format` would change.
 FORMAT_FILES = $(shell find retarget rig render cli python tests -name '*.cpp' -o -name '*.h' | sort)
 
-format format-check: PACKAGES += clang-format
+format format-check: PACKAGES = clang-format
 
 format: deps
 	clang-format -i $(FORMAT_FILES)
