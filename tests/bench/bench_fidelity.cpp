@@ -27,7 +27,9 @@
 // vertex errors on at most 48 frames of each; --mesh-takes K: the mesh cases of the first K
 // takes only; --mesh-iterations: Gauss-Newton iterations of each frame's solve (default 50).
 // --ablations: auto's clamps, prior and choice rules;
-// --old-ablations: the earlier variants (margins, candidate families, sparse).
+// --old-ablations: the earlier variants (margins, candidate families); --sparse-ablations: the
+// sparse candidates' variants; --smoothing: auto + --smooth 0.05, 0.1 and the data-driven tau;
+// --no-clean: without the clean-truth cases (seeds 31-42), --clean-sigma: their Gaussian (frames).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
