@@ -14,7 +14,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
-#include "retarget_sequence_test_util.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
