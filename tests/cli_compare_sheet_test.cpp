@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_golden_util.h"
 #include "cli_test_util.h"
 #include "render/clip.h"
 #include "render/colormap.h"
@@ -356,4 +357,35 @@ TEST_F(CompareSheet, CompareMarksTheFramesWhereTheMethodsExtrapolate) {
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("--examples needs --source to be a track"), std::string::npos)
       << bad.output;
+}
+
+// One frame of a comparison with everything on (a source take on the ICT actor, two methods, a
+// truth with the error views, the labelled frames' marks, a curve and the burn-ins) keeps its
+// pixels: golden/compare_truth_review.png.
+TEST_F(CompareSheet, CompareWithTruthExamplesAndBurninsKeepsItsFrame) {
+  {
+    std::ofstream truth(path("truth.csv")), a(path("a.csv")), b(path("b.csv"));
+    truth << "frame,mouth_open,smile\n";
+    a << "frame,mouth_open,smile\n";
+    b << "frame,mouth_open,smile\n";
+    for (int i = 0; i < 30; ++i) {
+      truth << i << "," << i / 29.0 << "," << 1.0 - i / 29.0 << "\n";
+      a << i << "," << 0.8 * i / 29.0 << "," << 1.0 - i / 29.0 << "\n";
+      b << i << "," << i / 29.0 << "," << 0.5 << "\n";
+    }
+  }
+  std::ofstream(path("examples.csv")) << "frame,mouth_open\n0,0\n4,0.1\n";
+  const auto result = cli_test::shell(
+      std::string("SOURCE_DATE_EPOCH=0 '") + RIGMAP_EXE +
+      "' compare --source builtin:performance --panel a=builtin:character:" + path("a.csv") +
+      " --panel b=builtin:character:" + path("b.csv") + " --truth " + path("truth.csv") +
+      " --examples " + path("examples.csv") +
+      " --plot mouth_open --frames 10-13 --size 64x64 --burnins --shot sh010 -q -o " +
+      path("clip"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  cli_test::expect_frame_golden(
+      path("clip/frame_00012.png"), "compare_truth_review",
+      "tests/cli_compare_sheet_test.cpp: rigmap compare, builtin:performance on builtin:ict-actor, "
+      "two builtin:character panels, --truth, --examples 0,4, --plot mouth_open, --burnins "
+      "--shot sh010 (SOURCE_DATE_EPOCH=0), 64x64, frame 12");
 }

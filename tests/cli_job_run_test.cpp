@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_golden_util.h"
 #include "cli_test_util.h"
 #include "render/compositor.h"
 #include "render/image_io.h"
@@ -309,4 +310,30 @@ TEST_F(JobRun, ExtrapolatingFramesAreMarkedAndCanBeRenderedAlone) {
   const uint8_t* source = image.pixel(compositor.panel_x(0), compositor.panel_y(0) + 32);
   EXPECT_TRUE(method[0] == 255 && method[2] < 60) << int(method[0]) << " " << int(method[2]);
   EXPECT_FALSE(source[0] == 255 && source[2] < 60);
+}
+
+// One frame of a job's clip with a truth and burn-ins keeps its pixels:
+// golden/job_truth_review.png.
+TEST_F(JobRun, ATruthJobWithBurninsKeepsItsFrame) {
+  const fs::path truth = dir_ / "truth.csv";
+  {
+    std::ofstream out(truth);
+    out << "frame,mouth_open,smile\n";
+    for (int i = 0; i < 30; ++i) out << i << "," << i / 29.0 << "," << 1.0 - i / 29.0 << "\n";
+  }
+  nlohmann::json job = nlohmann::json::parse(slurp(job_));
+  job["render"]["frames"] = "0-3";
+  job["render"]["truth"] = truth.string();
+  job["render"]["burnins"] = {{"shot", "sh020"}, {"version", "v3"}, {"date", "2026-01-02"}};
+  job["outputs"] = {{"video", ""}, {"sheet", ""}};
+  const std::string truth_job = (dir_ / "truth.json").string();
+  std::ofstream(truth_job) << job.dump(2);
+  const cli_test::RunResult r =
+      rigmap("run " + truth_job + " -o " + (dir_ / "out").string() + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  cli_test::expect_frame_golden(
+      (dir_ / "out" / "frames" / "frame_00002.png").string(), "job_truth_review",
+      "tests/cli_job_run_test.cpp: rigmap run, the JobRun job (builtin:performance on "
+      "builtin:actor, rls-lle-linear and svr-none-rbf on builtin:character), render.truth, "
+      "render.burnins (sh020 v3 2026-01-02), 64x64, frame 2");
 }
