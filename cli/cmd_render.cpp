@@ -1,5 +1,6 @@
 // rigmap subcommands: render, compare (sheet: cmd_sheet.cpp). Each parses its options, binds its
-// tracks to their rigs (rig::bind_track) and hands the panels to the clip renderer (render/clip.h).
+// tracks to their rigs (rig::bind_track; compare through pipeline/comparison.h) and hands the
+// panels to the clip renderer (render/clip.h).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -9,77 +10,60 @@
 #include <vector>
 
 #include "commands.h"
+#include "pipeline/comparison.h"
 #include "pipeline/frame_selection.h"
 #include "progress.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
 #include "render/clip_source.h"
-#include "render/review.h"
 #include "render/timeline.h"
 #include "render_flags.h"
-#include "retarget/extrapolation.h"
-#include "retarget/labelled_frames.h"
 #include "rig/sequence_source.h"
 
 namespace fs = std::filesystem;
 
 namespace cli {
 
-using pipeline::add_clip_audio;
-using pipeline::apply_review_flags;
+using pipeline::clip_files;
 using pipeline::clip_options;
-using pipeline::clip_output_options;
+using pipeline::Comparison;
+using pipeline::ComparisonSpec;
 using pipeline::DrivenRig;
-using pipeline::FrameSelection;
 using pipeline::gl_backend;
 using pipeline::load_driven;
-using pipeline::method_panels;
 using pipeline::PanelSpec;
 using pipeline::parse_frame_range;
 using pipeline::parse_panel;
-using pipeline::rig_panel;
+using pipeline::PosedTrack;
 using pipeline::select_rows;
 
 namespace {
 
-std::vector<int> selected_rows(const retarget::Sequence& track, const std::string& frames,
-                               int every) {
-  FrameSelection selection;
+// --frames A-B and --every N.
+pipeline::FrameSelection frame_selection(const std::string& frames, int every) {
+  pipeline::FrameSelection selection;
   if (!frames.empty()) parse_frame_range(frames, selection);
   if (every < 1) throw UsageError("--every must be >= 1");
   selection.every = every;
-  std::vector<int> rows = select_rows(track.frames, selection);
-  if (rows.empty()) throw UsageError("--frames " + frames + ": selects no frame of the track");
-  return rows;
-}
-
-// The clip's files (-o, --video) with its sound and timecode, checked before any rendering.
-render::ClipOutputOptions output_files(const OutputOptions& output,
-                                       const render::ClipTimeline& timeline,
-                                       const std::vector<int>& rows, int every,
-                                       const std::string& source_video = "") {
-  render::ClipOutputOptions files = clip_output_options(output, timeline.fps, every);
-  add_clip_audio(files, output, timeline, rows, source_video);
-  return files;
+  return selection;
 }
 
 // Renders `rows` of `clip` into `files` (headed by the slate with --slate), with a progress line.
 void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
               const render::ClipOutputOptions& files, bool with_slate, const char* what,
               const GlobalOptions& global) {
-  render::ClipOutputOptions with_lead_in = files;
-  with_lead_in.lead_in_frames = with_slate ? 1 : 0;
-  const render::ClipOutputs outputs =
-      render::make_clip_outputs(with_lead_in, clip.width(), clip.height());
-  render::ClipRun run;
-  run.rows = rows;
-  outputs.attach(run);
-  const render::Image slate = with_slate ? clip.slate() : render::Image();
-  if (with_slate) run.lead_in = &slate;
   Progress progress(what, static_cast<int64_t>(rows.size()), global.quiet);
-  run.progress = [&progress](int64_t done, int64_t) { progress.update(done); };
-  clip.run(run);
+  pipeline::write_clip(clip, rows, files, with_slate,
+                       [&progress](int64_t done, int64_t) { progress.update(done); });
   progress.finish();
+}
+
+// What a command's slate and burn-ins name: its output folder (without --shot), its source.
+pipeline::ReviewSubject command_subject(const OutputOptions& output, const std::string& source) {
+  pipeline::ReviewSubject subject;
+  subject.shot = pipeline::output_shot(output);
+  subject.source = source;
+  return subject;
 }
 
 // ---- render ----
@@ -95,17 +79,22 @@ void run_render(const RenderCommand& command, const GlobalOptions& global) {
   render::ClipOptions options = clip_options(command.view);
   options.compose = false;
   const DrivenRig driven = load_driven(command.rig, command.params, command.view, global);
-  const std::vector<int> rows = selected_rows(driven.track, command.frames, command.every);
+  const std::vector<int> rows =
+      select_rows(driven.track.frames, frame_selection(command.frames, command.every));
+  if (rows.empty()) {
+    throw UsageError("--frames " + command.frames + ": selects no frame of the track");
+  }
   const render::ClipOutputOptions files =
-      output_files(command.output, render::timeline_of(driven.track), rows, command.every);
+      clip_files(command.output, render::timeline_of(driven.track), rows, command.every);
   const render::GlContext gl(gl_backend(command.view.gl));
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
   std::vector<render::ClipPanel> panels(1);
   panels[0].rig = driven.rig.get();
   panels[0].parameters = driven.bound.parameters;
-  apply_review_flags(command.output, command.params, {}, options);
+  pipeline::apply_review(command.output.review, command_subject(command.output, command.params),
+                         options);
   render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(driven.track), options);
-  run_clip(clip, rows, files, command.output.slate, "render", global);
+  run_clip(clip, rows, files, command.output.review.slate, "render", global);
 }
 
 // ---- compare ----
@@ -119,108 +108,74 @@ struct CompareCommand {
   OutputOptions output;
 };
 
-// --examples: the extrapolation flag of each clip frame over the source track and its labelled
-// frames (as a job's fit stage computes it), marked as a job's render stage marks it.
-void mark_compare_guessing(const CompareCommand& command, const DrivenRig* source,
-                           const retarget::Sequence& clip_track, const std::vector<int>& rows,
-                           render::ClipOptions& options) {
-  if (!source) throw UsageError("--examples needs --source to be a track (the flag is over it)");
-  const retarget::Sequence& src = source->track;
-  retarget::ReadOptions any_order;
-  any_order.any_frame_order = true;
-  const retarget::Sequence labels = rig::load_sequence(command.examples, any_order);
-  const std::vector<int> labelled =
-      retarget::labelled_rows(src, labels, command.examples, command.source);
-  const Eigen::VectorXd flag = retarget::extrapolation(src.values, labelled, src.valid);
-  std::vector<double> per_row;
-  for (int64_t frame : clip_track.frames) {
-    const auto at = std::find(src.frames.begin(), src.frames.end(), frame);
-    if (at == src.frames.end()) {
-      throw UsageError("--examples: the source " + command.source + " has no frame " +
-                       std::to_string(frame) + " (the panels' tracks have)");
-    }
-    per_row.push_back(flag(at - src.frames.begin()));
-  }
-  std::vector<int64_t> labelled_frames;
-  for (int r : labelled) labelled_frames.push_back(src.frames[static_cast<size_t>(r)]);
-  render::mark_guessing(render::timeline_of(clip_track), std::move(per_row), labelled_frames, rows,
-                        options);
-}
-
-void run_compare(const CompareCommand& command, const GlobalOptions& global) {
-  render::ClipOptions options = clip_options(command.view);
+// The flags into the comparison's spec (pipeline/comparison.h): each rig and track loaded as
+// `rigmap render` loads them.
+ComparisonSpec compare_spec(const CompareCommand& command, const GlobalOptions& global) {
   if (command.panels.empty()) {
     throw UsageError("compare: give at least one --panel caption=RIG:PARAMS");
   }
-  std::vector<PanelSpec> specs;
-  for (const auto& text : command.panels) specs.push_back(parse_panel(text));
-  std::vector<DrivenRig> methods;
-  for (const auto& spec : specs) {
-    methods.push_back(load_driven(spec.rig, spec.params, command.view, global));
+  rig::LoadOptions load;
+  load.data_root = pipeline::data_root_or_default(command.view.data_root);
+  const auto load_rig = [&load](const std::string& spec) {
+    return std::make_shared<const rig::Rig>(rig::load_rig(spec, load));
+  };
+  ComparisonSpec spec;
+  std::string first_rig;
+  for (const auto& text : command.panels) {
+    const PanelSpec panel = parse_panel(text);
+    if (first_rig.empty()) first_rig = panel.rig;
+    spec.panels.push_back(
+        {panel.caption, load_rig(panel.rig), rig::load_sequence(panel.params), panel.params});
   }
-  // The clip's frames are the first panel's track's.
-  const retarget::Sequence& clip_track = methods.front().track;
-  for (size_t i = 1; i < methods.size(); ++i) {
-    if (methods[i].track.frames != clip_track.frames) {
-      throw UsageError("--panel " + specs[i].caption + ": " + specs[i].params +
-                       " has other frames than " + specs[0].params);
-    }
-  }
-  const std::vector<int> rows = selected_rows(clip_track, command.frames, command.every);
-  // A source video's own sound plays unless --audio gives another.
-  const bool video_source =
-      !command.source.empty() && render::source_kind(command.source) == render::SourceKind::video;
-  const render::ClipOutputOptions files =
-      output_files(command.output, render::timeline_of(clip_track), rows, command.every,
-                   video_source ? command.source : "");
-
-  // The source: a video, a folder / pattern of images, or a performance shown on a rig.
-  std::vector<render::ClipPanel> panels;
-  std::unique_ptr<DrivenRig> source_rig;
   if (!command.source.empty()) {
-    render::ClipPanel source;
-    source.caption = "source";
     const render::SourceKind kind = render::source_kind(command.source);
     if (kind == render::SourceKind::video) {
-      source.video = command.source;
-      source.caption = "source video";
+      spec.source = ComparisonSpec::Source::video;
+      spec.source_media = command.source;
     } else if (kind == render::SourceKind::images) {
-      source.image_pattern = render::image_source_pattern(command.source);
+      spec.source = ComparisonSpec::Source::images;
+      spec.source_media = render::image_source_pattern(command.source);
     } else {
-      source_rig = std::make_unique<DrivenRig>(
-          load_driven(command.source_rig, command.source, command.view, global));
-      source = rig_panel("source: " + source_rig->rig->name, *source_rig);
+      spec.source = ComparisonSpec::Source::performance;
+      spec.source_performance = {"", load_rig(command.source_rig),
+                                 rig::load_sequence(command.source), command.source};
     }
-    panels.push_back(std::move(source));
   }
-  std::vector<render::ClipPanel> shown;
-  for (size_t i = 0; i < specs.size(); ++i) {
-    shown.push_back(rig_panel(specs[i].caption, methods[i]));
-    shown.back().guesses = !command.examples.empty();
-  }
-  std::unique_ptr<DrivenRig> truth;
-  render::ClipPanel truth_panel;
   if (!command.truth.empty()) {
-    truth = std::make_unique<DrivenRig>(
-        load_driven(command.truth_rig.empty() ? specs[0].rig : command.truth_rig, command.truth,
-                    command.view, global));
-    truth_panel = rig_panel("truth", *truth);
+    spec.truth =
+        PosedTrack{"truth", load_rig(command.truth_rig.empty() ? first_rig : command.truth_rig),
+                   rig::load_sequence(command.truth), command.truth};
   }
-  panels = method_panels(std::move(panels), std::move(shown), truth ? &truth_panel : nullptr,
-                         command.error_max, "--error-max", options);
+  spec.error_max_mm = command.error_max;
+  if (!command.examples.empty()) {
+    retarget::ReadOptions any_order;
+    any_order.any_frame_order = true;
+    spec.examples = rig::load_sequence(command.examples, any_order);
+    spec.examples_name = command.examples;
+  }
+  spec.plot = command.plot;
+  spec.selection = frame_selection(command.frames, command.every);
+  if (!command.frames.empty()) spec.names.frames = "--frames " + command.frames;
+  spec.look = pipeline::look_options(command.view);
+  spec.review = command.output.review;
+  spec.subject = command_subject(command.output, command.source);
+  if (global.verbose) {
+    spec.on_bound = [&global](const std::string& line) { say(global, "rigmap: " + line); };
+  }
+  return spec;
+}
 
-  render::add_track_curves(clip_track, command.plot, rows, "", "--plot", specs[0].params,
-                           options.curves);
-  options.curves_over_run = true;
-  if (!command.examples.empty())
-    mark_compare_guessing(command, source_rig.get(), clip_track, rows, options);
-  std::vector<std::string> captions;
-  for (const auto& spec : specs) captions.push_back(spec.caption);
-  apply_review_flags(command.output, command.source, captions, options);
+void run_compare(const CompareCommand& command, const GlobalOptions& global) {
+  Comparison comparison = pipeline::build_comparison(compare_spec(command, global));
+  // A source video's own sound plays unless --audio gives another.
+  const render::ClipOutputOptions files = clip_files(
+      command.output, comparison.timeline, comparison.rows, command.every, comparison.source_video);
   const render::GlContext gl(gl_backend(command.view.gl));
   if (global.verbose) std::fprintf(stderr, "rigmap: GL %s\n", gl.renderer_string().c_str());
-  render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(clip_track), options);
-  run_clip(clip, rows, files, command.output.slate, "compare", global);
+  const std::vector<int> rows = comparison.rows;
+  render::ClipRenderer clip(gl, std::move(comparison.panels), std::move(comparison.timeline),
+                            comparison.options);
+  run_clip(clip, rows, files, command.output.review.slate, "compare", global);
 }
 
 }  // namespace

@@ -27,10 +27,11 @@ void add_output_flags(CLI::App* cmd, OutputOptions& output) {
   cmd->add_option("--audio-offset", output.audio_offset,
                   "Seconds from the take's first frame to the audio's start (default: by "
                   "timecode, else 0)");
-  cmd->add_flag("--slate", output.slate, "Start the video with a slate (shot, date, methods, ...)");
-  cmd->add_flag("--burnins", output.burnins,
+  cmd->add_flag("--slate", output.review.slate,
+                "Start the video with a slate (shot, date, methods, ...)");
+  cmd->add_flag("--burnins", output.review.burnins,
                 "Burn shot, date, methods and frame / timecode into the frames' corners");
-  cmd->add_option("--shot", output.shot,
+  cmd->add_option("--shot", output.review.shot,
                   "The shot the slate and burn-ins name (default: -o's name)");
 }
 

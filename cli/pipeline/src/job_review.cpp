@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/comparison.h"
 #include "pipeline/job.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
@@ -52,7 +53,7 @@ bool read_switch(const json& render, const char* name, const std::vector<const c
     return false;
   }
   check_known_keys(v, where + ".", keys, problems);
-  JobSpec::Review& r = job.review;
+  ReviewOptions& r = job.review;
   string_at(v, "shot", r.shot, where + ".", problems);
   string_at(v, "version", r.version, where + ".", problems);
   string_at(v, "date", r.date, where + ".", problems);
@@ -154,7 +155,7 @@ void read_review_keys(const json& render, const json& outputs, JobSpec& job,
 }
 
 void review_keys_to_json(const JobSpec& job, json& j) {
-  const JobSpec::Review& r = job.review;
+  const ReviewOptions& r = job.review;
   json fields = json::object();
   if (!r.shot.empty()) fields["shot"] = r.shot;
   if (!r.version.empty()) fields["version"] = r.version;
@@ -180,37 +181,46 @@ void review_keys_to_json(const JobSpec& job, json& j) {
   }
 }
 
-std::vector<std::pair<std::string, std::string>> review_fields(const JobSpec& job) {
-  const JobSpec::Review& r = job.review;
-  std::string shot = r.shot;
-  if (shot.empty() && !job.path.empty()) {
+ReviewSubject review_subject(const JobSpec& job) {
+  ReviewSubject subject;
+  if (!job.path.empty()) {
     const std::string name = job.path.substr(job.path.find_last_of('/') + 1);
-    shot = name.substr(0, name.rfind('.'));
+    subject.shot = name.substr(0, name.rfind('.'));
   }
+  subject.source = job.source;
+  subject.character = job.character;
+  for (const JobMethod& m : job.methods) subject.methods.push_back(m.caption);
+  return subject;
+}
+
+std::vector<std::pair<std::string, std::string>> review_fields(const ReviewOptions& review,
+                                                               const ReviewSubject& subject) {
+  const std::string shot = review.shot.empty() ? subject.shot : review.shot;
   std::string methods;
-  for (const JobMethod& m : job.methods) methods += (methods.empty() ? "" : ", ") + m.caption;
+  for (const std::string& caption : subject.methods)
+    methods += (methods.empty() ? "" : ", ") + caption;
   return {{"shot", shot.empty() ? "rigmap" : shot},
-          {"version", r.version},
-          {"date", r.date.empty() ? today() : r.date},
-          {"source", job.source},
-          {"character", job.character},
+          {"version", review.version},
+          {"date", review.date.empty() ? today() : review.date},
+          {"source", subject.source},
+          {"character", subject.character},
           {"methods", methods},
-          {"notes", r.notes},
+          {"notes", review.notes},
           {"rigmap", RIGMAP_VERSION}};
 }
 
-void apply_review(const JobSpec& job, render::ClipOptions& options) {
-  const auto fields = review_fields(job);
-  if (job.review.burnins) {
+void apply_review(const ReviewOptions& review, const ReviewSubject& subject,
+                  render::ClipOptions& options) {
+  if (!review.burnins && !review.slate) return;
+  const auto fields = review_fields(review, subject);
+  if (review.burnins) {
     for (const auto& [name, value] : fields) options.burnins.fields[name] = value;
-    options.burnins.top_left = job.review.corners[0];
-    options.burnins.top_right = job.review.corners[1];
-    options.burnins.bottom_left = job.review.corners[2];
-    options.burnins.bottom_right = job.review.corners[3];
+    options.burnins.top_left = review.corners[0];
+    options.burnins.top_right = review.corners[1];
+    options.burnins.bottom_left = review.corners[2];
+    options.burnins.bottom_right = review.corners[3];
   }
-  if (job.review.slate) {
-    options.slate.fields = fields;
-  }
+  if (review.slate) options.slate.fields = fields;
 }
 
 void write_job_figure(const JobSpec& job, render::ClipRenderer& clip, const std::vector<int>& rows,

@@ -5,12 +5,10 @@
 #include <stdexcept>
 
 #include "pipeline/report.h"
-#include "pipeline/stages.h"
 #include "render/audio.h"
 #include "render/camera.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
-#include "render/review.h"
 #include "render/timeline.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
@@ -31,34 +29,23 @@ std::pair<int, int> parse_size(const std::string& text) {
 
 }  // namespace
 
-void apply_review_flags(const OutputOptions& output, const std::string& source,
-                        const std::vector<std::string>& captions, render::ClipOptions& options) {
-  if (!output.slate && !output.burnins) return;
-  JobSpec job;
-  job.review.slate = output.slate;
-  job.review.burnins = output.burnins;
-  job.review.shot =
-      output.shot.empty()
-          ? std::filesystem::path(output.out_dir).lexically_normal().filename().string()
-          : output.shot;
-  job.source = source;
-  for (const std::string& caption : captions) job.methods.push_back({caption, caption, {}});
-  apply_review(job, options);
-}
-
-render::ClipOptions clip_options(const ViewOptions& view) {
-  render::ClipOptions options;
+LookOptions look_options(const ViewOptions& view) {
+  LookOptions look;
   const auto size = parse_size(view.size);
-  options.panel_width = size.first;
-  options.panel_height = size.second;
+  look.width = size.first;
+  look.height = size.second;
   try {
-    options.camera.view = render::parse_view_preset(view.view);
+    look.view = render::parse_view_preset(view.view);
   } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--view: ") + e.what());
   }
-  options.camera.perspective = !view.orthographic;
-  options.look.wireframe = view.wireframe;
-  return options;
+  look.orthographic = view.orthographic;
+  look.wireframe = view.wireframe;
+  return look;
+}
+
+render::ClipOptions clip_options(const ViewOptions& view) {
+  return clip_options(look_options(view));
 }
 
 render::GlBackend gl_backend(const std::string& name) {
@@ -67,6 +54,10 @@ render::GlBackend gl_backend(const std::string& name) {
   } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--gl: ") + e.what());
   }
+}
+
+std::string output_shot(const OutputOptions& output) {
+  return std::filesystem::path(output.out_dir).lexically_normal().filename().string();
 }
 
 render::ClipOutputOptions clip_output_options(const OutputOptions& output, double fps, int every) {
@@ -106,6 +97,30 @@ void add_clip_audio(render::ClipOutputOptions& options, const OutputOptions& out
   options.audio = placement.path;
 }
 
+render::ClipOutputOptions clip_files(const OutputOptions& output, const render::ClipTimeline& take,
+                                     const std::vector<int>& rows, int every,
+                                     const std::string& source_video) {
+  render::ClipOutputOptions files = clip_output_options(output, take.fps, every);
+  add_clip_audio(files, output, take, rows, source_video);
+  return files;
+}
+
+render::ClipStats write_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
+                             const render::ClipOutputOptions& files, bool slate,
+                             const std::function<void(int64_t, int64_t)>& progress) {
+  render::ClipOutputOptions with_lead_in = files;
+  with_lead_in.lead_in_frames = slate ? 1 : 0;
+  const render::ClipOutputs outputs =
+      render::make_clip_outputs(with_lead_in, clip.width(), clip.height());
+  render::ClipRun run;
+  run.rows = rows;
+  outputs.attach(run);
+  const render::Image lead_in = slate ? clip.slate() : render::Image();
+  if (slate) run.lead_in = &lead_in;
+  run.progress = progress;
+  return clip.run(run);
+}
+
 DrivenRig load_driven(const std::string& rig_spec, const std::string& params_path,
                       const ViewOptions& view, const GlobalOptions& global) {
   DrivenRig driven;
@@ -130,29 +145,6 @@ PanelSpec parse_panel(const std::string& text) {
                      "\"rls=builtin:character:rls.csv\"");
   }
   return {text.substr(0, eq), text.substr(eq + 1, colon - eq - 1), text.substr(colon + 1)};
-}
-
-render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven) {
-  render::ClipPanel panel;
-  panel.caption = caption;
-  panel.rig = driven.rig.get();
-  panel.parameters = driven.bound.parameters;
-  panel.frames = driven.track.frames;
-  return panel;
-}
-
-std::vector<render::ClipPanel> method_panels(std::vector<render::ClipPanel> leading,
-                                             std::vector<render::ClipPanel> methods,
-                                             const render::ClipPanel* truth, double error_max_mm,
-                                             const std::string& option,
-                                             render::ClipOptions& options) {
-  if (!truth) {
-    for (auto& panel : methods) leading.push_back(std::move(panel));
-    return leading;
-  }
-  if (!(error_max_mm >= 0.0)) throw UsageError(option + ": expected >= 0 (0: automatic)");
-  options.error.max_mm = error_max_mm;
-  return render::truth_error_panels(std::move(leading), *truth, std::move(methods), options);
 }
 
 }  // namespace pipeline

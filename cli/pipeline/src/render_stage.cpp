@@ -5,34 +5,23 @@
 #include <filesystem>
 #include <memory>
 
-#include "pipeline/render_options.h"
+#include "pipeline/comparison.h"
 #include "pipeline/report.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
 #include "render/contact_sheet.h"
-#include "render/review.h"
 #include "render/timeline.h"
 #include "retarget/fit_track.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
 #include "retarget/tracks.h"
-#include "rig/bind.h"
 #include "rig/sequence_source.h"
 
 namespace pipeline {
 namespace fs = std::filesystem;
 
 namespace {
-
-// A track bound to its rig; the binding's summary (the channels that drive nothing among it)
-// under --verbose.
-rig::BoundTrack bind_for_panel(const retarget::Sequence& track, const rig::Rig& rig,
-                               const std::string& what, const RunOptions& options) {
-  rig::BoundTrack bound = rig::bind_track(track, rig, what);
-  if (options.global.verbose) say(options, what + " " + bound.summary(rig));
-  return bound;
-}
 
 // The track a method's saved model makes of the source, as the fit stage made the track it wrote
 // (retarget::apply_to_track with the model's own smoothing), so that the panels show that track.
@@ -72,62 +61,55 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
     say(options, "render: no frame extrapolates (every flag is at most 1): nothing to render");
     return;
   }
+  // The comparison (pipeline/comparison.h): the source, the methods' tracks, the truth, the
+  // guess marks of the fit stage's flag, each method's curves over the whole clip (the same strip
+  // for every shard).
   const rig::LoadOptions load = rig_options(job);
-  const rig::Rig character = rig::load_rig(resolve(job, job.character), load);
-  std::unique_ptr<rig::Rig> actor;
-  std::vector<render::ClipPanel> panels;
+  const auto character =
+      std::make_shared<const rig::Rig>(rig::load_rig(resolve(job, job.character), load));
+  ComparisonSpec spec;
   if (!job.source_video.empty()) {
-    render::ClipPanel source;
-    source.caption = "source video";
-    source.video = resolve(job, job.source_video);
-    panels.push_back(std::move(source));
+    spec.source = ComparisonSpec::Source::video;
+    spec.source_media = resolve(job, job.source_video);
   } else if (!job.source_rig.empty()) {
-    actor = std::make_unique<rig::Rig>(rig::load_rig(resolve(job, job.source_rig), load));
-    render::ClipPanel source;
-    source.caption = "source: " + actor->name;
-    source.rig = actor.get();
-    source.parameters = bind_for_panel(src, *actor, "source " + job.source, options).parameters;
-    panels.push_back(std::move(source));
+    spec.source = ComparisonSpec::Source::performance;
+    spec.source_performance = {
+        "", std::make_shared<const rig::Rig>(rig::load_rig(resolve(job, job.source_rig), load)),
+        src, "source " + job.source};
   }
-  render::ClipOptions clip_options;
-  clip_options.panel_width = job.width;
-  clip_options.panel_height = job.height;
-  clip_options.camera.view = render::parse_view_preset(job.view);
-  clip_options.columns = render::ClipOptions::kBalancedColumns;
   const auto slugs = method_slugs(job);
-  std::vector<render::ClipPanel> methods;
   for (size_t i = 0; i < job.methods.size(); ++i) {
-    const retarget::Sequence track =
-        method_track((base / job.models_dir / (slugs[i] + ".json")).string(), src);
-    render::ClipPanel panel;
-    panel.caption = job.methods[i].caption;
-    panel.guesses = true;
-    panel.rig = &character;
-    panel.parameters = bind_for_panel(track, character, "method " + slugs[i], options).parameters;
-    render::add_track_curves(track, job.plot, {}, " (" + job.methods[i].caption + ")",
-                             "render.plot", "method " + slugs[i], clip_options.curves);
-    methods.push_back(std::move(panel));
+    spec.panels.push_back(
+        {job.methods[i].caption, character,
+         method_track((base / job.models_dir / (slugs[i] + ".json")).string(), src),
+         "method " + slugs[i]});
   }
-  // With a truth: the truth beside the methods, each method's error view under it.
-  render::ClipPanel truth;
   if (!job.truth.empty()) {
-    const retarget::Sequence track = rig::load_sequence(resolve(job, job.truth));
-    truth.caption = "truth";
-    truth.rig = &character;
-    truth.parameters = bind_for_panel(track, character, "render.truth", options).parameters;
-    truth.frames = track.frames;
+    spec.truth =
+        PosedTrack{"truth", character, rig::load_sequence(resolve(job, job.truth)), "render.truth"};
   }
-  panels =
-      method_panels(std::move(panels), std::move(methods), job.truth.empty() ? nullptr : &truth,
-                    job.error_max_mm, "render.error_max_mm", clip_options);
-  // Where the mapping guesses: marked panels, a shaded strip, the posed frames ticked.
+  spec.error_max_mm = job.error_max_mm;
   if (clip_info.extrapolation.size() == src.frames.size()) {
-    render::mark_guessing(render::timeline_of(src), clip_info.extrapolation, clip_info.labelled, {},
-                          clip_options);
+    spec.extrapolation = clip_info.extrapolation;
+    spec.labelled = clip_info.labelled;
   }
-  apply_review(job, clip_options);
+  spec.plot = job.plot;
+  spec.plot_each_panel = true;
+  spec.strip_over_timeline = true;
+  spec.look.width = job.width;
+  spec.look.height = job.height;
+  spec.look.view = render::parse_view_preset(job.view);
+  spec.look.balanced_columns = true;
+  spec.review = job.review;
+  spec.subject = review_subject(job);
+  spec.names.error_max = "render.error_max_mm";
+  spec.names.plot = "render.plot";
+  if (options.global.verbose)
+    spec.on_bound = [&options](const std::string& line) { say(options, line); };
+  Comparison comparison = build_comparison(spec);
   const render::GlContext gl(render::parse_gl_backend(job.gl));
-  render::ClipRenderer clip(gl, std::move(panels), render::timeline_of(src), clip_options);
+  render::ClipRenderer clip(gl, std::move(comparison.panels), std::move(comparison.timeline),
+                            comparison.options);
 
   // Which frames this run renders (the job's range, narrowed by --frames, --every, --shard); a
   // video and a contact sheet only from a run over the whole clip.

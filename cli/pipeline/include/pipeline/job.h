@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/review_options.h"
 #include "pipeline/sequence_options.h"
 #include "retarget/method_options.h"
 #include "sequence/sequence_io.h"
@@ -72,14 +73,9 @@ struct JobSpec {
   double error_max_mm = 0.0;  // the error views' scale (0: from the clip)
 
   // Review clips: render.slate (a first frame naming the clip) and render.burnins (text in the
-  // frame's corners), both off by default, and the fields they show (job_review.cpp).
-  struct Review {
-    bool slate = false, burnins = false;
-    std::string shot, version, date, notes;  // shot "": the job file's name; date "": today
-    // The burn-ins' corners (top left, top right, bottom left, bottom right), with {fields}.
-    std::vector<std::string> corners = {"{shot} {version}", "{date}", "{methods}",
-                                        "{frame}  {timecode}"};
-  } review;
+  // frame's corners), both off by default, and the fields they show (job_review.cpp). The shot
+  // "" is the job file's name.
+  ReviewOptions review;
   // outputs.figure: a grid of chosen frames x the clip's panels, for a paper (render/figure.h).
   struct Figure {
     std::string png, svg;         // output files ("" = none of that kind)
@@ -109,9 +105,9 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
 void read_review_keys(const nlohmann::json& render, const nlohmann::json& outputs, JobSpec& job,
                       std::vector<std::string>& problems);
 void review_keys_to_json(const JobSpec& job, nlohmann::json& j);
-// The fields the slate and burn-ins show: shot, version, date, notes, source, character,
-// methods (the captions), rigmap (its version); {frame} and {timecode} come per frame.
-std::vector<std::pair<std::string, std::string>> review_fields(const JobSpec& job);
+// What the job's slate and burn-ins name: the shot (the job file's name), its source and
+// character, its methods' captions.
+ReviewSubject review_subject(const JobSpec& job);
 // "builtin:..." names a built-in (a face, the take, the artist), not a path.
 inline bool is_builtin_spec(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 // The fit and smoothing of job.methods[i] through retarget's one option parser; each problem

@@ -1,12 +1,18 @@
 #pragma once
-// The options `render`, `compare` and `sheet` share: how panels look (size, view, GL back end)
-// and where a clip goes (frames, video), and loading a rig with the track that drives it.
+// The options `render`, `compare` and `sheet` share as their flags give them (--size WxH, --view,
+// ...), parsed into the pipeline's typed options (pipeline/comparison.h: LookOptions); where a
+// clip goes (frames, video, sound, the review options) and writing it; loading a rig with the
+// track that drives it.
 
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "pipeline/comparison.h"
 #include "pipeline/global.h"
+#include "pipeline/review_options.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
 #include "render/gl_context.h"
@@ -36,20 +42,20 @@ struct OutputOptions {
   std::string audio;                                // --audio: the performance's sound in the video
   double audio_offset = kNoAudioOffset;             // --audio-offset: seconds from the take's start
   static constexpr double kNoAudioOffset = -1e300;  // not given: align by timecode
-  // --slate (the video's first frame), --burnins (text in the frames' corners), --shot NAME.
-  bool slate = false, burnins = false;
-  std::string shot;
+  // --slate (the video's first frame), --burnins (text in the frames' corners), --shot NAME
+  // (default: the output folder's name, output_shot).
+  ReviewOptions review;
 };
 
-// Panel size, camera and look of --size, --view, --ortho, --wireframe (UsageError when bad).
+// --size WxH, --view, --ortho, --wireframe as typed options (UsageError naming the flag when bad).
+LookOptions look_options(const ViewOptions& view);
+// The clip options of look_options(view).
 render::ClipOptions clip_options(const ViewOptions& view);
 // --gl; UsageError naming the option when bad.
 render::GlBackend gl_backend(const std::string& name);
-// --slate and --burnins into `options`, as a job's render.slate and render.burnins (true) would:
-// the shot --shot (default the output folder's name), the methods `captions`.
-void apply_review_flags(const OutputOptions& output, const std::string& source,
-                        const std::vector<std::string>& captions, render::ClipOptions& options);
-// Frames into -o (unless --no-frames) and --video at the track's rate divided by --every (so
+// The shot a command's slate and burn-ins name without --shot: the output folder's name.
+std::string output_shot(const OutputOptions& output);
+// Frames into -o (unless --no-frames) and --video at the track's rate divided by `every` (so
 // that the video keeps real time).
 render::ClipOutputOptions clip_output_options(const OutputOptions& output, double fps, int every);
 // The video's sound and timecode: --audio (else the audio track of `source_video`, when it has
@@ -58,6 +64,16 @@ render::ClipOutputOptions clip_output_options(const OutputOptions& output, doubl
 void add_clip_audio(render::ClipOutputOptions& options, const OutputOptions& output,
                     const render::ClipTimeline& take, const std::vector<int>& rows,
                     const std::string& source_video);
+// Both: the files of a clip of `rows` (every `every`th frame of `take`), checked before any
+// rendering.
+render::ClipOutputOptions clip_files(const OutputOptions& output, const render::ClipTimeline& take,
+                                     const std::vector<int>& rows, int every,
+                                     const std::string& source_video = "");
+// Renders `rows` of `clip` into `files`, headed by the slate when `slate` (the video's first
+// frame); progress(done, total) as frames complete.
+render::ClipStats write_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
+                             const render::ClipOutputOptions& files, bool slate,
+                             const std::function<void(int64_t, int64_t)>& progress);
 
 // A rig and the track that drives it (rig::bind_track).
 struct DrivenRig {
@@ -73,15 +89,5 @@ struct PanelSpec {
   std::string caption, rig, params;
 };
 PanelSpec parse_panel(const std::string& text);
-// A clip panel showing `driven`'s rig posed by its track (blank at frames the track lacks).
-render::ClipPanel rig_panel(const std::string& caption, const DrivenRig& driven);
-// `leading` then `methods`; with a truth, the truth beside the methods and each method's error
-// view under it (render::truth_error_panels) on the scale `error_max_mm` (0: automatic; below 0:
-// UsageError naming `option`).
-std::vector<render::ClipPanel> method_panels(std::vector<render::ClipPanel> leading,
-                                             std::vector<render::ClipPanel> methods,
-                                             const render::ClipPanel* truth, double error_max_mm,
-                                             const std::string& option,
-                                             render::ClipOptions& options);
 
 }  // namespace pipeline

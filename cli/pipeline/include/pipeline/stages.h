@@ -59,8 +59,6 @@ FrameSelection job_selection(const JobSpec& job);
 std::vector<int> job_rows(const JobSpec& job, const std::vector<int64_t>& frames,
                           const std::vector<double>& flag, const FrameSelection& selection);
 
-// The job's burn-ins and slate (render.burnins, render.slate) into the clip's options.
-void apply_review(const JobSpec& job, render::ClipOptions& options);
 // outputs.figure: the grid of its frames (among `rows`, the clip's; UsageError naming a frame
 // that is not) x the clip's panels, as PNG and SVG under `out_dir` (job_review.cpp).
 void write_job_figure(const JobSpec& job, render::ClipRenderer& clip, const std::vector<int>& rows,
