@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/comparison.h"
 #include "render/clip.h"
 #include "retarget/auto_method.h"
 #include "retarget/model.h"
@@ -64,6 +65,8 @@ void bind_rig_solve(py::class_<PyRig, std::shared_ptr<PyRig>>& cls);
 // A Sequence, or a path / "builtin:performance" to read as the commands read a track (--params,
 // --panel, --examples: values as written).
 std::shared_ptr<PySequence> sequence_argument(const py::object& value);
+// A Sequence, or the path of an examples file read as `--examples` reads it (rows in any order).
+std::shared_ptr<PySequence> examples_argument(const py::object& value);
 // A Sequence, or a path / "builtin:performance" read as every front door reads a source
 // performance (pipeline::default_source_read: scale auto; --source of retarget, apply, suggest).
 std::shared_ptr<PySequence> source_argument(const py::object& value);
@@ -77,9 +80,9 @@ std::shared_ptr<const rig::Rig> rig_argument(const py::object& value,
 Eigen::VectorXd parameter_argument(const rig::Rig& rig, const py::object& value);
 
 // Panel size (256 or (W, H)), view, camera and look as `rigmap render --size --view --ortho
-// --wireframe` set them (pipeline/render_options.h; InputError naming the option when bad).
-render::ClipOptions clip_options_of(const py::object& size, const std::string& view, bool ortho,
-                                    bool wireframe, const std::string& gl);
+// --wireframe` set them, typed (pipeline::LookOptions; InputError naming the option when bad).
+pipeline::LookOptions look_of(const py::object& size, const std::string& view, bool ortho,
+                              bool wireframe);
 
 // H x W x 3 uint8 from an RGBA image (a new array).
 py::array_t<uint8_t> rgb_array(int width, int height, const uint8_t* rgba);

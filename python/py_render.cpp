@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "bindings.h"
-#include "pipeline/frame_selection.h"
+#include "pipeline/comparison.h"
 #include "pipeline/render_options.h"
 #include "render/clip.h"
 #include "render/image_io.h"
@@ -16,29 +16,24 @@
 
 namespace rigmap_python {
 
-namespace {
-
-// "WxH" from 256 or (256, 192).
-std::string size_text(const py::object& size) {
+pipeline::LookOptions look_of(const py::object& size, const std::string& view, bool ortho,
+                              bool wireframe) {
+  pipeline::LookOptions look;
   if (py::isinstance<py::int_>(size)) {
-    const int side = size.cast<int>();
-    return std::to_string(side) + "x" + std::to_string(side);
+    look.width = look.height = size.cast<int>();
+  } else {
+    const auto wh = size.cast<std::pair<int, int>>();
+    look.width = wh.first;
+    look.height = wh.second;
   }
-  const auto wh = size.cast<std::pair<int, int>>();
-  return std::to_string(wh.first) + "x" + std::to_string(wh.second);
-}
-
-}  // namespace
-
-render::ClipOptions clip_options_of(const py::object& size, const std::string& view, bool ortho,
-                                    bool wireframe, const std::string& gl) {
-  pipeline::ViewOptions options;
-  options.size = size_text(size);
-  options.view = view;
-  options.orthographic = ortho;
-  options.wireframe = wireframe;
-  options.gl = gl;
-  return pipeline::clip_options(options);
+  try {
+    look.view = render::parse_view_preset(view);
+  } catch (const rigmap::InputError& e) {
+    throw rigmap::InputError(std::string("view: ") + e.what());
+  }
+  look.orthographic = ortho;
+  look.wireframe = wireframe;
+  return look;
 }
 
 namespace {
@@ -59,7 +54,7 @@ py::array_t<uint8_t> render_one(const py::object& rig_arg, const py::object& par
                                 const py::object& track_arg, const py::object& frame,
                                 const py::object& size, const std::string& view, bool ortho,
                                 bool wireframe, const std::string& gl) {
-  render::ClipOptions options = clip_options_of(size, view, ortho, wireframe, gl);
+  render::ClipOptions options = pipeline::clip_options(look_of(size, view, ortho, wireframe));
   options.compose = false;
   const render::GlBackend backend = pipeline::gl_backend(gl);
   const std::shared_ptr<const rig::Rig> r = rig_argument(rig_arg);

@@ -73,17 +73,7 @@ retarget::MethodOptionValue option_value(const py::handle& value) {
 PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::string method,
             const py::object& select, const py::object& smooth, const py::kwargs& kwargs) {
   const auto source = source_argument(source_arg);
-  std::shared_ptr<PySequence> examples;
-  if (py::isinstance<PySequence>(examples_arg)) {
-    examples = examples_arg.cast<std::shared_ptr<PySequence>>();
-  } else {  // an examples file: rows in any order, as `rigmap retarget --examples` reads it
-    examples = std::make_shared<PySequence>();
-    examples->name = py::module_::import("os").attr("fspath")(examples_arg).cast<std::string>();
-    retarget::ReadOptions any_order;
-    any_order.any_frame_order = true;
-    py::gil_scoped_release release;
-    examples->sequence = rig::load_sequence(examples->name, any_order);
-  }
+  const std::shared_ptr<PySequence> examples = examples_argument(examples_arg);
   // As the command line: select="loo" without a method tunes the contract's default method
   // (rls-lle-rbf). Auto has no hyperparameters to set.
   if (method == "auto" && !select.is_none()) method = "rls-lle-rbf";

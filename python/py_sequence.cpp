@@ -108,6 +108,17 @@ std::shared_ptr<PySequence> sequence_argument(const py::object& value) {
   throw py::type_error("expected a rigmap.Sequence or the path of a sequence file");
 }
 
+std::shared_ptr<PySequence> examples_argument(const py::object& value) {
+  if (py::isinstance<PySequence>(value)) return value.cast<std::shared_ptr<PySequence>>();
+  auto examples = std::make_shared<PySequence>();
+  examples->name = py::module_::import("os").attr("fspath")(value).cast<std::string>();
+  retarget::ReadOptions any_order;
+  any_order.any_frame_order = true;
+  py::gil_scoped_release release;
+  examples->sequence = rig::load_sequence(examples->name, any_order);
+  return examples;
+}
+
 std::shared_ptr<PySequence> source_argument(const py::object& value) {
   if (py::isinstance<PySequence>(value)) return value.cast<std::shared_ptr<PySequence>>();
   if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {

@@ -52,6 +52,40 @@ def test_a_comparison_frame_is_rigmap_compares(tmp_path, cli, track):
         comparison.render(11)
 
 
+def test_a_comparison_with_a_truth_is_rigmap_compares(tmp_path, cli, track, examples_csv,
+                                                      monkeypatch):
+    """truth=, examples=, burnins=, shot=: the truth panel, the error view under the method, the
+    guess marks and the burn-ins, as `compare --truth --examples --burnins --shot` draws them."""
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "0")  # the burn-ins' date, for both
+    fitted = rigmap.read_sequence(track, scale=1)
+    truth = rigmap.Sequence(fitted.values * 0.7, fitted.channels, frames=fitted.frames,
+                            fps=fitted.fps)
+    truth.write(tmp_path / "truth.csv")
+    cli("compare", "--source", "builtin:performance", "--panel", f"auto=builtin:character:{track}",
+        "--truth", tmp_path / "truth.csv", "--examples", examples_csv, "--error-max", 4,
+        "--frames", "20-60", "--every", 20, "--size", "64x64", "--plot", "mouth_open",
+        "--burnins", "--shot", "sh010", "-o", tmp_path / "cli")
+    comparison = rigmap.Comparison([("auto", "builtin:character", track)],
+                                   source="builtin:performance", truth=tmp_path / "truth.csv",
+                                   examples=examples_csv, error_max=4, size=64,
+                                   plot=["mouth_open"], frames=(20, 60), every=20, burnins=True,
+                                   shot="sh010")
+    assert comparison.frames == [20, 40, 60]
+    for frame in comparison.frames:
+        expected = rigmap.read_image(tmp_path / "cli" / f"frame_{frame:05d}.png")
+        assert np.array_equal(comparison.render(frame), expected), frame
+    # Two rows of panels (source, truth, method over a blank, a blank and the error view).
+    plain = rigmap.Comparison([("auto", "builtin:character", track)],
+                              source="builtin:performance", size=64, plot=["mouth_open"],
+                              frames=(20, 60), every=20)
+    assert comparison.height >= plain.height + 64
+    assert comparison.width > plain.width
+    with pytest.raises(rigmap.InputError, match="error_max"):
+        rigmap.Comparison([("auto", "builtin:character", track)], truth=track, error_max=-1)
+    with pytest.raises(rigmap.InputError, match="examples needs source"):
+        rigmap.Comparison([("auto", "builtin:character", track)], examples=examples_csv)
+
+
 def test_images_and_plots_round_trip(tmp_path):
     plot = rigmap.line_plot({"a": ([0, 1, 2], [0, 1, 4]), "b": ([0, 1, 2], [1, 1, 1])},
                             title="t", width=320, height=200)
