@@ -3,7 +3,6 @@
 
 #include "base/atomic_file.h"
 #include "commands.h"
-#include "pipeline/diff.h"
 #include "pipeline/frame_selection.h"
 #include "pipeline/job.h"
 #include "pipeline/run_job.h"
@@ -17,7 +16,6 @@ using pipeline::parse_frame_range;
 using pipeline::parse_shard;
 using pipeline::read_job;
 using pipeline::run_job;
-using pipeline::run_job_check;
 using pipeline::RunOptions;
 namespace fs = std::filesystem;
 
@@ -151,14 +149,10 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
         "examples, data_root, video, audio) resolves under this folder; nothing outside it "
         "is read");
     cmd->callback([args, &global] {
-      JobSpec job = read_job(args->job);
-      job.inputs_under = args->inputs_under;
-      const std::string out =
-          args->out.empty() ? (job.base_dir.empty() ? "." : job.base_dir) : args->out;
-      run_job(job, run_options(global, out, args->stage, args->frames, args->shard, args->every,
-                               args->force));
-      // The job's "check" compares a whole rendered clip with its reference (exit 4 on a fail).
-      if (args->stage != "fit" && args->shard.empty()) run_job_check(job, out, global);
+      pipeline::run_job_file(args->job,
+                             run_options(global, args->out, args->stage, args->frames, args->shard,
+                                         args->every, args->force),
+                             args->inputs_under);
     });
   }
   {

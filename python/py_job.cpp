@@ -1,11 +1,10 @@
-// rigmap.run_job: a job file run as `rigmap run` runs it (pipeline/run_job.h), with a progress
-// callback, and the job's check afterwards (exit 4 there, rigmap.DifferenceFound here).
+// rigmap.run_job: a job file run by the function `rigmap run` runs it with
+// (pipeline::run_job_file: the job read, run and checked), with a progress callback (a check's
+// fail: exit 4 there, rigmap.DifferenceFound here).
 #include <cstdio>
 #include <memory>
 
 #include "bindings.h"
-#include "pipeline/diff.h"
-#include "pipeline/job.h"
 #include "pipeline/report.h"
 #include "pipeline/run_job.h"
 
@@ -28,12 +27,8 @@ void run_job(const Path& path, const Path& out_dir, const std::string& stage,
              const std::string& frames, const std::string& shard, int every, bool force,
              const Path& inputs_under, bool quiet,
              const std::function<void(const std::string&, int64_t, int64_t)>& progress) {
-  py::gil_scoped_release release;
-  pipeline::JobSpec job = pipeline::read_job(path);
-  job.inputs_under = inputs_under;
   pipeline::RunOptions options;
-  options.out_dir = out_dir.empty() ? (job.base_dir.empty() ? "." : job.base_dir)
-                                    : static_cast<const std::string&>(out_dir);
+  options.out_dir = out_dir;
   options.stage = stage;
   options.force = force;
   options.global.quiet = quiet;
@@ -49,9 +44,8 @@ void run_job(const Path& path, const Path& out_dir, const std::string& stage,
       progress(what, done, total);
     };
   }
-  pipeline::run_job(job, options);
-  if (stage != "fit" && shard.empty())
-    pipeline::run_job_check(job, options.out_dir, options.global);
+  py::gil_scoped_release release;
+  pipeline::run_job_file(path, options, inputs_under);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "pipeline/diff.h"
 #include "pipeline/job_paths.h"
 #include "pipeline/manifest.h"
 #include "pipeline/report.h"
@@ -87,6 +88,16 @@ void encode_clip(const std::string& dir, const std::string& out_path,
                                 clip.frames, video,
                                 [&progress](int64_t done, int64_t) { progress.update(done); });
   progress.finish();
+}
+
+JobSpec run_job_file(const std::string& path, RunOptions options, const std::string& inputs_under) {
+  JobSpec job = read_job(path);
+  job.inputs_under = inputs_under;
+  if (options.out_dir.empty()) options.out_dir = job.base_dir.empty() ? "." : job.base_dir;
+  run_job(job, options);
+  if (options.stage != "fit" && options.selection.shards == 1)
+    run_job_check(job, options.out_dir, options.global);
+  return job;
 }
 
 }  // namespace pipeline

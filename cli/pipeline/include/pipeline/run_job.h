@@ -33,6 +33,13 @@ retarget::Sequence load_source(const JobSpec& job);
 // into the output folder. Prints what was written and how long each stage took unless quiet.
 void run_job(const JobSpec& job, const RunOptions& options);
 
+// `rigmap run JOB` and rigmap.run_job, so that they cannot differ: reads and checks the job file
+// at `path` (read_job; --inputs-under `inputs_under`), runs it into options.out_dir (""; the job
+// file's folder), then, when the run rendered the whole clip (not --stage fit, not a shard), its
+// "check" (run_job_check: DifferenceFound on a fail). Returns the job as run.
+JobSpec run_job_file(const std::string& path, RunOptions options,
+                     const std::string& inputs_under = "");
+
 // Joins the frames of a rendered clip (all shards) into an H.264 MP4. `dir` is the run's output
 // folder (it holds clip.json). Throws UsageError listing the missing frames when any is missing.
 struct EncodeOptions {
