@@ -21,6 +21,7 @@ render::ClipPanel posed_panel(const std::string& caption, const PosedTrack& pose
                               const std::shared_ptr<const rig::Rig>& fallback,
                               const ComparisonSpec& spec, Comparison& out) {
   const std::shared_ptr<const rig::Rig> rig = posed.rig ? posed.rig : fallback;
+  if (!rig) throw UsageError(caption + ": " + posed.name + " has no rig to pose");
   const rig::BoundTrack bound = rig::bind_track(posed.track, *rig, posed.name);
   if (spec.on_bound) spec.on_bound(posed.name + " " + bound.summary(*rig));
   render::ClipPanel panel;
@@ -108,8 +109,8 @@ Comparison build_comparison(const ComparisonSpec& spec) {
     leading.push_back(std::move(source));
   } else if (spec.source == ComparisonSpec::Source::performance) {
     const PosedTrack& performance = spec.source_performance;
-    leading.push_back(
-        posed_panel("source: " + performance.rig->name, performance, nullptr, spec, out));
+    const std::string caption = "source: " + (performance.rig ? performance.rig->name : "");
+    leading.push_back(posed_panel(caption, performance, nullptr, spec, out));
   }
 
   const bool guesses = spec.examples.has_value() || !spec.extrapolation.empty();
