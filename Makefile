@@ -19,7 +19,7 @@ NPM_PACKAGE := $(if $(wildcard /usr/bin/npm),,npm)
 DEMO_PACKAGES := cmake g++ make pkg-config \
   libeigen3-dev libopenmesh-dev libosmesa6-dev libegl-dev libegl-mesa0 \
   libopenimageio-dev libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libswresample-dev libx264-dev \
-  libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev fonts-dejavu-core
+  libcli11-dev nlohmann-json3-dev libtinygltf-dev libxxhash-dev libcairo2-dev fonts-dejavu-core
 # What the tests and benchmarks need on top (`make build`, `make test`): GoogleTest and Google
 # Benchmark, the Python module's build and tests (pybind11, numpy, pytest; scikit-learn is the SVR
 # reference, jsonschema checks job files), the tools the tests check outputs with (ffmpeg/ffprobe,

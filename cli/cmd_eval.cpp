@@ -21,6 +21,7 @@
 #include "pipeline/eval_views.h"
 #include "progress.h"
 #include "render/image_io.h"
+#include "render/pdf.h"
 #include "render/plot.h"
 #include "render/svg.h"
 #include "retarget/evaluation.h"
@@ -70,6 +71,7 @@ void write_plots(const fs::path& dir, const std::vector<retarget::EvaluationPlot
     }
     render::write_image(render::rasterize(scene, options.supersample), path.string());
     render::write_svg(scene, fs::path(path).replace_extension(".svg").string());
+    render::write_pdf(scene, fs::path(path).replace_extension(".pdf").string());
   }
 }
 

@@ -82,10 +82,13 @@ void add_sheet_command(CLI::App& app, const GlobalOptions& global) {
   {
     auto command = std::make_shared<SheetCommand>();
     command->view.size = "256x256";
-    CLI::App* cmd = app.add_subcommand("sheet", "A contact sheet: chosen frames tiled in one PNG");
+    CLI::App* cmd =
+        app.add_subcommand("sheet", "A contact sheet: chosen frames tiled in one PNG (or PDF)");
     cmd->add_option("--rig", command->rig, "Rig")->required();
     cmd->add_option("--params", command->params, "Parameter track")->required();
-    cmd->add_option("-o,--output", command->output, "Sheet image (.png, .jpg, .exr)")->required();
+    cmd->add_option("-o,--output", command->output,
+                    "Sheet image (.png, .jpg, .exr), or .pdf (captions as text)")
+        ->required();
     cmd->add_option("--at", command->at, "Frames to show, e.g. 0,10,20 (default: --count spread)");
     cmd->add_option("--count", command->count, "Frames spread evenly over the track")
         ->capture_default_str();

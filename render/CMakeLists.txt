@@ -2,6 +2,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# PDF figures: cairo's PDF surface, its text through cairo-ft (FreeType, as render/text.h's).
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-ft freetype2)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)
 find_package(OpenImageIO REQUIRED)
 # Debian's OpenImageIO config names /usr/include/opencv4, which is not installed: strip it.
@@ -20,6 +22,6 @@ add_library(rigmap_render STATIC ${RENDER_SOURCES})
 add_library(rigmap::render ALIAS rigmap_render)
 target_include_directories(rigmap_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rigmap_render PUBLIC rigmap::base rigmap::rig
-  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO PkgConfig::OSMESA PkgConfig::EGL PkgConfig::FFMPEG Threads::Threads)
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO PkgConfig::OSMESA PkgConfig::EGL PkgConfig::CAIRO PkgConfig::FFMPEG Threads::Threads)
 target_compile_definitions(rigmap_render PRIVATE RIGMAP_DEFAULT_FONT="${RIGMAP_FONT}")
 rigmap_warnings(rigmap_render)

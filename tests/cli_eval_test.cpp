@@ -88,8 +88,14 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
   EXPECT_NE(md.find("Cross-talk"), std::string::npos);
   int pngs = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".pdf") {  // every figure also as PDF (render_pdf_test checks)
+      EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".png"))) << e.path();
+      EXPECT_EQ(slurp(e.path().string()).rfind("%PDF-", 0), 0u) << e.path();
+      continue;
+    }
     if (e.path().extension() == ".svg") {
       EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".png"))) << e.path();
+      EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".pdf"))) << e.path();
       std::string error;
       if (!svg_test::python().empty()) {
         const nlohmann::json svg = svg_test::summary(e.path().string(), error);

@@ -44,6 +44,7 @@ TEST(CliJobReview, SlateBurninsAndFigure) {
   job["render"]["burnins"] = true;
   job["outputs"]["figure"] = {{"png", "paper/figure.png"},
                               {"svg", "paper/figure.svg"},
+                              {"pdf", "paper/figure.pdf"},
                               {"frames", {0, 7}},
                               {"title", "two methods"}};
   const std::string path = write_job("all", job);
@@ -99,6 +100,14 @@ TEST(CliJobReview, SlateBurninsAndFigure) {
   // The manifest lists the figure's files.
   const std::string manifest = cli_test::slurp((out / "manifest.json").string());
   EXPECT_NE(manifest.find("figure.svg"), std::string::npos);
+  EXPECT_NE(manifest.find("figure.pdf"), std::string::npos);
+  // The PDF: its captions as text (pdftotext, from poppler-utils, which `make test` installs).
+  const cli_test::RunResult text =
+      cli_test::shell("pdftotext '" + (out / "paper" / "figure.pdf").string() + "' -");
+  ASSERT_EQ(text.status, 0) << text.output;
+  for (const char* want : {"two methods", "frame 0", "frame 7", "SVR"}) {
+    EXPECT_NE(text.output.find(want), std::string::npos) << want << " in " << text.output;
+  }
 }
 
 TEST(CliJobReview, BadKeysAreRefusedUpFront) {

@@ -63,7 +63,7 @@ MAY_INCLUDE = {
 FORBIDDEN_SYSTEM = []
 for _layer in ("base", "sequence", "retarget", "rig"):
     for _prefix, _what in (("GL/", "GL"), ("EGL/", "EGL"), ("OpenImageIO/", "OpenImageIO"),
-                           ("libav", "FFmpeg"), ("libsw", "FFmpeg")):
+                           ("libav", "FFmpeg"), ("libsw", "FFmpeg"), ("cairo", "cairo")):
         FORBIDDEN_SYSTEM.append((_layer, _prefix, _what))
 for _layer in ("base", "sequence", "retarget"):
     FORBIDDEN_SYSTEM.append((_layer, "OpenMesh/", "OpenMesh"))

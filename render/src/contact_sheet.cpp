@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "render/compositor.h"
 #include "render/image_io.h"
+#include "render/pdf.h"
 #include "render/text.h"
 
 namespace render {
@@ -17,8 +18,9 @@ int even_up(int v) { return v + (v & 1); }
 
 }  // namespace
 
-Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
-                         const ContactSheetOptions& options) {
+VectorScene contact_sheet_scene(const std::vector<Image>& tiles,
+                                const std::vector<std::string>& captions,
+                                const ContactSheetOptions& options) {
   if (tiles.empty())
     throw rigmap::InputError("", "contact sheet", "no frames, expected at least one");
   if (captions.size() != tiles.size()) {
@@ -35,26 +37,37 @@ Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std:
   const int m = std::max(4, fs / 2);
   const int caption = fs + m;
   const int title = options.title.empty() ? 0 : fs + 2 * m;
-  Image sheet(even_up(m + cols * (tw + m)), even_up(title + m + rows * (th + caption + m)),
-              options.background);
+  VectorScene scene;
+  scene.width = even_up(m + cols * (tw + m));
+  scene.height = even_up(title + m + rows * (th + caption + m));
+  scene.background = options.background;
+  scene.font = font;
   if (!options.title.empty()) {
-    draw_text(sheet, m, m + fs, fit_text(options.title, sheet.width - 2 * m, fs, font), fs,
-              options.text_color, font);
+    scene.text(m, m + fs, fit_text(options.title, scene.width - 2 * m, fs, font), fs,
+               options.text_color);
   }
-  Image fitted;
   for (int i = 0; i < n; ++i) {
     const int x = m + (i % cols) * (tw + m);
     const int y = title + m + (i / cols) * (th + caption + m);
-    if (tiles[i].width == tw && tiles[i].height == th) {
-      blit(tiles[i], sheet, x, y);
-    } else {
-      fit_image(tiles[i], tw, th, options.background, fitted);
-      blit(fitted, sheet, x, y);
-    }
-    draw_text(sheet, x + tw / 2, y + th + fs, fit_text(captions[i], tw, fs, font), fs,
-              options.text_color, font, TextAlign::center);
+    scene.image(x, y, tw, th, tiles[static_cast<size_t>(i)]);
+    scene.text(x + tw / 2, y + th + fs, fit_text(captions[static_cast<size_t>(i)], tw, fs, font),
+               fs, options.text_color, TextAlign::center);
   }
-  return sheet;
+  return scene;
+}
+
+Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
+                         const ContactSheetOptions& options) {
+  return rasterize(contact_sheet_scene(tiles, captions, options), 1);
+}
+
+void write_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
+                         const ContactSheetOptions& options, const std::string& path) {
+  if (is_pdf_path(path)) {
+    write_pdf(contact_sheet_scene(tiles, captions, options), path);
+  } else {
+    write_image(make_contact_sheet(tiles, captions, options), path);
+  }
 }
 
 ContactSheetSink::ContactSheetSink(std::string path, std::vector<int64_t> frames,
@@ -72,7 +85,7 @@ void ContactSheetSink::write(const Image& image, int64_t frame) {
 }
 
 void ContactSheetSink::finish() {
-  if (!tiles_.empty()) write_image(make_contact_sheet(tiles_, captions_, options_), path_);
+  if (!tiles_.empty()) write_contact_sheet(tiles_, captions_, options_, path_);
 }
 
 }  // namespace render

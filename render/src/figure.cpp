@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "render/image_io.h"
+#include "render/pdf.h"
 #include "render/text.h"
 
 namespace render {
@@ -80,10 +81,11 @@ VectorScene figure_scene(const FigureGrid& grid, const FigureOptions& options) {
 }
 
 void write_figure(const FigureGrid& grid, const FigureOptions& options, const std::string& png,
-                  const std::string& svg) {
+                  const std::string& svg, const std::string& pdf) {
   const VectorScene scene = figure_scene(grid, options);
   if (!png.empty()) write_image(rasterize(scene, 1), png);
   if (!svg.empty()) write_svg(scene, svg);
+  if (!pdf.empty()) write_pdf(scene, pdf);
 }
 
 FigureGrid clip_figure(ClipRenderer& clip, const std::vector<int>& rows) {

@@ -114,7 +114,8 @@ EvalViews write_eval_views(const EvalOptions& o, const EvaluationInputs& in,
   figure.title = std::to_string(view.labels) + " labels (" + selection + "): the frames where " +
                  view.methods.front() + " is farthest from the truth";
   const std::filesystem::path dir(o.out_dir);
-  render::write_figure(grid, figure, (dir / "views.png").string(), (dir / "views.svg").string());
+  render::write_figure(grid, figure, (dir / "views.png").string(), (dir / "views.svg").string(),
+                       (dir / "views.pdf").string());
   if (global.verbose)
     say(global, "rigmap: eval: error views of " + std::to_string(shown.size()) + " frames");
 

@@ -137,6 +137,7 @@ std::vector<NamedOutput> named_outputs(const JobSpec& job) {
           {"outputs.gltf", job.gltf_dir, true},
           {"outputs.figure.png", job.figure.png, false},
           {"outputs.figure.svg", job.figure.svg, false},
+          {"outputs.figure.pdf", job.figure.pdf, false},
           {"clip.json", "clip.json", false},
           {"examples.csv", "examples.csv", false}};
 }

@@ -62,26 +62,29 @@ bool read_switch(const json& render, const char* name, const std::vector<const c
 
 void read_figure(const json& figure, JobSpec::Figure& out, std::vector<std::string>& problems) {
   const std::string where = "outputs.figure";
-  if (figure.is_string()) {  // "NAME.png" or "NAME.svg": both files, NAME.png and NAME.svg
+  if (figure.is_string()) {  // "NAME.png", "NAME.svg" or "NAME.pdf": NAME.png, .svg and .pdf
     const std::string name = figure.get<std::string>();
     const size_t dot = name.rfind('.');
     const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
-    if (ext != ".png" && ext != ".svg") {
-      problems.push_back(where + ": expected a .png or .svg file name, found \"" + name + "\"");
+    if (ext != ".png" && ext != ".svg" && ext != ".pdf") {
+      problems.push_back(where + ": expected a .png, .svg or .pdf file name, found \"" + name +
+                         "\"");
       return;
     }
     out.png = name.substr(0, dot) + ".png";
     out.svg = name.substr(0, dot) + ".svg";
+    out.pdf = name.substr(0, dot) + ".pdf";
     return;
   }
   if (!figure.is_object()) {
     problems.push_back(where + ": expected a file name or {\"png\": ..., \"svg\": ..., " +
-                       "\"frames\": ...}, found " + figure.dump());
+                       "\"pdf\": ..., " + "\"frames\": ...}, found " + figure.dump());
     return;
   }
-  check_known_keys(figure, where + ".", {"png", "svg", "frames", "title"}, problems);
+  check_known_keys(figure, where + ".", {"png", "svg", "pdf", "frames", "title"}, problems);
   string_at(figure, "png", out.png, where + ".", problems);
   string_at(figure, "svg", out.svg, where + ".", problems);
+  string_at(figure, "pdf", out.pdf, where + ".", problems);
   string_at(figure, "title", out.title, where + ".", problems);
   auto ends_with = [](const std::string& s, const char* ext) {
     const std::string e = ext;
@@ -93,7 +96,10 @@ void read_figure(const json& figure, JobSpec::Figure& out, std::vector<std::stri
   if (!out.svg.empty() && !ends_with(out.svg, ".svg")) {
     problems.push_back(where + ".svg: expected a .svg file name, found \"" + out.svg + "\"");
   }
-  if (!out.enabled()) problems.push_back(where + ": give \"png\", \"svg\" or both");
+  if (!out.pdf.empty() && !ends_with(out.pdf, ".pdf")) {
+    problems.push_back(where + ".pdf: expected a .pdf file name, found \"" + out.pdf + "\"");
+  }
+  if (!out.enabled()) problems.push_back(where + ": give \"png\", \"svg\", \"pdf\" or several");
   if (figure.contains("frames")) {
     const json& f = figure["frames"];
     const bool count = f.is_number_integer() && f.get<long long>() >= 1 && f.get<long long>() <= 64;
@@ -170,6 +176,7 @@ void review_keys_to_json(const JobSpec& job, json& j) {
     json f = json::object();
     if (!job.figure.png.empty()) f["png"] = job.figure.png;
     if (!job.figure.svg.empty()) f["svg"] = job.figure.svg;
+    if (!job.figure.pdf.empty()) f["pdf"] = job.figure.pdf;
     if (!job.figure.frames.empty()) {
       f["frames"] = job.figure.frames;
     } else {
@@ -244,13 +251,15 @@ void write_job_figure(const JobSpec& job, render::ClipRenderer& clip, const std:
   const std::filesystem::path base(out_dir);
   const std::string png = job.figure.png.empty() ? "" : (base / job.figure.png).string();
   const std::string svg = job.figure.svg.empty() ? "" : (base / job.figure.svg).string();
-  for (const std::string& path : {png, svg}) {
+  const std::string pdf = job.figure.pdf.empty() ? "" : (base / job.figure.pdf).string();
+  for (const std::string& path : {png, svg, pdf}) {
     const auto parent = std::filesystem::path(path).parent_path();
     if (!path.empty() && !parent.empty()) std::filesystem::create_directories(parent);
   }
-  render::write_figure(grid, options, png, svg);
-  if (!png.empty()) manifest.add_output(png, out_dir);
-  if (!svg.empty()) manifest.add_output(svg, out_dir);
+  render::write_figure(grid, options, png, svg, pdf);
+  for (const std::string& path : {png, svg, pdf}) {
+    if (!path.empty()) manifest.add_output(path, out_dir);
+  }
 }
 
 }  // namespace pipeline

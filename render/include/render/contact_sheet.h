@@ -8,6 +8,7 @@
 
 #include "render/frame_sink.h"
 #include "render/image.h"
+#include "render/svg.h"
 
 namespace render {
 
@@ -21,9 +22,18 @@ struct ContactSheetOptions {
 };
 
 // Tiles `tiles` (all the size of the first; others are fitted) in rows of `columns`, each with
-// its caption below. Throws std::invalid_argument for no tiles or a caption count mismatch.
+// its caption below, as a vector scene (its images point into `tiles`: keep them alive). Throws
+// std::invalid_argument for a caption count mismatch, rigmap::InputError for no tiles.
+VectorScene contact_sheet_scene(const std::vector<Image>& tiles,
+                                const std::vector<std::string>& captions,
+                                const ContactSheetOptions& options = {});
+// The sheet as pixels (the scene rasterized as drawn, without supersampling).
 Image make_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
                          const ContactSheetOptions& options = {});
+// Writes the sheet to `path`: a PDF (tiles embedded, captions as text) when it ends in .pdf,
+// else an image in the format of its extension.
+void write_contact_sheet(const std::vector<Image>& tiles, const std::vector<std::string>& captions,
+                         const ContactSheetOptions& options, const std::string& path);
 
 // Collects chosen frames as tiles (caption "frame N") and writes them as one contact sheet
 // (render::make_contact_sheet) when finished; writes nothing when no frame came.

@@ -1,8 +1,8 @@
 #pragma once
 // Figures for papers: a grid of tiles (rows: chosen frames; columns: the clip's panels, say the
 // source, the truth and each method) with a caption over each column and beside each row, on a
-// white ground, as an image (PNG) and as SVG (the tiles embedded as PNG data URIs, every caption
-// a <text>). clip_figure takes the tiles from the one clip renderer (render/clip.h).
+// white ground, as an image (PNG), as SVG (the tiles embedded as PNG data URIs, every caption
+// a <text>) and as PDF. clip_figure takes the tiles from the one clip renderer (render/clip.h).
 
 #include <string>
 #include <vector>
@@ -42,9 +42,10 @@ struct FigureLayout {
 FigureLayout figure_layout(const FigureGrid& grid, const FigureOptions& options);
 // The figure as a vector scene; its images point into grid.tiles (keep the grid alive).
 VectorScene figure_scene(const FigureGrid& grid, const FigureOptions& options);
-// Writes the figure as PNG (`png`, "" = none) and SVG (`svg`, "" = none).
+// Writes the figure as PNG (`png`, "" = none), SVG (`svg`, "" = none) and PDF (`pdf`, "" =
+// none; render/pdf.h: captions as text, tiles embedded losslessly).
 void write_figure(const FigureGrid& grid, const FigureOptions& options, const std::string& png,
-                  const std::string& svg);
+                  const std::string& svg, const std::string& pdf = "");
 
 // The grid of `clip` at timeline rows `rows` (a row each, captioned "frame N"), one column per
 // panel that shows something (ClipRenderer::panel_shows), captioned as the panel is. Renders each

@@ -82,11 +82,11 @@ struct JobSpec {
   } review;
   // outputs.figure: a grid of chosen frames x the clip's panels, for a paper (render/figure.h).
   struct Figure {
-    std::string png, svg;         // output files ("" = none of that kind)
+    std::string png, svg, pdf;    // output files ("" = none of that kind)
     std::vector<int64_t> frames;  // source frame numbers; empty: `count` spread over the clip
     int count = 4;
     std::string title;
-    bool enabled() const { return !png.empty() || !svg.empty(); }
+    bool enabled() const { return !png.empty() || !svg.empty() || !pdf.empty(); }
   } figure;
 
   nlohmann::json check;  // "check": compare the frames with a reference after rendering (diff.h)
