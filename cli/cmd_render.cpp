@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "pipeline/comparison.h"
 #include "pipeline/frame_selection.h"
+#include "pipeline/sequence_options.h"
 #include "progress.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
@@ -19,6 +20,7 @@
 #include "render/timeline.h"
 #include "render_flags.h"
 #include "rig/sequence_source.h"
+#include "source_flags.h"
 
 namespace fs = std::filesystem;
 
@@ -104,6 +106,7 @@ struct CompareCommand {
   double error_max = 0.0;
   std::vector<std::string> panels, plot;
   int every = 1;
+  retarget::ReadOptions read;  // add_source_flags: how --source is read, as retarget reads it
   ViewOptions view;
   OutputOptions output;
 };
@@ -137,8 +140,9 @@ ComparisonSpec compare_spec(const CompareCommand& command, const GlobalOptions& 
       spec.source_media = render::image_source_pattern(command.source);
     } else {
       spec.source = ComparisonSpec::Source::performance;
-      spec.source_performance = {"", load_rig(command.source_rig),
-                                 rig::load_sequence(command.source), command.source};
+      spec.source_performance = {
+          "", load_rig(command.source_rig),
+          pipeline::load_source_sequence(command.source, command.read, global), command.source};
     }
   }
   if (!command.truth.empty()) {
@@ -221,6 +225,7 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
         ->delimiter(',');
     cmd->add_option("--frames", command->frames, "Frame range A-B");
     cmd->add_option("--every", command->every, "Every Nth frame")->capture_default_str();
+    add_source_flags(cmd, command->read);
     add_view_flags(cmd, command->view);
     add_output_flags(cmd, command->output);
     cmd->callback([command, &global] { run_compare(*command, global); });

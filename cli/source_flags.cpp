@@ -1,6 +1,7 @@
 #include "source_flags.h"
 
 #include "pipeline/sequence_options.h"
+#include "sequence/handedness.h"
 
 namespace cli {
 
@@ -24,6 +25,19 @@ void add_source_flags(CLI::App* cmd, retarget::ReadOptions& read) {
                   "OpenFace source with several faces: the face_id to read (default: the first "
                   "row's)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--mirror", read.mirror,
+                "The source was recorded mirrored (a mirrored camera): trade every left/right "
+                "channel pair and negate head and eye yaw and roll");
+  cmd->add_option_function<std::vector<std::string>>(
+         "--swap",
+         [&read](const std::vector<std::string>& pairs) {
+           for (const std::string& text : pairs) {
+             read.swap.push_back(retarget::parse_channel_swap(text, "--swap"));
+           }
+         },
+         "A,B: trade the values of two source channels, after --mirror (repeatable; e.g. "
+         "MouthLeft,MouthRight, which the Live Link Face app is reported to swap)")
+      ->allow_extra_args(false);
 }
 
 }  // namespace cli

@@ -21,9 +21,13 @@ std::string path_text(const py::object& value) {
   return py::module_::import("os").attr("fspath")(value).cast<std::string>();
 }
 
+// A rig posed by a track; `as_source`: a path is read as a source performance (the scale rule,
+// as `rigmap compare --source` reads it), else as a rig track (as written, as --panel's).
 pipeline::PosedTrack posed(const std::string& caption, const py::object& rig,
-                           const py::object& track, const std::string& data_root) {
-  const std::shared_ptr<PySequence> sequence = sequence_argument(track);
+                           const py::object& track, const std::string& data_root,
+                           bool as_source = false) {
+  const std::shared_ptr<PySequence> sequence =
+      as_source ? source_argument(track) : sequence_argument(track);
   return {caption, rig.is_none() ? nullptr : rig_argument(rig, data_root), sequence->sequence,
           sequence->name};
 }
@@ -56,7 +60,7 @@ pipeline::ComparisonSpec comparison_spec(const std::vector<py::tuple>& panels,
       spec.source_media = render::image_source_pattern(path);
     } else {
       spec.source = pipeline::ComparisonSpec::Source::performance;
-      spec.source_performance = posed("", source_rig, source, data_root);
+      spec.source_performance = posed("", source_rig, source, data_root, true);
     }
     spec.subject.source = is_path ? path : spec.source_performance.name;
   }

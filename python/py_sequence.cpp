@@ -7,6 +7,7 @@
 #include "pipeline/sequence_options.h"
 #include "rig/sequence_source.h"
 #include "sequence/error.h"
+#include "sequence/handedness.h"
 #include "sequence/sequence_io.h"
 
 namespace rigmap_python {
@@ -73,9 +74,14 @@ double scale_argument(const py::object& scale) {
 }
 
 std::shared_ptr<PySequence> read(const Path& path, double fps, const std::string& node,
-                                 bool any_frame_order, const py::object& scale) {
+                                 bool any_frame_order, const py::object& scale, bool mirror,
+                                 const std::vector<std::string>& swap) {
   retarget::ReadOptions options = pipeline::default_source_read();  // as every front door
   options.scale = scale_argument(scale);
+  options.mirror = mirror;
+  for (const std::string& text : swap) {
+    options.swap.push_back(retarget::parse_channel_swap(text, "swap"));
+  }
   options.fps = fps;
   options.node = node;
   options.any_frame_order = any_frame_order;
@@ -103,7 +109,8 @@ void write(const PySequence& s, const Path& path, const std::string& node, bool 
 std::shared_ptr<PySequence> sequence_argument(const py::object& value) {
   if (py::isinstance<PySequence>(value)) return value.cast<std::shared_ptr<PySequence>>();
   if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
-    return read(value.cast<Path>(), 0.0, "", false, py::float_(1.0));  // as --params reads it
+    return read(value.cast<Path>(), 0.0, "", false, py::float_(1.0), false,
+                {});  // as --params reads it
   }
   throw py::type_error("expected a rigmap.Sequence or the path of a sequence file");
 }
@@ -122,7 +129,7 @@ std::shared_ptr<PySequence> examples_argument(const py::object& value) {
 std::shared_ptr<PySequence> source_argument(const py::object& value) {
   if (py::isinstance<PySequence>(value)) return value.cast<std::shared_ptr<PySequence>>();
   if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__")) {
-    return read(value.cast<Path>(), 0.0, "", false, py::str("auto"));
+    return read(value.cast<Path>(), 0.0, "", false, py::str("auto"), false, {});
   }
   throw py::type_error("expected a rigmap.Sequence or the path of a performance file");
 }
@@ -239,13 +246,16 @@ frame rate.)");
   });
 
   m.def("read_sequence", &read, py::arg("path"), py::arg("fps") = 0.0, py::arg("node") = "",
-        py::arg("any_frame_order") = false, py::arg("scale") = "auto",
+        py::arg("any_frame_order") = false, py::arg("scale") = "auto", py::arg("mirror") = false,
+        py::arg("swap") = std::vector<std::string>(),
         R"(Reads a sequence: generic CSV, Live Link Face CSV or Maya .anim (by content, then
 extension), or "builtin:performance". fps overrides the file's rate (generic CSV: 0 = 30);
 node keeps one .anim node's curves; any_frame_order sorts a CSV's rows by frame (examples).
 scale: the shape channels' value scale as `rigmap --scale` reads it, "auto" (0-100 -> x0.01,
 OpenFace's 0-5 -> x0.2, 0-1 as written; a "scale: ..." note says what it did) or a factor (1:
-as written).
+as written). mirror and swap (a list of "A,B") as `rigmap --mirror` / `--swap A,B` read a
+source: every left/right pair traded with yaw and roll negated, then each pair of channels traded
+("mirror: " and "swap: " notes say what was done).
 Raises rigmap.InputError naming the file, line and column on bad input.)");
   m.def(
       "write_sequence",

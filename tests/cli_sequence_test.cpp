@@ -264,3 +264,38 @@ TEST(CliSequence, InfoDescribesTheBuiltinPerformance) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(retarget::read_sequence(out).num_frames(), 240);
 }
+
+// --mirror and --swap on the commands that read a source (here convert and info): the values
+// trade places, the notes say so, and a swap naming no channel is exit 2 naming file and channel.
+TEST(CliSequence, MirrorAndSwapTradeChannels) {
+  const std::string dir = out_dir() + "/handedness";
+  fs::create_directories(dir);
+  const std::string input = dir + "/take.csv";
+  std::ofstream(input) << "frame,EyeBlinkLeft,EyeBlinkRight,MouthLeft,MouthRight,HeadYaw\n"
+                          "0,0.1,0.2,0.3,0.4,0.5\n";
+  const std::string mirrored = dir + "/mirrored.csv";
+  RunResult r = rigmap("convert --mirror -v " + q(input) + " " + q(mirrored));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("mirror: traded 2 left/right pairs; negated HeadYaw"), std::string::npos)
+      << r.output;
+  retarget::Sequence s = retarget::read_sequence(mirrored);
+  EXPECT_DOUBLE_EQ(s.values(0, s.channel_index("EyeBlinkLeft")), 0.2);
+  EXPECT_DOUBLE_EQ(s.values(0, s.channel_index("MouthRight")), 0.3);
+  EXPECT_DOUBLE_EQ(s.values(0, s.channel_index("HeadYaw")), -0.5);
+
+  const std::string swapped = dir + "/swapped.csv";
+  r = rigmap("convert --swap MouthLeft,MouthRight " + q(input) + " " + q(swapped));
+  ASSERT_EQ(r.status, 0) << r.output;
+  s = retarget::read_sequence(swapped);
+  EXPECT_DOUBLE_EQ(s.values(0, s.channel_index("MouthLeft")), 0.4);
+  EXPECT_DOUBLE_EQ(s.values(0, s.channel_index("EyeBlinkLeft")), 0.1);
+
+  r = rigmap("info --swap MouthLeft,MouthSide " + q(input));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(input + ": swap MouthLeft,MouthSide: no channel MouthSide"),
+            std::string::npos)
+      << r.output;
+  r = rigmap("info --swap MouthLeft " + q(input));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("expected two channel names, A,B"), std::string::npos) << r.output;
+}

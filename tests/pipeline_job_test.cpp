@@ -145,3 +145,44 @@ TEST(Job, AMisspeltKeyAtAnyLevelIsExit2NamingItsPath) {
             std::string::npos)
       << r.output;
 }
+
+// source.mirror and source.swap read as --mirror and --swap do, round trip through to_json, and
+// are refused with their path when malformed.
+TEST(Job, SourceHandednessKeys) {
+  write_file("take_lr.csv", "frame,MouthLeft,MouthRight\n0,0.1,0.2\n1,0.3,0.4\n");
+  write_file("examples_lr.csv", "frame,p\n0,1\n1,2\n");
+  const std::string path = write_file("handed.json", R"({
+    "source": {"sequence": "take_lr.csv", "mirror": true, "swap": ["MouthLeft,MouthRight"]},
+    "character": "builtin:character",
+    "examples": "examples_lr.csv",
+    "methods": ["rls-none-linear"]
+  })");
+  const pipeline::JobSpec job = pipeline::read_job(path);
+  EXPECT_TRUE(job.source_read.mirror);
+  ASSERT_EQ(job.source_read.swap.size(), 1u);
+  EXPECT_EQ(job.source_read.swap[0].first, "MouthLeft");
+  EXPECT_EQ(job.source_read.swap[0].second, "MouthRight");
+  const pipeline::JobSpec again =
+      pipeline::read_job(write_file("handed_again.json", job.to_json().dump(2)));
+  EXPECT_EQ(again.to_json(), job.to_json());
+
+  const std::string bad = write_file("handed_bad.json", R"({
+    "source": {"sequence": "take_lr.csv", "mirror": "yes", "swap": ["MouthLeft", 3]},
+    "character": "builtin:character",
+    "examples": "examples_lr.csv",
+    "methods": ["rls-none-linear"]
+  })");
+  try {
+    pipeline::read_job(bad);
+    FAIL() << "a malformed source.mirror / source.swap was accepted";
+  } catch (const pipeline::UsageError& e) {
+    const std::string msg = e.what();
+    for (const char* expected :
+         {"source.mirror: expected true or false, found \"yes\"",
+          "source.swap[0]: expected \"A,B\" (two different channel names), found \"MouthLeft\"",
+          "source.swap[1]: expected \"A,B\" (two channel names), found 3"}) {
+      EXPECT_NE(msg.find(expected), std::string::npos) << "missing '" << expected << "' in:\n"
+                                                       << msg;
+    }
+  }
+}

@@ -2,6 +2,7 @@
 
 #include "rig/builtin_performance.h"
 #include "rig/error.h"
+#include "sequence/handedness.h"
 
 namespace rig {
 namespace {
@@ -14,7 +15,11 @@ const char kBuiltinPerformance[] = "builtin:performance";
 bool is_builtin_sequence(const std::string& spec) { return spec == kBuiltinPerformance; }
 
 retarget::Sequence load_sequence(const std::string& spec, const retarget::ReadOptions& options) {
-  if (is_builtin_sequence(spec)) return builtin_performance();
+  if (is_builtin_sequence(spec)) {
+    retarget::Sequence performance = builtin_performance();
+    retarget::apply_handedness(performance, options.mirror, options.swap, spec);
+    return performance;
+  }
   if (spec.rfind(kBuiltinPrefix, 0) == 0) {
     throw InputError(spec, 0, 0,
                      "not a built-in sequence, expected builtin:performance (or a file)");

@@ -94,3 +94,24 @@ def test_a_0_to_100_take_reads_as_the_cli_reads_it(tmp_path, cli):
     assert np.array_equal(rigmap.read_sequence(tmp_path / "take.csv", scale=1).values, values)
     assert np.array_equal(rigmap.read_sequence(tmp_path / "take.csv", scale="auto").values,
                           take.values)
+
+
+def test_mirror_and_swap_read_a_source_as_the_commands_do(tmp_path, cli):
+    take = tmp_path / "lr.csv"
+    take.write_text("frame,EyeBlinkLeft,EyeBlinkRight,MouthLeft,MouthRight,HeadYaw\n"
+                    "0,10,20,30,40,0.5\n")
+    s = rigmap.read_sequence(take, mirror=True, swap=["EyeBlinkLeft,EyeBlinkRight"])
+    # x0.01 (0-100), the mirror trades both pairs and negates the yaw, the swap trades one back
+    assert s.channel("EyeBlinkLeft")[0] == pytest.approx(0.1)
+    assert s.channel("MouthLeft")[0] == pytest.approx(0.4)
+    assert s.channel("HeadYaw")[0] == pytest.approx(-0.5)
+    assert any(n.startswith("mirror: traded 2") for n in s.notes)
+    # the command reads it to the same values
+    out = tmp_path / "lr_cli.csv"
+    cli("convert", "--mirror", "--swap", "EyeBlinkLeft,EyeBlinkRight", take, out)
+    cli = rigmap.read_sequence(out, scale=1)
+    assert np.array_equal(cli.values, s.values)
+    with pytest.raises(rigmap.InputError, match="no channel MouthSide"):
+        rigmap.read_sequence(take, swap=["MouthLeft,MouthSide"])
+    with pytest.raises(rigmap.InputError, match="expected two channel names"):
+        rigmap.read_sequence(take, swap=["MouthLeft"])

@@ -6,6 +6,7 @@
 
 #include "pipeline/global.h"
 #include "sequence/error.h"
+#include "sequence/handedness.h"
 
 namespace pipeline {
 namespace fs = std::filesystem;
@@ -40,7 +41,7 @@ void read_source_options(const json& source, retarget::ReadOptions& read,
                          std::vector<std::string>& problems) {
   check_known_keys(source, "source.",
                    {"sequence", "rig", "video", "fps", "scale", "audio", "audio_offset",
-                    "min_confidence", "face"},
+                    "min_confidence", "face", "mirror", "swap"},
                    problems);
   auto number = [&](const char* key, double low, double high, const char* expected, double& out) {
     if (!source.contains(key)) return;
@@ -60,6 +61,34 @@ void read_source_options(const json& source, retarget::ReadOptions& read,
       read.scale = retarget::parse_scale(v.is_string() ? v.get<std::string>() : v.dump(), "");
     } catch (const retarget::InputError&) {
       problems.push_back("source.scale: expected \"auto\" or a factor above 0, found " + v.dump());
+    }
+  }
+  if (source.contains("mirror")) {
+    if (source["mirror"].is_boolean()) {
+      read.mirror = source["mirror"].get<bool>();
+    } else {
+      problems.push_back("source.mirror: expected true or false, found " + source["mirror"].dump());
+    }
+  }
+  if (source.contains("swap")) {
+    const json& v = source["swap"];
+    bool ok = v.is_array();
+    for (size_t i = 0; ok && i < v.size(); ++i) {
+      const std::string where = "source.swap[" + std::to_string(i) + "]";
+      if (!v[i].is_string()) {
+        problems.push_back(where + ": expected \"A,B\" (two channel names), found " + v[i].dump());
+        continue;
+      }
+      try {
+        read.swap.push_back(retarget::parse_channel_swap(v[i].get<std::string>(), where));
+      } catch (const retarget::InputError& e) {
+        problems.push_back(where + ": expected \"A,B\" (two different channel names), found " +
+                           v[i].dump());
+      }
+    }
+    if (!ok) {
+      problems.push_back("source.swap: expected a list of \"A,B\" channel pairs, found " +
+                         v.dump());
     }
   }
   if (source.contains("face")) {
@@ -104,6 +133,12 @@ json JobSpec::to_json() const {
     source["min_confidence"] = source_read.min_confidence;
   }
   if (source_read.face >= 0) source["face"] = source_read.face;
+  if (source_read.mirror) source["mirror"] = true;
+  if (!source_read.swap.empty()) {
+    json pairs = json::array();
+    for (const auto& [a, b] : source_read.swap) pairs.push_back(a + "," + b);
+    source["swap"] = pairs;
+  }
   j["source"] = source;
   if (!data_root.empty()) j["data_root"] = data_root;
   j["character"] = character;

@@ -19,7 +19,9 @@ retarget::Sequence load_source_sequence(const std::string& spec, const retarget:
                                         const GlobalOptions& global) {
   retarget::Sequence sequence = rig::load_sequence(spec, read);
   for (const std::string& note : sequence.notes) {
-    if (note.rfind("scale: ", 0) == 0) say(global, "rigmap: " + spec + ": " + note);
+    for (const char* what : {"scale: ", "mirror: ", "swap: "}) {
+      if (note.rfind(what, 0) == 0) say(global, "rigmap: " + spec + ": " + note);
+    }
   }
   return sequence;
 }

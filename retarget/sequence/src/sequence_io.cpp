@@ -11,6 +11,7 @@
 #include "sequence/channel_names.h"
 #include "sequence/csv.h"
 #include "sequence/error.h"
+#include "sequence/handedness.h"
 #include "sequence/livelinkface.h"
 #include "sequence/trackers.h"
 #include "text_input.h"
@@ -122,6 +123,7 @@ Sequence read_sequence(const std::string& path, const ReadOptions& options) {
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);
   Sequence seq = parse_sequence(text, path, options);
   apply_scale(seq, options.scale);
+  apply_handedness(seq, options.mirror, options.swap, path);
   return seq;
 }
 

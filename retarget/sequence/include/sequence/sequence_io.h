@@ -18,6 +18,7 @@
 //           marked invalid are kept); .anim -> Maya .anim, one curve per channel.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sequence/sequence.h"
@@ -42,6 +43,11 @@ struct ReadOptions {
   double min_confidence = 0.8;
   // OpenFace: the face_id to read when several faces were tracked; -1: the first row's face.
   long long face = -1;
+  // The source's handedness (sequence/handedness.h), applied after the scale: `mirror` trades
+  // every left/right pair and negates yaw and roll (a mirrored camera); then each swap trades two
+  // channels (`--swap MouthLeft,MouthRight`).
+  bool mirror = false;
+  std::vector<std::pair<std::string, std::string>> swap;
 };
 
 constexpr double kAutoScale = 0.0;
