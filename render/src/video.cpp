@@ -265,6 +265,9 @@ struct VideoReader::Impl {
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
   SwsContext* sws = nullptr;
+  // What swscale converts into (see convert), copied row by row into the caller's Image.
+  AVFrame* rgba = nullptr;
+  int rgba_width = 0;  // the frames' width that `rgba` was allocated for
   int stream = -1;
   int64_t next_index = 0;  // index of the frame the next read() returns
   bool eof = false;
@@ -282,6 +285,7 @@ struct VideoReader::Impl {
   void close() {
     if (sws) sws_freeContext(sws);
     sws = nullptr;
+    if (rgba) av_frame_free(&rgba);
     if (frame) av_frame_free(&frame);
     if (packet) av_packet_free(&packet);
     if (codec) avcodec_free_context(&codec);
@@ -315,15 +319,40 @@ struct VideoReader::Impl {
     }
   }
 
+  // The decoded frame as RGBA in `out`. swscale's SIMD converters (yuv420p -> RGBA among them)
+  // work in blocks of 8 or more pixels: into rows of exactly width x 4 bytes they write whole
+  // blocks past the end of each row (past the end of the buffer after the last row) or, where
+  // they round the block count down to stay inside the stride, leave the last columns
+  // unconverted. So they convert into an FFmpeg frame whose rows have room for a whole block
+  // more (av_frame_get_buffer aligns and pads them; the width asked for is rounded up to 64
+  // pixels besides), and the rows are copied out.
   void convert(Image& out) {
-    out.resize(frame->width, frame->height);
-    sws = sws_getCachedContext(
-        sws, frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width,
-        frame->height, AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr, nullptr);
+    const int w = frame->width, h = frame->height;
+    sws = sws_getCachedContext(sws, w, h, static_cast<AVPixelFormat>(frame->format), w, h,
+                               AV_PIX_FMT_RGBA, SWS_BICUBIC, nullptr, nullptr, nullptr);
     if (!sws) throw std::runtime_error("video '" + path + "': sws_getCachedContext failed");
-    uint8_t* planes[1] = {out.pixels.data()};
-    const int strides[1] = {out.width * 4};
-    sws_scale(sws, frame->data, frame->linesize, 0, frame->height, planes, strides);
+    if (!rgba || rgba_width != w || rgba->height != h) {
+      if (rgba) av_frame_free(&rgba);
+      rgba = av_frame_alloc();
+      if (!rgba) throw std::runtime_error("video '" + path + "': av_frame_alloc failed");
+      rgba->format = AV_PIX_FMT_RGBA;
+      rgba->width = FFALIGN(w, 64);
+      rgba->height = h;
+      const int rc = av_frame_get_buffer(rgba, 0);
+      if (rc < 0) {
+        av_frame_free(&rgba);
+        throw std::runtime_error("video '" + path + "': av_frame_get_buffer failed (" +
+                                 av_error(rc) + ")");
+      }
+      rgba_width = w;
+    }
+    sws_scale(sws, frame->data, frame->linesize, 0, h, rgba->data, rgba->linesize);
+    out.resize(w, h);
+    const size_t row = static_cast<size_t>(w) * 4;
+    for (int y = 0; y < h; ++y) {
+      const uint8_t* from = rgba->data[0] + static_cast<size_t>(y) * rgba->linesize[0];
+      std::copy(from, from + row, out.pixel(0, y));
+    }
   }
 };
 
