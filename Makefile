@@ -34,7 +34,7 @@ PACKAGES := $(DEMO_PACKAGES) $(TEST_PACKAGES)
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build demo actor gltf-validator test install-python bench bench-fidelity format format-check clean fuzz test-asan test-farm
+.PHONY: all deps configure build demo actor character gltf-validator test install-python bench bench-fidelity format format-check clean fuzz test-asan test-farm
 
 # ccache, when the machine has it, for every build (a CI machine without it builds as before).
 CCACHE := $(shell command -v ccache 2>/dev/null)
@@ -77,6 +77,12 @@ ICT_FACEKIT ?= ../shared/data/ict-facekit
 actor: build
 	./$(BUILD)/cli/rigmap rig actor $(ICT_FACEKIT) -o rig/data/ict-actor
 	cp $(ICT_FACEKIT)/LICENSE rig/data/ict-actor/LICENSE
+
+# The built-in stylised character (rig/data/ict-character, builtin:ict-character, the default
+# character) made again from the same folder; checked byte for byte by the tests too.
+character: build
+	./$(BUILD)/cli/rigmap rig character $(ICT_FACEKIT) -o rig/data/ict-character
+	cp $(ICT_FACEKIT)/LICENSE rig/data/ict-character/LICENSE
 
 # The Khronos glTF-Validator that the glTF export tests run (with Debian's node, /usr/bin/node):
 # installed into the build folder by npm when it is missing or another version; the tests of

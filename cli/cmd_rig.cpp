@@ -1,4 +1,5 @@
-// rigmap subcommands: pose, rig (from-obj); and the mesh / rig part of `rigmap info`.
+// rigmap subcommands: pose, rig (from-obj, actor, character); and the mesh / rig part of `rigmap
+// info`.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include "commands.h"
 #include "rig/bind.h"
 #include "rig/compact_actor.h"
+#include "rig/compact_character.h"
 #include "rig/error.h"
 #include "rig/evaluator.h"
 #include "rig/mesh_io.h"
@@ -177,8 +179,8 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   pose->add_option("--data-root", pose_opts->data_root, kDataRootOptionHelp);
   pose->callback([pose_opts, &global]() { run_pose(*pose_opts, global); });
 
-  CLI::App* rigcmd =
-      app.add_subcommand("rig", "Make rigs: an OBJ folder's description, the compact actor");
+  CLI::App* rigcmd = app.add_subcommand(
+      "rig", "Make rigs: an OBJ folder's description, the compact actor and character");
   rigcmd->require_subcommand(1);
   auto dir = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
@@ -203,6 +205,20 @@ void add_rig_commands(CLI::App& app, const GlobalOptions& global) {
   actor_cmd->callback([ict, actor_dir, actor, &global]() {
     rig::make_compact_actor(*ict, *actor_dir, *actor);
     if (!global.quiet) std::printf("wrote %s\n", actor_dir->c_str());
+  });
+  auto character_dir = std::make_shared<std::string>();
+  auto character = std::make_shared<rig::CompactCharacterOptions>();
+  CLI::App* character_cmd = rigcmd->add_subcommand(
+      "character",
+      "Make the compact stylised ICT character (builtin:ict-character, rig/data/ict-character) "
+      "from ICT-FaceKit");
+  character_cmd->add_option("ICT_DIR", *ict, "The ICT-FaceKit folder")->required();
+  character_cmd->add_option("-o,--output", *character_dir, "Output folder")->required();
+  character_cmd->add_option("--vertices", character->target_vertices, "Vertices after decimation")
+      ->capture_default_str();
+  character_cmd->callback([ict, character_dir, character, &global]() {
+    rig::make_compact_character(*ict, *character_dir, *character);
+    if (!global.quiet) std::printf("wrote %s\n", character_dir->c_str());
   });
 }
 

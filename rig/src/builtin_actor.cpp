@@ -230,13 +230,20 @@ Rig builtin_ict_actor() {
   return rig;
 }
 
+Rig builtin_ict_character() {
+  Rig rig = read_rig_json(rig_data_dir() + "/ict-character/ict-character.rig.json");
+  rig.source = "builtin:ict-character";
+  return rig;
+}
+
 Rig builtin_rig(const std::string& name) {
   if (name == "actor") return builtin_actor();
   if (name == "character") return builtin_character();
   if (name == "ict-actor") return builtin_ict_actor();
-  throw InputError(
-      "builtin:" + name, "",
-      "unknown built-in face (expected builtin:actor, builtin:character or builtin:ict-actor)");
+  if (name == "ict-character") return builtin_ict_character();
+  throw InputError("builtin:" + name, "",
+                   "unknown built-in face (expected builtin:ict-character, builtin:ict-actor, "
+                   "builtin:actor or builtin:character)");
 }
 
 }  // namespace rig

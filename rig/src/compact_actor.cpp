@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "base/atomic_file.h"
+#include "compact_head.h"
 #include "rig/error.h"
 #include "rig/materials.h"
 #include "rig/mesh_io.h"
@@ -51,10 +52,50 @@ double rounded(double x) { return std::round(x * 1e4) / 1e4; }
 
 void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
                         const CompactActorOptions& options) {
+  using namespace compact_detail;
   const std::string neutral_path = (fs::path(ict_dir) / "generic_neutral_mesh.obj").string();
   const Mesh ict = read_mesh(neutral_path);
-  const TriMesh& src = ict.trimesh;
+  const CompactHead head = decimate_ict_head(ict, neutral_path, options.target_vertices);
+  const Mesh& out = head.mesh;
+  fs::create_directories(out_dir);
+  write_obj(out, (fs::path(out_dir) / "ict-actor.obj").string());
 
+  nlohmann::ordered_json rig;
+  rig["format"] = "rigmap-rig";
+  rig["version"] = 1;
+  rig["name"] = "ict-actor";
+  rig["description"] =
+      "builtin:ict-actor, a human actor: ICT-FaceKit (MIT, LICENSE beside this file) decimated "
+      "to " +
+      std::to_string(out.trimesh.n_vertices()) +
+      " vertices (its lips as faces of their own, M_Lips) with its ARKit-named expression shapes "
+      "carried over by vertex correspondence "
+      "(rig/compact_actor.h; made by `make actor`).";
+  rig["neutral"] = "ict-actor.obj";
+  const auto table = arkit_shapes();
+  std::vector<std::string> files;
+  for (const auto& entry : table)
+    for (const std::string& s : entry.second) files.push_back(s);
+  const std::vector<std::vector<Eigen::Vector3d>> moved =
+      read_ict_offsets(ict_dir, files, ict.trimesh, head.original);
+  nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
+  size_t file = 0;
+  for (const auto& [name, sources] : table) {
+    std::vector<Eigen::Vector3d> delta(head.original.size(), Eigen::Vector3d::Zero());
+    for (size_t k = 0; k < sources.size(); ++k, ++file)
+      for (size_t v = 0; v < delta.size(); ++v) delta[v] += moved[file][v];
+    shapes.push_back(sparse_shape_json(name, delta));
+  }
+  rig["shapes"] = shapes;
+  rigmap::write_file_atomically((fs::path(out_dir) / "ict-actor.rig.json").string(),
+                                [&](std::ostream& os) { os << rig.dump() << "\n"; });
+}
+
+namespace compact_detail {
+
+CompactHead decimate_ict_head(const Mesh& ict, const std::string& neutral_path,
+                              size_t target_vertices) {
+  const TriMesh& src = ict.trimesh;
   // The lips become faces of their own: the skin's faces whose corners' mean lip weight (the
   // region rig/materials.h paints on the full mesh) is at least 0.5 take M_Lips, added after
   // ICT's materials.
@@ -124,7 +165,7 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
     decimater.add(flipping);
     decimater.module(quadric).unset_max_err();
     decimater.initialize();
-    decimater.decimate_to(options.target_vertices);
+    decimater.decimate_to(target_vertices);
   }
   tm.garbage_collection();
 
@@ -139,27 +180,17 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
   }
   compute_normals(out.trimesh);
 
-  fs::create_directories(out_dir);
-  write_obj(out, (fs::path(out_dir) / "ict-actor.obj").string());
+  CompactHead head;
+  head.mesh = std::move(out);
+  head.original.reserve(tm.n_vertices());
+  for (const auto v : tm.vertices()) head.original.push_back(tm.property(original, v));
+  return head;
+}
 
-  nlohmann::ordered_json rig;
-  rig["format"] = "rigmap-rig";
-  rig["version"] = 1;
-  rig["name"] = "ict-actor";
-  rig["description"] =
-      "builtin:ict-actor, a human actor: ICT-FaceKit (MIT, LICENSE beside this file) decimated "
-      "to " +
-      std::to_string(out.trimesh.n_vertices()) +
-      " vertices (its lips as faces of their own, M_Lips) with its ARKit-named expression shapes "
-      "carried over by vertex correspondence "
-      "(rig/compact_actor.h; made by `make actor`).";
-  rig["neutral"] = "ict-actor.obj";
-  // The ICT shapes' positions at the kept vertices, read on a few threads (each file into its
-  // own slot, so the result does not depend on the thread count).
-  const auto table = arkit_shapes();
-  std::vector<std::string> files;
-  for (const auto& entry : table)
-    for (const std::string& s : entry.second) files.push_back(s);
+std::vector<std::vector<Eigen::Vector3d>> read_ict_offsets(const std::string& ict_dir,
+                                                           const std::vector<std::string>& files,
+                                                           const TriMesh& neutral,
+                                                           const std::vector<int>& at) {
   std::vector<std::vector<Eigen::Vector3d>> moved(files.size());
   std::vector<std::exception_ptr> failed(files.size());
   std::atomic<size_t> next{0};
@@ -168,15 +199,15 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
       try {
         const std::string path = (fs::path(ict_dir) / (files[i] + ".obj")).string();
         const Mesh shape = read_mesh(path);
-        if (shape.trimesh.n_vertices() != src.n_vertices())
+        if (shape.trimesh.n_vertices() != neutral.n_vertices())
           throw InputError(path, "",
                            "has " + std::to_string(shape.trimesh.n_vertices()) +
-                               " vertices, the neutral " + std::to_string(src.n_vertices()));
-        moved[i].resize(tm.n_vertices());
-        for (const auto v : tm.vertices()) {
-          const OpenMesh::VertexHandle o(tm.property(original, v));
-          const auto d = shape.trimesh.point(o) - src.point(o);
-          moved[i][static_cast<size_t>(v.idx())] = Eigen::Vector3d(d[0], d[1], d[2]);
+                               " vertices, the neutral " + std::to_string(neutral.n_vertices()));
+        moved[i].resize(at.size());
+        for (size_t k = 0; k < at.size(); ++k) {
+          const OpenMesh::VertexHandle o(at[k]);
+          const auto d = shape.trimesh.point(o) - neutral.point(o);
+          moved[i][k] = Eigen::Vector3d(d[0], d[1], d[2]);
         }
       } catch (...) {
         failed[i] = std::current_exception();
@@ -191,24 +222,21 @@ void make_compact_actor(const std::string& ict_dir, const std::string& out_dir,
   }
   for (const std::exception_ptr& e : failed)
     if (e) std::rethrow_exception(e);
-  nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
-  size_t file = 0;
-  for (const auto& [name, sources] : table) {
-    std::vector<Eigen::Vector3d> delta(tm.n_vertices(), Eigen::Vector3d::Zero());
-    for (size_t k = 0; k < sources.size(); ++k, ++file)
-      for (size_t v = 0; v < delta.size(); ++v) delta[v] += moved[file][v];
-    nlohmann::ordered_json vertices = nlohmann::ordered_json::array();
-    nlohmann::ordered_json deltas = nlohmann::ordered_json::array();
-    for (size_t v = 0; v < delta.size(); ++v) {
-      if (delta[v].cwiseAbs().maxCoeff() < 5e-4) continue;
-      vertices.push_back(v);
-      deltas.push_back({rounded(delta[v].x()), rounded(delta[v].y()), rounded(delta[v].z())});
-    }
-    shapes.push_back({{"name", name}, {"vertices", vertices}, {"deltas", deltas}});
-  }
-  rig["shapes"] = shapes;
-  rigmap::write_file_atomically((fs::path(out_dir) / "ict-actor.rig.json").string(),
-                                [&](std::ostream& os) { os << rig.dump() << "\n"; });
+  return moved;
 }
+
+nlohmann::ordered_json sparse_shape_json(const std::string& name,
+                                         const std::vector<Eigen::Vector3d>& delta) {
+  nlohmann::ordered_json vertices = nlohmann::ordered_json::array();
+  nlohmann::ordered_json deltas = nlohmann::ordered_json::array();
+  for (size_t v = 0; v < delta.size(); ++v) {
+    if (delta[v].cwiseAbs().maxCoeff() < 5e-4) continue;
+    vertices.push_back(v);
+    deltas.push_back({rounded(delta[v].x()), rounded(delta[v].y()), rounded(delta[v].z())});
+  }
+  return {{"name", name}, {"vertices", vertices}, {"deltas", deltas}};
+}
+
+}  // namespace compact_detail
 
 }  // namespace rig

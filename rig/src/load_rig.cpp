@@ -20,7 +20,8 @@ Rig load_rig(const std::string& spec, const LoadOptions& options) {
   if (ext == ".glb" || ext == ".gltf") return import_gltf(spec, options);
   throw InputError(spec, "",
                    "cannot read a rig from this (expected a .rig.json, a folder of OBJs, a "
-                   ".glb/.gltf, or builtin:ict-actor / builtin:actor / builtin:character)");
+                   ".glb/.gltf, or builtin:ict-character / builtin:ict-actor / builtin:actor / "
+                   "builtin:character)");
 }
 
 }  // namespace rig

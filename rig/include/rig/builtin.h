@@ -14,6 +14,10 @@
 //   read from the checked-in rig/data/ict-actor/ict-actor.rig.json (under rig_data_dir()), with
 //   the 51 ARKit-named shapes ICT has (no tongueOut) and ICT's materials plus M_Lips
 //   (rig/materials.h); the command line's default face for a source performance.
+// builtin_ict_character(): the compact stylised character derived from ICT-FaceKit
+//   (rig/compact_character.h), read from rig/data/ict-character/ict-character.rig.json: controls
+//   named like builtin_character()'s (plus mouth_side, sneer, cheek_puff) driving ICT's expression
+//   shapes, combination correctives and its own materials; the default character.
 
 #include <string>
 
@@ -24,7 +28,8 @@ namespace rig {
 Rig builtin_actor();
 Rig builtin_character();
 Rig builtin_ict_actor();
-// name: "actor", "character" or "ict-actor"; throws InputError otherwise.
+Rig builtin_ict_character();
+// name: "actor", "character", "ict-actor" or "ict-character"; throws InputError otherwise.
 Rig builtin_rig(const std::string& name);
 
 // The folder of the rig data checked into the repository (rig/data): $RIGMAP_RIG_DATA_DIR when
