@@ -117,7 +117,7 @@ void add_apply_commands(CLI::App& app, const GlobalOptions& global) {
                     "Also write the suggested frames as an examples CSV, posed by --pose-with");
     opt->pose_with = "builtin:artist";
     cmd->add_option("--pose-with", opt->pose_with,
-                    "Who poses them: builtin:artist (the built-in character's controls from ARKit "
+                    "Who poses them: builtin:artist (the built-in characters' controls from ARKit "
                     "coefficients, the mapping `rigmap demo` uses)")
         ->capture_default_str();
     cmd->callback([opt, &global]() { run_suggest(*opt, global); });

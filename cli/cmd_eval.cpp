@@ -240,7 +240,7 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(32, 2048));
   eval->add_option("--truth-rig", options->truth_rig,
                    "Parameter protocol: the rig the truth poses, for the error views (default "
-                   "builtin:character for builtin:artist)");
+                   "builtin:ict-character for builtin:artist)");
   eval->add_option("--gl", options->gl, "Offscreen GL of the error views: osmesa or egl");
   add_source_flags(eval, options->read);
   eval->callback([options, &global, eval]() {

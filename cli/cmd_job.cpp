@@ -23,9 +23,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The job `rigmap demo` runs: the built-in actor's built-in performance retargeted onto the
-// built-in character by the report's three methods and rigmap's default (auto), from 10 frames
-// suggested by the default strategy.
+// The job `rigmap demo` runs: the built-in performance on the compact ICT actor retargeted onto
+// the compact stylised ICT character (builtin:ict-character, posed by the built-in artist) by the
+// report's three methods and rigmap's default (auto), from 10 frames suggested by the default
+// strategy.
 JobSpec demo_job(const std::string& data) {
   JobSpec job;
   job.suggest_examples = 10;
@@ -39,8 +40,8 @@ JobSpec demo_job(const std::string& data) {
   job.height = 256;
   if (data.empty()) {
     job.source = "builtin:performance";
-    job.source_rig = "builtin:ict-actor";  // the compact ICT actor checked into rig/data
-    job.character = "builtin:character";
+    job.source_rig = "builtin:ict-actor";     // the compact ICT actor checked into rig/data
+    job.character = "builtin:ict-character";  // the stylised character checked into rig/data
   } else {
     // The real faces: the ICT-FaceKit head as the actor, an ICT identity variant with a slider
     // rig as the character, a real Live Link Face take (its first 20 seconds).

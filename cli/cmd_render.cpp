@@ -230,9 +230,9 @@ void add_render_commands(CLI::App& app, const GlobalOptions& global) {
     auto command = std::make_shared<RenderCommand>();
     CLI::App* cmd = app.add_subcommand(
         "render", "Render a rig driven by a parameter track: frame_%05d.png and an optional MP4");
-    cmd->add_option(
-           "--rig", command->rig,
-           "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:ict-actor|actor|character")
+    cmd->add_option("--rig", command->rig,
+                    "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, "
+                    "builtin:ict-character|ict-actor|actor|character")
         ->required();
     cmd->add_option("--params", command->params, "Parameter track (any sequence format)")
         ->required();

@@ -15,8 +15,8 @@ namespace cli {
 
 // Help texts of the options that several subcommands share.
 inline constexpr const char* kRigOptionHelp =
-    "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:ict-actor, builtin:actor or "
-    "builtin:character";
+    "Rig: a .rig.json, a folder of OBJs, a .glb/.gltf, builtin:ict-character, builtin:ict-actor, "
+    "builtin:actor or builtin:character";
 inline constexpr const char* kDataRootOptionHelp =
     "Folder that \"data:\" paths in a rig description refer to (default $RIGMAP_DATA_ROOT, else "
     "../shared/data)";

@@ -35,9 +35,9 @@ Retargeting: which frames to pose, fit, apply.
     track = model.apply(take)                      # a Sequence: frames x rig parameters
     model.save("model.json"); model = rigmap.load_model("model.json")
 
-Rigs: any rig spec (builtin:ict-actor, builtin:actor, builtin:character, *.rig.json, an OBJ folder, .glb/.gltf).
+Rigs: any rig spec (builtin:ict-character, builtin:ict-actor, builtin:actor, builtin:character, *.rig.json, an OBJ folder, .glb/.gltf).
 
-    face = rigmap.load_rig("builtin:character")
+    face = rigmap.load_rig("builtin:ict-character")
     face.parameter_names, face.parameter_min, face.parameter_max, face.parameter_defaults
     vertices, normals = face.evaluate({"smile": 0.8})     # V x 3 float32 each
     params = face.bind(track)                      # frames x parameters, by channel name

@@ -163,7 +163,8 @@ Sequence or a path); the new frames extend that set. Releases the GIL.)");
         return examples;
       },
       py::arg("source"), py::arg("frames"),
-      R"(The built-in character's control values at these frames of an ARKit take, posed by the
+      R"(The character's control values (builtin:ict-character's and builtin:character's: mouth_open, smile, brows,
+blink_L, blink_R, eyes_x, eyes_y, pucker) at these frames of an ARKit take, posed by the
 built-in artist (`rigmap suggest --pose-to`): an examples Sequence, frames in increasing order.)");
 }
 

@@ -219,10 +219,11 @@ rigmap.InputError when no channel names a parameter.)");
         return r;
       },
       py::arg("spec"), py::arg("data_root") = "", py::arg("cache_dir") = "",
-      R"(Loads a rig: "builtin:ict-actor", "builtin:actor", "builtin:character", a *.rig.json, a
-folder of OBJs (the ICT-FaceKit layout) or a .glb / .gltf. data_root resolves a rig description's "data:" paths
-(default: $RIGMAP_DATA_ROOT, else ../shared/data, as the command line); cache_dir keeps OBJ
-folders' imports (default: $RIGMAP_CACHE_DIR). Releases the GIL.)");
+      R"(Loads a rig: "builtin:ict-character" (the default character), "builtin:ict-actor",
+"builtin:actor", "builtin:character", a *.rig.json, a folder of OBJs (the ICT-FaceKit layout) or a
+.glb / .gltf. data_root resolves a rig description's "data:" paths (default: $RIGMAP_DATA_ROOT,
+else ../shared/data, as the command line); cache_dir keeps OBJ folders' imports (default:
+$RIGMAP_CACHE_DIR). Releases the GIL.)");
   m.def(
       "read_mesh",
       [](const Path& path) {

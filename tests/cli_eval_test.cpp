@@ -111,8 +111,9 @@ TEST(CliEval, ReducedEvaluationWritesParseableFiles) {
     ++pngs;
   }
   EXPECT_GE(pngs, 5);  // rmse per solver group and selection, cross-talk per selection, views
-  // The error views: the truth on builtin:character (the built-in artist's rig), the three best
-  // methods at 12 labels (the count nearest 12), each with its error view, on 4 frames.
+  // The error views: the truth on builtin:ict-character (the default rig of the built-in artist),
+  // the three best methods at 12 labels (the count nearest 12), each with its error view, on 4
+  // frames.
   const size_t views = md.find("## Error views");
   ASSERT_NE(views, std::string::npos) << md;
   EXPECT_NE(md.find("at 12 labels (suggested)", views), std::string::npos) << md;

@@ -54,7 +54,7 @@ EvaluationInputs parameter_protocol(const EvalOptions& o, const GlobalOptions& g
   in.setup_lines = {source_line(o, in.source),
                     "truth: " + o.truth + " (" + std::to_string(in.truth.cols()) + " channels)"};
   const std::string rig = !o.truth_rig.empty()          ? o.truth_rig
-                          : o.truth == "builtin:artist" ? "builtin:character"
+                          : o.truth == "builtin:artist" ? "builtin:ict-character"
                                                         : "";
   if (!rig.empty()) {
     rig::LoadOptions load_options;

@@ -30,7 +30,7 @@ struct EvalOptions {
   int lag = 5;
   // The error views (pipeline/eval_views.h): how many frames (0: none), which methods (empty: the
   // best three), the tile size in pixels, the GL back end, and the rig the parameter protocol's
-  // truth poses (default builtin:character for builtin:artist).
+  // truth poses (default builtin:ict-character for builtin:artist).
   int views = 4;
   std::vector<std::string> view_methods;
   int view_size = 192;
