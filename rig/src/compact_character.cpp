@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <utility>
@@ -162,7 +163,7 @@ void make_compact_character(const std::string& ict_dir, const std::string& out_d
   fs::create_directories(out_dir);
   write_obj(head.mesh, (fs::path(out_dir) / "ict-character.obj").string());
 
-  // 5. The rig: controls first (they name the shapes the character needs).
+  // The controls (they name the ICT shapes the character needs; step 5 of the header).
   std::vector<nlohmann::ordered_json> controls;
   {
     std::vector<DriveSpec> d;
@@ -242,7 +243,7 @@ void make_compact_character(const std::string& ict_dir, const std::string& out_d
     if (std::find(files.begin(), files.end(), c.from) == files.end()) files.push_back(c.from);
   const auto offsets = read_ict_offsets(ict_dir, files, ict.trimesh, head.original);
 
-  // 4. Each shape through the stylisation, at the kept vertices.
+  // Each shape through the stylisation, at the kept vertices (step 4 of the header).
   const auto styled_delta = [&](size_t file, double weight) {
     std::vector<V3> delta(head.original.size());
     for (size_t k = 0; k < delta.size(); ++k) {

@@ -9,15 +9,15 @@
 //    in this order to every point:
 //    - the eyes: a radial magnification about each eyeball's centre (the centre of its sclera's
 //      bounding box), p += eye_scale * exp(-|p - c|^2 / (2 eye_radius^2)) * (p - c) for both eyes
-//      at once: each eyeball stays a sphere, 1 + eye_scale times larger, its socket and lids with
-//      it;
+//      at once: each eyeball stays a sphere (its radius r times 1 + eye_scale *
+//      exp(-r^2 / (2 eye_radius^2))), its socket and lids with it;
 //    - the nose: the same with a negative factor (nose_scale) about the nose tip (the frontmost
 //      skin vertex), a smaller nose;
 //    - the forehead and cranium: above `brow` cm over the eyes' centre the head grows taller,
 //      y += forehead * (y - y0) * smoothstep(y0, y0 + 8, y), and wider, x *= 1 + cranium *
 //      smoothstep(y0, y0 + 10, y);
 //    - the jaw: from `jaw_top` to `jaw_bottom` cm below the eyes' centre the head narrows,
-//      x *= 1 - jaw * smoothstep(...), a narrower jaw and a pointed chin;
+//      x *= 1 - jaw * smoothstep(...), a narrower jaw (and neck) and a pointed chin;
 //    every factor is a smooth function, so the deformation folds nothing;
 // 3. the compact actor's decimation (rig/compact_actor.h: eye cards dropped, M_Lips, the eyes'
 //    painted fronts kept, OpenMesh's quadric decimater) of the stylised neutral to
