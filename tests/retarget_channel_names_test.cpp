@@ -125,3 +125,22 @@ TEST(ChannelNames, LiveLinkFaceBindsEveryIctShapeWithAnArkitCounterpart) {
   EXPECT_EQ(driver("mouthSmile_R"), "MouthSmileRight");
   EXPECT_EQ(driver("eyeLookOut_L"), "EyeLookOutLeft");
 }
+
+TEST(ChannelNames, FaceRegionsFromTheCanonicalName) {
+  EXPECT_EQ(retarget::face_region("BrowInnerUp"), "brows");
+  EXPECT_EQ(retarget::face_region("browDown_L"), "brows");
+  EXPECT_EQ(retarget::face_region("EyeBlinkLeft"), "eyes");
+  EXPECT_EQ(retarget::face_region("LeftEyeYaw"), "eyes");
+  EXPECT_EQ(retarget::face_region("JawOpen"), "jaw");
+  EXPECT_EQ(retarget::face_region("MouthClose"), "jaw");
+  EXPECT_EQ(retarget::face_region("blendShape1.mouthSmile_L"), "mouth");
+  EXPECT_EQ(retarget::face_region("TongueOut"), "mouth");
+  EXPECT_EQ(retarget::face_region("CheekSquintRight"), "cheeks");
+  EXPECT_EQ(retarget::face_region("NoseSneerLeft"), "nose");
+  EXPECT_EQ(retarget::face_region("HeadYaw"), "head");
+  EXPECT_EQ(retarget::face_region("Timecode"), "");
+  // Every ARKit shape has a face region.
+  for (const std::string& n : retarget::arkit_blendshape_names()) {
+    EXPECT_NE(retarget::face_region(n), "") << n;
+  }
+}

@@ -16,19 +16,11 @@
 
 #include "retarget/sparse.h"
 #include "sequence/error.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string python() {
-  for (const char* p : {"/usr/bin/python3", RIGMAP_PYTHON}) {
-    if (p[0] == '\0' || !fs::exists(p)) continue;
-    const std::string cmd = std::string(p) + " -c 'import numpy, sklearn' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return p;
-  }
-  return "";
-}
 
 void save(const fs::path& path, const Eigen::MatrixXd& M) {
   std::ofstream out(path);
@@ -111,7 +103,7 @@ const Reference& reference() {
   static const Reference ref = [] {
     Reference r;
     r.problems = problems();
-    const std::string py = python();
+    const std::string py = python_with("numpy, sklearn");
     if (py.empty()) {
       r.skip = "python3 with NumPy and scikit-learn not found (tried /usr/bin/python3 and " +
                std::string(RIGMAP_PYTHON) + "): install python3-sklearn";
@@ -205,28 +197,37 @@ TEST(SparseReference, LeaveOneOutMatchesScikitLearnRefits) {
   }
 }
 
+namespace {
+
+// The leave-one-out residuals of p's path against refits on the other rows from scratch.
+void expect_loo_equals_brute_force(const Problem& p) {
+  const retarget::ElasticNetProblem en(p.X);
+  const Eigen::MatrixXd loo = en.loo_residuals(p.y, p.lambdas, p.options);
+  const long l = p.X.rows();
+  for (long i = 0; i < l; ++i) {
+    Eigen::MatrixXd Xi(l - 1, p.X.cols());
+    Eigen::VectorXd yi(l - 1);
+    for (long r = 0, o = 0; r < l; ++r) {
+      if (r == i) continue;
+      Xi.row(o) = p.X.row(r);
+      yi(o++) = p.y(r);
+    }
+    const retarget::ElasticNetPath path =
+        retarget::ElasticNetProblem(Xi).path(yi, p.lambdas, p.options);
+    for (long k = 0; k < static_cast<long>(p.lambdas.size()); ++k) {
+      const double brute = p.y(i) - (p.X.row(i).dot(path.w.col(k)) + path.b(k));
+      // The same computation on the same rows in the same order: the same bits.
+      EXPECT_EQ(loo(i, k), brute) << "row " << i << " lambda " << k;
+    }
+  }
+}
+
+}  // namespace
+
 TEST(Sparse, LeaveOneOutEqualsBruteForceRefits) {
   for (const Problem& p : problems()) {
     SCOPED_TRACE(p.name);
-    const retarget::ElasticNetProblem en(p.X);
-    const Eigen::MatrixXd loo = en.loo_residuals(p.y, p.lambdas, p.options);
-    const long l = p.X.rows();
-    for (long i = 0; i < l; ++i) {
-      Eigen::MatrixXd Xi(l - 1, p.X.cols());
-      Eigen::VectorXd yi(l - 1);
-      for (long r = 0, o = 0; r < l; ++r) {
-        if (r == i) continue;
-        Xi.row(o) = p.X.row(r);
-        yi(o++) = p.y(r);
-      }
-      const retarget::ElasticNetPath path =
-          retarget::ElasticNetProblem(Xi).path(yi, p.lambdas, p.options);
-      for (long k = 0; k < static_cast<long>(p.lambdas.size()); ++k) {
-        const double brute = p.y(i) - (p.X.row(i).dot(path.w.col(k)) + path.b(k));
-        // The same computation on the same rows in the same order: the same bits.
-        EXPECT_EQ(loo(i, k), brute) << "row " << i << " lambda " << k;
-      }
-    }
+    expect_loo_equals_brute_force(p);
   }
 }
 
@@ -298,4 +299,133 @@ TEST(Sparse, BadInputIsAnError) {
   EXPECT_THROW(en.path(Eigen::VectorXd::Zero(5), {0.1}, bad), retarget::InputError);
   EXPECT_THROW(en.path(Eigen::VectorXd::Zero(4), {0.1}, {}), retarget::InputError);
   EXPECT_THROW(en.path(Eigen::VectorXd::Zero(5), {-1.0}, {}), retarget::InputError);
+}
+
+namespace {
+
+// A problem with groups: columns 0-3, 4-6 and 7-11 in three groups, 12 and 13 alone; the target
+// follows columns 0, 1 and 8.
+Problem group_problem(const std::string& name, int l, double l1_ratio, bool positive,
+                      uint32_t seed) {
+  Problem p = make_problem(name, l, 14, 1.0, positive, seed);
+  for (int i = 0; i < l; ++i) p.y(i) += 0.5 * p.X(i, 1) + 0.4 * p.X(i, 8);
+  p.options.groups = {0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 2, 2, -1, -1};
+  p.options.l1_ratio = l1_ratio;
+  p.lambdas = retarget::elastic_net_penalties(p.X, p.y, p.options, 6, 1e-2);
+  return p;
+}
+
+std::vector<Problem> group_problems() {
+  return {group_problem("group_lasso_tall", 30, 0.0, false, 21),
+          group_problem("group_lasso_wide", 10, 0.0, false, 22),
+          group_problem("sparse_group_wide", 12, 0.5, false, 23),
+          group_problem("group_lasso_positive", 15, 0.0, true, 24),
+          group_problem("sparse_group_positive_wide", 8, 0.3, true, 25)};
+}
+
+}  // namespace
+
+TEST(SparseGroup, PathSatisfiesTheOptimalityConditions) {
+  // KKT of 1/2 w'Gw - c'w + lambda (r |w|_1 + (1 - r) sum_g sqrt(p_g) |w_g|), q = c - G w:
+  //   a group at 0:   |S_{lambda r}(q_g)| <= lambda (1 - r) sqrt(p_g)  (S: soft threshold; with
+  //                   non-negativity its positive part)
+  //   a group not 0:  q_k = lambda r sign(w_k) + lambda (1 - r) sqrt(p_g) w_k / |w_g| where
+  //                   w_k != 0, and |q_k| <= lambda r (q_k <= lambda r with non-negativity) where
+  //                   w_k = 0.
+  for (const Problem& p : group_problems()) {
+    SCOPED_TRACE(p.name);
+    const long l = p.X.rows();
+    const Eigen::RowVectorXd mean = p.X.colwise().mean();
+    const Eigen::MatrixXd Xc = p.X.rowwise() - mean;
+    const Eigen::MatrixXd G = Xc.transpose() * Xc / static_cast<double>(l);
+    const Eigen::VectorXd c = Xc.transpose() * (p.y.array() - p.y.mean()).matrix() / l;
+    const retarget::ElasticNetPath path =
+        retarget::ElasticNetProblem(p.X).path(p.y, p.lambdas, p.options);
+    const double r = p.options.l1_ratio, tol = 1e-8;
+    const std::vector<std::vector<long>> groups = {
+        {0, 1, 2, 3}, {4, 5, 6}, {7, 8, 9, 10, 11}, {12}, {13}};
+    int active_groups = 0, zero_groups = 0;
+    for (size_t k = 0; k < p.lambdas.size(); ++k) {
+      const double lambda = p.lambdas[k];
+      const Eigen::VectorXd w = path.w.col(static_cast<long>(k));
+      const Eigen::VectorXd q = c - G * w;
+      EXPECT_NEAR(path.b(static_cast<long>(k)), p.y.mean() - mean.dot(w), 1e-12);
+      for (const std::vector<long>& g : groups) {
+        const double root_p = std::sqrt(static_cast<double>(g.size()));
+        double wn = 0, sn = 0;
+        for (long i : g) {
+          wn += w(i) * w(i);
+          const double v = p.options.nonnegative ? std::max(0.0, q(i) - lambda * r)
+                                                 : std::max(0.0, std::abs(q(i)) - lambda * r);
+          sn += v * v;
+        }
+        wn = std::sqrt(wn);
+        sn = std::sqrt(sn);
+        if (wn == 0) {
+          ++zero_groups;
+          EXPECT_LE(sn, lambda * (1 - r) * root_p + tol) << "lambda " << lambda;
+          continue;
+        }
+        ++active_groups;
+        for (long i : g) {
+          if (p.options.nonnegative) {
+            EXPECT_GE(w(i), 0.0);
+          }
+          if (w(i) != 0) {
+            const double s = w(i) > 0 ? 1.0 : -1.0;
+            EXPECT_NEAR(q(i), lambda * r * s + lambda * (1 - r) * root_p * w(i) / wn, tol)
+                << "lambda " << lambda << " coef " << i;
+          } else if (p.options.nonnegative) {
+            EXPECT_LE(q(i), lambda * r + tol) << "lambda " << lambda << " coef " << i;
+          } else {
+            EXPECT_LE(std::abs(q(i)), lambda * r + tol) << "lambda " << lambda << " coef " << i;
+          }
+        }
+      }
+    }
+    // The path runs from nothing to several groups.
+    EXPECT_EQ(path.w.col(0).cwiseAbs().maxCoeff(), 0.0) << "lambda_max gives w = 0";
+    EXPECT_GT(active_groups, 0);
+    EXPECT_GT(zero_groups, 0);
+    // Just below lambda_max something enters.
+    const retarget::ElasticNetPath below =
+        retarget::ElasticNetProblem(p.X).path(p.y, {p.lambdas[0] * 0.99}, p.options);
+    EXPECT_GT(below.w.cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+TEST(SparseGroup, GroupsOfOneAreTheLasso) {
+  // Every column alone: the penalty is lambda (r + 1 - r) |w|_1 whatever r, the lasso's.
+  Problem lasso = make_problem("singletons", 12, 10, 1.0, false, 31);
+  Problem grouped = lasso;
+  grouped.options.groups.assign(10, -1);
+  grouped.options.l1_ratio = 0.4;
+  const std::vector<double> lg =
+      retarget::elastic_net_penalties(grouped.X, grouped.y, grouped.options, 6, 1e-2);
+  ASSERT_EQ(lg.size(), lasso.lambdas.size());
+  for (size_t k = 0; k < lg.size(); ++k) EXPECT_NEAR(lg[k], lasso.lambdas[k], 1e-15 * lg[0]);
+  const retarget::ElasticNetProblem en(lasso.X);
+  const retarget::ElasticNetPath a = en.path(lasso.y, lasso.lambdas, lasso.options);
+  const retarget::ElasticNetPath b = en.path(grouped.y, lasso.lambdas, grouped.options);
+  EXPECT_LT((a.w - b.w).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a.b - b.b).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(SparseGroup, LeaveOneOutEqualsBruteForceRefits) {
+  for (const Problem& p : group_problems()) {
+    SCOPED_TRACE(p.name);
+    expect_loo_equals_brute_force(p);
+  }
+}
+
+TEST(SparseGroup, BadGroupsAreAnError) {
+  const retarget::ElasticNetProblem en(Eigen::MatrixXd::Random(5, 3));
+  retarget::ElasticNetOptions o;
+  o.groups = {0, 0};  // 3 columns
+  EXPECT_THROW(en.path(Eigen::VectorXd::Zero(5), {0.1}, o), retarget::InputError);
+  o.groups = {0, 0, 1};
+  o.l1_ratio = 0;  // allowed with groups
+  EXPECT_NO_THROW(en.path(Eigen::VectorXd::Zero(5), {0.1}, o));
+  o.l1_ratio = -0.1;
+  EXPECT_THROW(en.path(Eigen::VectorXd::Zero(5), {0.1}, o), retarget::InputError);
 }

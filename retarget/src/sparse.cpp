@@ -1,8 +1,10 @@
 #include "retarget/sparse.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "sequence/error.h"
 
@@ -49,9 +51,153 @@ void coordinate_descent(const Eigen::MatrixXd& G, double l1, double l2, bool non
   }
 }
 
+// The columns of each group, groups in the order of their first column; a column of group < 0
+// alone.
+std::vector<std::vector<long>> group_members(const std::vector<int>& groups) {
+  std::vector<std::vector<long>> out;
+  std::map<int, size_t> at;
+  for (size_t k = 0; k < groups.size(); ++k) {
+    const long col = static_cast<long>(k);
+    if (groups[k] < 0) {
+      out.push_back({col});
+      continue;
+    }
+    auto it = at.find(groups[k]);
+    if (it == at.end()) {
+      at.emplace(groups[k], out.size());
+      out.push_back({col});
+    } else {
+      out[it->second].push_back(col);
+    }
+  }
+  return out;
+}
+
+// Block coordinate descent for the sparse group lasso on
+//   1/2 w^T G w - c^T w + l1 |w|_1 + lg sum_g sqrt(p_g) |w_g|_2,
+// one proximal step per group of size 1 / L_g (L_g the largest eigenvalue of G_gg), q = c - G w
+// kept up to date; the stop rule and the sweep count as coordinate_descent's.
+void group_descent(const Eigen::MatrixXd& G, const std::vector<std::vector<long>>& members,
+                   const std::vector<double>& L, double l1, double lg, bool nonnegative,
+                   double stop, int max_sweeps, Eigen::VectorXd& w, Eigen::VectorXd& q) {
+  Eigen::VectorXd next;
+  auto update = [&](size_t g) {
+    const std::vector<long>& idx = members[g];
+    const long p = static_cast<long>(idx.size());
+    next.setZero(p);
+    if (L[g] > 0) {
+      double norm2 = 0;
+      for (long a = 0; a < p; ++a) {
+        const long k = idx[static_cast<size_t>(a)];
+        const double z = w(k) + q(k) / L[g];
+        const double t = l1 / L[g];
+        double u = 0;
+        if (z > t) {
+          u = z - t;
+        } else if (z < -t && !nonnegative) {
+          u = z + t;
+        }
+        next(a) = u;
+        norm2 += u * u;
+      }
+      const double norm = std::sqrt(norm2);
+      const double t = lg * std::sqrt(static_cast<double>(p)) / L[g];
+      if (norm <= t) {
+        next.setZero();
+      } else {
+        next *= 1.0 - t / norm;
+      }
+    }
+    double moved = 0;
+    for (long a = 0; a < p; ++a) {
+      const long k = idx[static_cast<size_t>(a)];
+      const double d = next(a) - w(k);
+      if (d == 0.0) continue;
+      q.noalias() -= G.col(k) * d;
+      w(k) = next(a);
+      moved = std::max(moved, std::abs(d) * std::sqrt(G(k, k)));
+    }
+    return moved;
+  };
+  auto active = [&](size_t g) {
+    for (long k : members[g]) {
+      if (w(k) != 0.0) return true;
+    }
+    return false;
+  };
+  for (int sweeps = 0; sweeps < max_sweeps;) {
+    double moved = 0;
+    for (size_t g = 0; g < members.size(); ++g) moved = std::max(moved, update(g));
+    ++sweeps;
+    if (moved <= stop) return;
+    while (sweeps < max_sweeps) {
+      double active_moved = 0;
+      for (size_t g = 0; g < members.size(); ++g) {
+        if (active(g)) active_moved = std::max(active_moved, update(g));
+      }
+      ++sweeps;
+      if (active_moved <= stop) break;
+    }
+  }
+}
+
+// The largest eigenvalue of each group's block of G.
+std::vector<double> block_lipschitz(const Eigen::MatrixXd& G,
+                                    const std::vector<std::vector<long>>& members) {
+  std::vector<double> L(members.size(), 0.0);
+  for (size_t g = 0; g < members.size(); ++g) {
+    const std::vector<long>& idx = members[g];
+    const long p = static_cast<long>(idx.size());
+    if (p == 1) {
+      L[g] = G(idx[0], idx[0]);
+      continue;
+    }
+    Eigen::MatrixXd B(p, p);
+    for (long a = 0; a < p; ++a)
+      for (long b = 0; b < p; ++b)
+        B(a, b) = G(idx[static_cast<size_t>(a)], idx[static_cast<size_t>(b)]);
+    L[g] = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(B, Eigen::EigenvaluesOnly)
+               .eigenvalues()
+               .maxCoeff();
+  }
+  return L;
+}
+
+// The least lambda at which group g stays at 0: |S_{lambda r}(c_g)| <= lambda (1 - r) sqrt(p).
+double group_lambda_max(const Eigen::VectorXd& c, const std::vector<long>& idx, double r,
+                        bool nonnegative) {
+  double top = 0, norm2 = 0;
+  for (long k : idx) {
+    const double v = nonnegative ? std::max(0.0, c(k)) : std::abs(c(k));
+    top = std::max(top, v);
+    norm2 += v * v;
+  }
+  const double root_p = std::sqrt(static_cast<double>(idx.size()));
+  if (top == 0) return 0;
+  if (r >= 1) return top;
+  if (r <= 0) return std::sqrt(norm2) / root_p;
+  auto excess = [&](double lambda) {
+    double s2 = 0;
+    for (long k : idx) {
+      const double v = nonnegative ? std::max(0.0, c(k)) : std::abs(c(k));
+      const double u = std::max(0.0, v - lambda * r);
+      s2 += u * u;
+    }
+    return std::sqrt(s2) - lambda * (1 - r) * root_p;
+  };
+  double lo = 0, hi = top / r;  // excess(hi) <= 0
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) > 0 ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 void check_options(const ElasticNetOptions& o) {
-  if (!(o.l1_ratio > 0 && o.l1_ratio <= 1)) {
-    throw InputError("elastic net: l1_ratio must be in (0, 1]");
+  const bool grouped = !o.groups.empty();
+  if (!(o.l1_ratio > 0 || (grouped && o.l1_ratio == 0)) || !(o.l1_ratio <= 1)) {
+    throw InputError(grouped ? "sparse group lasso: l1_ratio must be in [0, 1]"
+                             : "elastic net: l1_ratio must be in (0, 1]");
   }
   if (!(o.tol >= 0) || o.max_sweeps < 1) {
     throw InputError("elastic net: tol must be >= 0 and max_sweeps >= 1");
@@ -78,13 +224,25 @@ std::vector<double> elastic_net_penalties(const Eigen::MatrixXd& X, const Eigen:
   const Eigen::RowVectorXd mean = X.colwise().mean();
   const Eigen::VectorXd c =
       (X.rowwise() - mean).transpose() * (y.array() - y.mean()).matrix() / static_cast<double>(l);
-  double top = 0;
-  for (long k = 0; k < c.size(); ++k) {
-    top = std::max(top, options.nonnegative ? c(k) : std::abs(c(k)));
+  double lambda_max = 0;
+  if (options.groups.empty()) {
+    double top = 0;
+    for (long k = 0; k < c.size(); ++k) {
+      top = std::max(top, options.nonnegative ? c(k) : std::abs(c(k)));
+    }
+    lambda_max = top / options.l1_ratio;
+  } else {
+    if (static_cast<long>(options.groups.size()) != X.cols()) {
+      throw InputError("sparse group lasso: one group per column is needed");
+    }
+    for (const std::vector<long>& idx : group_members(options.groups)) {
+      lambda_max =
+          std::max(lambda_max, group_lambda_max(c, idx, options.l1_ratio, options.nonnegative));
+    }
   }
   // A hair above the exact value, so that rounding in l1_ratio x lambda cannot let a coefficient
   // in.
-  double lambda_max = top / options.l1_ratio * (1.0 + 1e-12);
+  lambda_max *= 1.0 + 1e-12;
   if (!(lambda_max > 0)) lambda_max = 1.0;  // nothing to fit: w = 0 at every penalty
   std::vector<double> out(static_cast<size_t>(count));
   for (int k = 0; k < count; ++k) {
@@ -133,10 +291,23 @@ ElasticNetPath ElasticNetProblem::fold_path(const Fold& fold, const Eigen::Vecto
   p.w.resize(D, static_cast<long>(lambdas.size()));
   p.b.resize(static_cast<long>(lambdas.size()));
   Eigen::VectorXd w = Eigen::VectorXd::Zero(D), q = c;
+  const bool grouped = !options.groups.empty();
+  if (grouped && static_cast<long>(options.groups.size()) != D) {
+    throw InputError("sparse group lasso: one group per column is needed");
+  }
+  const std::vector<std::vector<long>> members =
+      grouped ? group_members(options.groups) : std::vector<std::vector<long>>{};
+  const std::vector<double> L = grouped ? block_lipschitz(fold.G, members) : std::vector<double>{};
   for (size_t k = 0; k < lambdas.size(); ++k) {
     const double lambda = lambdas[k];
-    coordinate_descent(fold.G, lambda * options.l1_ratio, lambda * (1.0 - options.l1_ratio),
-                       options.nonnegative, stop, options.max_sweeps, w, q);
+    if (grouped) {
+      group_descent(fold.G, members, L, lambda * options.l1_ratio,
+                    lambda * (1.0 - options.l1_ratio), options.nonnegative, stop,
+                    options.max_sweeps, w, q);
+    } else {
+      coordinate_descent(fold.G, lambda * options.l1_ratio, lambda * (1.0 - options.l1_ratio),
+                         options.nonnegative, stop, options.max_sweeps, w, q);
+    }
     p.w.col(static_cast<long>(k)) = w;
     p.b(static_cast<long>(k)) = ybar - fold.mean.dot(w);
   }

@@ -16,6 +16,15 @@
 // relative to y's spread), or after max_sweeps sweeps (full or active) in all. Everything is
 // sequential: the same input gives the same bits.
 //
+// Sparse group penalties (options.groups: a group per column, e.g. a face region): the penalty is
+//   lambda (r |w|_1 + (1 - r) sum_g sqrt(p_g) |w_g|_2),
+// p_g the size of group g, r = l1_ratio in [0, 1] (0: the group lasso; the sparse group lasso of
+// Simon, Friedman, Hastie and Tibshirani 2013), a column of group < 0 in a group of its own. Solved
+// by block coordinate descent (groupwise majorization: per group a proximal step of size
+// 1 / the largest eigenvalue of G_gg, soft-thresholding then group shrinkage; with nonnegative
+// the positive part first), with the same warm starts, sweeps over the active groups and stop
+// rule.
+//
 // Leave-one-out: for each row i, the same path on the other l - 1 rows (their own centring and
 // Gram, the same penalties), warm-started along the path; the residual is y_i - f_{-i}(x_i).
 
@@ -25,8 +34,10 @@
 namespace retarget {
 
 struct ElasticNetOptions {
-  double l1_ratio = 1.0;  // 1: the lasso
+  double l1_ratio = 1.0;  // 1: the lasso (with groups: 0 = the group lasso)
   bool nonnegative = false;
+  // Per column its group (empty: no groups, the elastic net); see above.
+  std::vector<int> groups;
   double tol = 1e-10;
   int max_sweeps = 100000;
 };
@@ -38,9 +49,10 @@ struct ElasticNetPath {
 };
 
 // K penalties from lambda_max (the least penalty whose solution is w = 0: max_k |c_k| / r, or the
-// largest positive c_k with nonnegative; times 1 + 1e-12 against rounding) down to lambda_max x
-// min_ratio, evenly spaced in log. lambda_max = 1 when y is constant or X has no spread (every w
-// is 0 then).
+// largest positive c_k with nonnegative; with groups the least lambda at which every group's
+// |S_{lambda r}(c_g)| <= lambda (1 - r) sqrt(p_g), by bisection; times 1 + 1e-12 against rounding)
+// down to lambda_max x min_ratio, evenly spaced in log. lambda_max = 1 when y is constant or X has
+// no spread (every w is 0 then).
 std::vector<double> elastic_net_penalties(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                                           const ElasticNetOptions& options, int count = 25,
                                           double min_ratio = 1e-3);

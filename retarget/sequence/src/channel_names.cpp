@@ -171,4 +171,17 @@ const std::vector<std::string>& arkit_blendshape_names() {
   return kNames;
 }
 
+std::string face_region(const std::string& name) {
+  const std::string c = canonical_channel_name(name);
+  auto starts = [&c](const char* prefix) { return c.rfind(prefix, 0) == 0; };
+  if (starts("brow")) return "brows";
+  if (starts("eye")) return "eyes";
+  if (starts("jaw") || starts("mouthclose")) return "jaw";
+  if (starts("mouth") || starts("tongue")) return "mouth";
+  if (starts("cheek")) return "cheeks";
+  if (starts("nose")) return "nose";
+  if (starts("head")) return "head";
+  return "";
+}
+
 }  // namespace retarget

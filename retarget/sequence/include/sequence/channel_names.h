@@ -49,6 +49,11 @@ struct ChannelBinding {
 ChannelBinding bind_channels(const std::vector<std::string>& source,
                              const std::vector<std::string>& target);
 
+// The face region of a channel, from its canonical name's start: "brows" (brow*), "eyes" (eye*),
+// "jaw" (jaw*, mouthclose: the lips held shut as the jaw opens), "mouth" (the other mouth*,
+// tongue*), "cheeks" (cheek*), "nose" (nose*), "head" (head*); "" for anything else.
+std::string face_region(const std::string& name);
+
 // The 52 ARKit blendshape names in PascalCase, in Live Link Face's column order.
 const std::vector<std::string>& arkit_blendshape_names();
 
