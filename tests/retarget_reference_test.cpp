@@ -17,19 +17,11 @@
 #include "retarget/graph.h"
 #include "retarget/knn.h"
 #include "retarget/model.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string python() {
-  for (const char* p : {"/usr/bin/python3", RIGMAP_PYTHON}) {
-    if (p[0] == '\0' || !fs::exists(p)) continue;
-    const std::string cmd = std::string(p) + " -c 'import numpy, sklearn' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return p;
-  }
-  return "";
-}
 
 void save(const fs::path& path, const Eigen::MatrixXd& M) {
   std::ofstream out(path);
@@ -72,7 +64,7 @@ constexpr int kSmallLandmarks = 20;
 const Reference& reference() {
   static const Reference ref = [] {
     Reference r;
-    const std::string py = python();
+    const std::string py = python_with("numpy, sklearn");
     if (py.empty()) {
       r.skip = "python3 with NumPy and scikit-learn not found (tried /usr/bin/python3 and " +
                std::string(RIGMAP_PYTHON) + "): install python3-sklearn";

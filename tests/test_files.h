@@ -1,6 +1,8 @@
 #pragma once
 // Files in tests: the output folder, reading and writing whole files, the atomic writer's
-// temporaries. No library headers, so that every test area (base too) can use them.
+// temporaries, the python3 that runs a reference script. No library headers, so that every test
+// area (base too) can use them.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -26,4 +28,15 @@ inline int leftover_temporaries(const std::string& path) {
     if (e.path().filename().string().rfind("." + p.stem().string() + ".tmp-", 0) == 0) ++n;
   }
   return n;
+}
+
+// The python3 that can import `modules` (e.g. "numpy, sklearn"): /usr/bin/python3, else the one
+// CMake found (RIGMAP_PYTHON); "" when neither can.
+inline std::string python_with(const std::string& modules) {
+  for (const char* p : {"/usr/bin/python3", RIGMAP_PYTHON}) {
+    if (p[0] == '\0' || !std::filesystem::exists(p)) continue;
+    const std::string cmd = std::string(p) + " -c 'import " + modules + "' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) return p;
+  }
+  return "";
 }
