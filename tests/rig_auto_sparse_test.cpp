@@ -17,6 +17,7 @@
 #include "retarget/model_map.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
+#include "sequence/channel_names.h"
 #include "sequence/sequence.h"
 
 namespace {
@@ -170,4 +171,44 @@ TEST(ModelMap, ReadableLineOfALinearMap) {
   m.output_upper = Eigen::RowVectorXd::Constant(2, 1.0);
   EXPECT_EQ(retarget::output_map_line(m, 1), "blink = 1 EyeBlinkLeft - 0.1  [clamped to 0..1]");
   EXPECT_THROW(retarget::output_map_line(m, 2), std::out_of_range);
+}
+
+TEST(AutoSparse, GroupLassoByFaceRegionIsACandidate) {
+  const Sparse s(15);
+  // ARKit names, so that the channels fall into face regions (eyes, jaw, mouth, ...).
+  std::vector<std::string> names(retarget::arkit_blendshape_names().begin(),
+                                 retarget::arkit_blendshape_names().begin() + 24);
+  retarget::AutoOptions o;
+  o.sparse_l1_ratios = {};  // the group candidates only
+  o.sparse_group_l1_ratios = {0.0, 0.5};
+  std::vector<retarget::AutoChoice> choices;
+  retarget::Model m = retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &choices, names);
+  int grouped = 0;
+  for (const auto& c : choices) grouped += c.candidate.find("group lasso") != std::string::npos;
+  EXPECT_GT(grouped, 0);
+  m.input_channels = names;
+  m.output_channels = {"a", "b", "c"};
+  const std::string text = retarget::model_to_json_text(m);
+  const retarget::Model back = retarget::model_from_json_text(text, "m.json");
+  EXPECT_TRUE(back.apply(s.perf.values) == m.apply(s.perf.values));
+  // Without names there are no regions, hence no group candidates.
+  retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &choices);
+  for (const auto& c : choices) EXPECT_EQ(c.candidate.find("group"), std::string::npos);
+}
+
+TEST(AutoSparse, DisagreementCapKeepsRidgeWhereTheFitsDisagree) {
+  const Sparse s(15);
+  retarget::AutoOptions o;
+  std::vector<retarget::AutoChoice> free_choice, capped, loose;
+  retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &free_choice);
+  o.sparse_max_disagreement = 0;  // the fits would have to agree exactly
+  retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &capped);
+  o.sparse_max_disagreement = 1e9;
+  retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &loose);
+  ASSERT_EQ(capped.size(), free_choice.size());
+  for (size_t j = 0; j < capped.size(); ++j) {
+    EXPECT_EQ(capped[j].candidate.find("lasso"), std::string::npos) << capped[j].candidate;
+    EXPECT_EQ(capped[j].candidate.find("elastic"), std::string::npos) << capped[j].candidate;
+    EXPECT_EQ(loose[j].candidate, free_choice[j].candidate);
+  }
 }

@@ -39,6 +39,8 @@ struct Candidate {
   bool pooled = false;                     // per_output off: scored by the sum over outputs
   bool sparse = false;                     // the sparse rules for leaving the baseline
   std::function<Model()> fit;              // all n outputs; called only for winners
+  // Sparse candidates: output j on the valid frames (for sparse_max_disagreement).
+  std::function<Eigen::VectorXd(long)> predict;
 
   bool eligible_for(long j) const {
     return eligible.empty() || eligible[static_cast<size_t>(j)] != 0;
@@ -65,7 +67,8 @@ struct Setup {
   Eigen::MatrixXd X_scaled;
   std::vector<int> prior_col;  // per output: the source column of its name, or -1
   bool any_prior = false;
-  MethodOptions lin;  // rls-none-linear at the contract's alpha
+  std::vector<int> valid_rows;  // the rows of X_all that are valid
+  MethodOptions lin;            // rls-none-linear at the contract's alpha
 };
 
 using ProblemPtr = std::shared_ptr<const detail::Problem>;
@@ -203,18 +206,24 @@ void add_rbf_candidates(const Setup& s, std::vector<Candidate>& out) {
   }
 }
 
-// One sparse family: per output the elastic net path at l1 ratio `ratio` on the labelled rows of
-// `X` (the source, or its range-scaled copy), the penalty by LOO refits; `centred`: the fit of
-// y - x_c for outputs with a prior (the others are not eligible).
+// One sparse family: per output the elastic net path at l1 ratio `ratio` (with `groups`: the
+// sparse group lasso's) on the labelled rows of `X` (the source, or its range-scaled copy), the
+// penalty by LOO refits; `centred`: the fit of y - x_c for outputs with a prior (the others are
+// not eligible).
 Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled, double ratio,
-                           bool centred) {
+                           bool centred, const std::vector<int>& groups = {}) {
   const AutoOptions& opt = s.options;
   const long l = static_cast<long>(s.labelled.size()), D = X.cols(), n = s.n;
   Eigen::MatrixXd XL(l, D);
   for (long i = 0; i < l; ++i) XL.row(i) = X.row(s.labelled[static_cast<size_t>(i)]);
   const ElasticNetProblem problem(XL);
-  std::string family = std::string(ratio == 1.0 ? "lasso" : "elastic net l1_ratio=" + fmt(ratio)) +
-                       (scaled ? " scaled" : " raw");
+  std::string family =
+      (!groups.empty()
+           ? std::string(ratio == 0.0 ? "group lasso"
+                                      : "sparse group lasso l1_ratio=" + fmt(ratio)) +
+                 " by region"
+           : std::string(ratio == 1.0 ? "lasso" : "elastic net l1_ratio=" + fmt(ratio))) +
+      (scaled ? " scaled" : " raw");
   if (centred) family = "prior + " + family + " on the residual";
   Candidate c;
   c.label = family + " (penalty per output by leave-one-out)";
@@ -241,6 +250,7 @@ Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled
       }
       ElasticNetOptions eo;
       eo.l1_ratio = ratio;
+      eo.groups = groups;
       eo.tol = opt.sparse_tol;
       eo.max_sweeps = opt.sparse_max_sweeps;
       if (opt.sparse_nonnegative && !centred) {
@@ -279,6 +289,15 @@ Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled
     m.bias = b;
     return m;
   };
+  const Eigen::MatrixXd* source = &X;
+  const std::vector<int>* rows = &s.valid_rows;
+  c.predict = [W, b, source, rows](long j) {
+    Eigen::VectorXd p(static_cast<long>(rows->size()));
+    for (size_t i = 0; i < rows->size(); ++i) {
+      p(static_cast<long>(i)) = source->row((*rows)[i]).dot(W.col(j)) + b(j);
+    }
+    return p;
+  };
   return c;
 }
 
@@ -295,6 +314,33 @@ void add_sparse_candidates(const Setup& s, std::vector<Candidate>& out) {
         Candidate p = sparse_candidate(s, X, scaled != 0, ratio, true);
         if (p.fit) out.push_back(std::move(p));
       }
+    }
+  }
+  // Groups by face region.
+  if (o.sparse_group_l1_ratios.empty() ||
+      static_cast<long>(s.input_names.size()) != s.X_all.cols()) {
+    return;
+  }
+  std::vector<int> groups;
+  std::map<std::string, int> region_id;
+  bool any_group = false;
+  for (const std::string& name : s.input_names) {
+    const std::string r = face_region(name);
+    if (r.empty()) {
+      groups.push_back(-1);
+      continue;
+    }
+    const int id = region_id.emplace(r, static_cast<int>(region_id.size())).first->second;
+    groups.push_back(id);
+    any_group = true;
+  }
+  if (!any_group) return;
+  for (int scaled = 0; scaled < 2; ++scaled) {
+    if (!(scaled ? o.sparse_scaled : o.sparse_raw)) continue;
+    const Eigen::MatrixXd& X = scaled ? s.X_scaled : s.X_all;
+    for (double ratio : o.sparse_group_l1_ratios) {
+      Candidate c = sparse_candidate(s, X, scaled != 0, ratio, false, groups);
+      if (c.fit) out.push_back(std::move(c));
     }
   }
 }
@@ -322,22 +368,32 @@ struct Choice {
   std::vector<double> loo_mse;
 };
 
+// The rig's range of output j when apply() clamps to it, else none.
+void clamp_to_rig(const Setup& s, long j, Eigen::VectorXd& p) {
+  const AutoOptions& o = s.options;
+  if (!o.clamp_to_rig || o.rig_min.empty()) return;
+  const size_t u = static_cast<size_t>(j);
+  p = p.cwiseMax(o.rig_min[u]).cwiseMin(o.rig_max[u]);
+}
+
 // In candidate order, an output takes a candidate of lower LOO error than its current one; it
 // leaves the baseline (candidate 0, when has_baseline) only past switch_margin and the
-// standard-error rule.
-Choice choose(const std::vector<Candidate>& candidates, long n, const AutoOptions& options,
-              bool has_baseline) {
+// standard-error rule; a sparse candidate also under sparse_against_baseline and
+// sparse_max_disagreement.
+Choice choose(const Setup& s, const std::vector<Candidate>& candidates, bool has_baseline) {
+  const long n = s.n;
+  const AutoOptions& options = s.options;
   Choice ch;
   ch.candidate.assign(static_cast<size_t>(n), -1);
   ch.loo_mse.assign(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
   const Eigen::MatrixXd* baseline_loo = candidates.empty() ? nullptr : &candidates[0].loo;
-  auto beats = [&](long j, double e, const Eigen::VectorXd& r, bool sparse) {
-    const size_t u = static_cast<size_t>(j);
-    if (ch.candidate[u] < 0) return true;
-    if (!has_baseline || ch.candidate[u] != 0) return e < ch.loo_mse[u];
+  const std::vector<double> baseline_mse =
+      candidates.empty() ? std::vector<double>{} : score(candidates[0], n);
+  // The rules for leaving the baseline: LOO error e (residuals r) against the baseline's.
+  auto leaves_baseline = [&](long j, double e, const Eigen::VectorXd& r, bool sparse) {
     const double margin = sparse ? options.sparse_switch_margin : options.switch_margin;
     const double se = sparse ? options.sparse_switch_se : options.switch_se;
-    if (!(e < (1.0 - margin) * ch.loo_mse[u])) return false;
+    if (!(e < (1.0 - margin) * baseline_mse[static_cast<size_t>(j)])) return false;
     if (se <= 0 || baseline_loo->rows() != r.size() || r.size() < 2) return true;
     const Eigen::ArrayXd d = baseline_loo->col(j).array().square() - r.array().square();
     const double k = static_cast<double>(d.size());
@@ -345,12 +401,47 @@ Choice choose(const std::vector<Candidate>& candidates, long n, const AutoOption
     const double sd = std::sqrt((d - mean).square().sum() / (k - 1.0));
     return mean > se * sd / std::sqrt(k);
   };
+  // The baseline's prediction on the valid frames, fitted when first needed.
+  Eigen::MatrixXd baseline_prediction;
+  auto agrees = [&](long j, const Candidate& c) {
+    if (baseline_prediction.size() == 0) {
+      const Eigen::MatrixXd F = candidates[0].fit().apply(s.X_all);
+      baseline_prediction.resize(static_cast<long>(s.valid_rows.size()), n);
+      for (size_t i = 0; i < s.valid_rows.size(); ++i) {
+        baseline_prediction.row(static_cast<long>(i)) = F.row(s.valid_rows[i]);
+      }
+    }
+    Eigen::VectorXd p = c.predict(j), q = baseline_prediction.col(j);
+    if (p.size() == 0) return true;
+    clamp_to_rig(s, j, p);
+    clamp_to_rig(s, j, q);
+    const double d = std::sqrt((p - q).squaredNorm() / static_cast<double>(p.size()));
+    return d <= options.sparse_max_disagreement * std::sqrt(baseline_mse[static_cast<size_t>(j)]);
+  };
+  auto beats = [&](long j, double e, const Candidate& c) {
+    const size_t u = static_cast<size_t>(j);
+    if (ch.candidate[u] < 0) return true;
+    const Eigen::VectorXd r = c.loo.col(j);
+    bool ok;
+    if (!has_baseline || ch.candidate[u] != 0) {
+      ok = e < ch.loo_mse[u];
+      if (ok && c.sparse && has_baseline && options.sparse_against_baseline) {
+        ok = leaves_baseline(j, e, r, true);
+      }
+    } else {
+      ok = leaves_baseline(j, e, r, c.sparse);
+    }
+    if (ok && c.sparse && has_baseline && options.sparse_max_disagreement >= 0 && c.predict) {
+      ok = agrees(j, c);
+    }
+    return ok;
+  };
   for (size_t id = 0; id < candidates.size(); ++id) {
     const std::vector<double> mse = score(candidates[id], n);
     for (long j = 0; j < n; ++j) {
       const double e = mse[static_cast<size_t>(j)];
       if (!candidates[id].eligible_for(j) || !std::isfinite(e)) continue;
-      if (beats(j, e, candidates[id].loo.col(j), candidates[id].sparse)) {
+      if (beats(j, e, candidates[id])) {
         ch.candidate[static_cast<size_t>(j)] = static_cast<int>(id);
         ch.loo_mse[static_cast<size_t>(j)] = e;
       }
@@ -470,6 +561,9 @@ void check(const Eigen::MatrixXd& X_all, const Eigen::MatrixXd& Y_L, const AutoO
   for (double r : options.sparse_l1_ratios) {
     if (!(r > 0 && r <= 1)) throw InputError("auto: sparse l1 ratios must be in (0, 1]");
   }
+  for (double r : options.sparse_group_l1_ratios) {
+    if (!(r >= 0 && r <= 1)) throw InputError("auto: sparse group l1 ratios must be in [0, 1]");
+  }
   if ((options.sparse_raw || options.sparse_scaled) && !options.sparse_l1_ratios.empty() &&
       (options.sparse_penalties < 1 ||
        !(options.sparse_min_ratio > 0 && options.sparse_min_ratio <= 1))) {
@@ -497,6 +591,9 @@ Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
   s.lin.kernel = KernelType::kLinear;
   s.lin.neighbors = options.neighbors;
   s.prior_col.assign(static_cast<size_t>(s.n), -1);
+  for (int r = 0; r < static_cast<int>(X_all.rows()); ++r) {
+    if (valid.empty() || valid[static_cast<size_t>(r)] != 0) s.valid_rows.push_back(r);
+  }
   if (options.prior && !options.output_names.empty() &&
       static_cast<long>(input_names.size()) == X_all.cols()) {
     // Bound as a track binds to a rig (retarget::bind_channels: canonical names).
@@ -513,7 +610,7 @@ Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
   add_sparse_candidates(s, candidates);
   if (candidates.empty()) throw InputError("auto: no candidates");
 
-  const Choice ch = choose(candidates, s.n, options, options.raw);
+  const Choice ch = choose(s, candidates, options.raw);
   Model model = assemble(s, candidates, ch);
   set_clamps(s, model);
   if (choices) {

@@ -72,10 +72,25 @@ struct AutoOptions {
   // >= 0). On by default: lower error on the benchmark's tuning half at every l (l = 8: 0.0414
   // against 0.0416 on the generated rigs, 0.0569 against 0.0612 on the clean-truth cases).
   bool sparse_nonnegative = true;
+  // Sparse group penalties by face region (sequence/channel_names.h face_region of the input
+  // names; a channel of no region is a group of its own): per l1 ratio r here (0 = the group
+  // lasso), the sparse group lasso path (retarget/sparse.h) on the source as it is and range-
+  // scaled (as sparse_raw / sparse_scaled say), chosen and ruled as the other sparse candidates.
+  // Empty (the default) or no input names: none.
+  std::vector<double> sparse_group_l1_ratios;
   // The rules for leaving the baseline, for the sparse candidates (the others use switch_margin
   // and switch_se).
   double sparse_switch_margin = 0.5;
   double sparse_switch_se = 1.0;
+  // A sparse candidate must pass those rules against the baseline itself even when the output has
+  // already left it (for the prior, say), besides having the least LOO error so far.
+  bool sparse_against_baseline = false;
+  // >= 0: a sparse candidate is taken for an output only if its prediction on the valid frames
+  // (clamped to the rig's range when that clamp applies) stays within this many times the
+  // baseline's LOO RMSE of the baseline's prediction (RMS of the difference): where the two
+  // disagree far more than the labels can tell them apart, one of them extrapolates, and ridge is
+  // the safer. < 0: off.
+  double sparse_max_disagreement = -1;
   // Stop rule and cap of the coordinate descent (retarget/sparse.h).
   double sparse_tol = 1e-6;
   int sparse_max_sweeps = 200;
