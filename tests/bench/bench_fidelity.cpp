@@ -29,7 +29,13 @@
 // --ablations: auto's clamps, prior and choice rules;
 // --old-ablations: the earlier variants (margins, candidate families); --sparse-ablations: the
 // sparse candidates' variants; --smoothing: auto + --smooth 0.05, 0.1 and the data-driven tau;
-// --no-clean: without the clean-truth cases (seeds 31-42), --clean-sigma: their Gaussian (frames).
+// --no-clean: without the clean-truth cases (seeds 31-42), --clean-sigma: their Gaussian (frames);
+// --sparse-decision: the variants that decide auto's sparse defaults (penalty rule, sign, the
+// rules for leaving ridge, group penalties by face region), --sparse-rules: those and more rules;
+// --half tuning|held-out: that half's cases only; --only-ablation-selection: of the selections,
+// only the ablations' (and today's loop); --variants A|B: only the variants whose name holds A or
+// B.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -278,6 +284,9 @@ int main(int argc, char** argv) {
   double smooth = 0;
   bool sparse_ablations = false, smoothing = false, clean = true;
   double clean_sigma = 2.0;  // frames of the take as recorded
+  bool sparse_decision = false, sparse_rules = false, only_ablation_selection = false;
+  std::string only_variants;  // --variants A|B: the variants whose name holds A or B
+  int only_half = -1;         // 0 tuning (odd seeds), 1 held-out (even seeds)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--data" && i + 1 < argc)
@@ -310,13 +319,26 @@ int main(int argc, char** argv) {
       clean = false;
     else if (a == "--clean-sigma" && i + 1 < argc)
       clean_sigma = std::atof(argv[++i]);
+    else if (a == "--sparse-decision")
+      sparse_decision = true;
+    else if (a == "--sparse-rules")
+      sparse_rules = true;
+    else if (a == "--only-ablation-selection")
+      only_ablation_selection = true;
+    else if (a == "--variants" && i + 1 < argc)
+      only_variants = argv[++i];
+    else if (a == "--half" && i + 1 < argc && std::string(argv[i + 1]) == "tuning" && ++i)
+      only_half = 0;
+    else if (a == "--half" && i + 1 < argc && std::string(argv[i + 1]) == "held-out" && ++i)
+      only_half = 1;
     else {
       std::fprintf(stderr,
                    "usage: bench_fidelity [--data DIR] [--every N] [--mesh-every N] "
                    "[--mesh-takes K] [--mesh-iterations N] [--no-mesh] [--mesh-only] "
                    "[--ablations] [--old-ablations] [--ablation-selection NAME] "
                    "[--smooth SECONDS] [--sparse-ablations] [--smoothing] [--no-clean] "
-                   "[--clean-sigma FRAMES]\n");
+                   "[--clean-sigma FRAMES] [--sparse-decision] [--sparse-rules] "
+                   "[--half tuning|held-out] [--only-ablation-selection] [--variants TEXT]\n");
       return 2;
     }
   }
@@ -412,6 +434,13 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "mesh cases ready at %.0f s\n", now() - t_start);
   }
+  if (only_half >= 0) {
+    std::vector<Case> kept;
+    for (Case& c : cases) {
+      if (static_cast<int>(c.seed % 2) == (only_half == 0 ? 1 : 0)) kept.push_back(std::move(c));
+    }
+    cases = std::move(kept);
+  }
   for (Case& c : cases) {
     c.truth_roughness = retarget::roughness(c.truth, c.source.valid, c.source.frames);
   }
@@ -423,6 +452,7 @@ int main(int argc, char** argv) {
                    }});
   const retarget::AutoOptions base;
   for (const std::string sel : {"farthest", "medoids", "ted", "coverage", "random"}) {
+    if (only_ablation_selection && sel != ablation_selection) continue;
     pipes.push_back(
         {sel, "label-mean", [](const Case& c, const std::vector<int>&, const Eigen::MatrixXd& Y) {
            const Eigen::RowVectorXd m = Y.colwise().mean();
@@ -456,12 +486,15 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<std::pair<std::string, retarget::AutoOptions>> vars;
+  // A variant of the default, changing what its name says.
+  auto add_variant = [&](const std::string& n,
+                         const std::function<void(retarget::AutoOptions&)>& f) {
+    retarget::AutoOptions o;
+    f(o);
+    vars.push_back({n, o});
+  };
   if (sparse_ablations) {
-    auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
-      retarget::AutoOptions o;
-      f(o);
-      vars.push_back({n, o});
-    };
+    auto& add = add_variant;
     add("auto without sparse (the previous default)",
         [](retarget::AutoOptions& o) { o.sparse_raw = o.sparse_scaled = false; });
     add("auto, sparse margin 0", [](retarget::AutoOptions& o) { o.sparse_switch_margin = 0; });
@@ -489,13 +522,68 @@ int main(int argc, char** argv) {
       o.sparse_switch_se = 0;
     });
   }
+  // The sparse rules spelled out, whatever the defaults: the penalty's standard-error rule, the
+  // switch's, the disagreement cap (< 0 off), non-negativity, group penalties by region.
+  auto add_rule = [&](const std::string& n, double penalty_se, double switch_se,
+                      double disagreement, bool nonnegative, std::vector<double> group_ratios) {
+    add_variant(n, [=](retarget::AutoOptions& o) {
+      o.sparse_se = penalty_se;
+      o.sparse_switch_se = switch_se;
+      o.sparse_max_disagreement = disagreement;
+      o.sparse_nonnegative = nonnegative;
+      o.sparse_group_l1_ratios = group_ratios;
+    });
+  };
+  if (sparse_decision || sparse_rules) {
+    add_variant("auto without sparse (the previous default)",
+                [](retarget::AutoOptions& o) { o.sparse_raw = o.sparse_scaled = false; });
+    add_rule("auto, sparse 1-SE penalty, 1-SE switch (the earlier sparse default)", 1, 1, -1, true,
+             {});
+    add_rule("auto, sparse least-LOO penalty, 1-SE switch", 0, 1, -1, true, {});
+    add_rule("auto, sparse 1-SE penalty, 3-SE switch", 1, 3, -1, true, {});
+    add_rule("auto, sparse least-LOO penalty, 2.5-SE switch", 0, 2.5, -1, true, {});
+    add_rule("auto, sparse least-LOO penalty, 3-SE switch, signed", 0, 3, -1, false, {});
+    add_rule("auto, sparse least-LOO penalty, 3-SE switch, + group lasso by region", 0, 3, -1, true,
+             {0.0});
+  }
+  if (sparse_rules) {
+    add_rule("auto, sparse 1-SE penalty, 1-SE switch, signed", 1, 1, -1, false, {});
+    add_rule("auto, sparse least-LOO penalty, 1-SE switch, signed", 0, 1, -1, false, {});
+    add_variant("auto, sparse 1-SE penalty, 1-SE switch, against ridge",
+                [](retarget::AutoOptions& o) {
+                  o.sparse_se = 1;
+                  o.sparse_switch_se = 1;
+                  o.sparse_against_baseline = true;
+                });
+    add_variant("auto, sparse least-LOO penalty, 1-SE switch, against ridge",
+                [](retarget::AutoOptions& o) {
+                  o.sparse_se = 0;
+                  o.sparse_switch_se = 1;
+                  o.sparse_against_baseline = true;
+                });
+    add_rule("auto, sparse 1-SE penalty, 2-SE switch", 1, 2, -1, true, {});
+    add_rule("auto, sparse least-LOO penalty, 2-SE switch", 0, 2, -1, true, {});
+    add_rule("auto, sparse 1-SE penalty, 1-SE switch, disagreement <= 1", 1, 1, 1, true, {});
+    add_rule("auto, sparse 1-SE penalty, 1-SE switch, disagreement <= 0.5", 1, 1, 0.5, true, {});
+    add_rule("auto, sparse least-LOO penalty, 1-SE switch, disagreement <= 1", 0, 1, 1, true, {});
+    add_rule("auto, sparse least-LOO penalty, 1-SE switch, disagreement <= 0.5", 0, 1, 0.5, true,
+             {});
+    add_rule("auto, sparse 1-SE penalty, 2-SE switch, disagreement <= 0.5", 1, 2, 0.5, true, {});
+    add_rule("auto, sparse least-LOO penalty, 2-SE switch, disagreement <= 0.5", 0, 2, 0.5, true,
+             {});
+    add_rule("auto, sparse least-LOO penalty, 3-SE switch", 0, 3, -1, true, {});
+    add_rule("auto, sparse least-LOO penalty, 4-SE switch", 0, 4, -1, true, {});
+    add_rule("auto, sparse 1-SE penalty, 1-SE switch, + group lasso by region", 1, 1, -1, true,
+             {0.0});
+    add_rule("auto, sparse 1-SE penalty, 1-SE switch, + sparse group lasso by region (0.5)", 1, 1,
+             -1, true, {0.5});
+    add_rule("auto, sparse 1-SE penalty, 2-SE switch, + group lasso by region", 1, 2, -1, true,
+             {0.0});
+    add_rule("auto, sparse least-LOO penalty, 2-SE switch, + group lasso by region", 0, 2, -1, true,
+             {0.0});
+  }
   if (ablations) {
-    // Each from the default, changing what its name says.
-    auto add = [&](const std::string& n, const std::function<void(retarget::AutoOptions&)>& f) {
-      retarget::AutoOptions o;
-      f(o);
-      vars.push_back({n, o});
-    };
+    auto& add = add_variant;
     add("auto, labels' clamp +-25% too", [](retarget::AutoOptions& o) { o.clamp_margin = 0.25; });
     add("auto, rig unknown (no clamp)", [](retarget::AutoOptions& o) { o.clamp_to_rig = false; });
     add("auto, rig unknown, labels' clamp +-25%", [](retarget::AutoOptions& o) {
@@ -583,6 +671,15 @@ int main(int argc, char** argv) {
     }
   }
   for (const auto& [n, o] : vars) {
+    if (!only_variants.empty()) {
+      bool keep = false;  // '|' separates alternatives
+      for (size_t a = 0; a <= only_variants.size();) {
+        const size_t e = std::min(only_variants.find('|', a), only_variants.size());
+        keep = keep || n.find(only_variants.substr(a, e - a)) != std::string::npos;
+        a = e + 1;
+      }
+      if (!keep) continue;
+    }
     const retarget::AutoOptions oo = o;
     pipes.push_back({ablation_selection, n,
                      [oo](const Case& c, const std::vector<int>& r, const Eigen::MatrixXd& Y) {
@@ -662,15 +759,25 @@ int main(int argc, char** argv) {
     std::printf(
         "| selection | method | RMSE l=6 | l=8 | l=12 | l=15 | max err l=8 | "
         "roughness/truth l=8 | cross-talk l=8 | vertex mm l=8 | fit+apply s l=8 | vs today "
-        "l=8 | vs ridge same frames l=8: mean, worst (case) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "l=8 | vs ridge same frames l=8: mean | worst vs ridge l=6 | l=8 | l=12 | l=15 | "
+        "worst case l=8 |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (size_t p = 0; p < pipes.size(); ++p) {
       double m[4] = {0, 0, 0, 0}, mx = 0, rough = 0, secs = 0, vs_today = 0, vs_ridge = 0,
              worst = 0, xt = 0, mm = 0;
+      double worst_at[4] = {0, 0, 0, 0};  // the worst ratio to ridge at each l
       size_t worst_case = in.empty() ? 0 : in[0];
-      const long ridge = find(pipes[p].selection, "rls-none-linear");
+      // Ridge on the same frames (itself where that pipeline was left out: ratios of 1).
+      long ridge = find(pipes[p].selection, "rls-none-linear");
+      if (ridge < 0) ridge = static_cast<long>(p);
       for (size_t ci : in) {
-        for (int li = 0; li < 4; ++li) m[li] += results[p][ci][static_cast<size_t>(li)].rmse;
+        for (int li = 0; li < 4; ++li) {
+          const size_t u = static_cast<size_t>(li);
+          m[li] += results[p][ci][u].rmse;
+          worst_at[li] =
+              std::max(worst_at[li],
+                       results[p][ci][u].rmse / results[static_cast<size_t>(ridge)][ci][u].rmse);
+        }
         const Run& r = results[p][ci][1];
         mx += r.max_error;
         rough += r.rough_ratio;
@@ -691,11 +798,11 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(cases[worst_case].seed));
       std::printf(
           "| %s | %s | %.4f | %.4f | %.4f | %.4f | %.3f | %.2f | %.4f | %.3f | %.3f | %.3f | "
-          "%.3f, %.3f (%s) |\n",
+          "%.3f | %.3f | %.3f | %.3f | %.3f | %s |\n",
           pipes[p].selection.c_str(), pipes[p].method.c_str(), m[0] / k, m[1] / k, m[2] / k,
           m[3] / k, mx / k, rough / k, xt_cases ? xt / xt_cases : 0.0,
-          mesh_cases ? mm / mesh_cases : 0.0, secs / k, vs_today / k, vs_ridge / k, worst,
-          worst <= 1.0 ? "-" : worst_name);
+          mesh_cases ? mm / mesh_cases : 0.0, secs / k, vs_today / k, vs_ridge / k, worst_at[0],
+          worst_at[1], worst_at[2], worst_at[3], worst <= 1.0 ? "-" : worst_name);
     }
     (void)ridge_today;
   }
