@@ -64,7 +64,12 @@ struct Sparse {
 TEST(AutoSparse, LearnsAFewTermMapFromFifteenLabels) {
   const Sparse s(15);
   std::vector<retarget::AutoChoice> choices;
-  retarget::Model m = retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, {}, &choices);
+  // The switch at one standard error: with 15 labels the default's 3 standard errors of the
+  // paired squared-error differences keep ridge even against an exact fit (a squared residual's
+  // mean is about 0.7 of its standard deviation, so the test needs about 18 labels).
+  retarget::AutoOptions o;
+  o.sparse_switch_se = 1;
+  retarget::Model m = retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &choices);
   m.input_channels = s.perf.channels;
   m.output_channels = {"mouth_open", "brow_up", "smile_frown"};
   ASSERT_EQ(choices.size(), 3u);
@@ -181,6 +186,7 @@ TEST(AutoSparse, GroupLassoByFaceRegionIsACandidate) {
   retarget::AutoOptions o;
   o.sparse_l1_ratios = {};  // the group candidates only
   o.sparse_group_l1_ratios = {0.0, 0.5};
+  o.sparse_switch_se = 1;
   std::vector<retarget::AutoChoice> choices;
   retarget::Model m = retarget::fit_auto(s.perf.values, s.rows, s.Y, {}, o, &choices, names);
   int grouped = 0;

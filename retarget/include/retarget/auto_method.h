@@ -57,14 +57,14 @@ struct AutoOptions {
   // net path (sparse_penalties penalties from where every weight is 0 down to sparse_min_ratio of
   // that) at each l1 ratio of sparse_l1_ratios (1 = the lasso), on the source as it is
   // (sparse_raw) and range-scaled (sparse_scaled); the penalty per output by exact leave-one-out
-  // over the labels with the sparse_se standard-error rule. Then, like every candidate, it must
-  // beat the baseline by switch_margin and switch_se.
+  // over the labels with the sparse_se standard-error rule (0, the default: the least LOO error).
+  // Then it must beat the baseline by sparse_switch_margin and sparse_switch_se.
   bool sparse_raw = true;
   bool sparse_scaled = true;
   std::vector<double> sparse_l1_ratios = {1.0, 0.5};
   int sparse_penalties = 20;
   double sparse_min_ratio = 1e-2;
-  double sparse_se = 1.0;
+  double sparse_se = 0.0;
   // The sparse path centred at the name-matched prior (the fit of y - x_c, then + x_c): outputs
   // with a prior only.
   bool sparse_prior = false;
@@ -79,9 +79,11 @@ struct AutoOptions {
   // Empty (the default) or no input names: none.
   std::vector<double> sparse_group_l1_ratios;
   // The rules for leaving the baseline, for the sparse candidates (the others use switch_margin
-  // and switch_se).
+  // and switch_se). The defaults (least-LOO penalty, 3 standard errors to leave ridge): on the
+  // benchmark's tuning half the variant of least mean RMSE at l = 8 among those no worse than
+  // ridge on the same frames by more than 5% in any case at any l (docs/benchmarks.md).
   double sparse_switch_margin = 0.5;
-  double sparse_switch_se = 1.0;
+  double sparse_switch_se = 3.0;
   // A sparse candidate must pass those rules against the baseline itself even when the output has
   // already left it (for the prior, say), besides having the least LOO error so far.
   bool sparse_against_baseline = false;
