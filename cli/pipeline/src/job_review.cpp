@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/comparison.h"
 #include "pipeline/job.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
@@ -52,7 +53,7 @@ bool read_switch(const json& render, const char* name, const std::vector<const c
     return false;
   }
   check_known_keys(v, where + ".", keys, problems);
-  JobSpec::Review& r = job.review;
+  ReviewOptions& r = job.review;
   string_at(v, "shot", r.shot, where + ".", problems);
   string_at(v, "version", r.version, where + ".", problems);
   string_at(v, "date", r.date, where + ".", problems);
@@ -62,26 +63,29 @@ bool read_switch(const json& render, const char* name, const std::vector<const c
 
 void read_figure(const json& figure, JobSpec::Figure& out, std::vector<std::string>& problems) {
   const std::string where = "outputs.figure";
-  if (figure.is_string()) {  // "NAME.png" or "NAME.svg": both files, NAME.png and NAME.svg
+  if (figure.is_string()) {  // "NAME.png", "NAME.svg" or "NAME.pdf": NAME.png, .svg and .pdf
     const std::string name = figure.get<std::string>();
     const size_t dot = name.rfind('.');
     const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
-    if (ext != ".png" && ext != ".svg") {
-      problems.push_back(where + ": expected a .png or .svg file name, found \"" + name + "\"");
+    if (ext != ".png" && ext != ".svg" && ext != ".pdf") {
+      problems.push_back(where + ": expected a .png, .svg or .pdf file name, found \"" + name +
+                         "\"");
       return;
     }
     out.png = name.substr(0, dot) + ".png";
     out.svg = name.substr(0, dot) + ".svg";
+    out.pdf = name.substr(0, dot) + ".pdf";
     return;
   }
   if (!figure.is_object()) {
     problems.push_back(where + ": expected a file name or {\"png\": ..., \"svg\": ..., " +
-                       "\"frames\": ...}, found " + figure.dump());
+                       "\"pdf\": ..., " + "\"frames\": ...}, found " + figure.dump());
     return;
   }
-  check_known_keys(figure, where + ".", {"png", "svg", "frames", "title"}, problems);
+  check_known_keys(figure, where + ".", {"png", "svg", "pdf", "frames", "title"}, problems);
   string_at(figure, "png", out.png, where + ".", problems);
   string_at(figure, "svg", out.svg, where + ".", problems);
+  string_at(figure, "pdf", out.pdf, where + ".", problems);
   string_at(figure, "title", out.title, where + ".", problems);
   auto ends_with = [](const std::string& s, const char* ext) {
     const std::string e = ext;
@@ -93,7 +97,10 @@ void read_figure(const json& figure, JobSpec::Figure& out, std::vector<std::stri
   if (!out.svg.empty() && !ends_with(out.svg, ".svg")) {
     problems.push_back(where + ".svg: expected a .svg file name, found \"" + out.svg + "\"");
   }
-  if (!out.enabled()) problems.push_back(where + ": give \"png\", \"svg\" or both");
+  if (!out.pdf.empty() && !ends_with(out.pdf, ".pdf")) {
+    problems.push_back(where + ".pdf: expected a .pdf file name, found \"" + out.pdf + "\"");
+  }
+  if (!out.enabled()) problems.push_back(where + ": give \"png\", \"svg\", \"pdf\" or several");
   if (figure.contains("frames")) {
     const json& f = figure["frames"];
     const bool count = f.is_number_integer() && f.get<long long>() >= 1 && f.get<long long>() <= 64;
@@ -154,7 +161,7 @@ void read_review_keys(const json& render, const json& outputs, JobSpec& job,
 }
 
 void review_keys_to_json(const JobSpec& job, json& j) {
-  const JobSpec::Review& r = job.review;
+  const ReviewOptions& r = job.review;
   json fields = json::object();
   if (!r.shot.empty()) fields["shot"] = r.shot;
   if (!r.version.empty()) fields["version"] = r.version;
@@ -170,6 +177,7 @@ void review_keys_to_json(const JobSpec& job, json& j) {
     json f = json::object();
     if (!job.figure.png.empty()) f["png"] = job.figure.png;
     if (!job.figure.svg.empty()) f["svg"] = job.figure.svg;
+    if (!job.figure.pdf.empty()) f["pdf"] = job.figure.pdf;
     if (!job.figure.frames.empty()) {
       f["frames"] = job.figure.frames;
     } else {
@@ -180,37 +188,46 @@ void review_keys_to_json(const JobSpec& job, json& j) {
   }
 }
 
-std::vector<std::pair<std::string, std::string>> review_fields(const JobSpec& job) {
-  const JobSpec::Review& r = job.review;
-  std::string shot = r.shot;
-  if (shot.empty() && !job.path.empty()) {
+ReviewSubject review_subject(const JobSpec& job) {
+  ReviewSubject subject;
+  if (!job.path.empty()) {
     const std::string name = job.path.substr(job.path.find_last_of('/') + 1);
-    shot = name.substr(0, name.rfind('.'));
+    subject.shot = name.substr(0, name.rfind('.'));
   }
+  subject.source = job.source;
+  subject.character = job.character;
+  for (const JobMethod& m : job.methods) subject.methods.push_back(m.caption);
+  return subject;
+}
+
+std::vector<std::pair<std::string, std::string>> review_fields(const ReviewOptions& review,
+                                                               const ReviewSubject& subject) {
+  const std::string shot = review.shot.empty() ? subject.shot : review.shot;
   std::string methods;
-  for (const JobMethod& m : job.methods) methods += (methods.empty() ? "" : ", ") + m.caption;
+  for (const std::string& caption : subject.methods)
+    methods += (methods.empty() ? "" : ", ") + caption;
   return {{"shot", shot.empty() ? "rigmap" : shot},
-          {"version", r.version},
-          {"date", r.date.empty() ? today() : r.date},
-          {"source", job.source},
-          {"character", job.character},
+          {"version", review.version},
+          {"date", review.date.empty() ? today() : review.date},
+          {"source", subject.source},
+          {"character", subject.character},
           {"methods", methods},
-          {"notes", r.notes},
+          {"notes", review.notes},
           {"rigmap", RIGMAP_VERSION}};
 }
 
-void apply_review(const JobSpec& job, render::ClipOptions& options) {
-  const auto fields = review_fields(job);
-  if (job.review.burnins) {
+void apply_review(const ReviewOptions& review, const ReviewSubject& subject,
+                  render::ClipOptions& options) {
+  if (!review.burnins && !review.slate) return;
+  const auto fields = review_fields(review, subject);
+  if (review.burnins) {
     for (const auto& [name, value] : fields) options.burnins.fields[name] = value;
-    options.burnins.top_left = job.review.corners[0];
-    options.burnins.top_right = job.review.corners[1];
-    options.burnins.bottom_left = job.review.corners[2];
-    options.burnins.bottom_right = job.review.corners[3];
+    options.burnins.top_left = review.corners[0];
+    options.burnins.top_right = review.corners[1];
+    options.burnins.bottom_left = review.corners[2];
+    options.burnins.bottom_right = review.corners[3];
   }
-  if (job.review.slate) {
-    options.slate.fields = fields;
-  }
+  if (review.slate) options.slate.fields = fields;
 }
 
 void write_job_figure(const JobSpec& job, render::ClipRenderer& clip, const std::vector<int>& rows,
@@ -244,13 +261,15 @@ void write_job_figure(const JobSpec& job, render::ClipRenderer& clip, const std:
   const std::filesystem::path base(out_dir);
   const std::string png = job.figure.png.empty() ? "" : (base / job.figure.png).string();
   const std::string svg = job.figure.svg.empty() ? "" : (base / job.figure.svg).string();
-  for (const std::string& path : {png, svg}) {
+  const std::string pdf = job.figure.pdf.empty() ? "" : (base / job.figure.pdf).string();
+  for (const std::string& path : {png, svg, pdf}) {
     const auto parent = std::filesystem::path(path).parent_path();
     if (!path.empty() && !parent.empty()) std::filesystem::create_directories(parent);
   }
-  render::write_figure(grid, options, png, svg);
-  if (!png.empty()) manifest.add_output(png, out_dir);
-  if (!svg.empty()) manifest.add_output(svg, out_dir);
+  render::write_figure(grid, options, png, svg, pdf);
+  for (const std::string& path : {png, svg, pdf}) {
+    if (!path.empty()) manifest.add_output(path, out_dir);
+  }
 }
 
 }  // namespace pipeline
