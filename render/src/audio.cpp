@@ -21,6 +21,7 @@ extern "C" {
 #include <libavutil/audio_fifo.h>
 #include <libavutil/channel_layout.h>
 #include <libavutil/log.h>
+#include <libavutil/samplefmt.h>
 #include <libswresample/swresample.h>
 }
 
@@ -161,7 +162,7 @@ double align_audio(const AudioPlacement& placement, const ClipTimeline& take, in
   return start;
 }
 
-// ---- the AAC track ----
+// ---- the audio track (AAC or PCM) ----
 
 struct AudioTrack::Impl {
   AVFormatContext* out = nullptr;
@@ -175,11 +176,13 @@ struct AudioTrack::Impl {
   AVFrame* frame = nullptr;
   AVPacket* in_packet = nullptr;
   AVPacket* out_packet = nullptr;
-  std::vector<std::vector<float>> converted;  // one buffer per channel
+  std::vector<std::vector<uint8_t>> converted;  // one buffer per plane
+  AVSampleFormat format = AV_SAMPLE_FMT_FLTP;   // the encoder's
   int rate = 48000, channels = 2, frame_size = 1024;
-  int64_t skip = 0;     // samples of the file before the video's time 0
-  int64_t silence = 0;  // samples of silence before the file's first
-  int64_t written = 0;  // samples given to the encoder
+  int planes = 2, sample_bytes = 4;  // planes of `format`; bytes of one sample of one channel
+  int64_t skip = 0;                  // samples of the file before the video's time 0
+  int64_t silence = 0;               // samples of silence before the file's first
+  int64_t written = 0;               // samples given to the encoder
   bool sent_eof = false, input_done = false;
 
   Impl(AVFormatContext* output, const std::string& video, const std::string& audio)
@@ -200,24 +203,33 @@ struct AudioTrack::Impl {
                              (code ? " (" + av_error(code) + ")" : std::string()));
   }
 
-  void open(double start) {
-    const AVCodec* aac = avcodec_find_encoder_by_name("aac");
-    if (!aac) fail("FFmpeg has no native aac encoder");
+  void open(double start, bool pcm) {
     const AVCodecContext* dec = input.codec;
+    // PCM keeps 8/16-bit sources at 16 bits and gives deeper ones (24, 32, float) 24 bits.
+    const AVSampleFormat in_fmt = av_get_packed_sample_fmt(dec->sample_fmt);
+    const bool deep = in_fmt != AV_SAMPLE_FMT_U8 && in_fmt != AV_SAMPLE_FMT_S16;
+    const char* name = !pcm ? "aac" : deep ? "pcm_s24le" : "pcm_s16le";
+    const AVCodec* codec = avcodec_find_encoder_by_name(name);
+    if (!codec) fail(std::string("FFmpeg has no ") + name + " encoder");
     rate = 48000;
-    for (const int* r = aac->supported_samplerates; r && *r; ++r)
+    if (pcm && dec->sample_rate > 0) rate = dec->sample_rate;
+    for (const int* r = codec->supported_samplerates; !pcm && r && *r; ++r)
       if (*r == dec->sample_rate) rate = dec->sample_rate;
     channels = std::clamp(dec->ch_layout.nb_channels, 1, 2);
-    encoder = avcodec_alloc_context3(aac);
+    format = !pcm ? AV_SAMPLE_FMT_FLTP : deep ? AV_SAMPLE_FMT_S32 : AV_SAMPLE_FMT_S16;
+    planes = av_sample_fmt_is_planar(format) ? channels : 1;
+    sample_bytes = av_get_bytes_per_sample(format);
+    encoder = avcodec_alloc_context3(codec);
     if (!encoder) fail("avcodec_alloc_context3 failed");
     av_channel_layout_default(&encoder->ch_layout, channels);
-    encoder->sample_fmt = AV_SAMPLE_FMT_FLTP;
+    encoder->sample_fmt = format;
     encoder->sample_rate = rate;
-    encoder->bit_rate = 96000 * channels;
+    if (!pcm) encoder->bit_rate = 96000 * channels;
+    if (deep) encoder->bits_per_raw_sample = 24;
     encoder->time_base = AVRational{1, rate};
     if (out->oformat->flags & AVFMT_GLOBALHEADER) encoder->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    int rc = avcodec_open2(encoder, aac, nullptr);
-    if (rc < 0) fail("avcodec_open2(aac) failed", rc);
+    int rc = avcodec_open2(encoder, codec, nullptr);
+    if (rc < 0) fail(std::string("avcodec_open2(") + name + ") failed", rc);
     frame_size = encoder->frame_size > 0 ? encoder->frame_size : 1024;
     stream = avformat_new_stream(out, nullptr);
     if (!stream) fail("avformat_new_stream failed");
@@ -231,25 +243,25 @@ struct AudioTrack::Impl {
     } else {
       av_channel_layout_copy(&in_layout, &dec->ch_layout);
     }
-    rc = swr_alloc_set_opts2(&swr, &encoder->ch_layout, AV_SAMPLE_FMT_FLTP, rate, &in_layout,
-                             dec->sample_fmt, dec->sample_rate, 0, nullptr);
+    rc = swr_alloc_set_opts2(&swr, &encoder->ch_layout, format, rate, &in_layout, dec->sample_fmt,
+                             dec->sample_rate, 0, nullptr);
     av_channel_layout_uninit(&in_layout);
     if (rc < 0 || !swr) fail("swr_alloc_set_opts2 failed", rc);
     rc = swr_init(swr);
     if (rc < 0) fail("swr_init failed", rc);
-    fifo = av_audio_fifo_alloc(AV_SAMPLE_FMT_FLTP, channels, 4 * frame_size);
+    fifo = av_audio_fifo_alloc(format, channels, 4 * frame_size);
     decoded = av_frame_alloc();
     frame = av_frame_alloc();
     in_packet = av_packet_alloc();
     out_packet = av_packet_alloc();
     if (!fifo || !decoded || !frame || !in_packet || !out_packet) fail("out of memory");
-    frame->format = AV_SAMPLE_FMT_FLTP;
+    frame->format = format;
     av_channel_layout_copy(&frame->ch_layout, &encoder->ch_layout);
     frame->sample_rate = rate;
     frame->nb_samples = frame_size;
     rc = av_frame_get_buffer(frame, 0);
     if (rc < 0) fail("av_frame_get_buffer failed", rc);
-    converted.resize(static_cast<size_t>(channels));
+    converted.resize(static_cast<size_t>(planes));
     if (start >= 0) {
       skip = std::llround(start * rate);
     } else {
@@ -263,13 +275,14 @@ struct AudioTrack::Impl {
     const int in_samples = in ? in->nb_samples : 0;
     const int room = swr_get_out_samples(swr, in_samples);
     if (room <= 0) return;
-    uint8_t* planes[2] = {nullptr, nullptr};
-    for (int c = 0; c < channels; ++c) {
-      converted[static_cast<size_t>(c)].resize(static_cast<size_t>(room));
-      planes[c] = reinterpret_cast<uint8_t*>(converted[static_cast<size_t>(c)].data());
+    const size_t stride = static_cast<size_t>(sample_bytes) * (planes == 1 ? channels : 1);
+    uint8_t* out_planes[2] = {nullptr, nullptr};
+    for (int c = 0; c < planes; ++c) {
+      converted[static_cast<size_t>(c)].resize(static_cast<size_t>(room) * stride);
+      out_planes[c] = converted[static_cast<size_t>(c)].data();
     }
     const int got =
-        swr_convert(swr, planes, room,
+        swr_convert(swr, out_planes, room,
                     in ? const_cast<const uint8_t**>(in->extended_data) : nullptr, in_samples);
     if (got < 0) fail("swr_convert failed", got);
     int from = 0;
@@ -279,7 +292,8 @@ struct AudioTrack::Impl {
     }
     if (got > from) {
       void* data[2] = {nullptr, nullptr};
-      for (int c = 0; c < channels; ++c) data[c] = converted[static_cast<size_t>(c)].data() + from;
+      for (int c = 0; c < planes; ++c)
+        data[c] = converted[static_cast<size_t>(c)].data() + static_cast<size_t>(from) * stride;
       if (av_audio_fifo_write(fifo, data, got - from) < got - from) fail("av_audio_fifo_write");
     }
   }
@@ -324,8 +338,8 @@ struct AudioTrack::Impl {
     int rc = av_frame_make_writable(frame);
     if (rc < 0) fail("av_frame_make_writable failed", rc);
     frame->nb_samples = n;
-    for (int c = 0; c < channels; ++c)
-      std::fill_n(reinterpret_cast<float*>(frame->data[c]), n, 0.f);
+    av_samples_set_silence(frame->data, 0, n, channels, format);
+    const size_t stride = static_cast<size_t>(sample_bytes) * (planes == 1 ? channels : 1);
     int filled = 0;
     while (filled < n) {
       if (silence > 0) {
@@ -338,8 +352,8 @@ struct AudioTrack::Impl {
       if (available > 0) {
         const int k = std::min(available, n - filled);
         void* data[2] = {nullptr, nullptr};
-        for (int c = 0; c < channels; ++c)
-          data[c] = reinterpret_cast<float*>(frame->data[c]) + filled;
+        for (int c = 0; c < planes; ++c)
+          data[c] = frame->data[c] + static_cast<size_t>(filled) * stride;
         if (av_audio_fifo_read(fifo, data, k) < k) fail("av_audio_fifo_read");
         filled += k;
         continue;
@@ -369,9 +383,9 @@ struct AudioTrack::Impl {
 };
 
 AudioTrack::AudioTrack(AVFormatContext* out, const std::string& video_path,
-                       const std::string& audio_path, double start)
+                       const std::string& audio_path, double start, bool pcm)
     : impl_(std::make_unique<Impl>(out, video_path, audio_path)) {
-  impl_->open(start);
+  impl_->open(start, pcm);
 }
 
 AudioTrack::~AudioTrack() = default;

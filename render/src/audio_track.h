@@ -1,7 +1,8 @@
 #pragma once
-// The AAC track of an MP4 being written (video.cpp): decodes an audio file with FFmpeg, resamples
-// it (libswresample) to the AAC encoder's format and encodes it with FFmpeg's native `aac`
-// encoder, in step with the video, holding a packet or two of samples, never the file.
+// The audio track of a video being written (video.cpp): decodes an audio file with FFmpeg,
+// resamples it (libswresample) to the encoder's format and encodes it with FFmpeg's native `aac`
+// encoder (MP4) or as PCM (QuickTime: pcm_s16le for 8/16-bit sources, else pcm_s24le), in step with
+// the video, holding a packet or two of samples, never the file.
 
 #include <cstdint>
 #include <memory>
@@ -17,7 +18,7 @@ class AudioTrack {
   // the file (seconds; negative: silence first) that plays at time 0 of the video. Throws
   // rigmap::InputError naming `audio_path` when it cannot be read or has no audio stream.
   AudioTrack(AVFormatContext* out, const std::string& video_path, const std::string& audio_path,
-             double start);
+             double start, bool pcm = false);
   ~AudioTrack();
   AudioTrack(const AudioTrack&) = delete;
   AudioTrack& operator=(const AudioTrack&) = delete;

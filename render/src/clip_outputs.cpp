@@ -31,6 +31,7 @@ ClipOutputs make_clip_outputs(const ClipOutputOptions& options, int width, int h
     VideoOptions video;
     video.path = options.video;
     video.fps = fps_to_rational(options.video_fps);
+    video.codec = options.codec;
     video.crf = options.crf;
     video.preset = options.preset;
     video.audio = options.audio;

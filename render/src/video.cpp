@@ -1,5 +1,8 @@
-// H.264 MP4 writing (with an AAC track and a start timecode) and video decoding with FFmpeg's
-// libraries.
+// H.264 / ProRes writing into MP4 or QuickTime (with an AAC or PCM track and a start timecode)
+// and video decoding with FFmpeg's libraries.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -60,6 +63,17 @@ void check_preset(const VideoOptions& options) {
   if (!problem.empty()) throw rigmap::InputError(options.path, "preset", problem);
 }
 
+bool is_mov_path(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".mov";
+}
+
+void check_codec(const VideoOptions& options) {
+  const std::string problem = video_codec_problem(options.codec, options.path);
+  if (!problem.empty()) throw rigmap::InputError(options.path, "codec", problem);
+}
+
 class VideoSink : public FrameSink {
  public:
   VideoSink(int width, int height, const VideoOptions& options)
@@ -70,7 +84,11 @@ class VideoSink : public FrameSink {
         height_(height) {
     if (width < 1 || height < 1) fail(options.path, "frame size must be positive");
     if (options.fps.num < 1 || options.fps.den < 1) fail(options.path, "frame rate must be > 0");
-    check_preset(options);
+    check_codec(options);
+    prores_ = options.codec == "prores";
+    if (!prores_) check_preset(options);
+    mov_ = is_mov_path(options.path);
+    pix_fmt_ = prores_ ? AV_PIX_FMT_YUV422P10LE : AV_PIX_FMT_YUV420P;
     enc_width_ = width + (width & 1);
     enc_height_ = height + (height & 1);
     try {
@@ -136,23 +154,31 @@ class VideoSink : public FrameSink {
     // libx264 and the muxer log statistics to stderr at the default level: a farm log wants our
     // progress lines, not theirs. Errors still come through (and every failed call throws).
     if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_ERROR);
-    const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+    const char* encoder = prores_ ? "prores_ks" : "libx264";
+    const AVCodec* codec = avcodec_find_encoder_by_name(encoder);
     if (!codec) {
-      fail(options_.path,
-           "FFmpeg has no libx264 encoder (apt-get install libavcodec59 libx264-164)");
+      fail(options_.path, std::string("FFmpeg has no ") + encoder +
+                              " encoder (apt-get install libavcodec59 libx264-164)");
     }
-    int rc = avformat_alloc_output_context2(&format_, nullptr, "mp4", tmp_.c_str());
-    if (rc < 0 || !format_) fail(options_.path, "avformat_alloc_output_context2(mp4) failed", rc);
+    const char* container = mov_ ? "mov" : "mp4";
+    int rc = avformat_alloc_output_context2(&format_, nullptr, container, tmp_.c_str());
+    if (rc < 0 || !format_) {
+      fail(options_.path, std::string("avformat_alloc_output_context2(") + container + ") failed",
+           rc);
+    }
     stream_ = avformat_new_stream(format_, nullptr);
     if (!stream_) fail(options_.path, "avformat_new_stream failed");
     codec_ = avcodec_alloc_context3(codec);
     if (!codec_) fail(options_.path, "avcodec_alloc_context3 failed");
     codec_->width = enc_width_;
     codec_->height = enc_height_;
-    codec_->pix_fmt = AV_PIX_FMT_YUV420P;
+    codec_->pix_fmt = pix_fmt_;
     codec_->time_base = AVRational{options_.fps.den, options_.fps.num};
     codec_->framerate = AVRational{options_.fps.num, options_.fps.den};
-    codec_->gop_size = std::max(1, 2 * options_.fps.num / options_.fps.den);
+    // A fixed GOP of one second: keyframes at the same frames in every clip of a rate.
+    const int gop = std::max(1, static_cast<int>(std::lround(options_.fps.value())));
+    codec_->gop_size = prores_ ? 1 : gop;
+    codec_->keyint_min = prores_ ? 1 : gop;
     codec_->color_range = AVCOL_RANGE_MPEG;
     codec_->colorspace = AVCOL_SPC_BT709;
     codec_->color_primaries = AVCOL_PRI_BT709;
@@ -160,14 +186,21 @@ class VideoSink : public FrameSink {
     codec_->thread_count = options_.threads;
     if (format_->oformat->flags & AVFMT_GLOBALHEADER) codec_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     AVDictionary* opts = nullptr;
-    av_dict_set(&opts, "preset", options_.preset.c_str(), 0);
-    av_dict_set(&opts, "crf", std::to_string(options_.crf).c_str(), 0);
+    if (prores_) {
+      av_dict_set(&opts, "profile", "hq", 0);  // 422 HQ (apch)
+      av_dict_set(&opts, "vendor", "apl0", 0);
+    } else {
+      av_dict_set(&opts, "preset", options_.preset.c_str(), 0);
+      av_dict_set(&opts, "crf", std::to_string(options_.crf).c_str(), 0);
+      av_dict_set(&opts, "x264-params", "scenecut=0", 0);  // no keyframes off the GOP grid
+    }
     rc = avcodec_open2(codec_, codec, &opts);
     av_dict_free(&opts);
     if (rc < 0) {
       fail(options_.path,
-           "avcodec_open2(libx264, preset " + options_.preset + ", crf " +
-               std::to_string(options_.crf) + ") failed",
+           prores_ ? std::string("avcodec_open2(prores_ks, profile hq) failed")
+                   : "avcodec_open2(libx264, preset " + options_.preset + ", crf " +
+                         std::to_string(options_.crf) + ") failed",
            rc);
     }
     rc = avcodec_parameters_from_context(stream_->codecpar, codec_);
@@ -175,28 +208,38 @@ class VideoSink : public FrameSink {
     stream_->time_base = codec_->time_base;
     stream_->avg_frame_rate = codec_->framerate;
     stream_->r_frame_rate = codec_->framerate;
-    // The start timecode: the mp4 muxer writes a tmcd track for a video stream that has one.
+    // The start timecode: the mp4 and mov muxers write a tmcd track for a video stream that has
+    // one.
     if (!options_.timecode.empty())
       av_dict_set(&stream_->metadata, "timecode", options_.timecode.c_str(), 0);
     if (!options_.audio.empty())
       audio_ = std::make_unique<AudioTrack>(format_, options_.path, options_.audio,
-                                            options_.audio_start);
+                                            options_.audio_start, mov_);
     rc = avio_open(&format_->pb, tmp_.c_str(), AVIO_FLAG_WRITE);
     if (rc < 0) fail(options_.path, "cannot open " + tmp_ + " for writing", rc);
-    rc = avformat_write_header(format_, nullptr);
+    // The index (moov) before the media, so that players start before the download ends.
+    AVDictionary* mux = nullptr;
+    av_dict_set(&mux, "movflags", "+faststart", 0);
+    rc = avformat_write_header(format_, &mux);
+    av_dict_free(&mux);
     if (rc < 0) fail(options_.path, "avformat_write_header failed", rc);
 
     frame_ = av_frame_alloc();
     packet_ = av_packet_alloc();
     if (!frame_ || !packet_) fail(options_.path, "out of memory allocating frames");
-    frame_->format = AV_PIX_FMT_YUV420P;
+    frame_->format = pix_fmt_;
+    // ProRes writes the frame's colour tags into every frame header (the mov's colr follows).
+    frame_->color_range = codec_->color_range;
+    frame_->colorspace = codec_->colorspace;
+    frame_->color_primaries = codec_->color_primaries;
+    frame_->color_trc = codec_->color_trc;
     frame_->width = enc_width_;
     frame_->height = enc_height_;
     rc = av_frame_get_buffer(frame_, 0);
     if (rc < 0) fail(options_.path, "av_frame_get_buffer failed", rc);
     sws_ = sws_getContext(enc_width_, enc_height_, AV_PIX_FMT_RGBA, enc_width_, enc_height_,
-                          AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr);
-    if (!sws_) fail(options_.path, "sws_getContext(RGBA -> yuv420p) failed");
+                          pix_fmt_, SWS_BICUBIC, nullptr, nullptr, nullptr);
+    if (!sws_) fail(options_.path, "sws_getContext(RGBA -> YUV) failed");
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
     if (enc_width_ != width_ || enc_height_ != height_) {
@@ -249,6 +292,8 @@ class VideoSink : public FrameSink {
   std::unique_ptr<AudioTrack> audio_;
   std::vector<uint8_t> padded_;
   int64_t next_pts_ = 0;
+  AVPixelFormat pix_fmt_ = AV_PIX_FMT_YUV420P;
+  bool prores_ = false, mov_ = false;
   bool finished_ = false;
 };
 
@@ -368,6 +413,14 @@ bool VideoReader::read_frame(int64_t index, Image& out) {
     ++impl_->next_index;
   }
   return read(out);
+}
+
+std::string video_codec_problem(const std::string& codec, const std::string& path) {
+  if (codec != "h264" && codec != "prores")
+    return "unknown video codec '" + codec + "', expected h264 or prores";
+  if (codec == "prores" && !path.empty() && !is_mov_path(path))
+    return "ProRes is written into QuickTime only: expected a .mov path, got '" + path + "'";
+  return {};
 }
 
 std::string x264_preset_problem(const std::string& preset) {

@@ -22,6 +22,7 @@ struct ClipOutputOptions {
   ImageWriteOptions write;
   std::string video;  // empty: no video (its folder is created when missing)
   double video_fps = 30.0;
+  std::string codec = "h264";  // VideoOptions::codec: h264 or prores (.mov)
   int crf = 18;
   std::string preset = "veryfast";
   // The video's sound and start timecode (VideoOptions; render/audio.h places the audio).

@@ -46,9 +46,21 @@ std::unique_ptr<FrameSink> make_image_sequence_sink(const ImageSequenceOptions& 
 // The file name of `frame` under `pattern` (frame_%05d.png, 12 -> frame_00012.png).
 std::string format_frame_name(const std::string& pattern, int64_t frame);
 
+// The video codecs VideoOptions::codec names: "h264" (libx264, yuv420p; .mp4 or .mov) and
+// "prores" (prores_ks, 422 HQ, 10-bit yuv422p10le; .mov only). Empty when `codec` is one of them
+// (for `path`, when given: ProRes needs .mov), else the message that refuses it.
+std::string video_codec_problem(const std::string& codec, const std::string& path = "");
+
 struct VideoOptions {
-  std::string path;                 // .mp4
-  Rational fps;                     // constant frame rate of the output
+  // The container follows the extension: .mov writes QuickTime (PCM audio, which review tools
+  // built without an AAC decoder such as OpenRV play), anything else MP4 (AAC audio). Both get
+  // BT.709 tags, a tmcd track for `timecode` and the index first (+faststart).
+  std::string path;
+  std::string codec = "h264";  // "h264" or "prores" (video_codec_problem)
+  Rational fps;                // constant frame rate of the output
+  // H.264: a keyframe every second of frames (GOP = keyint_min = round(fps), no scene-cut
+  // keyframes), so that review tools seek to the same frames in every clip; B-frames as the
+  // preset chooses. ProRes is intra-only: every frame is a keyframe. crf/preset are x264's.
   int crf = 18;                     // x264 constant rate factor (0 lossless .. 51)
   std::string preset = "veryfast";  // x264 preset (ultrafast .. veryslow)
   // Encoder threads. A fixed count, not the machine's: x264 writes its thread count into the
@@ -56,22 +68,24 @@ struct VideoOptions {
   // machine (tested). 0 = FFmpeg's choice (x264: 1.5 x the CPUs it may use).
   int threads = 4;
   // Sound: an audio file (a WAV, or any file FFmpeg reads with an audio stream), encoded as AAC
-  // (FFmpeg's native encoder; its rate when AAC has it, else 48 kHz; mono or stereo) from time
+  // in an MP4 (FFmpeg's native encoder; its rate when AAC has it, else 48 kHz; mono or stereo),
+  // as PCM in a .mov (pcm_s16le for 8/16-bit sources, else pcm_s24le; the file's rate) from time
   // `audio_start` of the file (seconds; negative: that much silence first) at the first frame,
   // padded with silence past its end and cut at the last frame's end. Empty: no audio track.
   std::string audio;
   double audio_start = 0.0;
-  // The first frame's timecode "HH:MM:SS:FF" at `fps`, written as the MP4's tmcd track (the
+  // The first frame's timecode "HH:MM:SS:FF" at `fps`, written as the file's tmcd track (the
   // video stream's "timecode", which ffprobe shows). Empty: none.
   std::string timecode;
 };
 // Empty when `preset` is one of libx264's presets, else the message that refuses it ("unknown x264
 // preset 'x', expected ultrafast, ..."): jobs check their preset before any work with it.
 std::string x264_preset_problem(const std::string& preset);
-// An H.264 (libx264) yuv420p MP4 of width x height frames at a constant rate: frame i (in write
-// order) has pts i and lasts one frame. Odd sizes are padded to even by repeating the last
-// column / row. Throws std::runtime_error naming the FFmpeg call that failed, rigmap::InputError
-// naming the audio file when it cannot be read or has no audio stream (render/audio.h checks it).
+// An H.264 (libx264) yuv420p MP4 or .mov (or a ProRes .mov) of width x height frames at a constant
+// rate: frame i (in write order) has pts i and lasts one frame. Odd sizes are padded to even by
+// repeating the last column / row. Throws std::runtime_error naming the FFmpeg call that failed,
+// rigmap::InputError naming the audio file when it cannot be read or has no audio stream
+// (render/audio.h checks it).
 std::unique_ptr<FrameSink> make_video_sink(int width, int height, const VideoOptions& options);
 
 // Runs `sink` on a worker thread: write() copies the frame into a queue of at most
