@@ -63,6 +63,7 @@ FarmSpec farm_spec(const std::string& scheduler, const FarmArgs& args) {
     throw UsageError("farm: cannot tell where this rigmap is (/proc/self/exe): give --rigmap PATH");
   }
   spec.video = job.video;
+  spec.codec = job.codec;
   spec.crf = job.crf;
   spec.preset = job.preset;
   spec.shards = args.shards;

@@ -169,10 +169,14 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
     auto args = std::make_shared<EncodeArgs>();
     CLI::App* cmd = app.add_subcommand(
         "encode",
-        "Join the rendered frames of a run (all shards) into an H.264 MP4 at the source's frame "
-        "rate. Refuses, listing them, when frames are missing.");
+        "Join the rendered frames of a run (all shards) into a video (H.264 MP4 or .mov, or ProRes "
+        ".mov) at the source's frame rate. Refuses, listing them, when frames are missing.");
     cmd->add_option("dir", args->dir, "The run's output folder (it holds clip.json)")->required();
-    cmd->add_option("-o,--output", args->out, "The video to write (.mp4)")->required();
+    cmd->add_option("-o,--output", args->out, "The video to write (.mp4 or .mov)")->required();
+    cmd->add_option("--codec", args->options.codec,
+                    "Video codec: h264, or prores (422 HQ 10-bit, .mov)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"h264", "prores"}));
     cmd->add_option("--crf", args->options.crf, "x264 constant rate factor (0-51)")
         ->check(CLI::Range(0, 51))
         ->capture_default_str();

@@ -15,7 +15,11 @@ void add_view_flags(CLI::App* cmd, ViewOptions& view) {
 
 void add_output_flags(CLI::App* cmd, OutputOptions& output) {
   cmd->add_option("-o,--output", output.out_dir, "Folder for frame_%05d.png")->required();
-  cmd->add_option("--video", output.video, "Also write an H.264 MP4");
+  cmd->add_option("--video", output.video,
+                  "Also write a video: .mp4 (AAC sound) or .mov (PCM sound, plays in OpenRV)");
+  cmd->add_option("--codec", output.codec, "Video codec: h264, or prores (422 HQ 10-bit, .mov)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"h264", "prores"}));
   cmd->add_option("--png-compression", output.png_compression, "PNG zlib level 0..9")
       ->capture_default_str()
       ->check(CLI::Range(0, 9));
@@ -23,7 +27,7 @@ void add_output_flags(CLI::App* cmd, OutputOptions& output) {
   cmd->add_option("--preset", output.preset, "x264 preset")->capture_default_str();
   cmd->add_flag("--no-frames", output.no_frames, "Write only the video");
   cmd->add_option("--audio", output.audio,
-                  "The performance's sound (WAV, .mov, ...) as the video's AAC track");
+                  "The performance's sound (WAV, .mov, ...) as the video's audio track");
   cmd->add_option("--audio-offset", output.audio_offset,
                   "Seconds from the take's first frame to the audio's start (default: by "
                   "timecode, else 0)");

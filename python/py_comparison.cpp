@@ -115,9 +115,12 @@ class Comparison {
     return rgb_array(image.width, image.height, image.pixels.data());
   }
 
-  // Every frame into frame_%05d.png files and / or an MP4, as `rigmap compare -o DIR --video`.
+  // Every frame into frame_%05d.png files and / or a video, as `rigmap compare -o DIR --video`.
   void write(const Path& out_dir, const Path& video, bool no_frames, int png_compression, int crf,
-             const std::string& preset, const std::function<void(int64_t, int64_t)>& progress) {
+             const std::string& preset, const std::function<void(int64_t, int64_t)>& progress,
+             const std::string& codec) {
+    const std::string codec_problem = render::video_codec_problem(codec, video);
+    if (!codec_problem.empty()) throw py::value_error("codec: " + codec_problem);
     pipeline::OutputOptions output;
     output.out_dir = out_dir;
     output.video = video;
@@ -125,6 +128,7 @@ class Comparison {
     output.png_compression = png_compression;
     output.crf = crf;
     output.preset = preset;
+    output.codec = codec;
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(mutex_);
     const render::ClipOutputs outputs =
@@ -191,8 +195,9 @@ files, as `rigmap compare -o DIR --video clip.mp4`. Releases the GIL while drawi
            "One composed frame (a frame number of `frames`) as H x W x 3 uint8.")
       .def("write", &Comparison::write, py::arg("out_dir"), py::arg("video") = "",
            py::arg("no_frames") = false, py::arg("png_compression") = 1, py::arg("crf") = 18,
-           py::arg("preset") = "veryfast", py::arg("progress") = nullptr,
-           "Every frame to out_dir/frame_%05d.png and / or an H.264 MP4; progress(done, total).");
+           py::arg("preset") = "veryfast", py::arg("progress") = nullptr, py::arg("codec") = "h264",
+           "Every frame to out_dir/frame_%05d.png and / or a video (.mp4, or .mov with PCM sound; "
+           "codec h264 or prores, which needs .mov); progress(done, total).");
 }
 
 }  // namespace rigmap_python

@@ -245,3 +245,35 @@ TEST_F(Audio, AJobsSoundSurvivesShardsAndEncode) {
   EXPECT_NE(r.output.find("nope.wav"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "clip.json"));
 }
+
+TEST_F(Audio, AMovHasPcmSoundAndItsTimecodeAndProresIsForMovsOnly) {
+  // The click at frame 20; the clip of frames 8-23 starts at 10:00:00:08.
+  write_click_wav(dir_ / "click.wav", 2.0, 20 / kFps);
+  const std::string args = "render --rig builtin:actor --params '" + take_ +
+                           "' --size 64x64 --frames 8-23 --no-frames -q -o '" +
+                           (dir_ / "frames").string() + "' --audio '" +
+                           (dir_ / "click.wav").string() + "' --video '";
+  for (const std::string codec : {"h264", "prores"}) {
+    const fs::path mov = dir_ / (codec + ".mov");
+    const cli_test::RunResult r = rigmap(args + mov.string() + "' --codec " + codec);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const cli_test::RunResult audio = cli_test::shell(
+        "ffprobe -v error -select_streams a:0 -show_entries stream=codec_name "
+        "-of default=nw=1:nk=1 '" +
+        mov.string() + "'");
+    EXPECT_EQ(audio.output, "pcm_s16le\n") << codec;
+    const cli_test::RunResult video = cli_test::shell(
+        "ffprobe -v error -select_streams v:0 -show_entries stream=codec_name "
+        "-of default=nw=1:nk=1 '" +
+        mov.string() + "'");
+    EXPECT_EQ(video.output, (codec == "h264" ? "h264\n" : "prores\n")) << codec;
+    EXPECT_EQ(probe_timecode(mov), "10:00:00:08") << codec;
+    // PCM: the click 12 frames in, to the sample.
+    EXPECT_NEAR(click_seconds(mov), 12 / kFps, 1.0 / kRate) << codec;
+  }
+  const fs::path mp4 = dir_ / "prores.mp4";
+  const cli_test::RunResult r = rigmap(args + mp4.string() + "' --codec prores");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("expected a .mov path"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(mp4));
+}

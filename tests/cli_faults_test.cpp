@@ -353,6 +353,22 @@ TEST(BadOptions, UnknownVideoPresetIsExit2) {
       << run.output;
   EXPECT_FALSE(fs::exists(d + "/out/clip.mp4"));
   EXPECT_FALSE(fs::exists(d + "/out/models")) << "refused before any work (the fit stage)";
+
+  // render.codec: ProRes only into a .mov (outputs.video), and only the codecs rigmap writes.
+  job["render"]["preset"] = "veryfast";
+  for (const auto& [codec, message] :
+       {std::pair<std::string, std::string>{"prores",
+                                            "render.codec: ProRes is written into "
+                                            "QuickTime only: expected a .mov path"},
+        {"dnxhd", "render.codec: unknown video codec 'dnxhd', expected h264 or prores"}}) {
+    job["render"]["codec"] = codec;
+    std::ofstream(d + "/bad_codec.json") << job.dump();
+    const ChildResult bad =
+        run_child({RIGMAP_EXE, "run", d + "/bad_codec.json", "-o", d + "/out"}, d + "/log.txt");
+    EXPECT_EQ(bad.exit_code, 2) << bad.output;
+    EXPECT_NE(bad.output.find(message), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(d + "/out/models")) << "refused before any work (the fit stage)";
+  }
 }
 
 // Job and model files the fuzzers found (tests/data/regress/): refused as bad input naming the

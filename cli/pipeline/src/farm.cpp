@@ -29,7 +29,7 @@ std::string rigmap_run(const FarmSpec& spec, const std::string& stage) {
 std::string rigmap_encode(const FarmSpec& spec) {
   return q(spec.rigmap) + " encode " + q(spec.out_dir) + " -o " +
          q((fs::path(spec.out_dir) / spec.video).string()) + " --crf " + std::to_string(spec.crf) +
-         " --preset " + q(spec.preset);
+         " --preset " + q(spec.preset) + (spec.codec == "h264" ? "" : " --codec " + q(spec.codec));
 }
 
 // One sbatch script: its #SBATCH lines, then the command (exec'd, so its exit code is the job's).

@@ -133,6 +133,7 @@ json JobSpec::to_json() const {
                  {"sheet_frames", sheet_frames},
                  {"png_compression", png_compression},
                  {"gl", gl}};
+  if (codec != "h264") j["render"]["codec"] = codec;
   if (!frames.empty()) j["render"]["frames"] = frames;
   if (!truth.empty()) j["render"]["truth"] = truth;
   if (error_max_mm > 0.0) j["render"]["error_max_mm"] = error_max_mm;
@@ -237,10 +238,11 @@ JobSpec read_job(const std::string& path) {
   if (j.contains("render")) {
     const json& r = j["render"];
     if (!r.is_object()) problems.push_back("render: expected an object, found " + r.dump());
-    check_known_keys(r, "render.",
-                     {"size", "view", "plot", "crf", "preset", "sheet_frames", "png_compression",
-                      "gl", "frames", "truth", "error_max_mm", "slate", "burnins"},
-                     problems);
+    check_known_keys(
+        r, "render.",
+        {"size", "view", "plot", "codec", "crf", "preset", "sheet_frames", "png_compression", "gl",
+         "frames", "truth", "error_max_mm", "slate", "burnins"},
+        problems);
     if (r.contains("size")) {
       const json& size = r["size"];
       if (size.is_array() && size.size() == 2 && size[0].is_number_integer() &&
@@ -253,6 +255,7 @@ JobSpec read_job(const std::string& path) {
     }
     get(r, "view", job.view, "render.", problems);
     get(r, "plot", job.plot, "render.", problems);
+    get(r, "codec", job.codec, "render.", problems);
     get(r, "crf", job.crf, "render.", problems);
     get(r, "preset", job.preset, "render.", problems);
     get(r, "sheet_frames", job.sheet_frames, "render.", problems);

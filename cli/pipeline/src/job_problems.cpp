@@ -91,6 +91,10 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
     const std::string preset = render::x264_preset_problem(job.preset);
     if (!preset.empty()) problems.push_back("render.preset: " + preset);
   }
+  {
+    const std::string codec = render::video_codec_problem(job.codec, job.video);
+    if (!codec.empty()) problems.push_back("render.codec: " + codec);
+  }
   if (job.methods.empty()) problems.push_back("methods: at least one method");
   for (size_t i = 0; i < job.methods.size(); ++i) method_settings(job.methods[i], i, problems);
   if (job.width < 16 || job.height < 16 || job.width > 16384 || job.height > 16384) {

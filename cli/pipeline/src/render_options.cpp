@@ -75,6 +75,7 @@ render::ClipOutputOptions clip_output_options(const OutputOptions& output, doubl
   options.write.png_compression = output.png_compression;
   options.video = output.video;
   options.video_fps = fps / every;
+  options.codec = output.codec;
   options.crf = output.crf;
   options.preset = output.preset;
   return options;

@@ -152,6 +152,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   const std::string video_path = job.video.empty() ? "" : (base / job.video).string();
   if (whole_clip) output.video = video_path;
   output.video_fps = src.fps;
+  output.codec = job.codec;
   output.crf = job.crf;
   output.preset = job.preset;
   output.audio = clip_info.audio;

@@ -77,6 +77,7 @@ void encode_clip(const std::string& dir, const std::string& out_path,
   render::VideoOptions video;
   video.path = out_path;
   video.fps = render::fps_to_rational(clip.fps);
+  video.codec = options.codec;
   video.crf = options.crf;
   video.preset = options.preset;
   video.audio = clip.audio;  // the sound and timecode the fit stage placed (clip.json)

@@ -16,7 +16,8 @@ struct FarmSpec {
   std::string job;                  // absolute path of the job file
   std::string out_dir;              // absolute output folder of the run
   std::string video;                // the video's file name inside out_dir ("" = no encode step)
-  int crf = 20;                     // the job's x264 settings, passed on to `rigmap encode`
+  std::string codec = "h264";       // the job's codec and x264 settings, for `rigmap encode`
+  int crf = 20;
   std::string preset = "veryfast";
   int shards = 1;
   std::string partition;     // Slurm partition ("" = the cluster's default)

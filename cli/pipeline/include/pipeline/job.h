@@ -61,6 +61,7 @@ struct JobSpec {
   int width = 320, height = 320;  // one panel
   std::string view = "front";
   std::vector<std::string> plot;  // parameter curves in the strip
+  std::string codec = "h264";     // h264, or prores (outputs.video must end in .mov)
   int crf = 20;
   std::string preset = "veryfast";
   int sheet_frames = 8;

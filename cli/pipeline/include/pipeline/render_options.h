@@ -30,6 +30,7 @@ struct OutputOptions {
   std::string out_dir;
   std::string video;
   int png_compression = 1;
+  std::string codec = "h264";  // --codec: h264 or prores (render::VideoOptions::codec)
   int crf = 18;
   std::string preset = "veryfast";
   bool no_frames = false;

@@ -33,9 +33,11 @@ retarget::Sequence load_source(const JobSpec& job);
 // into the output folder. Prints what was written and how long each stage took unless quiet.
 void run_job(const JobSpec& job, const RunOptions& options);
 
-// Joins the frames of a rendered clip (all shards) into an H.264 MP4. `dir` is the run's output
-// folder (it holds clip.json). Throws UsageError listing the missing frames when any is missing.
+// Joins the frames of a rendered clip (all shards) into a video (H.264 or ProRes; .mp4 or .mov).
+// `dir` is the run's output folder (it holds clip.json). Throws UsageError listing the missing
+// frames when any is missing.
 struct EncodeOptions {
+  std::string codec = "h264";
   int crf = 20;
   std::string preset = "veryfast";
   GlobalOptions global;
