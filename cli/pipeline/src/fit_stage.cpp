@@ -149,6 +149,7 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     clip.frames.push_back(src.frames[r]);
   clip.frames_dir = job.frames_dir.empty() ? "frames" : job.frames_dir;
   set_clip_sound(job, src, clip);
+  clip.review = clip_review_of(job);
   write_clip_info(clip, (fs::path(options.out_dir) / "clip.json").string());
   manifest.set(
       "fit",

@@ -7,6 +7,7 @@
 
 #include "pipeline/render_options.h"
 #include "pipeline/report.h"
+#include "pipeline/review_sidecar.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
@@ -190,6 +191,19 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   progress.finish();
   if (sheet && sheet->tiles() > 0)
     manifest.add_output((base / job.sheet).string(), options.out_dir);
+  // The review sidecar, once the clip is finished (a shard's run leaves it to `rigmap encode`).
+  if (whole_clip && !run.rows.empty()) {
+    ReviewMedia media;
+    media.dir = options.out_dir;
+    if (outputs.video) media.movie = video_path;
+    media.codec = job.codec;
+    media.width = clip.width();
+    media.height = clip.height();
+    media.slate = job.review.slate;
+    ClipInfo finished = clip_info;
+    finished.review = clip_review_of(job);  // the job's fields now, should they have changed
+    manifest.add_output(write_review_sidecar(finished, media), options.out_dir);
+  }
   manifest.set("renderer", gl.renderer_string());
   manifest.set("render", {{"seconds", seconds_since(start)},
                           {"frames_rendered", stats.rendered},

@@ -9,9 +9,12 @@
 #include "pipeline/job_paths.h"
 #include "pipeline/manifest.h"
 #include "pipeline/report.h"
+#include "pipeline/review_sidecar.h"
 #include "pipeline/stages.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
+#include "render/frame_sink.h"
+#include "render/image_io.h"
 #include "rig/sequence_source.h"
 #include "sequence/sequence_io.h"
 
@@ -88,6 +91,18 @@ void encode_clip(const std::string& dir, const std::string& out_path,
                                 clip.frames, video,
                                 [&progress](int64_t done, int64_t) { progress.update(done); });
   progress.finish();
+  // The clip is finished: its review sidecar beside the run's other outputs (a farm run's last
+  // step is this one).
+  if (clip.frames.empty()) return;
+  ReviewMedia media;
+  media.dir = dir;
+  media.movie = out_path;
+  media.codec = options.codec;
+  render::read_image_size(
+      (fs::path(dir) / clip.frames_dir / render::format_frame_name(clip.pattern, clip.frames[0]))
+          .string(),
+      media.width, media.height);
+  write_review_sidecar(clip, media);
 }
 
 }  // namespace pipeline

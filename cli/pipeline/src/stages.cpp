@@ -41,6 +41,18 @@ rig::LoadOptions rig_options(const JobSpec& job) {
   return load;
 }
 
+ClipReview clip_review_of(const JobSpec& job) {
+  ClipReview review;
+  for (const auto& [key, value] : review_fields(job)) {
+    if (key == "shot") review.shot = value;
+    if (key == "version") review.version = value;
+  }
+  review.source = job.source;
+  review.character = job.character;
+  for (const JobMethod& m : job.methods) review.methods.emplace_back(m.name, m.caption);
+  return review;
+}
+
 // What a fit stage leaves for the render stage and for `rigmap encode`.
 void write_clip_info(const ClipInfo& clip, const std::string& path) {
   json description = {{"format", "rigmap-clip"},
@@ -56,6 +68,14 @@ void write_clip_info(const ClipInfo& clip, const std::string& path) {
     description["audio"] = clip.audio;
     description["audio_start"] = clip.audio_start;
   }
+  json methods = json::array();
+  for (const auto& [name, caption] : clip.review.methods)
+    methods.push_back({{"name", name}, {"caption", caption}});
+  description["review"] = {{"shot", clip.review.shot},
+                           {"version", clip.review.version},
+                           {"source", clip.review.source},
+                           {"character", clip.review.character},
+                           {"methods", methods}};
   rigmap::AtomicFile file(path);
   file.stream() << description.dump() << '\n';
   file.commit();
@@ -100,6 +120,16 @@ ClipInfo read_clip_info(const std::string& path) {
     clip.timecode = description.value("timecode", std::string());
     clip.audio = description.value("audio", std::string());
     clip.audio_start = description.value("audio_start", 0.0);
+    if (description.contains("review")) {
+      const json& review = description["review"];
+      clip.review.shot = review.value("shot", std::string());
+      clip.review.version = review.value("version", std::string());
+      clip.review.source = review.value("source", std::string());
+      clip.review.character = review.value("character", std::string());
+      for (const json& m : review.value("methods", json::array()))
+        clip.review.methods.emplace_back(m.at("name").get<std::string>(),
+                                         m.at("caption").get<std::string>());
+    }
     return clip;
   } catch (const json::exception& e) {
     throw UsageError(path + ": not a rigmap clip description: " + e.what());

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pipeline/frame_selection.h"
@@ -29,6 +30,16 @@ std::vector<std::string> method_slugs(const JobSpec& job);
 // How the job's rigs load (its data root, as every other command).
 rig::LoadOptions rig_options(const JobSpec& job);
 
+// What a review sidecar (review.json, pipeline/review_sidecar.h) says of the job that made a
+// clip: the fit stage keeps it in clip.json, so that `rigmap encode` (a farm run's last step)
+// writes the sidecar without the job.
+struct ClipReview {
+  std::string shot, version;  // review_fields(job)'s: shot defaults to the job file's name
+  std::string source, character;
+  std::vector<std::pair<std::string, std::string>> methods;  // (name, caption) of each
+};
+ClipReview clip_review_of(const JobSpec& job);
+
 struct ClipInfo {
   double fps = 30.0;
   std::vector<int64_t> frames;
@@ -43,6 +54,7 @@ struct ClipInfo {
   std::string audio;
   double audio_start = 0.0;
   std::string timecode;
+  ClipReview review;
 };
 void write_clip_info(const ClipInfo& clip, const std::string& path);
 // The clip's timecode and sound (source.audio, else source.video's audio track), placed by
