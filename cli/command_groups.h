@@ -17,5 +17,6 @@
   RENDER(add_eval_commands)                  \
   LIGHT(add_solve_command)                   \
   RENDER(add_farm_commands)                  \
+  LIGHT(add_timeline_command)                \
   RENDER(add_diff_commands)                  \
   LIGHT(add_export_command)

@@ -42,6 +42,7 @@ void add_solve_command(CLI::App& app, const GlobalOptions& global);      // solv
 void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm slurm, farm shell
 void add_diff_commands(CLI::App& app, const GlobalOptions& global);      // diff
 void add_export_command(CLI::App& app, const GlobalOptions& global);     // export
+void add_timeline_command(CLI::App& app, const GlobalOptions& global);   // timeline
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary; a rig's
 // "data:" paths resolve under data_root_or_default(data_root).

@@ -60,8 +60,8 @@ Loaded loaded_by(const std::string& args, const fs::path& dir) {
 }
 
 // The commands that run in `rigmap` itself; every other one runs in the render part.
-const char* const kLightCommands[] = {"info", "convert", "retarget", "apply", "suggest",
-                                      "pose", "rig",     "solve",    "export"};
+const char* const kLightCommands[] = {"info", "convert", "retarget", "apply",  "suggest",
+                                      "pose", "rig",     "solve",    "export", "timeline"};
 
 const std::vector<std::string> kRenderStack = {"libOpenImageIO", "libOSMesa",   "libEGL",
                                                "libavcodec",     "libavformat", "libswscale"};
@@ -122,9 +122,9 @@ TEST(Startup, EveryCommandIsListedAndAnswersAsInTheRenderPart) {
   ASSERT_EQ(help.status, 0) << help.output;
   EXPECT_EQ(help.output, render_part("--help").output);
   const std::vector<std::string> commands = listed_commands(help.output);
-  for (const char* name :
-       {"info", "convert", "retarget", "apply", "suggest", "pose", "rig", "solve", "export",
-        "render", "compare", "sheet", "demo", "run", "encode", "eval", "farm", "diff"}) {
+  for (const char* name : {"info", "convert", "retarget", "apply", "suggest", "pose", "rig",
+                           "solve", "export", "timeline", "render", "compare", "sheet", "demo",
+                           "run", "encode", "eval", "farm", "diff"}) {
     EXPECT_NE(std::find(commands.begin(), commands.end(), name), commands.end())
         << name << " is not listed:\n"
         << help.output;
