@@ -200,6 +200,14 @@ std::map<std::string, std::string> outputs(const std::string& dir,
     if (e.path().filename().string().rfind("manifest", 0) == 0) continue;
     if (rel == "log.txt") continue;
     out[rel] = slurp(e.path().string());
+    if (rel == "review.json") {
+      // The review sidecar names its media by absolute path too (for ShotGrid): the folder's
+      // own path, which differs from run to run here, stands as one placeholder.
+      const std::string folder = fs::absolute(dir).lexically_normal().generic_string();
+      std::string& text = out[rel];
+      for (size_t at = text.find(folder); at != std::string::npos; at = text.find(folder, at))
+        text.replace(at, folder.size(), "<folder>");
+    }
   }
   return out;
 }
