@@ -6,6 +6,7 @@
 #include <map>
 
 #include "base/atomic_file.h"
+#include "pipeline/comparison.h"
 #include "pipeline/job_paths.h"
 #include "pipeline/report.h"
 #include "render/audio.h"
@@ -43,7 +44,7 @@ rig::LoadOptions rig_options(const JobSpec& job) {
 
 ClipReview clip_review_of(const JobSpec& job) {
   ClipReview review;
-  for (const auto& [key, value] : review_fields(job)) {
+  for (const auto& [key, value] : review_fields(job.review, review_subject(job))) {
     if (key == "shot") review.shot = value;
     if (key == "version") review.version = value;
   }
