@@ -40,9 +40,11 @@ void run_job(const JobSpec& job, const RunOptions& options);
 JobSpec run_job_file(const std::string& path, RunOptions options,
                      const std::string& inputs_under = "");
 
-// Joins the frames of a rendered clip (all shards) into an H.264 MP4. `dir` is the run's output
-// folder (it holds clip.json). Throws UsageError listing the missing frames when any is missing.
+// Joins the frames of a rendered clip (all shards) into a video (H.264 or ProRes; .mp4 or .mov)
+// and writes the folder's review sidecar (review_sidecar.h). `dir` is the run's output folder (it
+// holds clip.json). Throws UsageError listing the missing frames when any is missing.
 struct EncodeOptions {
+  std::string codec = "h264";
   int crf = 20;
   std::string preset = "veryfast";
   GlobalOptions global;
