@@ -59,8 +59,8 @@ TEST_P(VideoReaderWidths, DecodesEveryPixelOfRigmapsOwnVideo) {
 
 INSTANTIATE_TEST_SUITE_P(Sizes, VideoReaderWidths,
                          ::testing::Values(Size{360, 240}, Size{362, 36}, Size{366, 20},
-                                           Size{100, 48}, Size{18, 6}, Size{2, 2}, Size{64, 64},
-                                           Size{1282, 4}),
+                                           Size{100, 48}, Size{18, 6}, Size{2, 2}, Size{4, 4},
+                                           Size{6, 2}, Size{64, 64}, Size{1282, 4}),
                          test_names::by<Size>(size_name));
 
 class VideoReaderOddSizes : public ::testing::TestWithParam<Size> {};

@@ -112,22 +112,18 @@ class VideoSink : public FrameSink {
     }
     int rc = av_frame_make_writable(frame_);
     if (rc < 0) fail(options_.path, "av_frame_make_writable failed", rc);
-    const uint8_t* src = image.pixels.data();
-    int stride = image.width * 4;
-    if (enc_width_ != width_ || enc_height_ != height_) {
-      // Pad to even by repeating the last column and row.
-      for (int y = 0; y < enc_height_; ++y) {
-        const uint8_t* row = image.pixel(0, std::min(y, height_ - 1));
-        uint8_t* dst = padded_.data() + static_cast<size_t>(y) * enc_width_ * 4;
-        std::copy(row, row + width_ * 4, dst);
-        if (enc_width_ != width_)
-          std::copy(row + (width_ - 1) * 4, row + width_ * 4, dst + width_ * 4);
-      }
-      src = padded_.data();
-      stride = enc_width_ * 4;
+    // swscale reads its RGBA input in blocks, past the end of a row a few pixels wide (2 to 6),
+    // so it reads from rows padded to 64 pixels (and one spare row), never from the Image.
+    // Odd sizes are made even by repeating the last column and row.
+    for (int y = 0; y < enc_height_; ++y) {
+      const uint8_t* row = image.pixel(0, std::min(y, height_ - 1));
+      uint8_t* dst = padded_.data() + static_cast<size_t>(y) * padded_stride_;
+      std::copy(row, row + width_ * 4, dst);
+      if (enc_width_ != width_)
+        std::copy(row + (width_ - 1) * 4, row + width_ * 4, dst + width_ * 4);
     }
-    const uint8_t* planes[1] = {src};
-    const int strides[1] = {stride};
+    const uint8_t* planes[1] = {padded_.data()};
+    const int strides[1] = {padded_stride_};
     sws_scale(sws_, planes, strides, 0, enc_height_, frame_->data, frame_->linesize);
     frame_->pts = next_pts_++;
     rc = avcodec_send_frame(codec_, frame_);
@@ -242,9 +238,8 @@ class VideoSink : public FrameSink {
     if (!sws_) fail(options_.path, "sws_getContext(RGBA -> YUV) failed");
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
-    if (enc_width_ != width_ || enc_height_ != height_) {
-      padded_.resize(static_cast<size_t>(enc_width_) * enc_height_ * 4);
-    }
+    padded_stride_ = FFALIGN(enc_width_, 64) * 4;
+    padded_.assign(static_cast<size_t>(padded_stride_) * (enc_height_ + 1), 0);
   }
 
   void drain(bool flushing) {
@@ -290,7 +285,8 @@ class VideoSink : public FrameSink {
   AVPacket* packet_ = nullptr;
   SwsContext* sws_ = nullptr;
   std::unique_ptr<AudioTrack> audio_;
-  std::vector<uint8_t> padded_;
+  std::vector<uint8_t> padded_;  // the frame's rows, padded_stride_ bytes apart (see write)
+  int padded_stride_ = 0;
   int64_t next_pts_ = 0;
   AVPixelFormat pix_fmt_ = AV_PIX_FMT_YUV420P;
   bool prores_ = false, mov_ = false;
