@@ -24,6 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using render_test::card;
+
 std::string run(const std::string& cmd) {
   std::string out;
   FILE* f = popen(cmd.c_str(), "r");
@@ -115,21 +117,6 @@ long click_sample(const std::string& video) {
   for (size_t i = 0; i < samples.size(); ++i)
     if (std::abs(samples[i]) > 15000) return static_cast<long>(i);
   return -1;
-}
-
-// A test card, different for every frame.
-render::Image card(int w, int h, int t) {
-  render::Image image(w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      uint8_t* p = image.pixel(x, y);
-      p[0] = static_cast<uint8_t>(255 * x / std::max(1, w - 1));
-      p[1] = static_cast<uint8_t>(255 * y / std::max(1, h - 1));
-      p[2] = (x / 8 == t % (w / 8)) ? 255 : 40;
-      p[3] = 255;
-    }
-  }
-  return image;
 }
 
 void write_clip(render::VideoOptions options, int frames) {

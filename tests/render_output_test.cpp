@@ -20,20 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A test card: a gradient with a moving bar, different for every frame.
-render::Image card(int w, int h, int t) {
-  render::Image image(w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      uint8_t* p = image.pixel(x, y);
-      p[0] = static_cast<uint8_t>(255 * x / std::max(1, w - 1));
-      p[1] = static_cast<uint8_t>(255 * y / std::max(1, h - 1));
-      p[2] = (x / 8 == t % (w / 8)) ? 255 : 40;
-      p[3] = 255;
-    }
-  }
-  return image;
-}
+using render_test::card;
 
 std::string run(const std::string& cmd) {
   std::string out;

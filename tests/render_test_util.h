@@ -1,12 +1,14 @@
 #pragma once
 // Procedural meshes and helpers shared by the render tests.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "render/image.h"
 #include "rig/mesh.h"
 
 namespace render_test {
@@ -67,6 +69,21 @@ inline void pose_head(rig::Mesh& mesh, float amount) {
     tm.set_point(vh, p);
   }
   tm.update_normals();
+}
+
+// A test card: a gradient with a moving bar, different for every frame `t`.
+inline render::Image card(int w, int h, int t) {
+  render::Image image(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = image.pixel(x, y);
+      p[0] = static_cast<uint8_t>(255 * x / std::max(1, w - 1));
+      p[1] = static_cast<uint8_t>(255 * y / std::max(1, h - 1));
+      p[2] = (x / 8 == t % (w / 8)) ? 255 : 40;
+      p[3] = 255;
+    }
+  }
+  return image;
 }
 
 inline std::string output_dir(const std::string& sub) {

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "base/atomic_file.h"
+#include "marker.h"
 #include "render/text.h"
 
 namespace render {
@@ -76,21 +77,6 @@ void path_of(cairo_t* cr, const std::vector<double>& xy, bool close) {
   if (close) cairo_close_path(cr);
 }
 
-// The corners of a square, triangle or diamond marker (as the SVG and the raster draw them).
-std::vector<double> marker_corners(MarkerShape shape, double cx, double cy, double r) {
-  switch (shape) {
-    case MarkerShape::square:
-      return {cx - r, cy - r, cx + r, cy - r, cx + r, cy + r, cx - r, cy + r};
-    case MarkerShape::triangle:
-      return {cx, cy - r, cx + r, cy + r, cx - r, cy + r};
-    case MarkerShape::diamond:
-      return {cx, cy - r, cx + r, cy, cx, cy + r, cx - r, cy};
-    case MarkerShape::circle:
-      break;
-  }
-  return {};
-}
-
 // `image` drawn into the box (x, y, w, h), scaled uniformly to fit and centred (SVG's
 // preserveAspectRatio="xMidYMid meet").
 void draw_image(cairo_t* cr, const Image& image, double x, double y, double w, double h) {
@@ -149,7 +135,8 @@ void draw_scene(cairo_t* cr, const VectorScene& scene, cairo_font_face_t* font) 
           cairo_new_sub_path(cr);
           cairo_arc(cr, it.points[0], it.points[1], it.stroke, 0.0, 6.283185307179586);
         } else {
-          path_of(cr, marker_corners(it.shape, it.points[0], it.points[1], it.stroke), true);
+          path_of(cr, detail::marker_polygon(it.shape, it.points[0], it.points[1], it.stroke),
+                  true);
         }
         cairo_fill(cr);
         break;

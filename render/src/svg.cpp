@@ -12,6 +12,7 @@
 
 #include "base/atomic_file.h"
 #include "line_raster.h"
+#include "marker.h"
 #include "render/compositor.h"
 
 namespace render {
@@ -37,25 +38,10 @@ std::string num(double v) {
   return out;
 }
 
-// The corners of a marker (square, triangle, diamond) around (cx, cy).
-std::vector<double> marker_polygon(MarkerShape shape, double cx, double cy, double r) {
-  switch (shape) {
-    case MarkerShape::square:
-      return {cx - r, cy - r, cx + r, cy - r, cx + r, cy + r, cx - r, cy + r};
-    case MarkerShape::triangle:
-      return {cx, cy - r, cx + r, cy + r, cx - r, cy + r};
-    case MarkerShape::diamond:
-      return {cx, cy - r, cx + r, cy, cx, cy + r, cx - r, cy};
-    case MarkerShape::circle:
-      break;
-  }
-  return {};
-}
-
 // Pixel centres inside a convex polygon (or a circle when `polygon` is empty).
 void raster_marker(Image& im, MarkerShape shape, double cx, double cy, double r,
                    const uint8_t* rgb) {
-  const std::vector<double> poly = marker_polygon(shape, cx, cy, r);
+  const std::vector<double> poly = detail::marker_polygon(shape, cx, cy, r);
   const int x0 = static_cast<int>(std::floor(cx - r)), x1 = static_cast<int>(std::ceil(cx + r));
   const int y0 = static_cast<int>(std::floor(cy - r)), y1 = static_cast<int>(std::ceil(cy + r));
   for (int y = y0; y <= y1; ++y)
@@ -236,7 +222,7 @@ std::string to_svg(const VectorScene& scene) {
           s += "<circle cx=\"" + num(cx) + "\" cy=\"" + num(cy) + "\" r=\"" + num(r) +
                "\" fill=\"" + color + "\"/>\n";
         } else {
-          const std::vector<double> poly = marker_polygon(it.shape, cx, cy, r);
+          const std::vector<double> poly = detail::marker_polygon(it.shape, cx, cy, r);
           std::string pts;
           for (size_t i = 0; i + 1 < poly.size(); i += 2) {
             pts += (i ? " " : "") + num(poly[i]) + "," + num(poly[i + 1]);
