@@ -26,17 +26,8 @@ namespace {
 
 using render_test::card;
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* f = popen(cmd.c_str(), "r");
-  if (!f) return out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) out.append(buf.data(), n);
-  pclose(f);
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
+// A command's standard output, without its last line break.
+std::string run(const std::string& cmd) { return render_test::command_output(cmd, true); }
 
 bool have_ffmpeg() {
   static const bool found =

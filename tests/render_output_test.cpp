@@ -22,16 +22,7 @@ namespace {
 
 using render_test::card;
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* f = popen(cmd.c_str(), "r");
-  if (!f) return out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), f)) > 0) out.append(buf.data(), n);
-  pclose(f);
-  return out;
-}
+std::string run(const std::string& cmd) { return render_test::command_output(cmd); }
 
 // ffprobe's value for `entry` of the first video stream (e.g. "codec_name", "nb_read_frames").
 std::string probe(const std::string& path, const std::string& entry, bool count = false) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -69,6 +70,20 @@ inline void pose_head(rig::Mesh& mesh, float amount) {
     tm.set_point(vh, p);
   }
   tm.update_normals();
+}
+
+// The standard output of the shell command `cmd` ("" when it cannot start); `trim`: without the
+// trailing line breaks.
+inline std::string command_output(const std::string& cmd, bool trim = false) {
+  std::string out;
+  std::FILE* f = popen(cmd.c_str(), "r");
+  if (!f) return out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+  pclose(f);
+  while (trim && !out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
 }
 
 // A test card: a gradient with a moving bar, different for every frame `t`.
