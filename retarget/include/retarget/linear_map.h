@@ -41,8 +41,8 @@ struct MapOutput {
 };
 
 struct LinearMap {
-  std::string file;               // where it was read from ("" when built in memory)
-  std::string pose;               // text format's optional first line ("Default")
+  std::string file;                // where it was read from ("" when built in memory)
+  std::string pose;                // text format's optional first line ("Default")
   std::vector<MapOutput> outputs;  // in the order the controls first appear
 };
 
