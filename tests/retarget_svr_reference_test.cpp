@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "retarget/svr.h"
+#include "test_files.h"
 
 namespace {
 
@@ -106,21 +107,12 @@ json to_json(const Eigen::MatrixXd& M) {
   return rows;
 }
 
-std::string python() {
-  return fs::exists("/usr/bin/python3") ? std::string("/usr/bin/python3")
-                                        : std::string(RIGMAP_PYTHON);
-}
-
 TEST(SvrReference, MatchesScikitLearn) {
-  const std::string py = python();
-  if (py.empty() || !fs::exists(py)) {
-    GTEST_SKIP() << "no python3 (looked for /usr/bin/python3 and RIGMAP_PYTHON); the reference "
-                    "would have been scikit-learn's SVR(kernel=\"precomputed\")";
-  }
-  if (std::system((py + " -c 'import numpy, sklearn.svm' >/dev/null 2>&1").c_str()) != 0) {
-    GTEST_SKIP() << py
-                 << " cannot import numpy and sklearn.svm (Debian: python3-sklearn); the "
-                    "reference would have been scikit-learn's SVR(kernel=\"precomputed\")";
+  const std::string py = python_with("numpy, sklearn.svm");
+  if (py.empty()) {
+    GTEST_SKIP() << "no python3 that imports numpy and sklearn.svm (Debian: python3-sklearn; "
+                    "looked for /usr/bin/python3 and RIGMAP_PYTHON); the reference would have "
+                    "been scikit-learn's SVR(kernel=\"precomputed\")";
   }
   const fs::path dir = fs::path(RIGMAP_TEST_OUTPUT) / "svr_reference";
   fs::create_directories(dir);
