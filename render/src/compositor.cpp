@@ -70,7 +70,7 @@ Compositor::Compositor(const CompositorOptions& options, const CurveSet* curves)
     }
     curves_ = *curves;
   }
-  font_ = options.font.empty() ? default_font_path() : options.font;
+  font_ = font_or_default(options.font);
   check_font(font_);
   const int fs = options.font_size;
   margin_ = std::max(4, fs / 2);
@@ -277,7 +277,7 @@ void blend_rect(Image& dst, int x, int y, int w, int h, const Color& color, floa
 
 void draw_burnins(Image& frame, const Burnins& burnins, const FrameLabel& label) {
   if (burnins.empty() || frame.empty()) return;
-  const std::string font = burnins.font.empty() ? default_font_path() : burnins.font;
+  const std::string font = font_or_default(burnins.font);
   check_font(font);
   const int fs = burnins.font_size > 0 ? burnins.font_size : std::clamp(frame.height / 36, 10, 28);
   const int pad = std::max(2, fs / 4);
@@ -307,7 +307,7 @@ Image make_slate(int width, int height, const SlateOptions& options) {
     throw std::invalid_argument("make_slate: " + std::to_string(width) + "x" +
                                 std::to_string(height) + ", expected at least 16x16");
   }
-  const std::string font = options.font.empty() ? default_font_path() : options.font;
+  const std::string font = font_or_default(options.font);
   check_font(font);
   std::vector<std::pair<std::string, std::string>> fields;
   for (const auto& f : options.fields) {

@@ -27,7 +27,7 @@ VectorScene contact_sheet_scene(const std::vector<Image>& tiles,
     throw std::invalid_argument("contact sheet: " + std::to_string(captions.size()) +
                                 " captions for " + std::to_string(tiles.size()) + " tiles");
   }
-  const std::string font = options.font.empty() ? default_font_path() : options.font;
+  const std::string font = font_or_default(options.font);
   check_font(font);
   const int n = static_cast<int>(tiles.size());
   const int cols = std::max(1, std::min(options.columns, n));

@@ -19,8 +19,6 @@ const Color kGrid{0.88f, 0.88f, 0.88f};
 const Color kAxis{0.35f, 0.35f, 0.35f};
 const Color kWhite{1.0f, 1.0f, 1.0f};
 
-std::string font_or_default(const std::string& f) { return f.empty() ? default_font_path() : f; }
-
 }  // namespace
 
 Color plot_color(int i) {

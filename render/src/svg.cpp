@@ -19,8 +19,6 @@ namespace render {
 
 namespace {
 
-std::string font_or_default(const std::string& f) { return f.empty() ? default_font_path() : f; }
-
 // "#rrggbb" of a display colour.
 std::string hex(const Color& c) {
   char s[8];

@@ -21,6 +21,10 @@ std::string default_font_path() {
   return env && *env ? std::string(env) : std::string(RIGMAP_DEFAULT_FONT);
 }
 
+std::string font_or_default(const std::string& font) {
+  return font.empty() ? default_font_path() : font;
+}
+
 void check_font(const std::string& font_path) {
   if (!std::filesystem::is_regular_file(font_path)) {
     throw std::runtime_error("font '" + font_path +

@@ -11,6 +11,8 @@ namespace render {
 // The font the project installs: RIGMAP_DEFAULT_FONT at build time (fonts-dejavu-core's
 // DejaVuSans.ttf), or $RIGMAP_FONT when set.
 std::string default_font_path();
+// `font`, or default_font_path() when it is empty (what every font option means).
+std::string font_or_default(const std::string& font);
 
 // Throws std::runtime_error naming the font and the package to install when it is missing.
 void check_font(const std::string& font_path);
