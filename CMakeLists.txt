@@ -59,10 +59,24 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
+# Unity batches for the libraries and the command line (`make demo` and `make test-asan` use
+# them): each batch of 8 sources is one translation unit, so Eigen, nlohmann-json and CLI11 are
+# parsed once per batch instead of once per file, about half the CPU time of a clean build. Tests
+# and the Python module stay one file per unit. Off by default: an incremental build recompiles a
+# whole batch for a one-file change.
+option(RIGMAP_UNITY_BUILD "Build the libraries and the CLI in unity batches" OFF)
+if(RIGMAP_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+  # In a batch, a class of one source holding a member of another source's anonymous-namespace
+  # type draws -Wsubobject-linkage, although each source compiles cleanly alone.
+  add_compile_options(-Wno-subobject-linkage)
+endif()
 add_subdirectory(retarget)
 add_subdirectory(rig)
 add_subdirectory(render)
 add_subdirectory(cli)
+set(CMAKE_UNITY_BUILD OFF)
 if(RIGMAP_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

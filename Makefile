@@ -55,9 +55,12 @@ deps:
 # TESTS=ON: the tests and benchmarks are configured too (what `make build` and `make test`
 # build); `make demo` configures without them, so that it needs none of their packages.
 TESTS ?= ON
+# UNITY=ON: the libraries and the CLI compile in unity batches (CMakeLists.txt), about half the
+# CPU time of a clean build; `make demo` uses it, a development build does not.
+UNITY ?= OFF
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DRIGMAP_WERROR=$(WERROR) \
-	  -DRIGMAP_BUILD_TESTS=$(TESTS) -DRIGMAP_BUILD_BENCH=$(TESTS) \
+	  -DRIGMAP_BUILD_TESTS=$(TESTS) -DRIGMAP_BUILD_BENCH=$(TESTS) -DRIGMAP_UNITY_BUILD=$(UNITY) \
 	  -DPython3_EXECUTABLE=$(PYTHON) $(LAUNCHER) $(CMAKE_ARGS)
 
 build: configure
@@ -67,6 +70,7 @@ build: configure
 # the commands that render): no test, benchmark or Python module is built.
 demo: PACKAGES = $(DEMO_PACKAGES)
 demo: TESTS = OFF
+demo: UNITY = ON
 demo: configure
 	cmake --build $(BUILD) -j $(JOBS) --target rigmap
 	./$(BUILD)/cli/rigmap demo -o $(BUILD)/demo
@@ -142,7 +146,8 @@ SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:dete
 
 test-asan: deps gltf-validator
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
-	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_WERROR=$(WERROR) $(LAUNCHER) $(CMAKE_ARGS) \
+	  -DRIGMAP_SANITIZE=ON -DRIGMAP_BUILD_BENCH=OFF -DRIGMAP_UNITY_BUILD=ON -DRIGMAP_WERROR=$(WERROR) \
+	  $(LAUNCHER) $(CMAKE_ARGS) \
 	  $(VALIDATOR_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS)
