@@ -9,6 +9,7 @@
 #include "retarget/fit_track.h"
 #include "retarget/labelled_frames.h"
 #include "retarget/model_io.h"
+#include "retarget/neutral.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
 #include "retarget/tracks.h"
@@ -26,7 +27,8 @@ namespace {
 
 struct ApplyOptions {
   std::string model, source, output;
-  double smooth = -1;  // < 0: what the model was fitted with
+  double smooth = -1;   // < 0: what the model was fitted with
+  std::string neutral;  // --neutral FRAME|auto: calibrate onto the model's neutral
   retarget::ReadOptions read;
 };
 
@@ -39,10 +41,13 @@ struct SuggestOptions {
 
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_track_output(o.output, {o.source, o.model}, "-o");
+  retarget::NeutralSpec neutral;
+  if (!o.neutral.empty()) neutral = retarget::parse_neutral(o.neutral, "--neutral");
   const retarget::Model model = retarget::load_model(o.model);
   const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
   retarget::check_solver_range(source, o.source);
-  const Eigen::MatrixXd X = retarget::model_inputs(model, source, o.source);
+  const Eigen::MatrixXd X = retarget::calibrated_inputs(
+      model, retarget::model_inputs(model, source, o.source), source, neutral, o.source);
   std::vector<std::string> channels = model.output_channels;
   if (channels.empty()) {
     for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
@@ -54,6 +59,9 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
     std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
                 model.method().c_str(), source.num_frames(), o.output.c_str(),
                 static_cast<int>(channels.size()));
+    if (neutral.enabled()) {
+      std::printf("neutral: the take's (%s) calibrated onto the model's\n", o.neutral.c_str());
+    }
   }
 }
 
@@ -98,6 +106,9 @@ void add_apply_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--smooth", opt->smooth,
                     "Temporal smoothing in seconds (default: the model's, as retarget used)")
         ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--neutral", opt->neutral,
+                    "The take's rest pose (a frame number, or auto): its inputs are moved so "
+                    "that it lands on the neutral the model recorded (retarget --neutral)");
     cmd->callback([opt, &global]() { run_apply(*opt, global); });
   }
   {

@@ -13,6 +13,7 @@
 #include "retarget/method_options.h"
 #include "retarget/model_io.h"
 #include "retarget/model_map.h"
+#include "retarget/neutral.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
 #include "rig/bind.h"
@@ -30,6 +31,7 @@ namespace {
 struct RetargetOptions {
   std::string source, examples, output, model_out, select, extrapolation_out, rig, data_root;
   std::string solver = "rls", regularizer = "lle", kernel = "rbf";
+  std::string neutral;  // --neutral FRAME|auto: record the source's neutral in the model
   std::string method_name =
       "auto";                    // or one of the 18; --solver/--regularizer/--kernel pick one too
   bool contract_method = false;  // set when --solver, --regularizer or --kernel is given
@@ -98,6 +100,10 @@ void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
     }
   }
   if (smooth > 0) std::printf("smoothed: RTS, tau = %g s\n", smooth);
+  if (model.neutral.size() > 0) {
+    std::printf("neutral: %s, recorded in the model (apply --neutral calibrates onto it)\n",
+                o.neutral.c_str());
+  }
   if (!model.svr_converged) {
     std::printf("warning: SMO stopped before reaching --tol %g for some output\n",
                 model.options.tol);
@@ -121,6 +127,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
   }
   retarget::FitSpec spec = fit_spec(o);
+  if (!o.neutral.empty()) spec.neutral = retarget::parse_neutral(o.neutral, "--neutral");
   if (!o.rig.empty() && spec.method != "auto") {
     throw UsageError("--rig is used by --method auto only");
   }
@@ -135,6 +142,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     throw UsageError(o.source, 0, 0, "found no frames or no channels");
   }
   const std::vector<int> rows = retarget::labelled_rows(source, examples, o.examples, o.source);
+  if (spec.neutral.enabled()) retarget::take_neutral(source.values, source, spec.neutral, o.source);
   int rig_bound = -1;
   if (!o.rig.empty()) {  // auto clamps each output to its control's range
     rig::LoadOptions load;
@@ -246,6 +254,9 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         "--extrapolation", opt->extrapolation_out,
         "Also write, per frame, the distance to the nearest labelled frame over the "
         "labels' spread (CSV; above 1 the mapping is extrapolating: pose such a frame)");
+    cmd->add_option("--neutral", opt->neutral,
+                    "The source's rest pose, recorded in the model for apply --neutral: a frame "
+                    "number, or auto (estimated from the least active frames)");
     add_source_flags(cmd, opt->read);
     cmd->add_option("--smooth", opt->smooth,
                     "Temporal smoothing: RTS smoother time constant in seconds (0 = off, the "

@@ -115,6 +115,17 @@ void print_model_info(const std::string& path) {
   std::printf("  inputs:       %d channels\n", model.input_dim());
   std::printf("  outputs:      %d channels\n", model.output_dim());
   std::printf("  labels:       %d (fitted on %d frames)\n", model.num_labels, model.fit_frames);
+  if (model.neutral.size() > 0) {  // the fit take's neutral (retarget --neutral)
+    std::printf("  neutral:      ");
+    for (int j = 0; j < model.input_dim(); ++j) {
+      const bool named = static_cast<int>(model.input_channels.size()) == model.input_dim();
+      std::printf("%s%s=%.4g", j ? " " : "",
+                  named ? model.input_channels[static_cast<size_t>(j)].c_str()
+                        : ("x" + std::to_string(j)).c_str(),
+                  model.neutral(j));
+    }
+    std::printf("\n");
+  }
   std::printf("  what each output learnt:\n");
   for (const std::string& line : retarget::output_map_lines(model)) {
     std::printf("    %s\n", line.c_str());

@@ -19,6 +19,7 @@
 #include "retarget/auto_method.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
+#include "retarget/neutral.h"
 #include "rig/evaluator.h"
 #include "rig/rig.h"
 #include "sequence/sequence.h"
@@ -70,6 +71,10 @@ std::shared_ptr<PySequence> examples_argument(const py::object& value);
 // A Sequence, or a path / "builtin:performance" read as every front door reads a source
 // performance (pipeline::default_source_read: scale auto; --source of retarget, apply, suggest).
 std::shared_ptr<PySequence> source_argument(const py::object& value);
+
+// The keyword neutral=: None, "auto" or a frame number (an int), as --neutral reads it
+// (InputError naming `neutral` and the value otherwise).
+retarget::NeutralSpec neutral_argument(const py::object& value);
 
 // A rig: a Rig object, or a spec for rig::load_rig (data_root "" = the command line's default).
 std::shared_ptr<const rig::Rig> rig_argument(const py::object& value,

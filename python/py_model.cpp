@@ -5,6 +5,7 @@
 #include "bindings.h"
 #include "retarget/fit_track.h"
 #include "retarget/model_io.h"
+#include "retarget/neutral.h"
 #include "retarget/tracks.h"
 #include "sequence/error.h"
 
@@ -18,6 +19,19 @@ retarget::ModelFileNotes notes_of(const PyModel& m) {
   return retarget::model_notes(fitted, m.smooth_seconds);
 }
 
+retarget::NeutralSpec neutral_argument(const py::object& value) {
+  if (value.is_none()) return {};
+  if (py::isinstance<py::str>(value)) {
+    return retarget::parse_neutral(value.cast<std::string>(), "neutral");
+  }
+  if (py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value)) {
+    return retarget::parse_neutral(py::str(value).cast<std::string>(), "neutral");
+  }
+  throw retarget::InputError("", "neutral",
+                             "expected \"auto\" or a frame number (an integer >= 0), found " +
+                                 py::repr(value).cast<std::string>());
+}
+
 void bind_model(py::module_& m) {
   py::class_<PyModel> model(m, "Model",
                             R"(A fitted mapping from a take's channels to rig parameters.
@@ -27,8 +41,10 @@ at fit time get exactly the fit's result. save() writes the file `rigmap retarge
 writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)");
   model.def(
       "apply",
-      [](const PyModel& self, const py::object& source_arg, const py::object& smooth) {
+      [](const PyModel& self, const py::object& source_arg, const py::object& smooth,
+         const py::object& neutral_arg) {
         const auto source = source_argument(source_arg);
+        const retarget::NeutralSpec neutral = neutral_argument(neutral_arg);
         const double seconds = smooth.is_none() ? self.smooth_seconds : smooth.cast<double>();
         if (!(seconds >= 0)) throw retarget::InputError("smooth", 0, 0, "expected seconds >= 0");
         auto track = std::make_shared<PySequence>();
@@ -36,7 +52,9 @@ writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)")
         py::gil_scoped_release release;
         const retarget::Sequence& take = source->sequence;
         retarget::check_solver_range(take, source->name);
-        const Eigen::MatrixXd X = retarget::model_inputs(self.model, take, source->name);
+        const Eigen::MatrixXd X = retarget::calibrated_inputs(
+            self.model, retarget::model_inputs(self.model, take, source->name), take, neutral,
+            source->name);
         std::vector<std::string> channels = self.model.output_channels;
         if (channels.empty()) {
           for (int j = 0; j < self.model.output_dim(); ++j)
@@ -46,10 +64,12 @@ writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)")
             take, retarget::apply_to_track(self.model, X, take, seconds), channels);
         return track;
       },
-      py::arg("source"), py::arg("smooth") = py::none(),
+      py::arg("source"), py::arg("smooth") = py::none(), py::arg("neutral") = py::none(),
       R"(The rig-parameter track of a take (a Sequence or a path), as `rigmap apply` writes it:
 the model's channels taken by name, frames where tracking was lost given the nearest valid
-frame's result, smoothed with `smooth` seconds (default: what the model was fitted with).)");
+frame's result, smoothed with `smooth` seconds (default: what the model was fitted with).
+neutral: the take's rest pose ("auto" or a frame number), calibrated onto the neutral the model
+recorded (fit(neutral=...)), as `rigmap apply --neutral` does.)");
   model.def(
       "predict",
       [](const PyModel& self, const Eigen::MatrixXd& X) {
@@ -91,6 +111,14 @@ frame's result, smoothed with `smooth` seconds (default: what the model was fitt
                               [](const PyModel& self) { return self.model.input_dim(); });
   model.def_property_readonly("output_dim",
                               [](const PyModel& self) { return self.model.output_dim(); });
+  model.def_property_readonly(
+      "neutral",
+      [](const PyModel& self) -> py::object {
+        if (self.model.neutral.size() == 0) return py::none();
+        return py::cast(std::vector<double>(self.model.neutral.data(),
+                                            self.model.neutral.data() + self.model.neutral.size()));
+      },
+      "The fit take's neutral (one value per input channel), or None when not recorded.");
   model.def_property_readonly("num_labels",
                               [](const PyModel& self) { return self.model.num_labels; });
   model.def_property_readonly("fit_frames",

@@ -71,7 +71,8 @@ retarget::MethodOptionValue option_value(const py::handle& value) {
 }
 
 PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::string method,
-            const py::object& select, const py::object& smooth, const py::kwargs& kwargs) {
+            const py::object& select, const py::object& smooth, const py::object& neutral,
+            const py::kwargs& kwargs) {
   const auto source = source_argument(source_arg);
   const std::shared_ptr<PySequence> examples = examples_argument(examples_arg);
   // As the command line: select="loo" without a method tunes the contract's default method
@@ -97,7 +98,8 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
     }
     retarget::set_method_option(settings, key, option_value(item.second), key);
   }
-  const retarget::FitSpec spec = settings.spec;
+  retarget::FitSpec spec = settings.spec;
+  spec.neutral = neutral_argument(neutral);
   PyModel result;
   {
     py::gil_scoped_release release;  // the steps of `rigmap retarget` (cli/cmd_retarget.cpp)
@@ -126,14 +128,15 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
 void bind_retarget(py::module_& m) {
   bind_model(m);
   m.def("fit", &fit, py::arg("source"), py::arg("examples"), py::arg("method") = "auto",
-        py::arg("select") = py::none(), py::arg("smooth") = 0.0,
+        py::arg("select") = py::none(), py::arg("smooth") = 0.0, py::arg("neutral") = py::none(),
         R"(Fits the mapping from a take to rig parameters, as `rigmap retarget` does.
 
 source: the take (a Sequence or a path). examples: the posed frames (a Sequence or an examples
 CSV `frame,<param>,...`, rows in any order). method: "auto" (the default: per output the
 candidate of least leave-one-out error) or one of the 18 "<solver>-<regularizer>-<kernel>".
 select="loo" picks hyperparameters by leave-one-out. smooth: the RTS smoother's time constant in
-seconds for apply() (0 = off). Keywords neighbors, alpha, beta, gamma (a number or "scale"),
+seconds for apply() (0 = off). neutral: the take's rest pose ("auto" or a frame number),
+recorded in the model for apply(neutral=...) on other takes, as `retarget --neutral`. Keywords neighbors, alpha, beta, gamma (a number or "scale"),
 degree, coef0, C, epsilon, tol, landmarks set a named method's hyperparameters. Releases the
 GIL.)");
   m.def("suggest", &suggest, py::arg("source"), py::arg("k") = 12, py::arg("examples") = py::none(),

@@ -35,6 +35,9 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
   }
   fitted.model.input_channels = source.channels;
   fitted.model.output_channels = output_channels;
+  if (spec.neutral.enabled()) {
+    fitted.model.neutral = take_neutral(source.values, source, spec.neutral, "the source");
+  }
   return fitted;
 }
 

@@ -121,6 +121,7 @@ Model model_from_json_impl(const nlohmann::json& j, const std::string& file);
 void read_extensions(const Reader& r, const json& j, const std::string& file, Model& m) {
   const long D = m.input_mean.size(), n = m.bias.size();
   if (j.contains("input_scale")) m.input_scale = r.vector("input_scale", D);
+  if (j.contains("neutral")) m.neutral = r.vector("neutral", D);
   if (j.contains("output_lower") || j.contains("output_upper")) {
     m.output_lower = r.vector("output_lower", n);
     m.output_upper = r.vector("output_upper", n);
@@ -192,9 +193,11 @@ json model_to_json(const Model& m) {
   j["feature_rank"] = m.feature_rank;
   j["svr_converged"] = m.svr_converged;
   // Method auto's pieces (version 2; a version-1 reader refuses the file instead of misreading it).
-  const bool extended = m.is_auto() || m.input_scale.size() > 0 || m.output_lower.size() > 0;
+  const bool extended = m.is_auto() || m.input_scale.size() > 0 || m.output_lower.size() > 0 ||
+                        m.neutral.size() > 0;
   if (extended) j["version"] = 2;
   if (m.input_scale.size() > 0) j["input_scale"] = vector_json(m.input_scale);
+  if (m.neutral.size() > 0) j["neutral"] = vector_json(m.neutral);
   if (m.output_lower.size() > 0) {
     j["output_lower"] = vector_json(m.output_lower);
     j["output_upper"] = vector_json(m.output_upper);

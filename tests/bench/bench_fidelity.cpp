@@ -34,7 +34,7 @@
 // rules for leaving ridge, group penalties by face region), --sparse-rules: those and more rules;
 // --half tuning|held-out: that half's cases only; --only-ablation-selection: of the selections,
 // only the ablations' (and today's loop); --variants A|B: only the variants whose name holds A or
-// B.
+// B. --cross-take: the neutral calibration across takes instead (run_cross_take below).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -53,6 +53,7 @@
 #include "retarget/evaluation_inputs.h"
 #include "retarget/metrics.h"
 #include "retarget/model.h"
+#include "retarget/neutral.h"
 #include "retarget/smoothing.h"
 #include "retarget/suggest.h"
 #include "retarget/suggest_strategies.h"
@@ -273,6 +274,232 @@ Case mesh_case(const std::string& name, uint64_t seed, const retarget::Sequence&
   return c;
 }
 
+// --cross-take: fit on one take of an actor, score another take of the same actor through the
+// same hidden rig (generated artist rigs, seeds 1..6; odd = tuning, even = held-out), with and
+// without neutral calibration (retarget/neutral.h). Two inputs: the takes as recorded (their
+// neutral difference is whatever the sessions had; the truth is the rig on the recorded values,
+// so calibration is scored against a truth that counts any neutral difference as expression),
+// and each take with its own tracker drift (per channel of the [0,1] curves, uniform in +-drift,
+// SplitMix64(seed, take), the recorded value plus the drift clamped to [0,1] as a tracker
+// clips; the truth is the rig on the recorded values). Labels: medoids on the fit take, l = 6, 8,
+// 12, 15. Scored on every valid frame of the other take; the same-take rows apply the model to
+// its own take with and without calibration (unlabelled valid frames).
+struct TakePair {
+  std::string fit, score;
+};
+
+retarget::Sequence with_drift(const retarget::Sequence& s, double drift, uint64_t seed) {
+  retarget::Sequence out = s;
+  if (drift <= 0) return out;
+  retarget::SplitMix64 rng(seed);
+  for (long j = 0; j < s.values.cols(); ++j) {
+    const double u = static_cast<double>(rng.next() >> 11) * 0x1.0p-53;  // [0, 1)
+    const bool unit = s.values.col(j).minCoeff() >= 0 && s.values.col(j).maxCoeff() <= 1;
+    if (!unit) continue;  // head and eye angles: no drift
+    const double d = drift * (2 * u - 1);
+    for (long i = 0; i < s.values.rows(); ++i) {
+      if (s.is_valid(static_cast<int>(i)))
+        out.values(i, j) = std::clamp(s.values(i, j) + d, 0.0, 1.0);
+    }
+  }
+  return out;
+}
+
+Eigen::MatrixXd clamp_unit(const Eigen::MatrixXd& X, const Eigen::MatrixXd& reference) {
+  Eigen::MatrixXd out = X;
+  for (long j = 0; j < X.cols(); ++j) {
+    if (reference.col(j).minCoeff() < 0 || reference.col(j).maxCoeff() > 1) continue;
+    out.col(j) = out.col(j).cwiseMax(0.0).cwiseMin(1.0);
+  }
+  return out;
+}
+
+int run_cross_take(const std::string& data, int every, int only_half) {
+  const double t_start = now();
+  const std::vector<TakePair> pairs = {{"alex_rom_3", "alex_rom_4"},
+                                       {"alex_rom_4", "alex_rom_3"},
+                                       {"S07-001", "S88-001"},
+                                       {"S88-001", "S07-001"}};
+  const std::vector<int> label_counts = {6, 8, 12, 15};
+  const std::vector<double> drifts = {0.0, 0.03};
+  const std::vector<std::string> methods = {"auto", "rls-none-linear", "rls-lle-rbf"};
+  // The calibrations: how the other take's inputs are moved before the model runs.
+  struct Calibration {
+    std::string name;
+    std::function<Eigen::MatrixXd(const Eigen::MatrixXd& X, const retarget::Sequence& take,
+                                  const Eigen::RowVectorXd& fit_neutral_auto,
+                                  const Eigen::RowVectorXd& fit_neutral_q25,
+                                  const Eigen::RowVectorXd& fit_neutral_first)>
+        apply;
+  };
+  retarget::NeutralOptions q25;
+  q25.quantile = 0.25;
+  auto first_valid = [](const Eigen::MatrixXd& X, const retarget::Sequence& take) {
+    for (int i = 0; i < take.num_frames(); ++i) {
+      if (take.is_valid(i)) return Eigen::RowVectorXd(X.row(i));
+    }
+    return Eigen::RowVectorXd(Eigen::RowVectorXd::Zero(X.cols()));
+  };
+  const std::vector<Calibration> calibrations = {
+      {"off", [](const Eigen::MatrixXd& X, const retarget::Sequence&, const Eigen::RowVectorXd&,
+                 const Eigen::RowVectorXd&, const Eigen::RowVectorXd&) { return X; }},
+      {"auto",
+       [](const Eigen::MatrixXd& X, const retarget::Sequence& t, const Eigen::RowVectorXd& n,
+          const Eigen::RowVectorXd&, const Eigen::RowVectorXd&) {
+         return retarget::calibrate(X, retarget::estimate_neutral(X, t.valid), n);
+       }},
+      {"auto, clamped to [0,1]",
+       [](const Eigen::MatrixXd& X, const retarget::Sequence& t, const Eigen::RowVectorXd& n,
+          const Eigen::RowVectorXd&, const Eigen::RowVectorXd&) {
+         return clamp_unit(retarget::calibrate(X, retarget::estimate_neutral(X, t.valid), n), X);
+       }},
+      {"auto, quantile 0.25",
+       [q25](const Eigen::MatrixXd& X, const retarget::Sequence& t, const Eigen::RowVectorXd&,
+             const Eigen::RowVectorXd& n, const Eigen::RowVectorXd&) {
+         return retarget::calibrate(X, retarget::estimate_neutral(X, t.valid, q25), n);
+       }},
+      {"first valid frame",
+       [first_valid](const Eigen::MatrixXd& X, const retarget::Sequence& t,
+                     const Eigen::RowVectorXd&, const Eigen::RowVectorXd&,
+                     const Eigen::RowVectorXd& n) {
+         return retarget::calibrate(X, first_valid(X, t), n);
+       }},
+  };
+  struct Row {
+    double rmse[4] = {0, 0, 0, 0};
+  };
+  // results[drift][half][method][calibration] summed over cases; ratio to off at l = 8; same take.
+  const size_t D = drifts.size(), M = methods.size(), C = calibrations.size();
+  std::vector<Row> sum(D * 2 * M * C), same(D * 2 * M * 2);
+  std::vector<double> ratio8(D * 2 * M * C, 0.0), worst8(D * 2 * M * C, 0.0);
+  std::vector<int> count(D * 2, 0);
+  double same_max_diff = 0;
+  auto at = [&](size_t d, size_t h, size_t m, size_t c) { return ((d * 2 + h) * M + m) * C + c; };
+  for (const TakePair& pair : pairs) {
+    const std::string fit_path = data + "/livelinkface/" + pair.fit + ".csv";
+    const std::string score_path = data + "/livelinkface/" + pair.score + ".csv";
+    if (!std::filesystem::exists(fit_path) || !std::filesystem::exists(score_path)) {
+      std::printf("skipping %s -> %s (missing)\n", pair.fit.c_str(), pair.score.c_str());
+      continue;
+    }
+    const retarget::Sequence fit_take = retarget::read_sequence(fit_path);
+    const retarget::Sequence score_take = retarget::read_sequence(score_path);
+    if (fit_take.channels != score_take.channels) {
+      std::printf("skipping %s -> %s (other channels)\n", pair.fit.c_str(), pair.score.c_str());
+      continue;
+    }
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+      const size_t h = seed % 2 == 1 ? 0 : 1;
+      if (only_half >= 0 && static_cast<int>(h) != only_half) continue;
+      const retarget::ArtistRig rig = retarget::generate_artist_rig(fit_take.channels, seed);
+      std::vector<double> rig_min, rig_max;
+      rig.ranges(rig_min, rig_max);
+      for (size_t d = 0; d < D; ++d) {
+        Case a = make_case(pair.fit, seed, with_drift(fit_take, drifts[d], 100 * seed + 1), every);
+        Case b =
+            make_case(pair.score, seed, with_drift(score_take, drifts[d], 100 * seed + 2), every);
+        a.truth = rig.evaluate(make_case("", 0, fit_take, every).source.values);
+        b.truth = rig.evaluate(make_case("", 0, score_take, every).source.values);
+        const Eigen::RowVectorXd na = retarget::estimate_neutral(a.source.values, a.source.valid);
+        const Eigen::RowVectorXd na25 =
+            retarget::estimate_neutral(a.source.values, a.source.valid, q25);
+        const Eigen::RowVectorXd na_first = first_valid(a.source.values, a.source);
+        ++count[d * 2 + h];
+        std::vector<int> b_rows;
+        for (int i = 0; i < b.source.num_frames(); ++i) {
+          if (b.source.is_valid(i)) b_rows.push_back(i);
+        }
+        const std::vector<int> rows15 = select_rows(a, "medoids", 15);
+        for (size_t li = 0; li < label_counts.size(); ++li) {
+          const int l = label_counts[li];
+          const std::vector<int> rows(rows15.begin(), rows15.begin() + l);
+          Eigen::MatrixXd Y(l, a.truth.cols());
+          for (int i = 0; i < l; ++i) Y.row(i) = a.truth.row(rows[static_cast<size_t>(i)]);
+          for (size_t m = 0; m < M; ++m) {
+            retarget::Model model;
+            if (methods[m] == "auto") {
+              retarget::AutoOptions o;
+              o.output_names = rig.names();
+              o.rig_min = rig_min;
+              o.rig_max = rig_max;
+              model = retarget::fit_auto(a.source.values, rows, Y, a.source.valid, o, nullptr,
+                                         a.source.channels);
+            } else {
+              model = retarget::fit(a.source.values, rows, Y, retarget::parse_method(methods[m]),
+                                    a.source.valid);
+            }
+            double off8 = 0;
+            for (size_t c = 0; c < C; ++c) {
+              const Eigen::MatrixXd X =
+                  calibrations[c].apply(b.source.values, b.source, na, na25, na_first);
+              Eigen::MatrixXd F = model.apply(X);
+              retarget::fill_invalid_rows(F, b.source.valid);
+              const double e = retarget::compare_rows(F, b.truth, b_rows).rmse;
+              sum[at(d, h, m, c)].rmse[li] += e;
+              if (l == 8) {
+                if (c == 0) off8 = e;
+                ratio8[at(d, h, m, c)] += e / off8;
+                worst8[at(d, h, m, c)] = std::max(worst8[at(d, h, m, c)], e / off8);
+              }
+            }
+            // The same take, calibration off and auto (onto its own neutral).
+            std::vector<uint8_t> labelled(static_cast<size_t>(a.source.num_frames()), 0);
+            for (int r : rows) labelled[static_cast<size_t>(r)] = 1;
+            std::vector<int> unl;
+            for (int i = 0; i < a.source.num_frames(); ++i) {
+              if (a.source.is_valid(i) && !labelled[static_cast<size_t>(i)]) unl.push_back(i);
+            }
+            Eigen::MatrixXd F0 = model.apply(a.source.values);
+            Eigen::MatrixXd F1 = model.apply(retarget::calibrate(
+                a.source.values, retarget::estimate_neutral(a.source.values, a.source.valid), na));
+            same_max_diff = std::max(same_max_diff, (F1 - F0).cwiseAbs().maxCoeff());
+            same[((d * 2 + h) * M + m) * 2 + 0].rmse[li] +=
+                retarget::compare_rows(F0, a.truth, unl).rmse;
+            same[((d * 2 + h) * M + m) * 2 + 1].rmse[li] +=
+                retarget::compare_rows(F1, a.truth, unl).rmse;
+          }
+        }
+        std::fprintf(stderr, "%s -> %s seed %llu drift %.2f done at %.0f s\n", pair.fit.c_str(),
+                     pair.score.c_str(), static_cast<unsigned long long>(seed), drifts[d],
+                     now() - t_start);
+      }
+    }
+  }
+  for (size_t h = 0; h < 2; ++h) {
+    for (size_t d = 0; d < D; ++d) {
+      const int k = count[d * 2 + h];
+      if (k == 0) continue;
+      std::printf("\n%s half (%s seeds), %s: %d cases; mean RMSE over cases\n",
+                  h == 0 ? "TUNING" : "HELD-OUT", h == 0 ? "odd" : "even",
+                  drifts[d] > 0 ? "each take with its own drift (+-0.03 per curve)"
+                                : "the takes as recorded",
+                  k);
+      std::printf(
+          "| take | method | neutral | RMSE l=6 | l=8 | l=12 | l=15 | vs off l=8: mean | worst "
+          "|\n|---|---|---|---|---|---|---|---|---|\n");
+      for (size_t m = 0; m < M; ++m) {
+        for (size_t c = 0; c < C; ++c) {
+          const Row& r = sum[at(d, h, m, c)];
+          std::printf("| other | %s | %s | %.4f | %.4f | %.4f | %.4f | %.3f | %.3f |\n",
+                      methods[m].c_str(), calibrations[c].name.c_str(), r.rmse[0] / k,
+                      r.rmse[1] / k, r.rmse[2] / k, r.rmse[3] / k, ratio8[at(d, h, m, c)] / k,
+                      worst8[at(d, h, m, c)]);
+        }
+        for (size_t c = 0; c < 2; ++c) {
+          const Row& r = same[((d * 2 + h) * M + m) * 2 + c];
+          std::printf("| same | %s | %s | %.4f | %.4f | %.4f | %.4f | | |\n", methods[m].c_str(),
+                      c == 0 ? "off" : "auto", r.rmse[0] / k, r.rmse[1] / k, r.rmse[2] / k,
+                      r.rmse[3] / k);
+        }
+      }
+    }
+  }
+  std::printf(
+      "\nsame take, calibration onto its own neutral: largest |difference| of any output %.3g; "
+      "total %.0f s%s\n",
+      same_max_diff, now() - t_start, every > 1 ? " (takes subsampled)" : "");
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -287,6 +514,7 @@ int main(int argc, char** argv) {
   bool sparse_decision = false, sparse_rules = false, only_ablation_selection = false;
   std::string only_variants;  // --variants A|B: the variants whose name holds A or B
   int only_half = -1;         // 0 tuning (odd seeds), 1 held-out (even seeds)
+  bool cross_take = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--data" && i + 1 < argc)
@@ -327,6 +555,8 @@ int main(int argc, char** argv) {
       only_ablation_selection = true;
     else if (a == "--variants" && i + 1 < argc)
       only_variants = argv[++i];
+    else if (a == "--cross-take")
+      cross_take = true;
     else if (a == "--half" && i + 1 < argc && std::string(argv[i + 1]) == "tuning" && ++i)
       only_half = 0;
     else if (a == "--half" && i + 1 < argc && std::string(argv[i + 1]) == "held-out" && ++i)
@@ -338,10 +568,12 @@ int main(int argc, char** argv) {
                    "[--ablations] [--old-ablations] [--ablation-selection NAME] "
                    "[--smooth SECONDS] [--sparse-ablations] [--smoothing] [--no-clean] "
                    "[--clean-sigma FRAMES] [--sparse-decision] [--sparse-rules] "
-                   "[--half tuning|held-out] [--only-ablation-selection] [--variants TEXT]\n");
+                   "[--half tuning|held-out] [--only-ablation-selection] [--variants TEXT] "
+                   "[--cross-take]\n");
       return 2;
     }
   }
+  if (cross_take) return run_cross_take(data, every, only_half);
   const double t_start = now();
   std::vector<Case> cases;
   const std::vector<std::string> takes = {"S07-001",    "S88-001", "alex_rom_3",

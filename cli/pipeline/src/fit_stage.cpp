@@ -70,6 +70,9 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
                Manifest& manifest) {
   const auto start = std::chrono::steady_clock::now();
   const Examples examples = load_examples(job, src, options, manifest);
+  if (job.neutral.enabled()) {  // a frame of the source: refused before any fit
+    retarget::take_neutral(src.values, src, job.neutral, resolve(job, job.source));
+  }
   const auto slugs = method_slugs(job);
   fs::create_directories(fs::path(options.out_dir) / job.models_dir);
   fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
@@ -97,6 +100,7 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     smooth_seconds = settings.smooth_seconds;
     spec.auto_options.rig_min = ranges.min;
     spec.auto_options.rig_max = ranges.max;
+    spec.neutral = job.neutral;
     const retarget::FittedMethod result =
         retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec);
     const retarget::Model& model = result.model;

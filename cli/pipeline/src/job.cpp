@@ -41,7 +41,7 @@ void read_source_options(const json& source, retarget::ReadOptions& read,
                          std::vector<std::string>& problems) {
   check_known_keys(source, "source.",
                    {"sequence", "rig", "video", "fps", "scale", "audio", "audio_offset",
-                    "min_confidence", "face", "mirror", "swap"},
+                    "min_confidence", "face", "mirror", "swap", "neutral"},
                    problems);
   auto number = [&](const char* key, double low, double high, const char* expected, double& out) {
     if (!source.contains(key)) return;
@@ -101,6 +101,24 @@ void read_source_options(const json& source, retarget::ReadOptions& read,
   }
 }
 
+// source.neutral: "auto" or a frame number (retarget/neutral.h).
+void read_neutral(const json& v, retarget::NeutralSpec& neutral,
+                  std::vector<std::string>& problems) {
+  try {
+    if (v.is_string()) {
+      neutral = retarget::parse_neutral(v.get<std::string>(), "source.neutral");
+      return;
+    }
+    if (v.is_number_integer()) {
+      neutral = retarget::parse_neutral(v.dump(), "source.neutral");
+      return;
+    }
+  } catch (const retarget::InputError&) {  // a negative frame: the problem below
+  }
+  problems.push_back(
+      "source.neutral: expected \"auto\" or a frame number (an integer >= 0), found " + v.dump());
+}
+
 }  // namespace
 
 void check_known_keys(const json& object, const std::string& where,
@@ -139,6 +157,8 @@ json JobSpec::to_json() const {
     for (const auto& [a, b] : source_read.swap) pairs.push_back(a + "," + b);
     source["swap"] = pairs;
   }
+  if (neutral.kind == retarget::NeutralSpec::Kind::kAuto) source["neutral"] = "auto";
+  if (neutral.kind == retarget::NeutralSpec::Kind::kFrame) source["neutral"] = neutral.frame;
   j["source"] = source;
   if (!data_root.empty()) j["data_root"] = data_root;
   j["character"] = character;
@@ -217,6 +237,7 @@ JobSpec read_job(const std::string& path) {
       job.has_audio_offset = s.contains("audio_offset");
       get(s, "audio_offset", job.audio_offset, "source.", problems);
       read_source_options(s, job.source_read, problems);
+      if (s.contains("neutral")) read_neutral(s["neutral"], job.neutral, problems);
     } else {
       problems.push_back("source: expected a path or {\"sequence\": ..., \"rig\": ...}");
     }

@@ -14,6 +14,7 @@
 #include "retarget/method.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
+#include "retarget/neutral.h"
 #include "sequence/sequence.h"
 
 namespace retarget {
@@ -24,6 +25,7 @@ struct FitSpec {
   MethodOptions options;        // a contract method's options (auto ignores them)
   bool select_loo = false;      // tune the contract method's options by leave-one-out (select.h)
   AutoOptions auto_options;     // auto's candidates
+  NeutralSpec neutral;          // set: the model records the source's neutral (neutral.h)
 };
 
 struct FittedMethod {

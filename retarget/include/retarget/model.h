@@ -39,6 +39,8 @@ struct Model {
   Eigen::RowVectorXd input_scale;   // 1 x D: apply() multiplies X's columns by it first
   Eigen::RowVectorXd output_lower;  // 1 x n: apply() clamps each output to [lower, upper]
   Eigen::RowVectorXd output_upper;
+  // The fit take's neutral, 1 x D (retarget/neutral.h: `apply --neutral` calibrates onto it).
+  Eigen::RowVectorXd neutral;
   // A composite model: part p computes the outputs part_outputs[p] (its own outputs in that
   // order); part_labels[p] says what it is. bias then holds n zeros (for output_dim()).
   std::vector<Model> parts;

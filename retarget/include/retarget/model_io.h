@@ -12,6 +12,7 @@
 //     "fit_frames", "num_labels", "feature_rank", "svr_converged",
 //     version 2: "input_scale": [D], "output_lower"/"output_upper": [n],
 //                "parts": [{"label", "outputs": [indices], "model": {...}}] (method "auto"),
+//                "neutral": [D] (the fit take's neutral, retarget/neutral.h),
 //     "caption": "..."        (optional: a job method's caption),
 //     "selection": {...}      (optional: what --select loo chose),
 //     "auto_choices": [...]   (optional: what method auto chose per output),

@@ -12,6 +12,7 @@
 #include "pipeline/review_options.h"
 #include "pipeline/sequence_options.h"
 #include "retarget/method_options.h"
+#include "retarget/neutral.h"
 #include "sequence/sequence_io.h"
 
 namespace pipeline {
@@ -36,6 +37,9 @@ struct JobSpec {
   // source.fps, source.scale ("auto" or a factor), source.min_confidence, source.face: how the
   // source sequence is read, as --fps, --scale, --min-confidence and --face do on the command line.
   retarget::ReadOptions source_read = default_source_read();
+  // source.neutral: "auto" or a frame number; each method's model records the source's neutral,
+  // for `rigmap apply --neutral` on other takes (retarget/neutral.h).
+  retarget::NeutralSpec neutral;
   // source.audio: the performance's sound in the video ("" = source.video's own, if it has
   // one); source.audio_offset: seconds from the take's first frame to the audio's start (without
   // it, by timecode: render/audio.h).
