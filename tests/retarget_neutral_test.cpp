@@ -42,20 +42,25 @@ std::string message_of(const std::function<void()>& f) {
 
 }  // namespace
 
-TEST(Neutral, AutoIsTheMedianOfTheLeastActiveFrames) {
+TEST(Neutral, AutoIsALowQuantileOfTheLeastActiveFrames) {
   const retarget::Sequence s = take_with_rest();
   // 10% of 40 valid frames = 4 resting frames: rows 0, 3, 6, 9 (jitter 0) are the least active,
-  // ties kept in row order; their median per channel is the rest pose itself.
+  // ties kept in row order; their 5% quantile (the least of 4) per channel is the rest pose.
   const Eigen::RowVectorXd n = retarget::estimate_neutral(s.values, {});
   ASSERT_EQ(n.size(), 3);
   EXPECT_DOUBLE_EQ(n(0), 0.05);
   EXPECT_DOUBLE_EQ(n(1), 0.10);
   EXPECT_DOUBLE_EQ(n(2), 0.0);
   // Half the frames resting (rows 0..9 and the 10 least active expressions): the median (the
-  // lower of the two middle values) of channel 0 over 20 frames is the largest resting value.
+  // lower of the two middle values) of channel 0 over 20 frames is the largest resting value;
+  // the default quantile, 0.05, the order statistic floor(0.05 x 19) = 0, the least.
   retarget::NeutralOptions half;
   half.rest_fraction = 0.5;
+  EXPECT_DOUBLE_EQ(retarget::estimate_neutral(s.values, {}, half)(0), 0.05);
+  half.quantile = 0.5;
   EXPECT_DOUBLE_EQ(retarget::estimate_neutral(s.values, {}, half)(0), 0.05 + 0.002);
+  half.quantile = 0.25;  // floor(0.25 x 19) = 4: past the four values 0.05, at the first 0.051
+  EXPECT_DOUBLE_EQ(retarget::estimate_neutral(s.values, {}, half)(0), 0.05 + 0.001);
   // The lowest quantile is the least value over the resting frames.
   retarget::NeutralOptions low;
   low.rest_fraction = 0.5;

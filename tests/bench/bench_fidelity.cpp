@@ -323,47 +323,53 @@ int run_cross_take(const std::string& data, int every, int only_half) {
   const std::vector<int> label_counts = {6, 8, 12, 15};
   const std::vector<double> drifts = {0.0, 0.03};
   const std::vector<std::string> methods = {"auto", "rls-none-linear", "rls-lle-rbf"};
-  // The calibrations: how the other take's inputs are moved before the model runs.
+  // The calibrations: how the other take's inputs are moved before the model runs: off, the
+  // first valid frame of each take as its neutral (a frame that is not a rest pose), or
+  // estimate_neutral with these constants (the resting share, the quantile), clamped to [0,1]
+  // or not.
   struct Calibration {
     std::string name;
-    std::function<Eigen::MatrixXd(const Eigen::MatrixXd& X, const retarget::Sequence& take,
-                                  const Eigen::RowVectorXd& fit_neutral_auto,
-                                  const Eigen::RowVectorXd& fit_neutral_q25,
-                                  const Eigen::RowVectorXd& fit_neutral_first)>
-        apply;
+    bool first_frame = false;
+    retarget::NeutralOptions options;
+    bool clamp = false;
+    bool off = false;
   };
-  retarget::NeutralOptions q25;
-  q25.quantile = 0.25;
-  auto first_valid = [](const Eigen::MatrixXd& X, const retarget::Sequence& take) {
-    for (int i = 0; i < take.num_frames(); ++i) {
-      if (take.is_valid(i)) return Eigen::RowVectorXd(X.row(i));
+  auto estimated = [](double share, double quantile, bool clamp) {
+    Calibration c;
+    char name[96];
+    std::snprintf(name, sizeof name, "auto: quantile %.2f of the %.0f%% least active%s", quantile,
+                  100 * share, clamp ? ", clamped to [0,1]" : "");
+    c.name = name;
+    c.options.rest_fraction = share;
+    c.options.quantile = quantile;
+    c.clamp = clamp;
+    return c;
+  };
+  std::vector<Calibration> calibrations(1);
+  calibrations[0].name = "off";
+  calibrations[0].off = true;
+  for (const auto& [share, quantile] : std::vector<std::pair<double, double>>{
+           {0.1, 0.5}, {0.1, 0.25}, {0.1, 0.05}, {0.1, 0.0}, {1.0, 0.02}}) {
+    calibrations.push_back(estimated(share, quantile, false));
+  }
+  calibrations.push_back(estimated(0.1, 0.05, true));
+  calibrations.push_back({});
+  calibrations.back().name = "first valid frame";
+  calibrations.back().first_frame = true;
+  auto neutral_of = [](const Calibration& c, const Eigen::MatrixXd& X,
+                       const retarget::Sequence& take) -> Eigen::RowVectorXd {
+    if (c.first_frame) {
+      for (int i = 0; i < take.num_frames(); ++i) {
+        if (take.is_valid(i)) return X.row(i);
+      }
     }
-    return Eigen::RowVectorXd(Eigen::RowVectorXd::Zero(X.cols()));
+    return retarget::estimate_neutral(X, take.valid, c.options);
   };
-  const std::vector<Calibration> calibrations = {
-      {"off", [](const Eigen::MatrixXd& X, const retarget::Sequence&, const Eigen::RowVectorXd&,
-                 const Eigen::RowVectorXd&, const Eigen::RowVectorXd&) { return X; }},
-      {"auto",
-       [](const Eigen::MatrixXd& X, const retarget::Sequence& t, const Eigen::RowVectorXd& n,
-          const Eigen::RowVectorXd&, const Eigen::RowVectorXd&) {
-         return retarget::calibrate(X, retarget::estimate_neutral(X, t.valid), n);
-       }},
-      {"auto, clamped to [0,1]",
-       [](const Eigen::MatrixXd& X, const retarget::Sequence& t, const Eigen::RowVectorXd& n,
-          const Eigen::RowVectorXd&, const Eigen::RowVectorXd&) {
-         return clamp_unit(retarget::calibrate(X, retarget::estimate_neutral(X, t.valid), n), X);
-       }},
-      {"auto, quantile 0.25",
-       [q25](const Eigen::MatrixXd& X, const retarget::Sequence& t, const Eigen::RowVectorXd&,
-             const Eigen::RowVectorXd& n, const Eigen::RowVectorXd&) {
-         return retarget::calibrate(X, retarget::estimate_neutral(X, t.valid, q25), n);
-       }},
-      {"first valid frame",
-       [first_valid](const Eigen::MatrixXd& X, const retarget::Sequence& t,
-                     const Eigen::RowVectorXd&, const Eigen::RowVectorXd&,
-                     const Eigen::RowVectorXd& n) {
-         return retarget::calibrate(X, first_valid(X, t), n);
-       }},
+  auto calibrated = [&](const Calibration& c, const Eigen::MatrixXd& X,
+                        const retarget::Sequence& take, const Eigen::RowVectorXd& fit_neutral) {
+    if (c.off) return X;
+    const Eigen::MatrixXd out = retarget::calibrate(X, neutral_of(c, X, take), fit_neutral);
+    return c.clamp ? clamp_unit(out, X) : out;
   };
   struct Row {
     double rmse[4] = {0, 0, 0, 0};
@@ -400,10 +406,10 @@ int run_cross_take(const std::string& data, int every, int only_half) {
             make_case(pair.score, seed, with_drift(score_take, drifts[d], 100 * seed + 2), every);
         a.truth = rig.evaluate(make_case("", 0, fit_take, every).source.values);
         b.truth = rig.evaluate(make_case("", 0, score_take, every).source.values);
-        const Eigen::RowVectorXd na = retarget::estimate_neutral(a.source.values, a.source.valid);
-        const Eigen::RowVectorXd na25 =
-            retarget::estimate_neutral(a.source.values, a.source.valid, q25);
-        const Eigen::RowVectorXd na_first = first_valid(a.source.values, a.source);
+        std::vector<Eigen::RowVectorXd> fit_neutral;
+        for (const Calibration& cal : calibrations) {
+          fit_neutral.push_back(neutral_of(cal, a.source.values, a.source));
+        }
         ++count[d * 2 + h];
         std::vector<int> b_rows;
         for (int i = 0; i < b.source.num_frames(); ++i) {
@@ -431,7 +437,7 @@ int run_cross_take(const std::string& data, int every, int only_half) {
             double off8 = 0;
             for (size_t c = 0; c < C; ++c) {
               const Eigen::MatrixXd X =
-                  calibrations[c].apply(b.source.values, b.source, na, na25, na_first);
+                  calibrated(calibrations[c], b.source.values, b.source, fit_neutral[c]);
               Eigen::MatrixXd F = model.apply(X);
               retarget::fill_invalid_rows(F, b.source.valid);
               const double e = retarget::compare_rows(F, b.truth, b_rows).rmse;
@@ -451,7 +457,8 @@ int run_cross_take(const std::string& data, int every, int only_half) {
             }
             Eigen::MatrixXd F0 = model.apply(a.source.values);
             Eigen::MatrixXd F1 = model.apply(retarget::calibrate(
-                a.source.values, retarget::estimate_neutral(a.source.values, a.source.valid), na));
+                a.source.values, retarget::estimate_neutral(a.source.values, a.source.valid),
+                retarget::estimate_neutral(a.source.values, a.source.valid)));
             same_max_diff = std::max(same_max_diff, (F1 - F0).cwiseAbs().maxCoeff());
             same[((d * 2 + h) * M + m) * 2 + 0].rmse[li] +=
                 retarget::compare_rows(F0, a.truth, unl).rmse;

@@ -38,10 +38,12 @@ struct NeutralSpec {
 // otherwise: "--neutral: expected \"auto\" or a frame number (an integer >= 0), found 'x'".
 NeutralSpec parse_neutral(const std::string& text, const std::string& where);
 
-// The auto estimator's constants.
+// The auto estimator's constants, chosen on the tuning half of the fidelity benchmark's
+// cross-take cases (docs/benchmarks.md): a low quantile follows a tracker's offset and is stable
+// across takes of one actor, where the median of the resting frames follows what they express.
 struct NeutralOptions {
   double rest_fraction = 0.1;  // the share of the valid frames that counts as resting
-  double quantile = 0.5;       // per channel, this quantile over the resting frames
+  double quantile = 0.05;      // per channel, this quantile over the resting frames
 };
 
 // The auto estimator. Each valid frame's activity is the sum of its values' magnitudes (a
