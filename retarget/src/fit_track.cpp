@@ -13,6 +13,8 @@ namespace retarget {
 FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const Eigen::MatrixXd& labels,
                         const std::vector<std::string>& output_channels, const FitSpec& spec) {
+  // The adjustments name outputs: refused before the fit when they name one the labels lack.
+  std::vector<OutputAdjustment> adjustments = bind_adjustments(spec.adjustments, output_channels);
   const std::vector<uint8_t> valid = valid_flags(source);
   FittedMethod fitted;
   if (spec.method == "auto") {
@@ -35,6 +37,7 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
   }
   fitted.model.input_channels = source.channels;
   fitted.model.output_channels = output_channels;
+  fitted.model.adjustments = std::move(adjustments);
   return fitted;
 }
 

@@ -244,7 +244,9 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
     throw InputError("source: found " + std::to_string(X.cols()) + " channels, the model expects " +
                      std::to_string(input_dim()));
   }
-  if (input_scale.size() > 0 || is_auto() || output_lower.size() > 0) return apply_extended(X);
+  if (input_scale.size() > 0 || is_auto() || output_lower.size() > 0 || !adjustments.empty()) {
+    return apply_extended(X);
+  }
   Eigen::MatrixXd F(X.rows(), output_dim());
   KernelParams k = detail::kernel_params(options, options.gamma);
   // Row blocks so that an N x m kernel matrix is never held at once.
@@ -291,6 +293,7 @@ Eigen::MatrixXd Model::apply_extended(const Eigen::MatrixXd& X) const {
     plain.input_scale.resize(0);
     plain.output_lower.resize(0);
     plain.output_upper.resize(0);
+    plain.adjustments.clear();
     if (input_scale.size() > 0) {
       F = plain.apply((X.array().rowwise() * input_scale.array()).matrix());
     } else {
@@ -302,6 +305,7 @@ Eigen::MatrixXd Model::apply_extended(const Eigen::MatrixXd& X) const {
       F.col(j) = F.col(j).cwiseMax(output_lower(j)).cwiseMin(output_upper(j));
     }
   }
+  apply_adjustments(adjustments, F);
   return F;
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "adjustments_json.h"
 #include "base/atomic_file.h"
 #include "sequence/error.h"
 
@@ -160,6 +161,31 @@ void read_extensions(const Reader& r, const json& j, const std::string& file, Mo
   }
 }
 
+// The names adjustments are keyed by: the output channels, else "p0", "p1", ... (as apply names
+// the columns of a track).
+std::vector<std::string> adjustment_names(const Model& m) {
+  std::vector<std::string> names = m.output_channels;
+  if (names.empty()) {
+    for (int j = 0; j < m.output_dim(); ++j) names.push_back("p" + std::to_string(j));
+  }
+  return names;
+}
+
+// Version 3: the adjustments after the model (retarget/adjustments.h).
+void read_adjustments(const json& j, const std::string& file, Model& m) {
+  if (!j.contains("adjustments")) return;
+  AdjustmentSpec spec;
+  try {
+    spec = detail::adjustments_from_json(j.at("adjustments"));
+  } catch (const detail::AdjustmentKeyError& e) {
+    throw InputError(
+        file, 0, 0,
+        "key '" + detail::adjustment_key_path("adjustments", e.steps) + "': " + e.message);
+  }
+  for (AdjustmentEntry& e : spec.entries) e.where = file + ": key 'adjustments." + e.output + "'";
+  m.adjustments = bind_adjustments(spec, adjustment_names(m));
+}
+
 json model_to_json(const Model& m) {
   const MethodOptions& o = m.options;
   json j;
@@ -209,6 +235,11 @@ json model_to_json(const Model& m) {
     }
     j["parts"] = parts;
   }
+  // Version 3: a reader of versions 1 and 2 refuses the file rather than drop the adjustments.
+  if (!m.adjustments.empty()) {
+    j["version"] = 3;
+    j["adjustments"] = detail::adjustments_to_json(m.adjustments, adjustment_names(m));
+  }
   return j;
 }
 
@@ -219,7 +250,7 @@ Model model_from_json_impl(const json& j, const std::string& file) {
     r.fail("format", j.at("format").dump(), "\"rigmap-model\"");
   }
   const int version = r.integer(j, "version", "version");
-  if (version != 1 && version != 2) r.fail("version", j.at("version").dump(), "1 or 2");
+  if (version < 1 || version > 3) r.fail("version", j.at("version").dump(), "1, 2 or 3");
   Model m;
   const json& o = r.at(j, "options", "options");
   try {
@@ -262,7 +293,8 @@ Model model_from_json_impl(const json& j, const std::string& file) {
   }
   m.landmarks = r.matrix("landmarks", D);
   m.weights = r.matrix("weights", n);
-  if (version == 2) read_extensions(r, j, file, m);
+  if (version >= 2) read_extensions(r, j, file, m);
+  read_adjustments(j, file, m);
   if (m.is_auto()) {
     m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
     m.num_labels = r.integer(j, "num_labels", "num_labels");

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "retarget/adjustments.h"
 #include "retarget/auto_method.h"
 #include "retarget/method.h"
 #include "retarget/model.h"
@@ -24,6 +25,8 @@ struct FitSpec {
   MethodOptions options;        // a contract method's options (auto ignores them)
   bool select_loo = false;      // tune the contract method's options by leave-one-out (select.h)
   AutoOptions auto_options;     // auto's candidates
+  // Saved in the model, applied after it (adjustments.h); bound to the outputs before the fit.
+  AdjustmentSpec adjustments;
 };
 
 struct FittedMethod {
@@ -33,7 +36,8 @@ struct FittedMethod {
 };
 
 // `rows` are the labelled rows of `source` (labelled_frames.h), `labels` their values (rows x
-// outputs) named by `output_channels`. Throws InputError / std::invalid_argument as fit() does.
+// outputs) named by `output_channels`. Throws InputError / std::invalid_argument as fit() does,
+// and InputError before any fit for spec.adjustments naming an output not in `output_channels`.
 FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const Eigen::MatrixXd& labels,
                         const std::vector<std::string>& output_channels, const FitSpec& spec);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "retarget/adjustments.h"
 #include "retarget/method.h"
 
 namespace retarget {
@@ -39,6 +40,8 @@ struct Model {
   Eigen::RowVectorXd input_scale;   // 1 x D: apply() multiplies X's columns by it first
   Eigen::RowVectorXd output_lower;  // 1 x n: apply() clamps each output to [lower, upper]
   Eigen::RowVectorXd output_upper;
+  // Adjustments after the model and its clamp (retarget/adjustments.h): empty, or one per output.
+  std::vector<OutputAdjustment> adjustments;
   // A composite model: part p computes the outputs part_outputs[p] (its own outputs in that
   // order); part_labels[p] says what it is. bias then holds n zeros (for output_dim()).
   std::vector<Model> parts;

@@ -1,7 +1,8 @@
 #pragma once
 // Saving and loading a fitted retarget::Model as JSON: what `rigmap retarget --model-out` and a
 // job's fit stage write, and what `rigmap apply` reads. The file:
-//   { "format": "rigmap-model", "version": 1 (2 when any version-2 key below is present),
+//   { "format": "rigmap-model", "version": 1 (2 when any version-2 key below is present, 3 with
+//     "adjustments"),
 //     "method": "rls-lle-rbf",
 //     "options": { "solver", "regularizer", "kernel", "neighbors", "alpha", "beta", "gamma",
 //                  "degree", "coef0", "C", "epsilon", "tol", "landmarks", "lle_reg" },
@@ -12,6 +13,8 @@
 //     "fit_frames", "num_labels", "feature_rank", "svr_converged",
 //     version 2: "input_scale": [D], "output_lower"/"output_upper": [n],
 //                "parts": [{"label", "outputs": [indices], "model": {...}}] (method "auto"),
+//     version 3: "adjustments": {output name: {"gain", "offset", "min", "max", "curve"}}
+//                (retarget/adjustments.h; the outputs whose adjustment is not the identity),
 //     "caption": "..."        (optional: a job method's caption),
 //     "selection": {...}      (optional: what --select loo chose),
 //     "auto_choices": [...]   (optional: what method auto chose per output),
