@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "adjust_flags.h"
 #include "commands.h"
 #include "pipeline/sequence_options.h"
 #include "retarget/fit_track.h"
@@ -28,6 +29,7 @@ struct ApplyOptions {
   std::string model, source, output;
   double smooth = -1;  // < 0: what the model was fitted with
   retarget::ReadOptions read;
+  AdjustFlags adjust;  // laid over the model's adjustments
 };
 
 struct SuggestOptions {
@@ -39,14 +41,20 @@ struct SuggestOptions {
 
 void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_track_output(o.output, {o.source, o.model}, "-o");
-  const retarget::Model model = retarget::load_model(o.model);
-  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
-  retarget::check_solver_range(source, o.source);
-  const Eigen::MatrixXd X = retarget::model_inputs(model, source, o.source);
+  const retarget::AdjustmentSpec adjust = adjustment_spec(o.adjust);
+  retarget::Model model = retarget::load_model(o.model);
   std::vector<std::string> channels = model.output_channels;
   if (channels.empty()) {
     for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
   }
+  if (o.adjust.clear || !adjust.empty()) {
+    model.adjustments = retarget::bind_adjustments(
+        adjust, channels,
+        o.adjust.clear ? std::vector<retarget::OutputAdjustment>{} : model.adjustments);
+  }
+  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
+  retarget::check_solver_range(source, o.source);
+  const Eigen::MatrixXd X = retarget::model_inputs(model, source, o.source);
   const double smooth = o.smooth >= 0 ? o.smooth : retarget::model_smooth_seconds(o.model);
   const Eigen::MatrixXd F = retarget::apply_to_track(model, X, source, smooth);
   retarget::write_sequence(retarget::output_track(source, F, channels), o.output);
@@ -54,6 +62,9 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
     std::printf("%s: %s on %d frames -> %s (%d channels)\n", o.model.c_str(),
                 model.method().c_str(), source.num_frames(), o.output.c_str(),
                 static_cast<int>(channels.size()));
+    for (const std::string& line : retarget::adjustment_lines(model.adjustments, channels)) {
+      std::printf("adjusted: %s\n", line.c_str());
+    }
   }
 }
 
@@ -95,6 +106,7 @@ void add_apply_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
         ->required();
     add_source_flags(cmd, opt->read);
+    add_adjust_flags(cmd, opt->adjust, true);
     cmd->add_option("--smooth", opt->smooth,
                     "Temporal smoothing in seconds (default: the model's, as retarget used)")
         ->check(CLI::NonNegativeNumber);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "adjust_flags.h"
 #include "commands.h"
 #include "pipeline/sequence_options.h"
 #include "retarget/extrapolation.h"
@@ -38,6 +39,7 @@ struct RetargetOptions {
   // The hyperparameter flags given (--alpha 0.5 ...), as typed: retarget's option parser reads
   // them (retarget/method_options.h), as it reads a job's options and Python's keywords.
   std::vector<std::pair<std::string, std::string>> method_flags;
+  AdjustFlags adjust;  // --adjust, --adjustments
 };
 
 // --method NAME (one of the 18) or --solver/--regularizer/--kernel pick a contract method;
@@ -97,6 +99,10 @@ void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
       std::printf("  %s\n", line.c_str());
     }
   }
+  for (const std::string& line :
+       retarget::adjustment_lines(model.adjustments, model.output_channels)) {
+    std::printf("adjusted: %s\n", line.c_str());
+  }
   if (smooth > 0) std::printf("smoothed: RTS, tau = %g s\n", smooth);
   if (!model.svr_converged) {
     std::printf("warning: SMO stopped before reaching --tol %g for some output\n",
@@ -121,6 +127,7 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
   }
   retarget::FitSpec spec = fit_spec(o);
+  spec.adjustments = adjustment_spec(o.adjust);  // bound to the outputs before the fit
   if (!o.rig.empty() && spec.method != "auto") {
     throw UsageError("--rig is used by --method auto only");
   }
@@ -247,6 +254,7 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         "Also write, per frame, the distance to the nearest labelled frame over the "
         "labels' spread (CSV; above 1 the mapping is extrapolating: pose such a frame)");
     add_source_flags(cmd, opt->read);
+    add_adjust_flags(cmd, opt->adjust, false);
     cmd->add_option("--smooth", opt->smooth,
                     "Temporal smoothing: RTS smoother time constant in seconds (0 = off, the "
                     "default)")

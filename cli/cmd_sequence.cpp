@@ -119,6 +119,12 @@ void print_model_info(const std::string& path) {
   for (const std::string& line : retarget::output_map_lines(model)) {
     std::printf("    %s\n", line.c_str());
   }
+  const std::vector<std::string> adjusted =
+      retarget::adjustment_lines(model.adjustments, model.output_channels);
+  if (!adjusted.empty()) {
+    std::printf("  adjustments after the model (y' = curve(clamp(gain*y + offset, min, max))):\n");
+    for (const std::string& line : adjusted) std::printf("    %s\n", line.c_str());
+  }
 }
 
 void run_info(const InfoOptions& options, const GlobalOptions& global) {

@@ -51,6 +51,11 @@ struct PyModel {
 // The notes `rigmap retarget --model-out` writes beside the model (so save() gives its bytes).
 retarget::ModelFileNotes notes_of(const PyModel& model);
 
+// An `adjust=` keyword (retarget/adjustments.h): None (none), a dict {output: {"gain", "offset",
+// "min", "max", "curve"}}, or a str "OUTPUT:KEY=VALUE,..." as --adjust takes, or a list of them.
+// Throws rigmap.InputError naming `adjust` and the key.
+retarget::AdjustmentSpec adjustment_argument(const py::object& value);
+
 // A rig (rigmap.Rig): immutable, shared by the panels and tracks that use it.
 struct PyRig {
   std::shared_ptr<const rig::Rig> rig;

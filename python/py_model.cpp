@@ -18,6 +18,52 @@ retarget::ModelFileNotes notes_of(const PyModel& m) {
   return retarget::model_notes(fitted, m.smooth_seconds);
 }
 
+retarget::AdjustmentSpec adjustment_argument(const py::object& value) {
+  retarget::AdjustmentSpec spec;
+  if (value.is_none()) return spec;
+  if (py::isinstance<py::dict>(value)) {
+    std::string text;
+    try {
+      text = py::module_::import("json").attr("dumps")(value).cast<std::string>();
+    } catch (const py::error_already_set& e) {
+      throw retarget::InputError("adjust", 0, 0,
+                                 std::string("expected numbers and lists only: ") + e.what());
+    }
+    return retarget::parse_adjustments_json(text, "", "adjust", false);
+  }
+  if (py::isinstance<py::str>(value)) {
+    return retarget::parse_adjust_flag(value.cast<std::string>(), "adjust");
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    for (const py::handle item : value) {
+      if (!py::isinstance<py::str>(item)) {
+        throw retarget::InputError("adjust", 0, 0,
+                                   "expected \"OUTPUT:KEY=VALUE,...\" strings in the list, found " +
+                                       py::repr(item).cast<std::string>());
+      }
+      spec.append(retarget::parse_adjust_flag(item.cast<std::string>(), "adjust"));
+    }
+    return spec;
+  }
+  throw retarget::InputError("adjust", 0, 0,
+                             "expected a dict {output: {gain, offset, min, max, curve}}, a str "
+                             "\"OUTPUT:KEY=VALUE,...\" or a list of them, found " +
+                                 py::repr(value).cast<std::string>());
+}
+
+namespace {
+
+// The model's outputs by name, or "p0", "p1", ... (as apply() names the track's channels).
+std::vector<std::string> output_names(const retarget::Model& model) {
+  std::vector<std::string> channels = model.output_channels;
+  if (channels.empty()) {
+    for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
+  }
+  return channels;
+}
+
+}  // namespace
+
 void bind_model(py::module_& m) {
   py::class_<PyModel> model(m, "Model",
                             R"(A fitted mapping from a take's channels to rig parameters.
@@ -27,7 +73,14 @@ at fit time get exactly the fit's result. save() writes the file `rigmap retarge
 writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)");
   model.def(
       "apply",
-      [](const PyModel& self, const py::object& source_arg, const py::object& smooth) {
+      [](const PyModel& self, const py::object& source_arg, const py::object& smooth,
+         const py::object& adjust) {
+        const retarget::AdjustmentSpec spec = adjustment_argument(adjust);
+        const std::vector<std::string> channels = output_names(self.model);
+        retarget::Model model = self.model;
+        if (!spec.empty()) {
+          model.adjustments = retarget::bind_adjustments(spec, channels, model.adjustments);
+        }
         const auto source = source_argument(source_arg);
         const double seconds = smooth.is_none() ? self.smooth_seconds : smooth.cast<double>();
         if (!(seconds >= 0)) throw retarget::InputError("smooth", 0, 0, "expected seconds >= 0");
@@ -36,20 +89,17 @@ writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)")
         py::gil_scoped_release release;
         const retarget::Sequence& take = source->sequence;
         retarget::check_solver_range(take, source->name);
-        const Eigen::MatrixXd X = retarget::model_inputs(self.model, take, source->name);
-        std::vector<std::string> channels = self.model.output_channels;
-        if (channels.empty()) {
-          for (int j = 0; j < self.model.output_dim(); ++j)
-            channels.push_back("p" + std::to_string(j));
-        }
+        const Eigen::MatrixXd X = retarget::model_inputs(model, take, source->name);
         track->sequence = retarget::output_track(
-            take, retarget::apply_to_track(self.model, X, take, seconds), channels);
+            take, retarget::apply_to_track(model, X, take, seconds), channels);
         return track;
       },
-      py::arg("source"), py::arg("smooth") = py::none(),
+      py::arg("source"), py::arg("smooth") = py::none(), py::arg("adjust") = py::none(),
       R"(The rig-parameter track of a take (a Sequence or a path), as `rigmap apply` writes it:
 the model's channels taken by name, frames where tracking was lost given the nearest valid
-frame's result, smoothed with `smooth` seconds (default: what the model was fitted with).)");
+frame's result, smoothed with `smooth` seconds (default: what the model was fitted with).
+adjust: adjustments laid over the model's key by key, as `rigmap apply --adjust` (a dict
+{output: {"gain", "offset", "min", "max", "curve"}}, or "OUTPUT:KEY=VALUE,..." strings).)");
   model.def(
       "predict",
       [](const PyModel& self, const Eigen::MatrixXd& X) {
@@ -95,6 +145,26 @@ frame's result, smoothed with `smooth` seconds (default: what the model was fitt
                               [](const PyModel& self) { return self.model.num_labels; });
   model.def_property_readonly("fit_frames",
                               [](const PyModel& self) { return self.model.fit_frames; });
+  model.def_property_readonly(
+      "adjustments",
+      [](const PyModel& self) {
+        py::dict d;
+        const std::vector<std::string> names = output_names(self.model);
+        for (size_t j = 0; j < self.model.adjustments.size(); ++j) {
+          const retarget::OutputAdjustment& a = self.model.adjustments[j];
+          if (a.is_identity()) continue;
+          py::list curve;
+          for (const retarget::CurvePoint& p : a.curve)
+            curve.append(py::make_tuple(p.input, p.output));
+          py::dict o;
+          o["gain"] = a.gain, o["offset"] = a.offset, o["min"] = a.min, o["max"] = a.max;
+          o["curve"] = curve;
+          d[py::str(names[j])] = o;
+        }
+        return d;
+      },
+      "The adjustments after the model, {output: {gain, offset, min, max, curve}} (min/max "
+      "+-inf when unbounded); only the outputs that have one.");
   model.def_readonly("smooth_seconds", &PyModel::smooth_seconds,
                      "The smoothing (seconds) apply() uses by default.");
   model.def_readonly("labelled_frames", &PyModel::labelled_frames,

@@ -71,7 +71,9 @@ retarget::MethodOptionValue option_value(const py::handle& value) {
 }
 
 PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::string method,
-            const py::object& select, const py::object& smooth, const py::kwargs& kwargs) {
+            const py::object& select, const py::object& smooth, const py::object& adjust,
+            const py::kwargs& kwargs) {
+  const retarget::AdjustmentSpec adjustments = adjustment_argument(adjust);
   const auto source = source_argument(source_arg);
   const std::shared_ptr<PySequence> examples = examples_argument(examples_arg);
   // As the command line: select="loo" without a method tunes the contract's default method
@@ -97,7 +99,8 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
     }
     retarget::set_method_option(settings, key, option_value(item.second), key);
   }
-  const retarget::FitSpec spec = settings.spec;
+  retarget::FitSpec spec = settings.spec;
+  spec.adjustments = adjustments;
   PyModel result;
   {
     py::gil_scoped_release release;  // the steps of `rigmap retarget` (cli/cmd_retarget.cpp)
@@ -126,7 +129,7 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
 void bind_retarget(py::module_& m) {
   bind_model(m);
   m.def("fit", &fit, py::arg("source"), py::arg("examples"), py::arg("method") = "auto",
-        py::arg("select") = py::none(), py::arg("smooth") = 0.0,
+        py::arg("select") = py::none(), py::arg("smooth") = 0.0, py::arg("adjust") = py::none(),
         R"(Fits the mapping from a take to rig parameters, as `rigmap retarget` does.
 
 source: the take (a Sequence or a path). examples: the posed frames (a Sequence or an examples
@@ -134,7 +137,9 @@ CSV `frame,<param>,...`, rows in any order). method: "auto" (the default: per ou
 candidate of least leave-one-out error) or one of the 18 "<solver>-<regularizer>-<kernel>".
 select="loo" picks hyperparameters by leave-one-out. smooth: the RTS smoother's time constant in
 seconds for apply() (0 = off). Keywords neighbors, alpha, beta, gamma (a number or "scale"),
-degree, coef0, C, epsilon, tol, landmarks set a named method's hyperparameters. Releases the
+degree, coef0, C, epsilon, tol, landmarks set a named method's hyperparameters. adjust: the
+adjustments after the model, saved with it (`rigmap retarget --adjust`): a dict {output: {"gain",
+"offset", "min", "max", "curve": [[in, out], ...]}} or "OUTPUT:KEY=VALUE,..." strings. Releases the
 GIL.)");
   m.def("suggest", &suggest, py::arg("source"), py::arg("k") = 12, py::arg("examples") = py::none(),
         py::arg("strategy") = "medoids",

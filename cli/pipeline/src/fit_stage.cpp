@@ -87,6 +87,18 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     ranges = rig::channel_ranges(rig::load_rig(resolve(job, job.character), rig_options(job)),
                                  examples.channels);
   }
+  {  // every method's adjustments name outputs of the examples: checked before the first fit
+    std::vector<std::string> problems;
+    for (size_t i = 0; i < job.methods.size(); ++i) {
+      try {
+        retarget::bind_adjustments(method_settings(job.methods[i], i, problems).spec.adjustments,
+                                   examples.channels);
+      } catch (const retarget::InputError& e) {
+        problems.push_back(e.what());
+      }
+    }
+    if (!problems.empty()) throw_job_problems(job, problems);
+  }
   for (size_t i = 0; i < job.methods.size(); ++i) {
     const auto method_start = std::chrono::steady_clock::now();
     double smooth_seconds = 0;

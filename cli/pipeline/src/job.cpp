@@ -151,6 +151,7 @@ json JobSpec::to_json() const {
   for (const auto& m : methods) {
     json mj = {{"name", m.name}, {"caption", m.caption}};
     if (!m.options.is_null() && !m.options.empty()) mj["options"] = m.options;
+    if (!m.adjust.is_null()) mj["adjust"] = m.adjust;
     methods_json.push_back(mj);
   }
   j["methods"] = methods_json;
@@ -245,10 +246,11 @@ JobSpec read_job(const std::string& path) {
         if (m.is_string()) {
           method.name = m.get<std::string>();
         } else if (m.is_object()) {
-          check_known_keys(m, where, {"name", "caption", "options"}, problems);
+          check_known_keys(m, where, {"name", "caption", "options", "adjust"}, problems);
           get(m, "name", method.name, where, problems);
           get(m, "caption", method.caption, where, problems);
           if (m.contains("options")) method.options = m["options"];
+          if (m.contains("adjust")) method.adjust = m["adjust"];
         } else {
           problems.push_back(where + ": expected a method name or an object");
         }

@@ -12,6 +12,7 @@
 #include "render/audio.h"
 #include "render/camera.h"
 #include "render/frame_sink.h"
+#include "retarget/adjustments.h"
 #include "retarget/method.h"
 #include "sequence/error.h"
 
@@ -128,6 +129,14 @@ retarget::MethodSettings method_settings(const JobMethod& method, size_t index,
     settings = retarget::method_settings(method.name, where + ".name");
   } catch (const retarget::InputError& e) {
     problems.push_back(e.what());
+  }
+  if (!method.adjust.is_null()) {
+    try {
+      settings.spec.adjustments =
+          retarget::parse_adjustments_json(method.adjust.dump(), "", where + ".adjust", false);
+    } catch (const retarget::InputError& e) {
+      problems.push_back(e.what());
+    }
   }
   if (method.options.is_null()) return settings;
   if (!method.options.is_object()) {

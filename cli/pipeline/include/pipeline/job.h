@@ -23,6 +23,7 @@ struct JobMethod {
   std::string name;        // "<solver>-<regularizer>-<kernel>", e.g. "svr-lle-rbf"
   std::string caption;     // panel caption; default: the name
   nlohmann::json options;  // hyperparameters (alpha, beta, gamma, C, epsilon, neighbors, ...)
+  nlohmann::json adjust = nullptr;  // after the model: output -> {gain, offset, min, max, curve}
 };
 
 struct JobSpec {
@@ -113,7 +114,8 @@ ReviewSubject review_subject(const JobSpec& job);
 inline bool is_builtin_spec(const std::string& spec) { return spec.rfind("builtin:", 0) == 0; }
 // The fit and smoothing of job.methods[i] through retarget's one option parser; each problem
 // (an unknown method or option, a wrong type, a value out of range) appended, named by its path
-// ("methods[0].options.alpha").
+// ("methods[0].options.alpha"); its "adjust" read into settings.spec.adjustments the same way
+// ("methods[0].adjust.mouth_open.gain").
 retarget::MethodSettings method_settings(const JobMethod& method, size_t index,
                                          std::vector<std::string>& problems);
 // Appends "<where><key>: unknown key" for each key of `object` not in `known` (`where` is the
