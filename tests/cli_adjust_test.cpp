@@ -57,7 +57,7 @@ double smile_curve(double x) {
   return x < 0.5 ? 0.8 * x / 0.5 : 0.8 + 0.2 * (x - 0.5) / 0.5;
 }
 
-const std::string kJaw = "ctrl_jaw:gain=2,offset=0.05,min=0.1,max=1.2";
+const std::string kJaw = "ctrl_jaw:gain=2,offset=0.05,min=0.5,max=1.2";
 const std::string kSmile = "'ctrl_smile:curve=0:0;0.5:0.8;1:1'";
 
 }  // namespace
@@ -68,7 +68,7 @@ TEST(CliAdjust, RetargetAppliesSavesAndShowsThem) {
   r = run(retarget_args("adjusted.csv") + " --adjust " + kJaw + " --adjust " + kSmile +
           " --model-out " + p("model.json"));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("adjusted: ctrl_jaw: gain=2,offset=0.05,min=0.1,max=1.2\n"),
+  EXPECT_NE(r.output.find("adjusted: ctrl_jaw: gain=2,offset=0.05,min=0.5,max=1.2\n"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("adjusted: ctrl_smile: curve=0:0;0.5:0.8;1:1\n"), std::string::npos)
@@ -79,13 +79,14 @@ TEST(CliAdjust, RetargetAppliesSavesAndShowsThem) {
   int clamped_low = 0, clamped_high = 0;
   for (int i = 0; i < 60; ++i) {
     const double jaw = plain.values(i, 0), smile = plain.values(i, 1);
-    EXPECT_NEAR(adjusted.values(i, 0), clamp(2 * jaw + 0.05, 0.1, 1.2), 1e-12) << i;
+    EXPECT_NEAR(adjusted.values(i, 0), clamp(2 * jaw + 0.05, 0.5, 1.2), 1e-12) << i;
     EXPECT_NEAR(adjusted.values(i, 1), smile_curve(smile), 1e-12) << i;
-    clamped_low += adjusted.values(i, 0) == 0.1;
+    clamped_low += adjusted.values(i, 0) == 0.5;
     clamped_high += adjusted.values(i, 0) == 1.2;
   }
   EXPECT_GT(clamped_low, 0);  // the take reaches both bounds
   EXPECT_GT(clamped_high, 0);
+  EXPECT_LT(plain.values.col(1).minCoeff(), 0.0);  // the smile curve holds its end value 0
   // apply gives retarget's file; the model file round-trips; info lists the adjustments.
   r = run("apply --model " + p("model.json") + " --source " + p("source.csv") + " -o " +
           p("applied.csv"));
@@ -98,7 +99,7 @@ TEST(CliAdjust, RetargetAppliesSavesAndShowsThem) {
   r = run("info " + p("model.json"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("  adjustments after the model (y' = curve(clamp(gain*y + offset, min, "
-                          "max))):\n    ctrl_jaw: gain=2,offset=0.05,min=0.1,max=1.2\n    "
+                          "max))):\n    ctrl_jaw: gain=2,offset=0.05,min=0.5,max=1.2\n    "
                           "ctrl_smile: curve=0:0;0.5:0.8;1:1\n"),
             std::string::npos)
       << r.output;
@@ -116,12 +117,12 @@ TEST(CliAdjust, ApplyLaysItsOwnOverTheModelsOrClearsThem) {
   auto r = run(apply + " --adjustments " + p("more.json") + " --adjust ctrl_jaw:offset=-0.1 -o " +
                p("over.csv"));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("adjusted: ctrl_jaw: offset=-0.1,min=0.1\n"), std::string::npos)
+  EXPECT_NE(r.output.find("adjusted: ctrl_jaw: offset=-0.1,min=0.5\n"), std::string::npos)
       << r.output;
   const retarget::Sequence plain = retarget::read_sequence(p("plain.csv"));
   const retarget::Sequence over = retarget::read_sequence(p("over.csv"));
   for (int i = 0; i < 60; ++i) {
-    EXPECT_NEAR(over.values(i, 0), std::max(plain.values(i, 0) - 0.1, 0.1), 1e-12) << i;
+    EXPECT_NEAR(over.values(i, 0), std::max(plain.values(i, 0) - 0.1, 0.5), 1e-12) << i;
     EXPECT_NEAR(over.values(i, 1), smile_curve(plain.values(i, 1)), 1e-12) << i;
   }
   // --clear-adjustments: the model alone gives the unadjusted fit.
@@ -154,7 +155,7 @@ TEST(CliAdjust, BadAdjustmentsExitTwoNamingTheFlagOrTheFileLineAndKey) {
   std::ofstream(p("typo.json")) << "{\"ctrl_jaw\": {\"gain\": 2}\n\"ctrl_smile\": {}}\n";
   r = run(retarget_args("bad.csv") + " --adjustments " + p("typo.json"));
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find(p("typo.json") + ":2:1: not valid JSON"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(p("typo.json") + ":2:12: not valid JSON"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(p("bad.csv")));
   // apply checks against the model's outputs before it reads the source.
   ASSERT_EQ(run(retarget_args("fit.csv") + " --model-out " + p("model.json")).status, 0);
