@@ -71,6 +71,48 @@ TEST(Job, ResolvesPathsRelativeToTheJobFileAndRoundTrips) {
   EXPECT_EQ(job2.to_json(), job.to_json());
 }
 
+TEST(Job, AMethodsAdjustIsReadCheckedAndWrittenBack) {
+  write_file("take.csv", "frame,a\n0,1\n1,2\n");
+  write_file("examples.csv", "frame,p\n0,1\n1,2\n");
+  const std::string path = write_file("adjust.json", R"({
+    "source": "take.csv", "character": "builtin:character", "examples": "examples.csv",
+    "methods": [{"name": "rls-none-linear", "adjust": {"p": {"gain": 1.5, "curve": [[0, 0], [1, 2]]}}}]
+  })");
+  const pipeline::JobSpec job = pipeline::read_job(path);
+  std::vector<std::string> problems;
+  const retarget::MethodSettings settings = pipeline::method_settings(job.methods[0], 0, problems);
+  EXPECT_TRUE(problems.empty());
+  ASSERT_EQ(settings.spec.adjustments.entries.size(), 1u);
+  EXPECT_EQ(settings.spec.adjustments.entries[0].where, "methods[0].adjust.p");
+  EXPECT_EQ(*settings.spec.adjustments.entries[0].gain, 1.5);
+  EXPECT_EQ(settings.spec.adjustments.entries[0].curve->back().output, 2.0);
+  EXPECT_EQ(job.to_json()["methods"][0]["adjust"]["p"]["gain"], 1.5);
+  const pipeline::JobSpec again =
+      pipeline::read_job(write_file("adjust2.json", job.to_json().dump()));
+  EXPECT_EQ(again.to_json(), job.to_json());
+  // Every bad key is listed with its path, with the job's other problems.
+  const std::string bad = write_file("adjust-bad.json", R"({
+    "source": "take.csv", "character": "builtin:character", "examples": "examples.csv",
+    "methods": [{"name": "rls-none-linear", "adjust": {"p": {"gain": "1.5"}}},
+                {"name": "rls-none-linear", "adjust": {"p": {"curve": [[1, 0], [0, 1]]}}},
+                {"name": "rls-none-linear", "adjust": [1]}]
+  })");
+  try {
+    pipeline::read_job(bad);
+    FAIL() << "bad adjustments were accepted";
+  } catch (const pipeline::UsageError& e) {
+    const std::string msg = e.what();
+    for (const char* expected :
+         {"3 problems", "methods[0].adjust.p.gain: expected a number, found \"1.5\"",
+          "methods[1].adjust.p.curve[1]: points must be sorted by input",
+          "methods[2].adjust: expected an object of output name -> {gain, offset, min, max, "
+          "curve}, found [1]"}) {
+      EXPECT_NE(msg.find(expected), std::string::npos) << "missing '" << expected << "' in:\n"
+                                                       << msg;
+    }
+  }
+}
+
 TEST(Job, RefusesMissingAndMalformedFiles) {
   EXPECT_THROW(pipeline::read_job(std::string(RIGMAP_TEST_OUTPUT) + "/no-such-job.json"),
                pipeline::UsageError);
