@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "adjust_flags.h"
 #include "commands.h"
 #include "pipeline/sequence_options.h"
 #include "retarget/fit_track.h"
@@ -30,6 +31,7 @@ struct ApplyOptions {
   double smooth = -1;   // < 0: what the model was fitted with
   std::string neutral;  // --neutral FRAME|auto: calibrate onto the model's neutral
   retarget::ReadOptions read;
+  AdjustFlags adjust;  // laid over the model's adjustments
 };
 
 struct SuggestOptions {
@@ -43,15 +45,21 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   check_track_output(o.output, {o.source, o.model}, "-o");
   retarget::NeutralSpec neutral;
   if (!o.neutral.empty()) neutral = retarget::parse_neutral(o.neutral, "--neutral");
-  const retarget::Model model = retarget::load_model(o.model);
-  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
-  retarget::check_solver_range(source, o.source);
-  const Eigen::MatrixXd X = retarget::calibrated_inputs(
-      model, retarget::model_inputs(model, source, o.source), source, neutral, o.source);
+  const retarget::AdjustmentSpec adjust = adjustment_spec(o.adjust);
+  retarget::Model model = retarget::load_model(o.model);
   std::vector<std::string> channels = model.output_channels;
   if (channels.empty()) {
     for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
   }
+  if (o.adjust.clear || !adjust.empty()) {
+    model.adjustments = retarget::bind_adjustments(
+        adjust, channels,
+        o.adjust.clear ? std::vector<retarget::OutputAdjustment>{} : model.adjustments);
+  }
+  const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
+  retarget::check_solver_range(source, o.source);
+  const Eigen::MatrixXd X = retarget::calibrated_inputs(
+      model, retarget::model_inputs(model, source, o.source), source, neutral, o.source);
   const double smooth = o.smooth >= 0 ? o.smooth : retarget::model_smooth_seconds(o.model);
   const Eigen::MatrixXd F = retarget::apply_to_track(model, X, source, smooth);
   retarget::write_sequence(retarget::output_track(source, F, channels), o.output);
@@ -61,6 +69,9 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
                 static_cast<int>(channels.size()));
     if (neutral.enabled()) {
       std::printf("neutral: the take's (%s) calibrated onto the model's\n", o.neutral.c_str());
+    }
+    for (const std::string& line : retarget::adjustment_lines(model.adjustments, channels)) {
+      std::printf("adjusted: %s\n", line.c_str());
     }
   }
 }
@@ -103,6 +114,7 @@ void add_apply_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
         ->required();
     add_source_flags(cmd, opt->read);
+    add_adjust_flags(cmd, opt->adjust, true);
     cmd->add_option("--smooth", opt->smooth,
                     "Temporal smoothing in seconds (default: the model's, as retarget used)")
         ->check(CLI::NonNegativeNumber);

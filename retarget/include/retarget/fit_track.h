@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "retarget/adjustments.h"
 #include "retarget/auto_method.h"
 #include "retarget/method.h"
 #include "retarget/model.h"
@@ -26,6 +27,8 @@ struct FitSpec {
   bool select_loo = false;      // tune the contract method's options by leave-one-out (select.h)
   AutoOptions auto_options;     // auto's candidates
   NeutralSpec neutral;          // set: the model records the source's neutral (neutral.h)
+  // Saved in the model, applied after it (adjustments.h); bound to the outputs before the fit.
+  AdjustmentSpec adjustments;
 };
 
 struct FittedMethod {
@@ -35,7 +38,8 @@ struct FittedMethod {
 };
 
 // `rows` are the labelled rows of `source` (labelled_frames.h), `labels` their values (rows x
-// outputs) named by `output_channels`. Throws InputError / std::invalid_argument as fit() does.
+// outputs) named by `output_channels`. Throws InputError / std::invalid_argument as fit() does,
+// and InputError before any fit for spec.adjustments naming an output not in `output_channels`.
 FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const Eigen::MatrixXd& labels,
                         const std::vector<std::string>& output_channels, const FitSpec& spec);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "retarget/adjustments.h"
 #include "retarget/method.h"
 
 namespace retarget {
@@ -41,6 +42,8 @@ struct Model {
   Eigen::RowVectorXd output_upper;
   // The fit take's neutral, 1 x D (retarget/neutral.h: `apply --neutral` calibrates onto it).
   Eigen::RowVectorXd neutral;
+  // Adjustments after the model and its clamp (retarget/adjustments.h): empty, or one per output.
+  std::vector<OutputAdjustment> adjustments;
   // A composite model: part p computes the outputs part_outputs[p] (its own outputs in that
   // order); part_labels[p] says what it is. bias then holds n zeros (for output_dim()).
   std::vector<Model> parts;
