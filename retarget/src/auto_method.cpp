@@ -34,7 +34,7 @@ struct Candidate {
   std::vector<std::string> output_labels;  // per output (empty: label for every output)
   Eigen::MatrixXd loo;                     // l x n LOO residuals
   std::vector<uint8_t> eligible;           // per output (empty: every output)
-  std::vector<int> prior_col;              // per output: + 1 at this source channel (-1: none)
+  bool with_prior = false;                 // a fit of y - the prior: + the prior (Setup)
   bool scaled = false;                     // fitted on the range-scaled source
   bool pooled = false;                     // per_output off: scored by the sum over outputs
   bool sparse = false;                     // the sparse rules for leaving the baseline
@@ -66,7 +66,17 @@ struct Setup {
   Eigen::RowVectorXd scale;  // range scale of the source's channels
   Eigen::MatrixXd X_scaled;
   std::vector<int> prior_col;  // per output: the source column of its name, or -1
+  // Per output the prior f = x prior_W.col(j) + prior_b(j) where has_prior[j]: 1 at prior_col,
+  // or the hand-made map's column.
+  Eigen::MatrixXd prior_W;
+  Eigen::RowVectorXd prior_b;
+  std::vector<uint8_t> has_prior;
+  std::vector<uint8_t> map_prior;  // per output: the prior is the hand-made map's
   bool any_prior = false;
+  // The prior of output j at row `row` of X.
+  double prior_at(const Eigen::MatrixXd& X, long row, long j) const {
+    return X.row(row).dot(prior_W.col(j)) + prior_b(j);
+  }
   std::vector<int> valid_rows;  // the rows of X_all that are valid
   MethodOptions lin;            // rls-none-linear at the contract's alpha
 };
@@ -76,7 +86,8 @@ using FeaturesPtr = std::shared_ptr<const detail::Features>;
 
 // ---- Candidates ----
 
-// A closed-form rls candidate on a prepared problem; prior_col: add 1 at (prior_col[j], j).
+// A closed-form rls candidate on a prepared problem; with_prior: a fit of y - the prior, for the
+// outputs that have one.
 Candidate rls_candidate(const Setup& s, const ProblemPtr& P, const FeaturesPtr& f, MethodOptions o,
                         const std::string& label, bool scaled, bool with_prior = false) {
   const double beta_eff = o.regularizer == Regularizer::kNone ? 0.0 : o.beta * P->beta_factor();
@@ -86,10 +97,8 @@ Candidate rls_candidate(const Setup& s, const ProblemPtr& P, const FeaturesPtr& 
   c.scaled = scaled;
   c.pooled = !with_prior && !s.options.per_output;
   if (with_prior) {
-    c.prior_col = s.prior_col;
-    c.eligible.resize(static_cast<size_t>(s.n));
-    for (long j = 0; j < s.n; ++j)
-      c.eligible[static_cast<size_t>(j)] = s.prior_col[static_cast<size_t>(j)] >= 0;
+    c.with_prior = true;
+    c.eligible = s.has_prior;
   }
   c.fit = [P, f, o]() { return detail::fit_prepared(*P, *f, o); };
   return c;
@@ -119,32 +128,33 @@ void add_prior_candidates(const Setup& s, std::vector<Candidate>& out) {
   // R = Y - the prior at the labels; the LOO residuals of a fit to R are those of y.
   Eigen::MatrixXd R = Pm->Y;
   for (long j = 0; j < s.n; ++j) {
-    const int c = s.prior_col[static_cast<size_t>(j)];
-    if (c < 0) continue;
-    for (long i = 0; i < l; ++i) R(i, j) -= Pm->X(Pm->labelled[static_cast<size_t>(i)], c);
+    if (!s.has_prior[static_cast<size_t>(j)]) continue;
+    for (long i = 0; i < l; ++i) {
+      R(i, j) -= s.prior_at(Pm->X, Pm->labelled[static_cast<size_t>(i)], j);
+    }
   }
+  const std::string by_name = "prior: the source channel of the same name";
+  const std::string by_map = "prior: " + s.options.prior_label;
   {
     // The prior itself: no parameters, its residuals are its LOO residuals.
     Candidate c;
-    c.label = "prior: the source channel of the same name";
+    c.label = by_name;
+    for (long j = 0; j < s.n; ++j) {
+      c.output_labels.push_back(s.map_prior[static_cast<size_t>(j)] ? by_map : by_name);
+    }
     c.loo = R;
-    c.eligible.resize(static_cast<size_t>(s.n));
-    for (long j = 0; j < s.n; ++j)
-      c.eligible[static_cast<size_t>(j)] = s.prior_col[static_cast<size_t>(j)] >= 0;
-    const long D = Pm->X.cols();
+    c.eligible = s.has_prior;
     const int frames = static_cast<int>(Pm->X.rows());
     const MethodOptions lin = s.lin;
-    const std::vector<int> cols = s.prior_col;
-    c.fit = [lin, frames, l, D, cols]() {
+    const Eigen::MatrixXd W = s.prior_W;
+    const Eigen::RowVectorXd b = s.prior_b;
+    c.fit = [lin, frames, l, W, b]() {
       Model m;
       m.options = lin;
       m.fit_frames = frames;
       m.num_labels = static_cast<int>(l);
-      m.weights = Eigen::MatrixXd::Zero(D, static_cast<long>(cols.size()));
-      m.bias = Eigen::RowVectorXd::Zero(static_cast<long>(cols.size()));
-      for (size_t j = 0; j < cols.size(); ++j) {
-        if (cols[j] >= 0) m.weights(cols[j], static_cast<long>(j)) = 1.0;
-      }
+      m.weights = W;
+      m.bias = b;
       return m;
     };
     out.push_back(std::move(c));
@@ -156,8 +166,15 @@ void add_prior_candidates(const Setup& s, std::vector<Candidate>& out) {
   for (double a : s.options.alphas) {
     MethodOptions o = s.lin;
     o.alpha = a;
-    out.push_back(rls_candidate(
-        s, P, f, o, "prior + raw rls-none-linear on the residual alpha=" + fmt(a), false, true));
+    Candidate c = rls_candidate(
+        s, P, f, o, "prior + raw rls-none-linear on the residual alpha=" + fmt(a), false, true);
+    for (long j = 0; j < s.n; ++j) {
+      c.output_labels.push_back(s.map_prior[static_cast<size_t>(j)]
+                                    ? "prior (" + s.options.prior_label +
+                                          ") + raw rls-none-linear on the residual alpha=" + fmt(a)
+                                    : c.label);
+    }
+    out.push_back(std::move(c));
   }
 }
 
@@ -238,15 +255,16 @@ Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled
   rigmap::parallel_for_chunks(n, 1, [&](long j0, long j1) {
     for (long j = j0; j < j1; ++j) {
       const size_t u = static_cast<size_t>(j);
-      const int prior = s.prior_col.empty() ? -1 : s.prior_col[u];
-      if (centred && prior < 0) {
+      if (centred && !s.has_prior[u]) {
         c.eligible[u] = false;
         c.loo.col(j).setConstant(std::numeric_limits<double>::quiet_NaN());
         continue;
       }
       Eigen::VectorXd y = s.Y_L.col(j);
       if (centred) {
-        for (long i = 0; i < l; ++i) y(i) -= s.X_all(s.labelled[static_cast<size_t>(i)], prior);
+        for (long i = 0; i < l; ++i) {
+          y(i) -= s.prior_at(s.X_all, s.labelled[static_cast<size_t>(i)], j);
+        }
       }
       ElasticNetOptions eo;
       eo.l1_ratio = ratio;
@@ -275,7 +293,7 @@ Candidate sparse_candidate(const Setup& s, const Eigen::MatrixXd& X, bool scaled
   bool any = false;
   for (bool e : c.eligible) any = any || e;
   if (!any) return Candidate{};
-  if (centred) c.prior_col = s.prior_col;
+  c.with_prior = centred;
   const MethodOptions lin = s.lin;
   const int frames = static_cast<int>(
       std::count_if(s.valid.begin(), s.valid.end(), [](uint8_t v) { return v != 0; }));
@@ -482,10 +500,11 @@ Model assemble(const Setup& s, const std::vector<Candidate>& candidates, const C
         part.input_scale = s.scale;
       }
     }
-    // A prior candidate: + x_c, on the source as it is (after the scale is folded in).
-    for (size_t q = 0; q < outs.size() && !c.prior_col.empty(); ++q) {
-      const int col = c.prior_col[static_cast<size_t>(outs[q])];
-      if (col >= 0) w(col, static_cast<long>(q)) += 1.0;
+    // A prior candidate: + the prior, on the source as it is (after the scale is folded in).
+    for (size_t q = 0; q < outs.size() && c.with_prior; ++q) {
+      if (!s.has_prior[static_cast<size_t>(outs[q])]) continue;
+      w.col(static_cast<long>(q)) += s.prior_W.col(outs[q]);
+      b(static_cast<long>(q)) += s.prior_b(outs[q]);
     }
     part.weights = w;
     part.bias = b;
@@ -558,6 +577,14 @@ void check(const Eigen::MatrixXd& X_all, const Eigen::MatrixXd& Y_L, const AutoO
     throw InputError("auto: " + std::to_string(options.output_names.size()) + " output names for " +
                      std::to_string(n) + " outputs");
   }
+  if (!options.prior_outputs.empty() &&
+      (static_cast<long>(options.prior_outputs.size()) != n || options.prior_offset.size() != n ||
+       options.prior_weights.rows() != X_all.cols() || options.prior_weights.cols() != n)) {
+    throw InputError(
+        "auto: the hand-made prior has " + std::to_string(options.prior_weights.rows()) + " x " +
+        std::to_string(options.prior_weights.cols()) + " weights for " +
+        std::to_string(X_all.cols()) + " inputs and " + std::to_string(n) + " outputs");
+  }
   for (double r : options.sparse_l1_ratios) {
     if (!(r > 0 && r <= 1)) throw InputError("auto: sparse l1 ratios must be in (0, 1]");
   }
@@ -569,7 +596,6 @@ void check(const Eigen::MatrixXd& X_all, const Eigen::MatrixXd& Y_L, const AutoO
        !(options.sparse_min_ratio > 0 && options.sparse_min_ratio <= 1))) {
     throw InputError("auto: sparse_penalties must be >= 1 and sparse_min_ratio in (0, 1]");
   }
-  (void)X_all;
 }
 
 }  // namespace
@@ -598,7 +624,22 @@ Model fit_auto(const Eigen::MatrixXd& X_all, const std::vector<int>& labelled,
       static_cast<long>(input_names.size()) == X_all.cols()) {
     // Bound as a track binds to a rig (retarget::bind_channels: canonical names).
     s.prior_col = bind_channels(input_names, options.output_names).source_of_target;
-    for (int c : s.prior_col) s.any_prior = s.any_prior || c >= 0;
+  }
+  s.prior_W = Eigen::MatrixXd::Zero(X_all.cols(), s.n);
+  s.prior_b = Eigen::RowVectorXd::Zero(s.n);
+  s.has_prior.assign(static_cast<size_t>(s.n), 0);
+  s.map_prior.assign(static_cast<size_t>(s.n), 0);
+  for (long j = 0; j < s.n; ++j) {
+    const size_t u = static_cast<size_t>(j);
+    if (!options.prior_outputs.empty() && options.prior_outputs[u]) {
+      s.prior_W.col(j) = options.prior_weights.col(j);
+      s.prior_b(j) = options.prior_offset(j);
+      s.has_prior[u] = s.map_prior[u] = 1;
+    } else if (s.prior_col[u] >= 0) {
+      s.prior_W(s.prior_col[u], j) = 1.0;
+      s.has_prior[u] = 1;
+    }
+    s.any_prior = s.any_prior || s.has_prior[u];
   }
 
   // The baseline must come first (the rules compare with candidate 0).

@@ -90,6 +90,7 @@ namespace {
 struct ParsedMethod {
   bool label_mean = false;
   bool is_auto = false;
+  bool mapping = false;
   bool loo = false;
   MethodOptions options;
 };
@@ -104,6 +105,10 @@ ParsedMethod parse_eval_method(const std::string& name, const MethodOptions& bas
     m.is_auto = true;
     return m;
   }
+  if (name == "mapping") {
+    m.mapping = true;
+    return m;
+  }
   std::string core = name;
   const std::string suffix = "-loo";
   if (core.size() > suffix.size() &&
@@ -116,7 +121,8 @@ ParsedMethod parse_eval_method(const std::string& name, const MethodOptions& bas
   } catch (const InputError& e) {
     throw InputError("--methods", 0, 0,
                      "found '" + name + "', expected <solver>-<regularizer>-<kernel> (e.g. " +
-                         "rls-lle-rbf), the same with -loo, auto or label-mean (" + e.what() + ")");
+                         "rls-lle-rbf), the same with -loo, auto, mapping or label-mean (" +
+                         e.what() + ")");
   }
   return m;
 }
@@ -140,6 +146,11 @@ Eigen::MatrixXd predict(const ParsedMethod& method, const Eigen::MatrixXd& X,
   };
   if (method.label_mean) {
     Eigen::MatrixXd F = Y_L.colwise().mean().replicate(X.rows(), 1);
+    *fit_seconds = elapsed();
+    return F;
+  }
+  if (method.mapping) {  // the map as it is: the labels are not used
+    Eigen::MatrixXd F = setup.mapping.apply(X);
     *fit_seconds = elapsed();
     return F;
   }
@@ -210,7 +221,15 @@ void check_evaluation_setup(const Eigen::MatrixXd& X, const Eigen::MatrixXd& T,
     if (sel != "suggested" && sel != "random")
       throw InputError("--selection", 0, 0, "found '" + sel + "', expected suggested or random");
   if (s.seeds < 1) throw InputError("--seeds", 0, 0, "expected at least 1 seed");
-  for (const std::string& m : s.methods) parse_eval_method(m, s.base);
+  for (const std::string& m : s.methods) {
+    if (parse_eval_method(m, s.base).mapping && s.mapping.weights.size() == 0) {
+      throw InputError("--methods", 0, 0, "method mapping needs its map, expected --mapping FILE");
+    }
+    if (parse_eval_method(m, s.base).mapping &&
+        (s.mapping.input_dim() != X.cols() || s.mapping.output_dim() != T.cols())) {
+      throw InputError("--mapping", 0, 0, "the map is bound to another source or rig");
+    }
+  }
   check_method_options(s.base);
   auto in_range = [](const std::vector<int>& cols, Eigen::Index n, const char* what) {
     for (int c : cols)

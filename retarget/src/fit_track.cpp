@@ -1,6 +1,7 @@
 // The user's loop in one call (retarget/fit_track.h).
 #include "retarget/fit_track.h"
 
+#include <limits>
 #include <utility>
 
 #include "retarget/select.h"
@@ -15,10 +16,19 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const std::vector<std::string>& output_channels, const FitSpec& spec) {
   const std::vector<uint8_t> valid = valid_flags(source);
   FittedMethod fitted;
-  if (spec.method == "auto") {
+  if (spec.method == "mapping") {
+    if (spec.mapping.outputs.empty()) {
+      throw InputError("--mapping", 0, 0, "method mapping needs a map, expected --mapping FILE");
+    }
+    fitted.model = mapping_model(spec.mapping, source, output_channels);
+    fitted.model.num_labels = static_cast<int>(rows.size());
+  } else if (spec.method == "auto") {
     AutoOptions options = spec.auto_options;
     // The name-matched prior: output channels named like the source's.
     if (options.output_names.empty()) options.output_names = output_channels;
+    if (!spec.prior.outputs.empty()) {
+      set_map_prior(options, spec.prior, source.channels, output_channels);
+    }
     fitted.model =
         fit_auto(source.values, rows, labels, valid, options, &fitted.choices, source.channels);
   } else {
@@ -36,6 +46,60 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
   fitted.model.input_channels = source.channels;
   fitted.model.output_channels = output_channels;
   return fitted;
+}
+
+void set_map_prior(AutoOptions& options, const LinearMap& map,
+                   const std::vector<std::string>& input_channels,
+                   const std::vector<std::string>& output_channels) {
+  const BoundMap b = bind_linear_map(map, input_channels, output_channels);
+  options.prior_weights = b.weights;
+  options.prior_offset = b.offset;
+  options.prior_outputs.assign(output_channels.size(), 0);
+  for (const MapOutput& o : map.outputs) {
+    for (size_t j = 0; j < output_channels.size(); ++j) {
+      if (output_channels[j] == o.control) options.prior_outputs[j] = 1;
+    }
+  }
+  options.prior_label = map.file.empty() ? "the map" : "the map " + map.file;
+}
+
+Model mapping_model(const LinearMap& map, const Sequence& source,
+                    const std::vector<std::string>& output_channels) {
+  const BoundMap b = bind_linear_map(map, source.channels, output_channels);
+  Model m;
+  m.options.solver = Solver::kRls;
+  m.options.regularizer = Regularizer::kNone;
+  m.options.kernel = KernelType::kLinear;
+  m.hand_made_map = true;
+  m.map_file = map.file;
+  m.weights = b.weights;
+  m.bias = b.offset;
+  if (b.lower.array().isFinite().any() || b.upper.array().isFinite().any()) {
+    // The map's clamp; an unclamped side as the largest double (a model file holds no infinity).
+    const double big = std::numeric_limits<double>::max();
+    m.output_lower = b.lower.cwiseMax(-big);
+    m.output_upper = b.upper.cwiseMin(big);
+  }
+  // The input statistics over the valid frames, as fit() keeps them.
+  const std::vector<uint8_t> valid = valid_flags(source);
+  const long D = source.values.cols();
+  Eigen::RowVectorXd sum = Eigen::RowVectorXd::Zero(D), sq = Eigen::RowVectorXd::Zero(D);
+  int frames = 0;
+  for (long i = 0; i < source.values.rows(); ++i) {
+    if (!valid.empty() && !valid[static_cast<size_t>(i)]) continue;
+    sum += source.values.row(i);
+    ++frames;
+  }
+  m.input_mean = frames > 0 ? Eigen::RowVectorXd(sum / frames) : sum;
+  for (long i = 0; i < source.values.rows(); ++i) {
+    if (!valid.empty() && !valid[static_cast<size_t>(i)]) continue;
+    sq += (source.values.row(i) - m.input_mean).array().square().matrix();
+  }
+  m.input_std = frames > 0 ? Eigen::RowVectorXd((sq / frames).array().sqrt().matrix()) : sq;
+  m.fit_frames = frames;
+  m.input_channels = source.channels;
+  m.output_channels = output_channels;
+  return m;
 }
 
 ModelFileNotes model_notes(const FittedMethod& fitted, double smooth_seconds,

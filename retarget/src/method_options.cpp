@@ -81,7 +81,7 @@ const std::vector<std::string>& method_option_keys() {
 MethodSettings method_settings(const std::string& method, const std::string& where) {
   MethodSettings settings;
   settings.spec.method = method;
-  if (method != "auto") {
+  if (method != "auto" && method != "mapping") {
     try {
       settings.spec.options = parse_method(method);
     } catch (const InputError& e) {
@@ -91,7 +91,8 @@ MethodSettings method_settings(const std::string& method, const std::string& whe
       throw InputError("", where,
                        "'" + method + "' is not a method (" +
                            (unknown == std::string::npos ? "" : inner.substr(unknown) + "; ") +
-                           "expected auto or <solver>-<regularizer>-<kernel>, e.g. svr-lle-rbf)");
+                           "expected auto, mapping or <solver>-<regularizer>-<kernel>, e.g. "
+                           "svr-lle-rbf)");
     }
   }
   return settings;

@@ -275,7 +275,10 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
   return F;
 }
 
-std::string Model::method() const { return is_auto() ? "auto" : method_name(options); }
+std::string Model::method() const {
+  if (hand_made_map) return "mapping";
+  return is_auto() ? "auto" : method_name(options);
+}
 
 Eigen::MatrixXd Model::apply_extended(const Eigen::MatrixXd& X) const {
   Eigen::MatrixXd F(X.rows(), output_dim());

@@ -209,6 +209,10 @@ json model_to_json(const Model& m) {
     }
     j["parts"] = parts;
   }
+  if (m.hand_made_map) {
+    j["method"] = "mapping";
+    j["map_file"] = m.map_file;
+  }
   return j;
 }
 
@@ -263,6 +267,10 @@ Model model_from_json_impl(const json& j, const std::string& file) {
   m.landmarks = r.matrix("landmarks", D);
   m.weights = r.matrix("weights", n);
   if (version == 2) read_extensions(r, j, file, m);
+  if (j.contains("method") && j.at("method") == "mapping") {
+    m.hand_made_map = true;
+    if (j.contains("map_file")) m.map_file = r.string(j, "map_file", "map_file");
+  }
   if (m.is_auto()) {
     m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
     m.num_labels = r.integer(j, "num_labels", "num_labels");

@@ -22,6 +22,9 @@
 //            (retarget/channel_names.h) is a source channel's, x_c: the prior f = x_c itself,
 //            and raw ridge on the residual y - x_c, alpha in `alphas` (a linear Model: the
 //            ridge's weights plus 1 at (c, output)): ridge that shrinks toward x_c, not 0.
+//            With a hand-made map (prior_weights, e.g. `--prior map.txt`), an output the map
+//            names takes the map's x w_j + b_j as its prior instead (the others keep the
+//            name-matched one): the prior itself, and ridge on y - the map.
 // Then, with clamp_margin >= 0, each output is clamped to [lo - m s, hi + m s], lo / hi the
 // labels' min / max, s = hi - lo, m = clamp_margin: the artist never posed beyond that, and
 // rig controls saturate. An output constant over the labels is that constant everywhere.
@@ -100,6 +103,12 @@ struct AutoOptions {
   // examples' channels; empty = no output has a prior), matched against input_names.
   bool prior = true;
   std::vector<std::string> output_names;
+  // A hand-made prior (retarget/linear_map.h bind_linear_map): weights D x n and offsets 1 x n,
+  // for the outputs whose prior_outputs flag is set (empty: none). Used whatever `prior` says.
+  Eigen::MatrixXd prior_weights;
+  Eigen::RowVectorXd prior_offset;
+  std::vector<uint8_t> prior_outputs;
+  std::string prior_label = "the map";  // how the choices name it ("the map map.txt")
   // The rig, when known (retarget --rig, a job's character): each output's control range, one
   // value per output each (empty = unknown), and whether apply() clamps to it.
   std::vector<double> rig_min, rig_max;

@@ -88,6 +88,9 @@ struct EvaluationSetup {
   MethodOptions base;                // every hyperparameter other than solver, regularizer, kernel
   SuggestOptions suggest;            // the "suggested" selection's strategy
   AutoOptions auto_options;          // method "auto" (output_names: the prior; rig_min/max)
+  // Method "mapping": the hand-made map as a model (fit_track.h mapping_model), the same at every
+  // label count; empty weights: none (naming the method is refused).
+  Model mapping;
   std::vector<std::string> input_names;  // the source's channels (auto's name-matched prior)
   CrosstalkOptions crosstalk;
   std::vector<uint8_t> valid;   // N (empty = all valid)

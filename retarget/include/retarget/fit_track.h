@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "retarget/auto_method.h"
+#include "retarget/linear_map.h"
 #include "retarget/method.h"
 #include "retarget/model.h"
 #include "retarget/model_io.h"
@@ -20,11 +21,30 @@ namespace retarget {
 
 // Which method, and how it is chosen.
 struct FitSpec {
-  std::string method = "auto";  // "auto" or a name of method_names() (retarget/method.h)
-  MethodOptions options;        // a contract method's options (auto ignores them)
-  bool select_loo = false;      // tune the contract method's options by leave-one-out (select.h)
-  AutoOptions auto_options;     // auto's candidates
+  // "auto", "mapping" (a hand-made map applied as it is) or a name of method_names()
+  // (retarget/method.h).
+  std::string method = "auto";
+  MethodOptions options;     // a contract method's options (auto and mapping ignore them)
+  bool select_loo = false;   // tune the contract method's options by leave-one-out (select.h)
+  AutoOptions auto_options;  // auto's candidates
+  LinearMap mapping;         // method "mapping": the map (--mapping)
+  // Method auto: a hand-made map the fit shrinks toward (--prior), for each output it names (the
+  // others keep the name-matched prior); no outputs: none.
+  LinearMap prior;
 };
+
+// Method "mapping": `map` bound to the source's channels and the outputs, as a linear Model
+// (hand_made_map set; no labels needed). Throws InputError naming the map's file when it names no
+// curve of the source or no output.
+Model mapping_model(const LinearMap& map, const Sequence& source,
+                    const std::vector<std::string>& output_channels);
+
+// Method auto's hand-made prior (AutoOptions::prior_weights, prior_offset, prior_outputs): `map`
+// bound to the source's channels and the outputs; the outputs it names take it. Throws as
+// bind_linear_map does.
+void set_map_prior(AutoOptions& options, const LinearMap& map,
+                   const std::vector<std::string>& input_channels,
+                   const std::vector<std::string>& output_channels);
 
 struct FittedMethod {
   Model model;                               // input/output channel names set

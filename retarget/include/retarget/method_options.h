@@ -39,8 +39,8 @@ struct MethodSettings {
 // epsilon tol landmarks select smooth.
 const std::vector<std::string>& method_option_keys();
 
-// The settings of `method` ("auto" or one of method_names()) before any option: the contract
-// method's defaults. Throws InputError(where) for a name that is neither.
+// The settings of `method` ("auto", "mapping" or one of method_names()) before any option: the
+// contract method's defaults. Throws InputError(where) for a name that is neither.
 MethodSettings method_settings(const std::string& method, const std::string& where = "method");
 
 // Sets `key` from `value`. `where` names the key as the user wrote it (e.g.

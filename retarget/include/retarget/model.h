@@ -44,9 +44,14 @@ struct Model {
   std::vector<Model> parts;
   std::vector<std::vector<int>> part_outputs;
   std::vector<std::string> part_labels;
+  // Method "mapping": a hand-made map (retarget/linear_map.h) applied as it is, a linear model
+  // (weights D x n, bias = the map's offsets, output_lower/upper = its clamp); map_file: where
+  // the map was read from.
+  bool hand_made_map = false;
+  std::string map_file;
 
   bool is_auto() const { return !parts.empty(); }
-  // "auto" for a composite model, else method_name(options).
+  // "auto" for a composite model, "mapping" for a hand-made map, else method_name(options).
   std::string method() const;
 
   int input_dim() const { return static_cast<int>(input_mean.size()); }
