@@ -27,6 +27,7 @@
 #include "retarget/evaluation.h"
 #include "retarget/evaluation_inputs.h"
 #include "retarget/evaluation_report.h"
+#include "retarget/fit_track.h"
 #include "rig/bind.h"
 #include "rig/mesh_protocol.h"
 #include "source_flags.h"
@@ -92,13 +93,19 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   if (!fs::is_directory(dir, ec))
     throw StageError("-o " + o.out_dir + ": cannot create the folder");
 
-  check_eval_views(o, o.methods.empty() ? retarget::default_evaluation_methods() : o.methods);
+  // --mapping adds method mapping to the default list.
+  std::vector<std::string> methods = o.methods;
+  if (methods.empty() && !o.mapping.empty()) {
+    methods = retarget::default_evaluation_methods();
+    methods.push_back("mapping");
+  }
+  check_eval_views(o, methods.empty() ? retarget::default_evaluation_methods() : methods);
   const EvaluationInputs in = mesh ? mesh_protocol(o, global) : parameter_protocol(o, global);
   retarget::EvaluationSetup setup;
   setup.label_counts = o.labels;
   setup.selections = o.selection;
   setup.seeds = o.seeds;
-  setup.methods = o.methods;
+  setup.methods = methods;
   setup.suggest.strategy = retarget::parse_strategy(o.strategy);
   // auto as `retarget --rig` runs it: the outputs' names (the prior) and the rig's ranges.
   setup.input_names = in.source.channels;
@@ -107,6 +114,14 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
     const rig::ChannelRanges ranges = rig::channel_ranges(*in.rig, in.outputs);
     setup.auto_options.rig_min = ranges.min;
     setup.auto_options.rig_max = ranges.max;
+  }
+  if (!o.mapping.empty()) {
+    setup.mapping =
+        retarget::mapping_model(retarget::read_linear_map(o.mapping), in.source, in.outputs);
+  }
+  if (!o.prior.empty()) {
+    retarget::set_map_prior(setup.auto_options, retarget::read_linear_map(o.prior),
+                            in.source.channels, in.outputs);
   }
   setup.valid = in.source.valid;
   setup.frames = in.source.frames;
@@ -170,7 +185,7 @@ void run_eval(const EvalOptions& o, const GlobalOptions& global) {
   for (int b : in.brow_outputs) report.brow_outputs.push_back(in.outputs[static_cast<size_t>(b)]);
   report.truth = retarget::truth_row(X, in.truth, setup);
   report.notes = in.notes;
-  report.methods = o.methods.empty() ? retarget::default_evaluation_methods() : o.methods;
+  report.methods = methods.empty() ? retarget::default_evaluation_methods() : methods;
   report.rows = rows;
   report.vertex_errors = mesh;
   const std::vector<retarget::EvaluationSummary> summary = retarget::summarize(rows);
@@ -221,8 +236,13 @@ void add_eval_commands(CLI::App& app, const GlobalOptions& global) {
   eval->add_option("--seeds", options->seeds, "Random selections: seeds 1..S (default 10)");
   eval->add_option(
           "--methods", options->methods,
-          "Methods <solver>-<regularizer>-<kernel>[-loo], auto or label-mean (default: all 38)")
+          "Methods <solver>-<regularizer>-<kernel>[-loo], auto, mapping or label-mean (default: "
+          "all 38, and mapping with --mapping)")
       ->delimiter(',');
+  eval->add_option("--mapping", options->mapping,
+                   "Method mapping: a hand-made map (text or csv, docs/maps.md) scored as it is");
+  eval->add_option("--prior", options->prior,
+                   "Method auto: a hand-made map the fit shrinks toward (docs/maps.md)");
   eval->add_option("--every", options->every, "Use every k-th frame of the source (default 1)");
   eval->add_option("--vertex-every", options->vertex_every,
                    "Mesh protocol: vertex errors on every k-th frame (default 1)");

@@ -29,6 +29,7 @@ namespace {
 
 struct RetargetOptions {
   std::string source, examples, output, model_out, select, extrapolation_out, rig, data_root;
+  std::string mapping, prior;  // --mapping (method mapping), --prior (auto): hand-made maps
   std::string solver = "rls", regularizer = "lle", kernel = "rbf";
   std::string method_name =
       "auto";                    // or one of the 18; --solver/--regularizer/--kernel pick one too
@@ -58,7 +59,39 @@ retarget::FitSpec fit_spec(RetargetOptions& o) {
     retarget::set_method_option(settings, "select", retarget::MethodOptionValue::word(o.select),
                                 "--select");
   }
+  if (!o.mapping.empty() && o.method_name != "mapping") {
+    throw UsageError("--mapping is the map of --method mapping (for auto, --prior)");
+  }
+  if (o.method_name == "mapping" && o.mapping.empty()) {
+    throw UsageError("--method mapping needs --mapping FILE (a text or csv map)");
+  }
+  if (!o.prior.empty() && o.method_name != "auto") {
+    throw UsageError("--prior is used by --method auto only");
+  }
+  if (!o.mapping.empty()) settings.spec.mapping = retarget::read_linear_map(o.mapping);
+  if (!o.prior.empty()) settings.spec.prior = retarget::read_linear_map(o.prior);
   return settings.spec;
+}
+
+// What a hand-made map left unbound (--mapping, --prior), on stderr.
+void warn_unbound(const retarget::LinearMap& map, const retarget::Sequence& source,
+                  const std::vector<std::string>& outputs) {
+  if (map.outputs.empty()) return;
+  const retarget::BoundMap b = retarget::bind_linear_map(map, source.channels, outputs);
+  auto list = [](const std::vector<std::string>& names) {
+    std::string s;
+    for (size_t i = 0; i < names.size() && i < 6; ++i) s += (i ? ", " : "") + names[i];
+    if (names.size() > 6) s += " and " + std::to_string(names.size() - 6) + " more";
+    return s;
+  };
+  if (!b.unmatched_sources.empty()) {
+    std::fprintf(stderr, "warning: %s: %zu curves are not channels of the source: %s\n",
+                 map.file.c_str(), b.unmatched_sources.size(), list(b.unmatched_sources).c_str());
+  }
+  if (!b.unmatched_controls.empty()) {
+    std::fprintf(stderr, "warning: %s: %zu controls are not outputs: %s\n", map.file.c_str(),
+                 b.unmatched_controls.size(), list(b.unmatched_controls).c_str());
+  }
 }
 
 void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
@@ -84,6 +117,8 @@ void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
           "parameter of %s)\n",
           rig_bound, examples.num_channels(), o.rig.c_str());
     }
+  } else if (model.hand_made_map) {
+    std::printf("method: mapping (the map %s applied as it is)\n", model.map_file.c_str());
   } else {
     std::printf("method: %s\n", retarget::describe_method_options(model.options).c_str());
     if (model.options.kernel != retarget::KernelType::kLinear) {
@@ -113,6 +148,9 @@ void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
 }
 
 void run_retarget(RetargetOptions o, const GlobalOptions& global) {
+  if (o.examples.empty() && o.method_name != "mapping") {
+    throw UsageError("--examples is required (except for --method mapping)");
+  }
   check_track_output(o.output, {o.source, o.examples}, "-o");
   if (!o.model_out.empty()) {
     if (std::filesystem::path(o.model_out).extension() != ".json") {
@@ -121,22 +159,39 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
     if (o.model_out == o.output) throw UsageError("--model-out and -o name the same file");
   }
   retarget::FitSpec spec = fit_spec(o);
-  if (!o.rig.empty() && spec.method != "auto") {
-    throw UsageError("--rig is used by --method auto only");
+  if (!o.rig.empty() && spec.method != "auto" && spec.method != "mapping") {
+    throw UsageError("--rig is used by --method auto and mapping only");
   }
 
   const retarget::Sequence source = load_source_sequence(o.source, o.read, global);
   retarget::ReadOptions any_order;
   any_order.any_frame_order = true;
-  const retarget::Sequence examples = rig::load_sequence(o.examples, any_order);
+  retarget::Sequence examples;
+  if (!o.examples.empty()) examples = rig::load_sequence(o.examples, any_order);
   retarget::check_solver_range(source, o.source);
-  retarget::check_solver_range(examples, o.examples);
+  if (!o.examples.empty()) retarget::check_solver_range(examples, o.examples);
   if (source.num_channels() < 1 || source.num_frames() < 1) {
     throw UsageError(o.source, 0, 0, "found no frames or no channels");
   }
-  const std::vector<int> rows = retarget::labelled_rows(source, examples, o.examples, o.source);
+  std::vector<int> rows;
+  if (!o.examples.empty()) {
+    rows = retarget::labelled_rows(source, examples, o.examples, o.source);
+  } else {
+    // Method mapping without examples: the outputs are the rig's parameters (--rig), else the
+    // map's controls.
+    if (!o.rig.empty()) {
+      rig::LoadOptions load;
+      load.data_root = data_root_or_default(o.data_root);
+      examples.channels = rig::load_rig(o.rig, load).parameter_names();
+    } else {
+      for (const retarget::MapOutput& out : spec.mapping.outputs) {
+        examples.channels.push_back(out.control);
+      }
+    }
+    examples.values.resize(0, static_cast<long>(examples.channels.size()));
+  }
   int rig_bound = -1;
-  if (!o.rig.empty()) {  // auto clamps each output to its control's range
+  if (!o.rig.empty() && spec.method == "auto") {  // auto clamps each output to its range
     rig::LoadOptions load;
     load.data_root = data_root_or_default(o.data_root);
     const rig::ChannelRanges ranges =
@@ -148,10 +203,16 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
 
   const retarget::FittedMethod fitted =
       retarget::fit_method(source, rows, examples.values, examples.channels, spec);
+  if (!global.quiet) {
+    warn_unbound(spec.mapping, source, examples.channels);
+    warn_unbound(spec.prior, source, examples.channels);
+  }
   const double smooth = o.smooth >= 0 ? o.smooth : retarget::kDefaultSmoothSeconds;
   const Eigen::MatrixXd F = retarget::apply_to_track(fitted.model, source.values, source, smooth);
+  // The distance to the labels (none without examples: every frame at 0).
   const Eigen::VectorXd distance =
-      retarget::extrapolation(source.values, rows, retarget::valid_flags(source));
+      rows.size() >= 2 ? retarget::extrapolation(source.values, rows, retarget::valid_flags(source))
+                       : Eigen::VectorXd::Zero(source.num_frames());
 
   retarget::write_sequence(retarget::output_track(source, F, examples.channels), o.output);
   if (!o.extrapolation_out.empty()) {
@@ -180,16 +241,16 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
                     "Performance (any sequence format, or builtin:performance)")
         ->required();
     cmd->add_option("--examples", opt->examples,
-                    "Examples CSV: frame,<param>,... (frame = a frame index of the source)")
-        ->required();
+                    "Examples CSV: frame,<param>,... (frame = a frame index of the source; "
+                    "required except for --method mapping)");
     cmd->add_option("-o,--output", opt->output, "Output rig parameters (.csv or .anim)")
         ->required();
     std::vector<std::string> methods = retarget::method_names();
-    methods.insert(methods.begin(), "auto");
-    cmd->add_option(
-           "--method", opt->method_name,
-           "auto (the default: per output channel, a candidate chosen by leave-one-out) or "
-           "one of the 18 <solver>-<regularizer>-<kernel>")
+    methods.insert(methods.begin(), {"auto", "mapping"});
+    cmd->add_option("--method", opt->method_name,
+                    "auto (the default: per output channel, a candidate chosen by leave-one-out), "
+                    "mapping (the hand-made map of --mapping applied as it is) or one of the 18 "
+                    "<solver>-<regularizer>-<kernel>")
         ->check(CLI::IsMember(methods))
         ->capture_default_str();
     auto contract = [opt](const std::string&) { opt->contract_method = true; };
@@ -235,6 +296,12 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("--select", opt->select,
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")
         ->check(CLI::IsMember({"loo"}));
+    cmd->add_option("--mapping", opt->mapping,
+                    "Method mapping: a hand-made map (text: curve blocks of 'control = weight' "
+                    "lines, as Unreal's mapping pose; or csv source,control,weight; docs/maps.md)");
+    cmd->add_option("--prior", opt->prior,
+                    "auto: a hand-made map (as --mapping) the fit shrinks toward, for the "
+                    "outputs it names");
     cmd->add_option("--model-out", opt->model_out, "Also save the fitted model (JSON)");
     cmd->add_option("--rig", opt->rig,
                     "The rig the examples pose (auto: each output is clamped to its control's "

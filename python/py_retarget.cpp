@@ -71,9 +71,26 @@ retarget::MethodOptionValue option_value(const py::handle& value) {
 }
 
 PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::string method,
-            const py::object& select, const py::object& smooth, const py::kwargs& kwargs) {
+            const py::object& select, const py::object& smooth, const py::object& mapping,
+            const py::object& prior, const py::kwargs& kwargs) {
   const auto source = source_argument(source_arg);
-  const std::shared_ptr<PySequence> examples = examples_argument(examples_arg);
+  // Method mapping needs no examples (the map applied as it is).
+  if (examples_arg.is_none() && method != "mapping") {
+    throw retarget::InputError("examples", 0, 0,
+                               "expected the posed frames (a Sequence or an examples CSV)");
+  }
+  const std::shared_ptr<PySequence> examples =
+      examples_arg.is_none() ? nullptr : examples_argument(examples_arg);
+  if (method == "mapping" && mapping.is_none()) {
+    throw retarget::InputError("mapping", 0, 0,
+                               "method mapping needs its map, expected mapping=\"map.txt\"");
+  }
+  if (!mapping.is_none() && method != "mapping") {
+    throw retarget::InputError("mapping", 0, 0, "the map of method=\"mapping\" (for auto, prior=)");
+  }
+  if (!prior.is_none() && method != "auto") {
+    throw retarget::InputError("prior", 0, 0, "used by method=\"auto\" only");
+  }
   // As the command line: select="loo" without a method tunes the contract's default method
   // (rls-lle-rbf). Auto has no hyperparameters to set.
   if (method == "auto" && !select.is_none()) method = "rls-lle-rbf";
@@ -97,19 +114,28 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
     }
     retarget::set_method_option(settings, key, option_value(item.second), key);
   }
-  const retarget::FitSpec spec = settings.spec;
+  retarget::FitSpec spec = settings.spec;
+  const std::string mapping_path = mapping.is_none() ? "" : py::str(mapping).cast<std::string>();
+  const std::string prior_path = prior.is_none() ? "" : py::str(prior).cast<std::string>();
   PyModel result;
   {
     py::gil_scoped_release release;  // the steps of `rigmap retarget` (cli/cmd_retarget.cpp)
+    if (!mapping_path.empty()) spec.mapping = retarget::read_linear_map(mapping_path);
+    if (!prior_path.empty()) spec.prior = retarget::read_linear_map(prior_path);
     const retarget::Sequence& take = source->sequence;
-    const retarget::Sequence& labels = examples->sequence;
+    retarget::Sequence no_labels;  // method mapping without examples: the map's controls
+    for (const retarget::MapOutput& o : spec.mapping.outputs)
+      no_labels.channels.push_back(o.control);
+    no_labels.values.resize(0, static_cast<long>(no_labels.channels.size()));
+    const retarget::Sequence& labels = examples ? examples->sequence : no_labels;
     retarget::check_solver_range(take, source->name);
-    retarget::check_solver_range(labels, examples->name);
+    if (examples) retarget::check_solver_range(labels, examples->name);
     if (take.num_channels() < 1 || take.num_frames() < 1) {
       throw retarget::InputError(source->name, 0, 0, "found no frames or no channels");
     }
     const std::vector<int> rows =
-        retarget::labelled_rows(take, labels, examples->name, source->name);
+        examples ? retarget::labelled_rows(take, labels, examples->name, source->name)
+                 : std::vector<int>{};
     retarget::FittedMethod fitted =
         retarget::fit_method(take, rows, labels.values, labels.channels, spec);
     result.model = std::move(fitted.model);
@@ -125,13 +151,16 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
 
 void bind_retarget(py::module_& m) {
   bind_model(m);
-  m.def("fit", &fit, py::arg("source"), py::arg("examples"), py::arg("method") = "auto",
-        py::arg("select") = py::none(), py::arg("smooth") = 0.0,
+  m.def("fit", &fit, py::arg("source"), py::arg("examples") = py::none(),
+        py::arg("method") = "auto", py::arg("select") = py::none(), py::arg("smooth") = 0.0,
+        py::arg("mapping") = py::none(), py::arg("prior") = py::none(),
         R"(Fits the mapping from a take to rig parameters, as `rigmap retarget` does.
 
 source: the take (a Sequence or a path). examples: the posed frames (a Sequence or an examples
-CSV `frame,<param>,...`, rows in any order). method: "auto" (the default: per output the
-candidate of least leave-one-out error) or one of the 18 "<solver>-<regularizer>-<kernel>".
+CSV `frame,<param>,...`, rows in any order; None for method "mapping"). method: "auto" (the
+default: per output the candidate of least leave-one-out error), "mapping" (the hand-made map
+`mapping`, a text or csv file, applied as it is) or one of the 18
+"<solver>-<regularizer>-<kernel>". prior: for auto, a hand-made map the fit shrinks toward.
 select="loo" picks hyperparameters by leave-one-out. smooth: the RTS smoother's time constant in
 seconds for apply() (0 = off). Keywords neighbors, alpha, beta, gamma (a number or "scale"),
 degree, coef0, C, epsilon, tol, landmarks set a named method's hyperparameters. Releases the

@@ -95,6 +95,13 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     if (!problems.empty()) throw_job_problems(job, problems);
     retarget::FitSpec spec = settings.spec;
     smooth_seconds = settings.smooth_seconds;
+    // Hand-made maps: method mapping's, auto's prior.
+    for (const auto& [file, map] : {std::make_pair(job.methods[i].mapping, &spec.mapping),
+                                    std::make_pair(job.methods[i].prior, &spec.prior)}) {
+      if (file.empty()) continue;
+      *map = retarget::read_linear_map(resolve(job, file));
+      manifest.add_input("map", resolve(job, file));
+    }
     spec.auto_options.rig_min = ranges.min;
     spec.auto_options.rig_max = ranges.max;
     const retarget::FittedMethod result =

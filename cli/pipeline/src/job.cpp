@@ -151,6 +151,8 @@ json JobSpec::to_json() const {
   for (const auto& m : methods) {
     json mj = {{"name", m.name}, {"caption", m.caption}};
     if (!m.options.is_null() && !m.options.empty()) mj["options"] = m.options;
+    if (!m.mapping.empty()) mj["mapping"] = m.mapping;
+    if (!m.prior.empty()) mj["prior"] = m.prior;
     methods_json.push_back(mj);
   }
   j["methods"] = methods_json;
@@ -245,9 +247,11 @@ JobSpec read_job(const std::string& path) {
         if (m.is_string()) {
           method.name = m.get<std::string>();
         } else if (m.is_object()) {
-          check_known_keys(m, where, {"name", "caption", "options"}, problems);
+          check_known_keys(m, where, {"name", "caption", "options", "mapping", "prior"}, problems);
           get(m, "name", method.name, where, problems);
           get(m, "caption", method.caption, where, problems);
+          get(m, "mapping", method.mapping, where, problems);
+          get(m, "prior", method.prior, where, problems);
           if (m.contains("options")) method.options = m["options"];
         } else {
           problems.push_back(where + ": expected a method name or an object");

@@ -222,6 +222,12 @@ void collect_input_problems(const JobSpec& job, std::vector<std::string>& proble
   for (const auto& [key, spec] : files) {
     if (!spec->empty() && !is_builtin_spec(*spec)) inside(key, resolve(job, *spec));
   }
+  for (size_t i = 0; i < job.methods.size(); ++i) {  // hand-made maps
+    const std::string where = "methods[" + std::to_string(i) + "].";
+    const JobMethod& m = job.methods[i];
+    if (!m.mapping.empty()) inside(where + "mapping", resolve(job, m.mapping));
+    if (!m.prior.empty()) inside(where + "prior", resolve(job, m.prior));
+  }
   rig::LoadOptions lo;
   lo.data_root = data_root_or_default(job.data_root);  // as the rigs will be read
   const std::pair<const char*, const std::string*> rigs[] = {{"source.rig", &job.source_rig},

@@ -96,7 +96,22 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
     if (!codec.empty()) problems.push_back("render.codec: " + codec);
   }
   if (job.methods.empty()) problems.push_back("methods: at least one method");
-  for (size_t i = 0; i < job.methods.size(); ++i) method_settings(job.methods[i], i, problems);
+  for (size_t i = 0; i < job.methods.size(); ++i) {
+    const JobMethod& m = job.methods[i];
+    method_settings(m, i, problems);
+    const std::string where = "methods[" + std::to_string(i) + "].";
+    if (m.name == "mapping" && m.mapping.empty()) {
+      problems.push_back(where + "mapping: missing (method mapping's map: a text or csv file)");
+    }
+    if (!m.mapping.empty() && m.name != "mapping") {
+      problems.push_back(where + "mapping: the map of method mapping (for auto, prior)");
+    }
+    if (!m.prior.empty() && m.name != "auto") {
+      problems.push_back(where + "prior: used by method auto only");
+    }
+    must_exist((where + "mapping").c_str(), m.mapping);
+    must_exist((where + "prior").c_str(), m.prior);
+  }
   if (job.width < 16 || job.height < 16 || job.width > 16384 || job.height > 16384) {
     problems.push_back("render.size: " + std::to_string(job.width) + "x" +
                        std::to_string(job.height) + " (expected 16..16384 pixels a side)");

@@ -17,6 +17,7 @@ namespace pipeline {
 
 struct EvalOptions {
   std::string source, truth, actor, character, data_root, out_dir;
+  std::string mapping, prior;  // hand-made maps: method mapping's, auto's prior
   std::vector<int> labels = {4, 6, 8, 10, 12, 15, 20, 30};
   std::vector<std::string> selection = {"suggested", "random"};
   int seeds = 10;

@@ -23,6 +23,8 @@ struct JobMethod {
   std::string name;        // "<solver>-<regularizer>-<kernel>", e.g. "svr-lle-rbf"
   std::string caption;     // panel caption; default: the name
   nlohmann::json options;  // hyperparameters (alpha, beta, gamma, C, epsilon, neighbors, ...)
+  std::string mapping;     // method "mapping": the hand-made map's file (docs/maps.md)
+  std::string prior;       // method "auto": a hand-made map the fit shrinks toward
 };
 
 struct JobSpec {
