@@ -54,6 +54,9 @@ TEST(RenderPlot, LinePlotDrawsEachSeriesInItsColour) {
   o.log_y = true;
   a.y[1] = 0.0;
   EXPECT_NO_THROW(render::line_plot({a, b}, o));
+  // ... and a log plot whose every value is 0 (a perfect method) is drawn, not an endless loop.
+  const render::PlotSeries zero{"perfect", {4, 8, 16}, {0.0, 0.0, 0.0}, {}};
+  EXPECT_EQ(render::line_plot({zero}, o).width, 800);
   a.y.pop_back();
   EXPECT_THROW(render::line_plot({a}, o), std::invalid_argument);
 }

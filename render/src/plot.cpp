@@ -91,7 +91,8 @@ VectorScene line_plot_scene(const std::vector<PlotSeries>& series, const PlotOpt
       ymax = std::max(ymax, s.y[i] + e);
     }
   }
-  if (!(xmin <= xmax)) xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+  // Nothing usable (on a log axis: every value 0): a unit frame, from 0.1 on a log axis.
+  if (!(xmin <= xmax)) xmin = 0, xmax = 1, ymin = o.log_y ? 0.1 : 0, ymax = 1;
   if (!o.log_y && o.y_from_zero && ymin > 0.0) ymin = 0.0;
   auto ty = [&](double y) { return o.log_y ? std::log10(y) : y; };
   double y0 = ty(ymin), y1 = ty(ymax);
