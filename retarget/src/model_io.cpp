@@ -243,6 +243,10 @@ json model_to_json(const Model& m) {
     j["version"] = 3;
     j["adjustments"] = detail::adjustments_to_json(m.adjustments, adjustment_names(m));
   }
+  if (m.hand_made_map) {
+    j["method"] = "mapping";
+    j["map_file"] = m.map_file;
+  }
   return j;
 }
 
@@ -298,6 +302,10 @@ Model model_from_json_impl(const json& j, const std::string& file) {
   m.weights = r.matrix("weights", n);
   if (version >= 2) read_extensions(r, j, file, m);
   read_adjustments(j, file, m);
+  if (j.contains("method") && j.at("method") == "mapping") {
+    m.hand_made_map = true;
+    if (j.contains("map_file")) m.map_file = r.string(j, "map_file", "map_file");
+  }
   if (m.is_auto()) {
     m.fit_frames = r.integer(j, "fit_frames", "fit_frames");
     m.num_labels = r.integer(j, "num_labels", "num_labels");
