@@ -19,4 +19,5 @@
   RENDER(add_farm_commands)                  \
   LIGHT(add_timeline_command)                \
   RENDER(add_diff_commands)                  \
-  LIGHT(add_export_command)
+  LIGHT(add_export_command)                  \
+  LIGHT(add_export_map_command)

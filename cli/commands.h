@@ -43,6 +43,8 @@ void add_farm_commands(CLI::App& app, const GlobalOptions& global);      // farm
 void add_diff_commands(CLI::App& app, const GlobalOptions& global);      // diff
 void add_export_command(CLI::App& app, const GlobalOptions& global);     // export
 void add_timeline_command(CLI::App& app, const GlobalOptions& global);   // timeline
+// export-map
+void add_export_map_command(CLI::App& app, const GlobalOptions& global);
 
 // `rigmap info FILE` for what is not a sequence (a mesh or a rig): prints its summary; a rig's
 // "data:" paths resolve under data_root_or_default(data_root).

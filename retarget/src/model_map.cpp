@@ -22,31 +22,70 @@ std::string name_of(const std::vector<std::string>& names, long i, const char* p
 
 }  // namespace
 
-std::string output_map_line(const Model& model, int output, int max_terms) {
+OutputMap output_map(const Model& model, int output) {
   if (output < 0 || output >= model.output_dim()) {
-    throw std::out_of_range("output_map_line: no output " + std::to_string(output));
+    throw std::out_of_range("output_map: no output " + std::to_string(output));
   }
+  OutputMap m;
   // The part computing this output and its column there.
-  const Model* part = &model;
-  long column = output;
+  m.part = &model;
+  m.column = output;
   for (size_t p = 0; p < model.parts.size(); ++p) {
     const std::vector<int>& outs = model.part_outputs[p];
     const auto it = std::find(outs.begin(), outs.end(), output);
     if (it != outs.end()) {
-      part = &model.parts[p];
-      column = it - outs.begin();
+      m.part = &model.parts[p];
+      m.column = it - outs.begin();
     }
   }
-  std::string line = name_of(model.output_channels, output, "y") + " =";
-  const bool linear = part->options.kernel == KernelType::kLinear;
-  if (!linear) {
-    line += " " + std::string(kernel_name(part->options.kernel)) + " kernel " +
-            (part->options.solver == Solver::kRls ? "ridge" : "SVR") + " on " +
-            std::to_string(part->landmarks.rows()) + " landmarks (not a linear map)";
+  const Model& part = *m.part;
+  m.linear = part.options.kernel == KernelType::kLinear;
+  if (!m.linear) {
+    m.kind = std::string(kernel_name(part.options.kernel)) + " kernel " +
+             (part.options.solver == Solver::kRls ? "ridge" : "SVR") + " on " +
+             std::to_string(part.landmarks.rows()) + " landmarks";
   } else {
     // x.(s w) when the part scales its inputs.
-    Eigen::VectorXd w = part->weights.col(column);
-    if (part->input_scale.size() == w.size()) w = w.cwiseProduct(part->input_scale.transpose());
+    m.weights = part.weights.col(m.column);
+    if (part.input_scale.size() == m.weights.size()) {
+      m.weights = m.weights.cwiseProduct(part.input_scale.transpose());
+    }
+    m.bias = part.bias(m.column);
+  }
+  // apply() clamps with min(max(y, lo), hi): the part's clamp, then the model's. +-max: none.
+  const double inf = std::numeric_limits<double>::infinity();
+  const double big = std::numeric_limits<double>::max();
+  m.lower = -inf;
+  m.upper = inf;
+  auto then_clamp = [&](const Eigen::RowVectorXd& lower, const Eigen::RowVectorXd& upper, long j) {
+    if (lower.size() <= j) return;
+    double lo = lower(j) > -big ? lower(j) : -inf;
+    const double hi = upper(j) < big ? upper(j) : inf;
+    if (lo > hi) lo = hi;  // min(max(y, lo), hi) is hi everywhere
+    if (m.upper < lo) {
+      m.lower = m.upper = lo;  // every earlier result lies below lo
+    } else if (m.lower > hi) {
+      m.lower = m.upper = hi;
+    } else {
+      m.lower = std::max(m.lower, lo);
+      m.upper = std::min(m.upper, hi);
+    }
+  };
+  if (m.part != &model) then_clamp(part.output_lower, part.output_upper, m.column);
+  then_clamp(model.output_lower, model.output_upper, output);
+  return m;
+}
+
+std::string output_map_line(const Model& model, int output, int max_terms) {
+  if (output < 0 || output >= model.output_dim()) {
+    throw std::out_of_range("output_map_line: no output " + std::to_string(output));
+  }
+  const OutputMap m = output_map(model, output);
+  std::string line = name_of(model.output_channels, output, "y") + " =";
+  if (!m.linear) {
+    line += " " + m.kind + " (not a linear map)";
+  } else {
+    const Eigen::VectorXd& w = m.weights;
     std::vector<long> order;
     for (long d = 0; d < w.size(); ++d) {
       if (w(d) != 0.0) order.push_back(d);
@@ -63,20 +102,16 @@ std::string output_map_line(const Model& model, int output, int max_terms) {
       line += " + ... (" + std::to_string(order.size() - shown) +
               " more terms, each |w| <= " + num(std::abs(w(order[shown]))) + ")";
     }
-    const double b = part->bias(column);
+    const double b = m.bias;
     if (order.empty()) {
       line += " " + num(b);
     } else if (b != 0.0) {
       line += (b < 0 ? " - " : " + ") + num(std::abs(b));
     }
   }
-  if (model.output_lower.size() > output) {
-    const double lo = model.output_lower(output), hi = model.output_upper(output);
-    const double big = std::numeric_limits<double>::max();
-    if (lo > -big || hi < big) {
-      line += "  [clamped to " + (lo > -big ? num(lo) : std::string("-inf")) + ".." +
-              (hi < big ? num(hi) : std::string("inf")) + "]";
-    }
+  if (std::isfinite(m.lower) || std::isfinite(m.upper)) {
+    line += "  [clamped to " + (std::isfinite(m.lower) ? num(m.lower) : std::string("-inf")) +
+            ".." + (std::isfinite(m.upper) ? num(m.upper) : std::string("inf")) + "]";
   }
   return line;
 }

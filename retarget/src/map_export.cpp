@@ -1,0 +1,148 @@
+// The learnt map out: a fitted model's linear map (model_linear_map) and the text and csv files
+// that read_linear_map reads back (format_linear_map). retarget/linear_map.h.
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "retarget/linear_map.h"
+#include "retarget/model.h"
+#include "retarget/model_map.h"
+#include "sequence/error.h"
+
+namespace retarget {
+namespace {
+
+// 17 significant digits: strtod gives the same double back.
+std::string exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// A name the format can hold: one word (no blanks), and none of the format's separators.
+void check_name(const std::string& name, const std::string& what, MapFormat format) {
+  const char* bad = format == MapFormat::kCsv ? ",\"" : "=";
+  bool blank = false;
+  for (const char c : name) blank = blank || std::isspace(static_cast<unsigned char>(c));
+  if (name.empty() || blank || name.find_first_of(bad) != std::string::npos ||
+      (format == MapFormat::kText && (name.front() == '(' || name.front() == '#'))) {
+    throw InputError(std::string("map: the ") + what + " name '" + name +
+                     "' cannot be written as " +
+                     (format == MapFormat::kCsv ? "csv (empty, with a blank, a comma or a quote)"
+                                                : "text (empty, with a blank or =, or starting "
+                                                  "with ( or #)"));
+  }
+}
+
+void check_map(const LinearMap& map, MapFormat format) {
+  for (const MapOutput& out : map.outputs) {
+    check_name(out.control, "control", format);
+    for (const MapTerm& t : out.terms) {
+      check_name(t.source, "source", format);
+      if (!std::isfinite(t.weight)) {
+        throw InputError("map: control '" + out.control + "': the weight of '" + t.source +
+                         "' is not finite");
+      }
+    }
+    if (!std::isfinite(out.offset) || std::isnan(out.lower) || std::isnan(out.upper) ||
+        out.lower == std::numeric_limits<double>::infinity() ||
+        out.upper == -std::numeric_limits<double>::infinity()) {
+      throw InputError("map: control '" + out.control + "': a non-finite offset or clamp");
+    }
+  }
+}
+
+std::string format_text(const LinearMap& map) {
+  std::string s;
+  if (!map.pose.empty()) s += map.pose + "\n\n";
+  // Every control's offset first: it names every control, in the map's order.
+  s += "(offset)\n";
+  for (const MapOutput& out : map.outputs) s += out.control + " = " + exact(out.offset) + "\n";
+  // Then one block per source, in the order the sources first appear.
+  std::vector<std::string> sources;
+  std::map<std::string, std::vector<std::pair<std::string, double>>> block;
+  for (const MapOutput& out : map.outputs) {
+    for (const MapTerm& t : out.terms) {
+      auto& lines = block[t.source];
+      if (lines.empty()) sources.push_back(t.source);
+      lines.emplace_back(out.control, t.weight);
+    }
+  }
+  for (const std::string& source : sources) {
+    s += "\n" + source + "\n";
+    for (const auto& [control, weight] : block[source]) {
+      s += control + " = " + exact(weight) + "\n";
+    }
+  }
+  for (const bool lower : {true, false}) {
+    std::string lines;
+    for (const MapOutput& out : map.outputs) {
+      const double v = lower ? out.lower : out.upper;
+      if (std::isfinite(v)) lines += out.control + " = " + exact(v) + "\n";
+    }
+    if (!lines.empty()) s += std::string("\n") + (lower ? "(min)" : "(max)") + "\n" + lines;
+  }
+  return s;
+}
+
+std::string format_csv(const LinearMap& map) {
+  std::string s = "source,control,weight\n";
+  for (const MapOutput& out : map.outputs) {
+    for (const MapTerm& t : out.terms) {
+      s += t.source + "," + out.control + "," + exact(t.weight) + "\n";
+    }
+    s += "(offset)," + out.control + "," + exact(out.offset) + "\n";
+    if (std::isfinite(out.lower)) s += "(min)," + out.control + "," + exact(out.lower) + "\n";
+    if (std::isfinite(out.upper)) s += "(max)," + out.control + "," + exact(out.upper) + "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string format_linear_map(const LinearMap& map, MapFormat format) {
+  if (format != MapFormat::kText && format != MapFormat::kCsv) {
+    throw InputError("map: format_linear_map writes text or csv (the scripts: map_scripts.h)");
+  }
+  check_map(map, format);
+  return format == MapFormat::kText ? format_text(map) : format_csv(map);
+}
+
+LinearMap model_linear_map(const Model& model) {
+  const int D = model.input_dim();
+  if (static_cast<int>(model.input_channels.size()) != D) {
+    throw InputError("the model names none of its " + std::to_string(D) +
+                     " source channels: a map needs their names");
+  }
+  LinearMap map;
+  map.pose = model.method();
+  for (int j = 0; j < model.output_dim(); ++j) {
+    const std::string control = j < static_cast<int>(model.output_channels.size())
+                                    ? model.output_channels[static_cast<size_t>(j)]
+                                    : "p" + std::to_string(j);  // as `rigmap apply` names them
+    const OutputMap m = output_map(model, j);
+    if (!m.linear) {
+      const bool vowel = m.kind.rfind("rbf", 0) == 0;
+      throw InputError("output '" + control + "' is " + (vowel ? "an " : "a ") + m.kind +
+                       ", not a linear map");
+    }
+    MapOutput out;
+    out.control = control;
+    out.offset = m.bias;
+    out.lower = m.lower;
+    out.upper = m.upper;
+    for (int d = 0; d < D; ++d) {
+      if (m.weights(d) != 0.0) {
+        out.terms.push_back({model.input_channels[static_cast<size_t>(d)], m.weights(d), 0});
+      }
+    }
+    map.outputs.push_back(std::move(out));
+  }
+  return map;
+}
+
+}  // namespace retarget

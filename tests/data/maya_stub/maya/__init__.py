@@ -1,0 +1,1 @@
+# A stand-in for Maya's Python package in rigmap's tests: only maya.cmds (cmds.py).
