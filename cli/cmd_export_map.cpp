@@ -67,7 +67,7 @@ void run_export_map(const ExportMapOptions& o, const GlobalOptions& global) {
   }
   rigmap::write_file_atomically(o.output, [&](std::ostream& out) { out << text; });
   const double smooth = retarget::model_smooth_seconds(o.model);
-  if (smooth > 0) {
+  if (smooth > 0 && !global.quiet) {
     std::fprintf(stderr,
                  "rigmap: note: %s was made with %g s of temporal smoothing; the exported map "
                  "works frame by frame, without it\n",

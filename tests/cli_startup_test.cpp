@@ -60,8 +60,9 @@ Loaded loaded_by(const std::string& args, const fs::path& dir) {
 }
 
 // The commands that run in `rigmap` itself; every other one runs in the render part.
-const char* const kLightCommands[] = {"info", "convert", "retarget", "apply",  "suggest",
-                                      "pose", "rig",     "solve",    "export", "timeline"};
+const char* const kLightCommands[] = {"info",    "convert",    "retarget", "apply",
+                                      "suggest", "pose",       "rig",      "solve",
+                                      "export",  "export-map", "timeline"};
 
 const std::vector<std::string> kRenderStack = {"libOpenImageIO", "libOSMesa",   "libEGL",
                                                "libavcodec",     "libavformat", "libswscale"};
