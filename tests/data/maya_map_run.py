@@ -3,7 +3,7 @@
 #   python3 maya_map_run.py SCRIPT TAKE.csv OUT.csv
 # Sets the source node's attributes frame by frame from the take's columns (named as the map's
 # source curves), reads every control's target attribute, writes frame,<control>... to OUT.csv.
-# Prints the calls the script made, by kind.
+# Prints the calls the script made, by kind, and the nodes it created, by type.
 import collections
 import csv
 import os
@@ -17,6 +17,8 @@ script, take, out = sys.argv[1:4]
 names = runpy.run_path(script, run_name="__main__")
 counts = collections.Counter(call[0] for call in cmds.log)
 print("calls: " + ", ".join("%s %d" % kv for kv in sorted(counts.items())))
+types = collections.Counter(call[1] for call in cmds.log if call[0] == "createNode")
+print("nodes: " + ", ".join("%s %d" % kv for kv in sorted(types.items())))
 controls = [m[0] for m in names["MAP"]]
 sources = sorted({s for m in names["MAP"] for s, _ in m[4]})
 with open(take, newline="") as f:
