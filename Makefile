@@ -23,10 +23,11 @@ DEMO_PACKAGES := cmake g++ make pkg-config \
 # What the tests and benchmarks need on top (`make build`, `make test`): GoogleTest and Google
 # Benchmark, the Python module's build and tests (pybind11, numpy, pytest; scikit-learn is the SVR
 # reference, jsonschema checks job files), the tools the tests check outputs with (ffmpeg/ffprobe,
-# oiiotool, pdftoppm, a headless Chromium for the diff report) and node/npm for the glTF-Validator.
+# oiiotool, pdftoppm, a headless Chromium for the diff report), node/npm for the glTF-Validator
+# and Blender (tests/bench/workbench_compare.py renders its Workbench beside rigmap's looks).
 TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-sklearn python3-jsonschema \
-  ffmpeg openimageio-tools poppler-utils chromium nodejs $(NPM_PACKAGE)
+  ffmpeg openimageio-tools poppler-utils chromium nodejs $(NPM_PACKAGE) blender
 # `make test-farm` adds a one-node Slurm.
 FARM_PACKAGES := slurm-wlm munge
 

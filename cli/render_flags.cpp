@@ -7,6 +7,8 @@ namespace cli {
 void add_view_flags(CLI::App* cmd, ViewOptions& view) {
   cmd->add_option("--size", view.size, "Panel size WxH")->capture_default_str();
   cmd->add_option("--view", view.view, "front, three-quarter or profile")->capture_default_str();
+  cmd->add_option("--look", view.look, "studio (baked ambient occlusion) or flat")
+      ->capture_default_str();
   cmd->add_option("--gl", view.gl, "Offscreen GL: osmesa or egl")->capture_default_str();
   cmd->add_flag("--ortho", view.orthographic, "Orthographic camera");
   cmd->add_flag("--wireframe", view.wireframe, "Overlay the triangle edges");

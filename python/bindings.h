@@ -80,9 +80,10 @@ std::shared_ptr<const rig::Rig> rig_argument(const py::object& value,
 Eigen::VectorXd parameter_argument(const rig::Rig& rig, const py::object& value);
 
 // Panel size (256 or (W, H)), view, camera and look as `rigmap render --size --view --ortho
-// --wireframe` set them, typed (pipeline::LookOptions; InputError naming the option when bad).
+// --wireframe --look` set them, typed (pipeline::LookOptions; InputError naming the option when
+// bad).
 pipeline::LookOptions look_of(const py::object& size, const std::string& view, bool ortho,
-                              bool wireframe);
+                              bool wireframe, const std::string& look = "flat");
 
 // H x W x 3 uint8 from an RGBA image (a new array).
 py::array_t<uint8_t> rgb_array(int width, int height, const uint8_t* rgba);

@@ -96,11 +96,12 @@ class Comparison {
              double error_max, const py::object& examples, const py::object& size,
              const std::string& view, bool ortho, bool wireframe,
              const std::vector<std::string>& plot, const py::object& frames, int every, bool slate,
-             bool burnins, const std::string& shot, const std::string& gl, const Path& data_root) {
+             bool burnins, const std::string& shot, const std::string& gl, const Path& data_root,
+             const std::string& look) {
     pipeline::ComparisonSpec spec =
         comparison_spec(panels, source, source_rig, truth, truth_rig, error_max, examples, plot,
                         frames, every, data_root);
-    spec.look = look_of(size, view, ortho, wireframe);
+    spec.look = look_of(size, view, ortho, wireframe, look);
     spec.review.slate = slate;
     spec.review.burnins = burnins;
     spec.review.shot = shot;
@@ -194,14 +195,15 @@ rig): a truth panel beside the methods and each method's error view under it, on
 error_max (mm; 0: automatic). examples: the labelled frames (an examples file or Sequence),
 which mark the frames where the methods extrapolate (measured over a source performance).
 plot: channels of the first track drawn in the strip under the panels. slate, burnins, shot:
-the review options of `--slate --burnins --shot` (shot default "rigmap"). render(frame) ->
+the review options of `--slate --burnins --shot` (shot default "rigmap"). look: flat or studio,
+as --look. render(frame) ->
 H x W x 3 uint8; write(out_dir, video=...) renders every frame to files, as
 `rigmap compare -o DIR --video clip.mp4`. Releases the GIL while drawing.)")
       .def(py::init<const std::vector<py::tuple>&, const py::object&, const py::object&,
                     const py::object&, const py::object&, double, const py::object&,
                     const py::object&, const std::string&, bool, bool,
                     const std::vector<std::string>&, const py::object&, int, bool, bool,
-                    const std::string&, const std::string&, const Path&>(),
+                    const std::string&, const std::string&, const Path&, const std::string&>(),
            py::arg("panels"), py::kw_only(), py::arg("source") = py::none(),
            py::arg("source_rig") = "builtin:ict-actor", py::arg("truth") = py::none(),
            py::arg("truth_rig") = py::none(), py::arg("error_max") = 0.0,
@@ -209,7 +211,8 @@ H x W x 3 uint8; write(out_dir, video=...) renders every frame to files, as
            py::arg("ortho") = false, py::arg("wireframe") = false,
            py::arg("plot") = std::vector<std::string>{}, py::arg("frames") = py::none(),
            py::arg("every") = 1, py::arg("slate") = false, py::arg("burnins") = false,
-           py::arg("shot") = "", py::arg("gl") = "osmesa", py::arg("data_root") = "")
+           py::arg("shot") = "", py::arg("gl") = "osmesa", py::arg("data_root") = "",
+           py::arg("look") = "flat")
       .def_property_readonly("frames", &Comparison::frames, "The frame numbers of the clip.")
       .def_property_readonly("width", &Comparison::width)
       .def_property_readonly("height", &Comparison::height)

@@ -17,7 +17,7 @@
 namespace rigmap_python {
 
 pipeline::LookOptions look_of(const py::object& size, const std::string& view, bool ortho,
-                              bool wireframe) {
+                              bool wireframe, const std::string& style) {
   pipeline::LookOptions look;
   if (py::isinstance<py::int_>(size)) {
     look.width = look.height = size.cast<int>();
@@ -30,6 +30,11 @@ pipeline::LookOptions look_of(const py::object& size, const std::string& view, b
     look.view = render::parse_view_preset(view);
   } catch (const rigmap::InputError& e) {
     throw rigmap::InputError(std::string("view: ") + e.what());
+  }
+  try {
+    look.style = render::parse_look_style(style);
+  } catch (const rigmap::InputError& e) {
+    throw rigmap::InputError(std::string("look: ") + e.what());
   }
   look.orthographic = ortho;
   look.wireframe = wireframe;
@@ -53,8 +58,8 @@ SharedContext& shared_context(render::GlBackend backend) {
 py::array_t<uint8_t> render_one(const py::object& rig_arg, const py::object& params,
                                 const py::object& track_arg, const py::object& frame,
                                 const py::object& size, const std::string& view, bool ortho,
-                                bool wireframe, const std::string& gl) {
-  render::ClipOptions options = pipeline::clip_options(look_of(size, view, ortho, wireframe));
+                                bool wireframe, const std::string& gl, const std::string& look) {
+  render::ClipOptions options = pipeline::clip_options(look_of(size, view, ortho, wireframe, look));
   options.compose = false;
   const render::GlBackend backend = pipeline::gl_backend(gl);
   const std::shared_ptr<const rig::Rig> r = rig_argument(rig_arg);
@@ -118,13 +123,14 @@ void bind_render(py::module_& m) {
   m.def("render", &render_one, py::arg("rig"), py::arg("params") = py::none(), py::kw_only(),
         py::arg("track") = py::none(), py::arg("frame") = py::none(), py::arg("size") = 512,
         py::arg("view") = "front", py::arg("ortho") = false, py::arg("wireframe") = false,
-        py::arg("gl") = "osmesa",
+        py::arg("gl") = "osmesa", py::arg("look") = "flat",
         R"(One frame of a rig, offscreen, as an H x W x 3 uint8 array: the pixels `rigmap render`
 writes for the same rig, parameters, size and view.
 
 rig: a Rig or a spec. params: #P numbers, a dict {name: value} or None (the defaults); or
 track= a Sequence / path with frame= a frame number (default its first). size: 512 or (W, H).
-view: front, three-quarter or profile. gl: osmesa (the default) or egl. Releases the GIL.)");
+view: front, three-quarter or profile. gl: osmesa (the default) or egl. look: flat (the default)
+or studio (with the mesh's baked ambient occlusion). Releases the GIL.)");
 
   m.def(
       "line_plot",

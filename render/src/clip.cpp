@@ -12,6 +12,7 @@
 #include "render/colormap.h"
 #include "render/contact_sheet.h"
 #include "render/image_io.h"
+#include "render/occlusion.h"
 #include "render/renderer.h"
 #include "render/timeline.h"
 #include "rig/evaluator.h"
@@ -79,6 +80,11 @@ struct ClipRenderer::Impl {
     renderers.emplace_back(rig,
                            std::make_unique<Renderer>(
                                gl, RendererOptions{options.panel_width, options.panel_height, 4}));
+    // The studio look darkens the light by the neutral's occlusion, baked once per rig.
+    if (options.look.studio) {
+      renderers.back().second->set_occlusion(
+          neutral_occlusion(*rig, options.occlusion_cache_dir).values);
+    }
     return *renderers.back().second;
   }
 

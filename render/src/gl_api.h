@@ -37,6 +37,7 @@
   X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                               \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)               \
   X(PFNGLDISABLEVERTEXATTRIBARRAYPROC, DisableVertexAttribArray)             \
+  X(PFNGLVERTEXATTRIB1FPROC, VertexAttrib1f)                                 \
   X(PFNGLVERTEXATTRIB4FPROC, VertexAttrib4f)                                 \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                       \
   X(PFNGLCREATESHADERPROC, CreateShader)                                     \

@@ -18,13 +18,16 @@ layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_color;
 layout(location = 3) in vec4 a_tint;
+layout(location = 4) in float a_occlusion;
 uniform mat4 u_view;
 uniform mat4 u_projection;
 out vec3 v_normal;
 out vec3 v_position;
 out vec3 v_color;
 out vec4 v_tint;
+out float v_occlusion;
 void main() {
+  v_occlusion = a_occlusion;
   v_color = a_color;
   v_tint = a_tint;
   vec4 p = u_view * vec4(a_position, 1.0);
@@ -42,7 +45,8 @@ in vec3 v_normal;
 in vec3 v_position;
 in vec3 v_color;
 in vec4 v_tint;                // the mesh's painted regions: factors of colour and opacity
-uniform int u_mode;            // 0 shaded, 1 wireframe, 2 vertex colours
+in float v_occlusion;          // the baked ambient occlusion (1 open; 1 without one)
+uniform int u_mode;            // 0 shaded, 1 wireframe, 2 vertex colours, 3 studio
 uniform vec4 u_wire_color;
 uniform vec3 u_color;
 uniform float u_specular;
@@ -53,6 +57,9 @@ uniform vec3 u_light_color[3];
 uniform float u_ambient;
 uniform float u_rim_power;
 uniform int u_perspective;
+uniform float u_occlusion;     // studio: how much of the occlusion darkens the light
+uniform vec3 u_sky;            // studio: the ambient from above and from below
+uniform vec3 u_ground;
 out vec4 o_color;
 void main() {
   if (u_mode == 1) {
@@ -69,6 +76,25 @@ void main() {
   }
   vec3 v = u_perspective == 1 ? normalize(-v_position) : vec3(0.0, 0.0, 1.0);
   vec3 base = u_color * v_tint.rgb;
+  if (u_mode == 3) {
+    // Studio: a sky-and-ground ambient and every light darkened by the occlusion; the ambient
+    // takes all of it, the lights a little less (they come from one side).
+    float ao = mix(1.0, clamp(v_occlusion, 0.0, 1.0), u_occlusion);
+    vec3 c = ao * ao * mix(u_ground, u_sky, clamp(0.5 + 0.5 * n.y, 0.0, 1.0)) * base;
+    float lit = mix(1.0, ao, 0.85);
+    for (int i = 0; i < 2; ++i) {
+      vec3 l = u_light_dir[i];
+      float d = max(dot(n, l), 0.0);
+      vec3 h = normalize(l + v);
+      float s = d > 0.0 ? u_specular * pow(max(dot(n, h), 0.0), u_shininess) : 0.0;
+      c += u_light_color[i] * lit * (base * d + vec3(s * ao));
+    }
+    float facing = max(dot(n, v), 0.0);
+    float rim = pow(1.0 - facing, u_rim_power) * clamp(0.5 + 0.5 * dot(n, u_light_dir[2]), 0.0, 1.0);
+    c += u_light_color[2] * rim * ao * mix(base, vec3(1.0), 0.5);
+    o_color = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), u_opacity * v_tint.a);
+    return;
+  }
   vec3 c = u_ambient * base;
   for (int i = 0; i < 2; ++i) {
     vec3 l = u_light_dir[i];
@@ -93,14 +119,16 @@ struct Renderer::Impl {
   int height = 0;
   int samples = 1;
   GLuint program = 0, vao = 0, vbo_position = 0, vbo_normal = 0, vbo_color = 0, vbo_tint = 0,
-         ibo = 0;
+         vbo_occlusion = 0, ibo = 0;
   GLuint fbo_msaa = 0, rb_color_msaa = 0, rb_depth_msaa = 0, fbo_resolve = 0, rb_resolve = 0;
   GLint u_view = -1, u_projection = -1, u_mode = -1, u_wire_color = -1, u_color = -1,
         u_specular = -1, u_shininess = -1, u_opacity = -1, u_light_dir = -1, u_light_color = -1,
-        u_ambient = -1, u_rim_power = -1, u_perspective = -1;
+        u_ambient = -1, u_rim_power = -1, u_perspective = -1, u_occlusion = -1, u_sky = -1,
+        u_ground = -1;
   // Topology: triangles grouped by material, one draw range per material.
   bool has_topology = false;
-  bool has_tint = false;  // the topology's mesh has painted regions (attribute 3 is an array)
+  bool has_tint = false;     // the topology's mesh has painted regions (attribute 3 is an array)
+  size_t num_occlusion = 0;  // set_occlusion's values (attribute 4 is an array); 0: none
   size_t num_vertices = 0, num_faces = 0;
   struct Range {
     uint16_t material;
@@ -167,6 +195,9 @@ struct Renderer::Impl {
     u_ambient = gl.GetUniformLocation(program, "u_ambient");
     u_rim_power = gl.GetUniformLocation(program, "u_rim_power");
     u_perspective = gl.GetUniformLocation(program, "u_perspective");
+    u_occlusion = gl.GetUniformLocation(program, "u_occlusion");
+    u_sky = gl.GetUniformLocation(program, "u_sky");
+    u_ground = gl.GetUniformLocation(program, "u_ground");
     gl.check("linking the shader program");
   }
 
@@ -211,6 +242,7 @@ struct Renderer::Impl {
     gl.GenBuffers(1, &vbo_normal);
     gl.GenBuffers(1, &vbo_color);
     gl.GenBuffers(1, &vbo_tint);
+    gl.GenBuffers(1, &vbo_occlusion);
     gl.GenBuffers(1, &ibo);
     gl.BindBuffer(GL_ARRAY_BUFFER, vbo_position);
     gl.EnableVertexAttribArray(0);
@@ -225,6 +257,10 @@ struct Renderer::Impl {
     gl.VertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
     gl.DisableVertexAttribArray(3);
     gl.VertexAttrib4f(3, 1.0f, 1.0f, 1.0f, 1.0f);  // no painted regions
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo_occlusion);
+    gl.VertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+    gl.DisableVertexAttribArray(4);
+    gl.VertexAttrib1f(4, 1.0f);  // no occlusion
     gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
     gl.check("creating the vertex arrays");
   }
@@ -232,8 +268,8 @@ struct Renderer::Impl {
   void release() {
     if (program) gl.DeleteProgram(program);
     if (vao) gl.DeleteVertexArrays(1, &vao);
-    GLuint buffers[] = {vbo_position, vbo_normal, vbo_color, vbo_tint, ibo};
-    gl.DeleteBuffers(5, buffers);
+    GLuint buffers[] = {vbo_position, vbo_normal, vbo_color, vbo_tint, vbo_occlusion, ibo};
+    gl.DeleteBuffers(6, buffers);
     GLuint fbos[] = {fbo_msaa, fbo_resolve};
     gl.DeleteFramebuffers(2, fbos);
     GLuint rbs[] = {rb_color_msaa, rb_depth_msaa, rb_resolve};
@@ -352,6 +388,22 @@ void Renderer::set_topology(const rig::Mesh& mesh) {
   r.has_topology = true;
 }
 
+void Renderer::set_occlusion(const std::vector<float>& occlusion) {
+  Impl& r = *impl_;
+  r.context.ensure_current();
+  r.gl.BindVertexArray(r.vao);
+  if (occlusion.empty()) {
+    r.gl.DisableVertexAttribArray(4);
+  } else {
+    r.gl.BindBuffer(GL_ARRAY_BUFFER, r.vbo_occlusion);
+    r.gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(occlusion.size() * sizeof(float)),
+                    occlusion.data(), GL_STATIC_DRAW);
+    r.gl.EnableVertexAttribArray(4);
+  }
+  r.gl.check("uploading the occlusion");
+  r.num_occlusion = occlusion.size();
+}
+
 void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& look,
                     const std::vector<Color>* vertex_colors) {
   Impl& r = *impl_;
@@ -367,6 +419,11 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   }
   if (!tm.has_vertex_normals())
     throw std::invalid_argument("Renderer: the mesh has no vertex normals");
+  if (r.num_occlusion != 0 && r.num_occlusion != r.num_vertices) {
+    throw std::invalid_argument("Renderer: " + std::to_string(r.num_occlusion) +
+                                " occlusion values for " + std::to_string(r.num_vertices) +
+                                " vertices");
+  }
   if (vertex_colors && vertex_colors->size() != r.num_vertices) {
     throw std::invalid_argument("Renderer: " + std::to_string(vertex_colors->size()) +
                                 " vertex colours for " + std::to_string(r.num_vertices) +
@@ -399,6 +456,7 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   gl.UseProgram(r.program);
   // A constant attribute is context state, not the vertex array's: set it for each draw.
   if (!r.has_tint) gl.VertexAttrib4f(3, 1.0f, 1.0f, 1.0f, 1.0f);
+  if (r.num_occlusion == 0) gl.VertexAttrib1f(4, 1.0f);
   gl.UniformMatrix4fv(r.u_view, 1, GL_FALSE, camera.view.data());
   gl.UniformMatrix4fv(r.u_projection, 1, GL_FALSE, camera.projection.data());
   gl.Uniform1i(r.u_perspective, camera.perspective ? 1 : 0);
@@ -416,7 +474,12 @@ void Renderer::draw(const rig::Mesh& mesh, const Camera& camera, const Look& loo
   gl.Uniform3fv(r.u_light_color, 3, colors);
   gl.Uniform1f(r.u_ambient, look.ambient);
   gl.Uniform1f(r.u_rim_power, look.rim_power);
-  gl.Uniform1i(r.u_mode, vertex_colors ? 2 : 0);
+  gl.Uniform1i(r.u_mode, vertex_colors ? 2 : look.studio ? 3 : 0);
+  if (look.studio) {
+    gl.Uniform1f(r.u_occlusion, std::clamp(look.occlusion, 0.0f, 1.0f));
+    gl.Uniform3fv(r.u_sky, 1, look.sky.data());
+    gl.Uniform3fv(r.u_ground, 1, look.ground.data());
+  }
 
   const rig::Material fallback;
   if (look.wireframe) {

@@ -1,5 +1,6 @@
 // Render benchmark: the ICT-FaceKit head driven by a Live Link Face take, 512x512, 4x MSAA.
-// Prints frames/s for render+readback of one panel, each stage of a two-panel comparison clip
+// Prints frames/s for render+readback of one panel (and --look flat against --look studio,
+// interleaved in one process, with their ratio), each stage of a two-panel comparison clip
 // measured alone (evaluate, render+readback, compose, encode), and the clip end to end with the
 // encoder on its own thread; the ratio end-to-end / sum of stages says how well they overlap.
 // Figures only: nothing here asserts a time.
@@ -10,12 +11,14 @@
 #include <string>
 #include <vector>
 
+#include "base/parallel.h"
 #include "render/camera.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
 #include "render/compositor.h"
 #include "render/frame_sink.h"
 #include "render/gl_context.h"
+#include "render/occlusion.h"
 #include "render/renderer.h"
 #include "render/timeline.h"
 #include "rig/bind.h"
@@ -82,6 +85,32 @@ int main(int argc, char** argv) {
     renderer.read(image);
   }
   const double t_render = since(t) / n;
+  // Stage: the same with the studio look (the neutral's occlusion baked first, no cache), flat
+  // and studio interleaved in rounds so that both see the same machine.
+  t = Clock::now();
+  const std::vector<float> occlusion = render::bake_occlusion(rig.neutral());
+  const double t_bake = since(t);
+  render::Renderer studio_renderer(gl, {size, size, 4});
+  studio_renderer.set_occlusion(occlusion);
+  const render::Look studio = render::studio_look();
+  studio_renderer.draw(posed, camera, studio);
+  studio_renderer.read(image);
+  double t_flat_rounds = 0, t_studio_rounds = 0;
+  for (int round = 0; round < 4; ++round) {
+    t = Clock::now();
+    for (int i = 0; i < n / 4; ++i) {
+      renderer.draw(posed, camera, look);
+      renderer.read(image);
+    }
+    t_flat_rounds += since(t);
+    t = Clock::now();
+    for (int i = 0; i < n / 4; ++i) {
+      studio_renderer.draw(posed, camera, studio);
+      studio_renderer.read(image);
+    }
+    t_studio_rounds += since(t);
+  }
+  const double t_flat = t_flat_rounds / (4 * (n / 4)), t_studio = t_studio_rounds / (4 * (n / 4));
   // Stage: compose two panels alone.
   render::CompositorOptions copt;
   copt.panel_width = copt.panel_height = size;
@@ -162,6 +191,10 @@ int main(int argc, char** argv) {
   std::printf("| --- | ---: | ---: |\n");
   std::printf("| evaluate (one rig) | %.2f | %.1f |\n", 1e3 * t_eval, 1 / t_eval);
   std::printf("| render + readback (one panel) | %.2f | %.1f |\n", 1e3 * t_render, 1 / t_render);
+  std::printf("| render + readback, --look flat (interleaved) | %.2f | %.1f |\n", 1e3 * t_flat,
+              1 / t_flat);
+  std::printf("| render + readback, --look studio (interleaved) | %.2f | %.1f |\n", 1e3 * t_studio,
+              1 / t_studio);
   std::printf("| compose (two panels, %dx%d) | %.2f | %.1f |\n", frame.width, frame.height,
               1e3 * t_compose, 1 / t_compose);
   std::printf("| encode x264 veryfast crf 18 | %.2f | %.1f |\n", 1e3 * t_encode, 1 / t_encode);
@@ -174,5 +207,9 @@ int main(int argc, char** argv) {
       "frames/s, clip >= 10 frames/s\n",
       t_total / sum);
   std::printf("clip renderer / hand-written loop, end to end: %.2f\n", t_clip / t_total);
+  std::printf(
+      "studio / flat render rate: %.3f (target >= 0.90); occlusion bake of the neutral: %.2f s on "
+      "%d threads\n",
+      t_flat / t_studio, t_bake, rigmap::worker_threads());
   return 0;
 }

@@ -71,6 +71,7 @@ render::ClipOptions clip_options(const LookOptions& look) {
   options.panel_height = look.height;
   options.camera.view = look.view;
   options.camera.perspective = !look.orthographic;
+  options.look = render::look_of(look.style);
   options.look.wireframe = look.wireframe;
   if (look.balanced_columns) options.columns = render::ClipOptions::kBalancedColumns;
   return options;

@@ -169,6 +169,7 @@ json JobSpec::to_json() const {
                  {"png_compression", png_compression},
                  {"gl", gl}};
   if (codec != "h264") j["render"]["codec"] = codec;
+  if (look != "flat") j["render"]["look"] = look;
   if (!frames.empty()) j["render"]["frames"] = frames;
   if (!truth.empty()) j["render"]["truth"] = truth;
   if (error_max_mm > 0.0) j["render"]["error_max_mm"] = error_max_mm;
@@ -275,8 +276,8 @@ JobSpec read_job(const std::string& path) {
     if (!r.is_object()) problems.push_back("render: expected an object, found " + r.dump());
     check_known_keys(
         r, "render.",
-        {"size", "view", "plot", "codec", "crf", "preset", "sheet_frames", "png_compression", "gl",
-         "frames", "truth", "error_max_mm", "slate", "burnins"},
+        {"size", "view", "look", "plot", "codec", "crf", "preset", "sheet_frames",
+         "png_compression", "gl", "frames", "truth", "error_max_mm", "slate", "burnins"},
         problems);
     if (r.contains("size")) {
       const json& size = r["size"];
@@ -289,6 +290,7 @@ JobSpec read_job(const std::string& path) {
       }
     }
     get(r, "view", job.view, "render.", problems);
+    get(r, "look", job.look, "render.", problems);
     get(r, "plot", job.plot, "render.", problems);
     get(r, "codec", job.codec, "render.", problems);
     get(r, "crf", job.crf, "render.", problems);

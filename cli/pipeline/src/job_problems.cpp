@@ -12,6 +12,7 @@
 #include "render/audio.h"
 #include "render/camera.h"
 #include "render/frame_sink.h"
+#include "render/look.h"
 #include "retarget/method.h"
 #include "sequence/error.h"
 
@@ -83,6 +84,11 @@ void collect_job_problems(const JobSpec& job, std::vector<std::string>& problems
     render::parse_view_preset(job.view);
   } catch (const rigmap::InputError& e) {
     problems.push_back(std::string("render.view: ") + e.what());
+  }
+  try {
+    render::parse_look_style(job.look);
+  } catch (const rigmap::InputError& e) {
+    problems.push_back(std::string("render.look: ") + e.what());
   }
   if (!(job.error_max_mm >= 0.0))
     problems.push_back("render.error_max_mm: expected >= 0 (0: automatic)");

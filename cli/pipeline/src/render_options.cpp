@@ -39,6 +39,11 @@ LookOptions look_options(const ViewOptions& view) {
   } catch (const rigmap::InputError& e) {
     throw UsageError(std::string("--view: ") + e.what());
   }
+  try {
+    look.style = render::parse_look_style(view.look);
+  } catch (const rigmap::InputError& e) {
+    throw UsageError(std::string("--look: ") + e.what());
+  }
   look.orthographic = view.orthographic;
   look.wireframe = view.wireframe;
   return look;

@@ -100,6 +100,7 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
   spec.look.width = job.width;
   spec.look.height = job.height;
   spec.look.view = render::parse_view_preset(job.view);
+  spec.look.style = render::parse_look_style(job.look);
   spec.look.balanced_columns = true;
   spec.review = job.review;
   spec.subject = review_subject(job);

@@ -69,6 +69,9 @@ struct ClipOptions {
   int panel_height = 512;
   CameraOptions camera;  // every rig panel's camera frames its rig's neutral
   Look look;
+  // Where the studio look keeps each rig's baked occlusion (render/occlusion.h); empty: the rig
+  // cache's folder (RIGMAP_CACHE_DIR), or none.
+  std::string occlusion_cache_dir;
   // Compose the panels with captions, frame label and curves. false: exactly one panel, and a
   // frame is its image (panel_width x panel_height).
   bool compose = true;

@@ -3,6 +3,7 @@
 // (rig::Material); the look holds what is the same for every character in a clip.
 
 #include <Eigen/Core>
+#include <string>
 
 #include "render/image.h"
 
@@ -27,6 +28,23 @@ struct Look {
   bool wireframe = false;  // draw the triangle edges over the shaded surface
   Color wire_color{0.05f, 0.05f, 0.05f};
   float wire_opacity = 0.25f;
+  // The studio look (studio_look()): the same lights over a sky-and-ground ambient, the ambient,
+  // the diffuse, the specular and the rim each darkened by the mesh's baked ambient occlusion
+  // (render/occlusion.h, Renderer::set_occlusion) where the light cannot reach: eye sockets,
+  // nostrils, lips, the mouth's inside. false: the flat look (the three lights alone).
+  bool studio = false;
+  float occlusion = 1.0f;             // how much of the occlusion darkens the light (0..1)
+  Color sky{0.24f, 0.25f, 0.27f};     // the studio ambient from above, times the material colour
+  Color ground{0.10f, 0.09f, 0.09f};  // and from below
 };
+
+// --look: flat (the three lights alone, rigmap's look before the studio one) or studio.
+enum class LookStyle { flat, studio };
+// "flat" or "studio"; throws rigmap::InputError naming the value otherwise.
+LookStyle parse_look_style(const std::string& name);
+const char* look_style_name(LookStyle style);
+// The look of `style`: Look{} for flat; studio_look() for studio.
+Look look_of(LookStyle style);
+Look studio_look();
 
 }  // namespace render

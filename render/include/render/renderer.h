@@ -41,6 +41,11 @@ class Renderer {
   // first draw; call it again only when the topology changes.
   void set_topology(const rig::Mesh& mesh);
 
+  // The baked ambient occlusion of the topology's vertices (render/occlusion.h; #V values, 1
+  // open), which the studio look (Look::studio) darkens the light by; empty: none (every vertex
+  // open). Kept until set again; a count other than the topology's is refused by draw.
+  void set_occlusion(const std::vector<float>& occlusion);
+
   // Draws `mesh` (same vertex and face counts as the topology; vertex normals as given) and
   // resolves the multisampled image. With `vertex_colors` (one display colour per vertex, an
   // error view) the surface shows those colours, interpolated and lit only by the key light

@@ -16,17 +16,19 @@
 #include "render/camera.h"
 #include "render/clip.h"
 #include "render/clip_outputs.h"
+#include "render/look.h"
 #include "render/timeline.h"
 #include "rig/rig.h"
 #include "sequence/sequence.h"
 
 namespace pipeline {
 
-// How the panels look: what --size WxH, --view, --ortho, --wireframe (and a job's render.size,
-// render.view, the Python size=, view=) parse into.
+// How the panels look: what --size WxH, --view, --ortho, --wireframe, --look (and a job's
+// render.size, render.view, render.look, the Python size=, view=, look=) parse into.
 struct LookOptions {
   int width = 512, height = 512;  // one panel, 2..8192 pixels a side
   render::ViewPreset view = render::ViewPreset::front;
+  render::LookStyle style = render::LookStyle::flat;  // the shading (render/look.h)
   bool orthographic = false;
   bool wireframe = false;
   bool balanced_columns = false;  // panels in rows of about equal length (a job's clip)

@@ -61,6 +61,7 @@ struct JobSpec {
   // Rendering.
   int width = 320, height = 320;  // one panel
   std::string view = "front";
+  std::string look = "flat";      // studio or flat (render::LookStyle)
   std::vector<std::string> plot;  // parameter curves in the strip
   std::string codec = "h264";     // h264, or prores (outputs.video must end in .mov)
   int crf = 20;

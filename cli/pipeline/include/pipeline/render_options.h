@@ -26,6 +26,7 @@ namespace pipeline {
 struct ViewOptions {
   std::string size = "512x512";
   std::string view = "front";
+  std::string look = "flat";  // --look: studio or flat (render::LookStyle)
   std::string gl = "osmesa";
   bool orthographic = false;
   bool wireframe = false;
@@ -48,7 +49,8 @@ struct OutputOptions {
   ReviewOptions review;
 };
 
-// --size WxH, --view, --ortho, --wireframe as typed options (UsageError naming the flag when bad).
+// --size WxH, --view, --look, --ortho, --wireframe as typed options (UsageError naming the flag
+// when bad).
 LookOptions look_options(const ViewOptions& view);
 // The clip options of look_options(view).
 render::ClipOptions clip_options(const ViewOptions& view);

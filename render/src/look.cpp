@@ -1,0 +1,25 @@
+#include "render/look.h"
+
+#include "base/error.h"
+
+namespace render {
+
+LookStyle parse_look_style(const std::string& name) {
+  if (name == "flat") return LookStyle::flat;
+  if (name == "studio") return LookStyle::studio;
+  throw rigmap::InputError("unknown look '" + name + "': expected studio or flat");
+}
+
+const char* look_style_name(LookStyle style) {
+  return style == LookStyle::studio ? "studio" : "flat";
+}
+
+Look studio_look() {
+  Look look;
+  look.studio = true;
+  return look;
+}
+
+Look look_of(LookStyle style) { return style == LookStyle::studio ? studio_look() : Look{}; }
+
+}  // namespace render

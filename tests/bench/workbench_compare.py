@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""rigmap's studio and flat looks beside Blender's Workbench, on the same mesh, pose and camera.
+
+    python3 tests/bench/workbench_compare.py [--rigmap build/cli/rigmap] [--rig builtin:ict-character]
+        [--size 512] [--frames 24] [-o docs/images/look_workbench.png]
+
+Poses the rig (a one-frame track), exports it as glTF (`rigmap export`), renders it with
+Blender's Workbench (studio lighting, cavity and ambient occlusion: `blender -b --factory-startup
+--python` this file) with rigmap's camera (the neutral's bounds, 25 degree vertical field of view,
+front), and with `rigmap render --look studio` and `--look flat`; writes the three side by side
+(oiiotool) and prints each one's render rate in frames per second:
+  - Workbench: one `bpy.ops.render.render()` after a first (shader compiling) one, in Blender;
+  - rigmap: (time of `rigmap render` of N frames - time of 1 frame) / (N - 1), PNG writing
+    included, after a first run that baked the occlusion into a fresh cache folder.
+Needs blender (Debian's 3.4) and oiiotool (openimageio-tools) on PATH.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+POSE = {"mouth_open": 0.35, "smile": 0.3}
+
+
+def blender_side(argv):
+    """Runs inside Blender: argv = [glb, out_png, size, frames, stats_json]."""
+    import math
+
+    import bpy
+    from mathutils import Vector
+
+    glb, out_png, size, frames, stats_path = argv[0], argv[1], int(argv[2]), int(argv[3]), argv[4]
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.import_scene.gltf(filepath=glb)
+    scene = bpy.context.scene
+    scene.frame_set(scene.frame_start)
+    meshes = [o for o in scene.objects if o.type == "MESH"]
+    # rigmap's camera (render/camera.cpp): the neutral's bounds (the mesh's basis), front view.
+    lo = Vector((math.inf,) * 3)
+    hi = Vector((-math.inf,) * 3)
+    for o in meshes:
+        for v in o.data.vertices:
+            p = o.matrix_world @ v.co
+            lo = Vector(map(min, lo, p))
+            hi = Vector(map(max, hi, p))
+        for m in o.data.materials:
+            if m is None:
+                continue
+            bsdf = m.node_tree.nodes.get("Principled BSDF") if m.use_nodes else None
+            if bsdf is not None:
+                m.diffuse_color = bsdf.inputs["Base Color"].default_value
+    center = (lo + hi) / 2
+    # Blender's Z is glTF's (rigmap's) Y; glTF's +Z (the face's front) is Blender's -Y.
+    ext_x, ext_y, ext_z = (hi.x - lo.x) / 2, (hi.z - lo.z) / 2, (hi.y - lo.y) / 2
+    fov = math.radians(25.0)
+    half_h = max(ext_y, ext_x) * 1.08
+    distance = ext_z + half_h / math.tan(fov / 2)
+    cam_data = bpy.data.cameras.new("camera")
+    cam_data.sensor_fit = "VERTICAL"
+    cam_data.angle_y = fov
+    camera = bpy.data.objects.new("camera", cam_data)
+    scene.collection.objects.link(camera)
+    camera.location = (center.x, center.y - distance, center.z)
+    camera.rotation_euler = (math.pi / 2, 0.0, 0.0)
+    scene.camera = camera
+
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+    scene.display.render_aa = "8"
+    shading = scene.display.shading
+    shading.light = "STUDIO"
+    shading.color_type = "MATERIAL"
+    shading.show_cavity = True
+    shading.cavity_type = "BOTH"
+    shading.show_specular_highlight = True
+    scene.display.shading.show_object_outline = False
+    # World-space cavity is Workbench's ambient occlusion.
+    scene.world = bpy.data.worlds.new("world")
+    scene.world.color = (0.16, 0.17, 0.19)
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.filepath = out_png
+    bpy.ops.render.render(write_still=True)  # compiles the shaders
+    t = time.perf_counter()
+    for _ in range(frames):
+        bpy.ops.render.render(write_still=False)
+    seconds = (time.perf_counter() - t) / frames
+    with open(stats_path, "w") as f:
+        json.dump({"seconds_per_frame": seconds, "renderer": "Blender " + bpy.app.version_string}, f)
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, **kw)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--rigmap", default="build/cli/rigmap")
+    ap.add_argument("--rig", default="builtin:ict-character")
+    ap.add_argument("--size", type=int, default=512)
+    ap.add_argument("--frames", type=int, default=24, help="frames timed for each renderer")
+    ap.add_argument("--width", type=int, default=720, help="the figure's width in pixels")
+    ap.add_argument("-o", "--output", default="docs/images/look_workbench.png")
+    args = ap.parse_args()
+    work = tempfile.mkdtemp(prefix="rigmap_workbench_")
+    try:
+        names = list(POSE)
+        one = os.path.join(work, "pose.csv")
+        many = os.path.join(work, "pose_many.csv")
+        with open(one, "w") as f:
+            f.write("frame," + ",".join(names) + "\n0," + ",".join(str(POSE[n]) for n in names) + "\n")
+        with open(many, "w") as f:
+            f.write("frame," + ",".join(names) + "\n")
+            for i in range(args.frames + 1):
+                f.write(f"{i}," + ",".join(str(POSE[n]) for n in names) + "\n")
+        glb = os.path.join(work, "pose.glb")
+        run([args.rigmap, "export", "--rig", args.rig, "--params", one, "-o", glb, "-q"])
+
+        stats = os.path.join(work, "blender.json")
+        wb_png = os.path.join(work, "workbench.png")
+        run(["blender", "-b", "--factory-startup", "--python", os.path.abspath(__file__), "--",
+             "--blender", glb, wb_png, str(args.size), str(args.frames), stats])
+        with open(stats) as f:
+            blender = json.load(f)
+
+        env = dict(os.environ, RIGMAP_CACHE_DIR=os.path.join(work, "cache"))
+        size = f"{args.size}x{args.size}"
+        rates = {}
+        for look in ("studio", "flat"):
+            base = [args.rigmap, "render", "--rig", args.rig, "--size", size, "--look", look, "-q"]
+            run(base + ["--params", one, "-o", os.path.join(work, look)], env=env)  # bakes
+            t = time.perf_counter()
+            run(base + ["--params", one, "-o", os.path.join(work, look + "_1")], env=env)
+            single = time.perf_counter() - t
+            t = time.perf_counter()
+            run(base + ["--params", many, "-o", os.path.join(work, look + "_n")], env=env)
+            whole = time.perf_counter() - t
+            rates[look] = args.frames / max(whole - single, 1e-6)
+
+        panels = [wb_png, os.path.join(work, "studio", "frame_00000.png"),
+                  os.path.join(work, "flat", "frame_00000.png")]
+        os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
+        tile = args.width // 3
+        cmd = ["oiiotool"]
+        for p in panels:
+            cmd += ["-i", p, "--ch", "R,G,B", "--resize", f"{tile}x{tile}"]
+        cmd += ["--mosaic", "3x1", "-d", "uint8", "-o", args.output]
+        run(cmd)
+        wb_fps = 1.0 / blender["seconds_per_frame"]
+        print(f"figure: {args.output} ({os.path.getsize(args.output)} bytes): "
+              "Workbench | rigmap --look studio | rigmap --look flat")
+        print(f"| renderer ({args.rig}, {size}) | frames/s |")
+        print("| --- | ---: |")
+        print(f"| {blender['renderer']} Workbench (studio light, cavity, AO, 8x AA) | {wb_fps:.2f} |")
+        print(f"| rigmap render --look studio (4x MSAA, PNG written) | {rates['studio']:.1f} |")
+        print(f"| rigmap render --look flat (4x MSAA, PNG written) | {rates['flat']:.1f} |")
+        print(f"studio / flat: {rates['studio'] / rates['flat']:.3f}")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    if "--blender" in sys.argv:
+        blender_side(sys.argv[sys.argv.index("--blender") + 1:])
+    else:
+        main()
