@@ -56,7 +56,7 @@ TEST(Look, ABadLookIsExit2NamingTheFlagOrTheKey) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--look"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("shiny"), std::string::npos) << r.output;
-  const auto c = rigmap("compare --panel m:builtin:actor:" + d + "/params.csv --look dull -o " + d +
+  const auto c = rigmap("compare --panel m=builtin:actor:" + d + "/params.csv --look dull -o " + d +
                         "/compare");
   EXPECT_EQ(c.status, 2) << c.output;
   EXPECT_NE(c.output.find("--look"), std::string::npos) << c.output;

@@ -31,9 +31,22 @@ def blender_side(argv):
     import math
 
     import bpy
+    import numpy
     from mathutils import Vector
 
+    # Debian's Blender 3.4 glTF importer still names numpy.bool, which Debian's numpy removed.
+    if not hasattr(numpy, "bool") or "bool" in getattr(numpy, "__former_attrs__", {}):
+        numpy.bool = bool
+
     glb, out_png, size, frames, stats_path = argv[0], argv[1], int(argv[2]), int(argv[3]), argv[4]
+    # Workbench's material colour is the viewport colour: the glTF's baseColorFactor (linear, as
+    # rigmap's), read from the GLB's JSON chunk.
+    with open(glb, "rb") as f:
+        data = f.read()
+    length = int.from_bytes(data[12:16], "little")
+    gltf = json.loads(data[20:20 + length])
+    colors = {m["name"]: tuple(m.get("pbrMetallicRoughness", {}).get("baseColorFactor", [0.8] * 4))
+              for m in gltf.get("materials", [])}
     bpy.ops.wm.read_factory_settings(use_empty=True)
     bpy.ops.import_scene.gltf(filepath=glb)
     scene = bpy.context.scene
@@ -48,11 +61,8 @@ def blender_side(argv):
             lo = Vector(map(min, lo, p))
             hi = Vector(map(max, hi, p))
         for m in o.data.materials:
-            if m is None:
-                continue
-            bsdf = m.node_tree.nodes.get("Principled BSDF") if m.use_nodes else None
-            if bsdf is not None:
-                m.diffuse_color = bsdf.inputs["Base Color"].default_value
+            if m is not None and m.name in colors:
+                m.diffuse_color = colors[m.name]
     center = (lo + hi) / 2
     # Blender's Z is glTF's (rigmap's) Y; glTF's +Z (the face's front) is Blender's -Y.
     ext_x, ext_y, ext_z = (hi.x - lo.x) / 2, (hi.z - lo.z) / 2, (hi.y - lo.y) / 2
@@ -79,9 +89,11 @@ def blender_side(argv):
     shading.cavity_type = "BOTH"
     shading.show_specular_highlight = True
     scene.display.shading.show_object_outline = False
-    # World-space cavity is Workbench's ambient occlusion.
+    # Cavity "both": world space (Workbench's ambient occlusion) and screen space (ridges).
     scene.world = bpy.data.worlds.new("world")
-    scene.world.color = (0.16, 0.17, 0.19)
+    # rigmap's background (0.16, 0.17, 0.19) is a display colour; the world's is linear.
+    scene.world.color = tuple(((c + 0.055) / 1.055) ** 2.4 for c in (0.16, 0.17, 0.19))
+    scene.view_settings.view_transform = "Standard"  # plain sRGB, as rigmap's output
     scene.render.image_settings.file_format = "PNG"
     scene.render.filepath = out_png
     bpy.ops.render.render(write_still=True)  # compiles the shaders
@@ -94,8 +106,10 @@ def blender_side(argv):
 
 
 def run(cmd, **kw):
-    return subprocess.run(cmd, check=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                          text=True, **kw)
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, **kw)
+    if r.returncode != 0:
+        sys.exit(f"{' '.join(cmd)}: exit {r.returncode}\n{r.stdout[-3000:]}")
+    return r
 
 
 def main():
@@ -123,8 +137,10 @@ def main():
 
         stats = os.path.join(work, "blender.json")
         wb_png = os.path.join(work, "workbench.png")
-        run(["blender", "-b", "--factory-startup", "--python", os.path.abspath(__file__), "--",
-             "--blender", glb, wb_png, str(args.size), str(args.frames), stats])
+        run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python",
+             os.path.abspath(__file__), "--",
+             "--blender", glb, wb_png, str(args.size), str(args.frames), stats],
+            env={k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "PYENV"))})
         with open(stats) as f:
             blender = json.load(f)
 
