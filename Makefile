@@ -24,7 +24,8 @@ DEMO_PACKAGES := cmake g++ make pkg-config \
 # Benchmark, the Python module's build and tests (pybind11, numpy, pytest; scikit-learn is the SVR
 # reference, jsonschema checks job files), the tools the tests check outputs with (ffmpeg/ffprobe,
 # oiiotool, pdftoppm, a headless Chromium for the diff report), node/npm for the glTF-Validator
-# and Blender (run headless with -b: the exported driver scripts are tested in it).
+# and Blender (run headless with -b: the exported driver scripts are tested in it, and
+# tests/bench/workbench_compare.py renders its Workbench beside rigmap's looks).
 TEST_PACKAGES := libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-sklearn python3-jsonschema \
   ffmpeg openimageio-tools poppler-utils chromium nodejs $(NPM_PACKAGE) blender
