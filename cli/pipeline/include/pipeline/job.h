@@ -25,8 +25,8 @@ struct JobMethod {
   std::string caption;     // panel caption; default: the name
   nlohmann::json options;  // hyperparameters (alpha, beta, gamma, C, epsilon, neighbors, ...)
   nlohmann::json adjust = nullptr;  // after the model: output -> {gain, offset, min, max, curve}
-  std::string mapping;     // method "mapping": the hand-made map's file (docs/maps.md)
-  std::string prior;       // method "auto": a hand-made map the fit shrinks toward
+  std::string mapping{};            // method "mapping": the hand-made map's file (docs/maps.md)
+  std::string prior{};              // method "auto": a hand-made map the fit shrinks toward
 };
 
 struct JobSpec {
