@@ -27,9 +27,9 @@ namespace {
 
 struct ApplyOptions {
   std::string model, source, output;
-  double smooth = -1;   // < 0: what the model was fitted with
-  std::string neutral;  // --neutral FRAME|auto: calibrate onto the model's neutral
+  double smooth = -1;  // < 0: what the model was fitted with
   retarget::ReadOptions read;
+  std::string neutral;  // --neutral FRAME|auto: calibrate onto the model's neutral
 };
 
 struct SuggestOptions {

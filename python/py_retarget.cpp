@@ -136,9 +136,9 @@ CSV `frame,<param>,...`, rows in any order). method: "auto" (the default: per ou
 candidate of least leave-one-out error) or one of the 18 "<solver>-<regularizer>-<kernel>".
 select="loo" picks hyperparameters by leave-one-out. smooth: the RTS smoother's time constant in
 seconds for apply() (0 = off). neutral: the take's rest pose ("auto" or a frame number),
-recorded in the model for apply(neutral=...) on other takes, as `retarget --neutral`. Keywords neighbors, alpha, beta, gamma (a number or "scale"),
-degree, coef0, C, epsilon, tol, landmarks set a named method's hyperparameters. Releases the
-GIL.)");
+recorded in the model for apply(neutral=...) on other takes, as `retarget --neutral`. Keywords
+neighbors, alpha, beta, gamma (a number or "scale"), degree, coef0, C, epsilon, tol, landmarks
+set a named method's hyperparameters. Releases the GIL.)");
   m.def("suggest", &suggest, py::arg("source"), py::arg("k") = 12, py::arg("examples") = py::none(),
         py::arg("strategy") = "medoids",
         R"(The k frame numbers to pose next, most useful first, as `rigmap suggest` prints them.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -28,6 +29,7 @@ fs::path dir() {
     for (const auto& [name, drift] :
          {std::pair<const char*, double>{"a.csv", 0.0}, {"b.csv", 0.04}}) {
       std::ofstream out(p / name);
+      out << std::setprecision(17);  // B - 0.04 is A to the last bits, not to 6 digits
       out << "frame,jawOpen,mouthSmileLeft,browInnerUp,eyeBlinkLeft,valid\n";
       for (int i = 0; i < 120; ++i) {
         const bool rest = i % 10 == 0, valid = i != 33;
