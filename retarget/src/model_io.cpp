@@ -193,8 +193,8 @@ json model_to_json(const Model& m) {
   j["feature_rank"] = m.feature_rank;
   j["svr_converged"] = m.svr_converged;
   // Method auto's pieces (version 2; a version-1 reader refuses the file instead of misreading it).
-  const bool extended = m.is_auto() || m.input_scale.size() > 0 || m.output_lower.size() > 0 ||
-                        m.neutral.size() > 0;
+  const bool extended =
+      m.is_auto() || m.input_scale.size() > 0 || m.output_lower.size() > 0 || m.neutral.size() > 0;
   if (extended) j["version"] = 2;
   if (m.input_scale.size() > 0) j["input_scale"] = vector_json(m.input_scale);
   if (m.neutral.size() > 0) j["neutral"] = vector_json(m.neutral);
