@@ -28,10 +28,10 @@ namespace {
 
 struct ApplyOptions {
   std::string model, source, output;
-  double smooth = -1;   // < 0: what the model was fitted with
-  std::string neutral;  // --neutral FRAME|auto: calibrate onto the model's neutral
+  double smooth = -1;  // < 0: what the model was fitted with
   retarget::ReadOptions read;
-  AdjustFlags adjust;  // laid over the model's adjustments
+  std::string neutral;  // --neutral FRAME|auto: calibrate onto the model's neutral
+  AdjustFlags adjust;   // laid over the model's adjustments
 };
 
 struct SuggestOptions {
