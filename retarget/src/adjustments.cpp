@@ -16,15 +16,15 @@ namespace {
 
 using nlohmann::json;
 
-const char* const kKeys = "gain, offset, min, max, curve";
+const char* const kAdjustKeys = "gain, offset, min, max, curve";
 
-std::string shortest(double v) {
+std::string shortest_number(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
 }
 
-std::string trim(const std::string& s) {
+std::string trim_blanks(const std::string& s) {
   const size_t a = s.find_first_not_of(" \t");
   if (a == std::string::npos) return "";
   const size_t b = s.find_last_not_of(" \t");
@@ -32,8 +32,8 @@ std::string trim(const std::string& s) {
 }
 
 // A finite number taking the whole text, or nothing.
-std::optional<double> number_text(const std::string& text) {
-  const std::string t = trim(text);
+std::optional<double> finite_number_text(const std::string& text) {
+  const std::string t = trim_blanks(text);
   if (t.empty()) return std::nullopt;
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);
@@ -51,7 +51,8 @@ std::string curve_problem(const std::vector<CurvePoint>& curve, size_t* bad_poin
     if (!(curve[i].input > curve[i - 1].input)) {
       *bad_point = i;
       return "points must be sorted by input (each input above the one before: " +
-             shortest(curve[i].input) + " follows " + shortest(curve[i - 1].input) + ")";
+             shortest_number(curve[i].input) + " follows " + shortest_number(curve[i - 1].input) +
+             ")";
     }
   }
   return "";
@@ -91,23 +92,23 @@ AdjustmentSpec parse_adjust_flag(const std::string& text, const std::string& fla
     throw InputError(flag, 0, 0, "'" + text + "': " + message);
   };
   const size_t colon = text.find(':');
-  if (colon == std::string::npos || trim(text.substr(0, colon)).empty()) {
-    fail("expected OUTPUT:KEY=VALUE,... (keys " + std::string(kKeys) + ")");
+  if (colon == std::string::npos || trim_blanks(text.substr(0, colon)).empty()) {
+    fail("expected OUTPUT:KEY=VALUE,... (keys " + std::string(kAdjustKeys) + ")");
   }
   AdjustmentEntry entry;
-  entry.output = trim(text.substr(0, colon));
+  entry.output = trim_blanks(text.substr(0, colon));
   entry.where = flag;
   const std::string rest = text.substr(colon + 1);
-  if (trim(rest).empty()) fail("no KEY=VALUE after '" + entry.output + ":'");
+  if (trim_blanks(rest).empty()) fail("no KEY=VALUE after '" + entry.output + ":'");
   std::stringstream items(rest);
   std::string item;
   while (std::getline(items, item, ',')) {
     const size_t eq = item.find('=');
-    const std::string key = trim(item.substr(0, eq));
-    if (eq == std::string::npos) fail("expected KEY=VALUE, found '" + trim(item) + "'");
-    const std::string value = trim(item.substr(eq + 1));
+    const std::string key = trim_blanks(item.substr(0, eq));
+    if (eq == std::string::npos) fail("expected KEY=VALUE, found '" + trim_blanks(item) + "'");
+    const std::string value = trim_blanks(item.substr(eq + 1));
     if (key == "gain" || key == "offset" || key == "min" || key == "max") {
-      std::optional<double> v = number_text(value);
+      std::optional<double> v = finite_number_text(value);
       if (!v && (key == "min" || key == "max") && value == "none") {
         v = key == "min" ? -std::numeric_limits<double>::infinity()
                          : std::numeric_limits<double>::infinity();
@@ -128,12 +129,12 @@ AdjustmentSpec parse_adjust_flag(const std::string& text, const std::string& fla
       while (std::getline(points, point, ';')) {
         const size_t c = point.find(':');
         const std::optional<double> in =
-            c == std::string::npos ? std::nullopt : number_text(point.substr(0, c));
+            c == std::string::npos ? std::nullopt : finite_number_text(point.substr(0, c));
         const std::optional<double> out =
-            c == std::string::npos ? std::nullopt : number_text(point.substr(c + 1));
+            c == std::string::npos ? std::nullopt : finite_number_text(point.substr(c + 1));
         if (!in || !out) {
           fail("curve point " + std::to_string(curve.size() + 1) +
-               ": expected INPUT:OUTPUT (two finite numbers), found '" + trim(point) + "'");
+               ": expected INPUT:OUTPUT (two finite numbers), found '" + trim_blanks(point) + "'");
         }
         curve.push_back({*in, *out});
       }
@@ -142,7 +143,7 @@ AdjustmentSpec parse_adjust_flag(const std::string& text, const std::string& fla
       if (!problem.empty()) fail("curve: " + problem);
       entry.curve = curve;
     } else {
-      fail("unknown key '" + key + "' (expected " + kKeys + ")");
+      fail("unknown key '" + key + "' (expected " + kAdjustKeys + ")");
     }
   }
   AdjustmentSpec spec;
@@ -169,7 +170,7 @@ AdjustmentSpec adjustments_from_json(const json& j) {
     throw AdjustmentKeyError{std::move(steps), message};
   };
   if (!j.is_object()) {
-    fail({}, "expected an object of output name -> {" + std::string(kKeys) + "}, found " +
+    fail({}, "expected an object of output name -> {" + std::string(kAdjustKeys) + "}, found " +
                  j.dump().substr(0, 40));
   }
   AdjustmentSpec spec;
@@ -177,7 +178,7 @@ AdjustmentSpec adjustments_from_json(const json& j) {
     const std::string& name = it.key();
     const json& a = it.value();
     if (!a.is_object()) {
-      fail({name}, "expected an object with keys " + std::string(kKeys) + ", found " +
+      fail({name}, "expected an object with keys " + std::string(kAdjustKeys) + ", found " +
                        a.dump().substr(0, 40));
     }
     AdjustmentEntry entry;
@@ -226,7 +227,7 @@ AdjustmentSpec adjustments_from_json(const json& j) {
         }
         entry.curve = curve;
       } else {
-        fail({name, key}, "unknown key (expected " + std::string(kKeys) + ")");
+        fail({name, key}, "unknown key (expected " + std::string(kAdjustKeys) + ")");
       }
     }
     spec.entries.push_back(std::move(entry));
@@ -322,7 +323,7 @@ std::vector<OutputAdjustment> bind_adjustments(const AdjustmentSpec& spec,
     if (e.curve) a.curve = *e.curve;
     if (a.min > a.max) {
       throw InputError(e.where, 0, 0,
-                       "min " + shortest(a.min) + " is above max " + shortest(a.max) +
+                       "min " + shortest_number(a.min) + " is above max " + shortest_number(a.max) +
                            " (output '" + e.output + "')");
     }
   }
@@ -344,14 +345,14 @@ void apply_adjustments(const std::vector<OutputAdjustment>& adjustments, Eigen::
 std::string format_adjustment(const OutputAdjustment& a) {
   std::string s;
   auto add = [&](const std::string& item) { s += (s.empty() ? "" : ",") + item; };
-  if (a.gain != 1.0) add("gain=" + shortest(a.gain));
-  if (a.offset != 0.0) add("offset=" + shortest(a.offset));
-  if (std::isfinite(a.min)) add("min=" + shortest(a.min));
-  if (std::isfinite(a.max)) add("max=" + shortest(a.max));
+  if (a.gain != 1.0) add("gain=" + shortest_number(a.gain));
+  if (a.offset != 0.0) add("offset=" + shortest_number(a.offset));
+  if (std::isfinite(a.min)) add("min=" + shortest_number(a.min));
+  if (std::isfinite(a.max)) add("max=" + shortest_number(a.max));
   if (!a.curve.empty()) {
     std::string c;
     for (const CurvePoint& p : a.curve) {
-      c += (c.empty() ? "" : ";") + shortest(p.input) + ":" + shortest(p.output);
+      c += (c.empty() ? "" : ";") + shortest_number(p.input) + ":" + shortest_number(p.output);
     }
     add("curve=" + c);
   }
