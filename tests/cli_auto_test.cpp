@@ -143,12 +143,13 @@ TEST(CliAuto, RigRangesClampAndThePriorRoundTrip) {
                        (d / "take.csv").string() + " -o " + (d / "applied.csv").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(slurp(d / "fit.csv"), slurp(d / "applied.csv"));
-  // --rig is for auto only.
+  // --rig is for auto (and mapping) only.
   r = cli_test::rigmap("retarget --source " + (d / "take.csv").string() + " --examples " +
                        (d / "ex.csv").string() + " --rig builtin:character --method " +
                        "rls-none-linear -o " + (d / "ridge.csv").string());
   EXPECT_NE(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("--rig is used by --method auto only"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--rig is used by --method auto and mapping only"), std::string::npos)
+      << r.output;
 
   // A prior part (outputs named like source channels) and the rig's clamps round-trip through
   // the model JSON and apply to the same bits.
