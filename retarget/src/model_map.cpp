@@ -22,6 +22,18 @@ std::string name_of(const std::vector<std::string>& names, long i, const char* p
 
 }  // namespace
 
+void then_clamp(double& lower, double& upper, double lo, double hi) {
+  if (lo > hi) lo = hi;  // min(max(y, lo), hi) is hi everywhere
+  if (upper < lo) {
+    lower = upper = lo;  // every earlier result lies below lo
+  } else if (lower > hi) {
+    lower = upper = hi;
+  } else {
+    lower = std::max(lower, lo);
+    upper = std::min(upper, hi);
+  }
+}
+
 OutputMap output_map(const Model& model, int output) {
   if (output < 0 || output >= model.output_dim()) {
     throw std::out_of_range("output_map: no output " + std::to_string(output));
@@ -57,22 +69,13 @@ OutputMap output_map(const Model& model, int output) {
   const double big = std::numeric_limits<double>::max();
   m.lower = -inf;
   m.upper = inf;
-  auto then_clamp = [&](const Eigen::RowVectorXd& lower, const Eigen::RowVectorXd& upper, long j) {
+  auto clamp_of = [&](const Eigen::RowVectorXd& lower, const Eigen::RowVectorXd& upper, long j) {
     if (lower.size() <= j) return;
-    double lo = lower(j) > -big ? lower(j) : -inf;
-    const double hi = upper(j) < big ? upper(j) : inf;
-    if (lo > hi) lo = hi;  // min(max(y, lo), hi) is hi everywhere
-    if (m.upper < lo) {
-      m.lower = m.upper = lo;  // every earlier result lies below lo
-    } else if (m.lower > hi) {
-      m.lower = m.upper = hi;
-    } else {
-      m.lower = std::max(m.lower, lo);
-      m.upper = std::min(m.upper, hi);
-    }
+    then_clamp(m.lower, m.upper, lower(j) > -big ? lower(j) : -inf,
+               upper(j) < big ? upper(j) : inf);
   };
-  if (m.part != &model) then_clamp(part.output_lower, part.output_upper, m.column);
-  then_clamp(model.output_lower, model.output_upper, output);
+  if (m.part != &model) clamp_of(part.output_lower, part.output_upper, m.column);
+  clamp_of(model.output_lower, model.output_upper, output);
   return m;
 }
 

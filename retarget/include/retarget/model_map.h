@@ -36,6 +36,11 @@ struct OutputMap {
 // Throws std::out_of_range for an output the model does not have.
 OutputMap output_map(const Model& model, int output);
 
+// Two clamps one after the other as one: [lower, upper] becomes the range that
+// min(max(min(max(y, lower), upper), lo), hi) gives (a single value when the two are disjoint).
+// -inf / inf: no bound.
+void then_clamp(double& lower, double& upper, double lo, double hi);
+
 // Throws std::out_of_range for an output the model does not have.
 std::string output_map_line(const Model& model, int output, int max_terms = 8);
 
