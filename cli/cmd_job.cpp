@@ -81,7 +81,7 @@ RunOptions run_options(const GlobalOptions& global, const std::string& out,
 void add_job_commands(CLI::App& app, const GlobalOptions& global) {
   {
     struct DemoArgs {
-      std::string out = "rigmap-demo", data, gl = "osmesa";
+      std::string out = "rigmap-demo", data, gl = "osmesa", look = "flat";
       int size = 0;
     };
     auto args = std::make_shared<DemoArgs>();
@@ -99,10 +99,13 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
                     "head, an ICT identity character, a Live Link Face take)");
     cmd->add_option("--size", args->size, "Panel size in pixels (square; default 256)");
     cmd->add_option("--gl", args->gl, "OpenGL back end: osmesa or egl")->capture_default_str();
+    cmd->add_option("--look", args->look, "studio (baked ambient occlusion) or flat")
+        ->capture_default_str();
     cmd->callback([args, &global] {
       JobSpec job = demo_job(args->data);
       if (args->size > 0) job.width = job.height = args->size;
       job.gl = args->gl;
+      job.look = args->look;
       fs::create_directories(args->out);
       const std::string job_path = (fs::path(args->out) / "job.json").string();
       {

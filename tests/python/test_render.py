@@ -92,3 +92,19 @@ def test_images_and_plots_round_trip(tmp_path):
     assert plot.shape == (200, 320, 3) and len(np.unique(plot.reshape(-1, 3), axis=0)) > 4
     rigmap.write_image(plot, tmp_path / "plot.png")
     assert np.array_equal(rigmap.read_image(tmp_path / "plot.png"), plot)
+
+
+def test_the_studio_look_is_rigmap_render_look_studio(tmp_path, cli, track):
+    cli("render", "--rig", "builtin:character", "--params", track, "--frames", "30-30",
+        "--size", "64x64", "--look", "studio", "-o", tmp_path / "cli")
+    studio = rigmap.render("builtin:character", track=track, frame=30, size=64, look="studio")
+    assert np.array_equal(studio, rigmap.read_image(tmp_path / "cli" / "frame_00030.png"))
+    flat = rigmap.render("builtin:character", track=track, frame=30, size=64, look="flat")
+    assert np.array_equal(flat, rigmap.render("builtin:character", track=track, frame=30,
+                                              size=64))
+    assert not np.array_equal(studio, flat)
+    comparison = rigmap.Comparison([("auto", "builtin:character", track)], size=64,
+                                   frames=(30, 30), look="studio")
+    assert comparison.render(30).shape[2] == 3
+    with pytest.raises(rigmap.InputError, match="look: unknown look 'shiny'"):
+        rigmap.render("builtin:character", size=64, look="shiny")
