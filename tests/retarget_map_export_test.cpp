@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "retarget/adjustments.h"
 #include "retarget/auto_method.h"
 #include "retarget/linear_map.h"
 #include "retarget/map_scripts.h"
@@ -120,6 +121,45 @@ TEST(MapExport, InputScaleAndClampsAreFoldedIn) {
 }
 
 // An `auto` model: its linear parts, each with the part's clamp and then the model's.
+TEST(MapExport, LinearAdjustmentsAreFoldedInAndACurveIsRefused) {
+  const Take take;
+  Model m = take.fit("rls-none-linear");
+  m.output_lower = Eigen::RowVectorXd::Constant(3, -std::numeric_limits<double>::max());
+  m.output_upper = Eigen::RowVectorXd::Constant(3, std::numeric_limits<double>::max());
+  m.output_lower(0) = 0.1;  // the model's own clamp, then the adjustment's gain and clamp
+  m.output_upper(0) = 0.8;
+  m.adjustments.resize(3);
+  m.adjustments[0].gain = 1.5;
+  m.adjustments[0].offset = -0.1;
+  m.adjustments[0].max = 1.0;
+  m.adjustments[1].gain = -0.5;  // a negative gain swaps the clamp's bounds
+  m.adjustments[1].offset = 0.3;
+  m.adjustments[1].min = 0.0;
+  m.adjustments[2].gain = 0.0;  // a constant
+  m.adjustments[2].offset = 0.25;
+  const LinearMap map = retarget::model_linear_map(m);
+  EXPECT_DOUBLE_EQ(map.outputs[0].lower, 1.5 * 0.1 - 0.1);
+  EXPECT_DOUBLE_EQ(map.outputs[0].upper, 1.0);
+  EXPECT_DOUBLE_EQ(map.outputs[1].lower, 0.0);
+  EXPECT_TRUE(map.outputs[2].terms.empty());
+  EXPECT_DOUBLE_EQ(map.outputs[2].offset, 0.25);
+  const Eigen::MatrixXd F = m.apply(take.X);
+  EXPECT_LE((run_map(map, take.X, take.inputs) - F).cwiseAbs().maxCoeff(), 1e-12);
+  // The adjusted outputs do move: the fold is not of identities.
+  EXPECT_GT(F.col(0).maxCoeff() - F.col(0).minCoeff(), 0.1);
+  EXPECT_DOUBLE_EQ(F(7, 2), 0.25);
+
+  m.adjustments[1].curve = {{0.0, 0.0}, {0.5, 0.8}, {1.0, 1.0}};
+  try {
+    retarget::model_linear_map(m);
+    ADD_FAILURE() << "a response curve was exported as a linear map";
+  } catch (const rigmap::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("output 'ctrl_smile' has a response curve"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MapExport, AutoPartsAndTheirClamps) {
   const Take take;
   const std::vector<int> rows = take.labels(8);

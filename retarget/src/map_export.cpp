@@ -1,5 +1,6 @@
 // The learnt map out: a fitted model's linear map (model_linear_map) and the text and csv files
 // that read_linear_map reads back (format_linear_map). retarget/linear_map.h.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "retarget/adjustments.h"
 #include "retarget/linear_map.h"
 #include "retarget/model.h"
 #include "retarget/model_map.h"
@@ -112,6 +114,47 @@ std::string format_linear_map(const LinearMap& map, MapFormat format) {
   return format == MapFormat::kText ? format_text(map) : format_csv(map);
 }
 
+namespace {
+
+// The output's adjustment (retarget/adjustments.h) folded into its map: with u = x.w + b,
+//   clamp(g * clamp(u, lo, hi) + o, min, max) = clamp((g w).x + (g b + o), LO, HI)
+// where [LO, HI] is [g lo + o, g hi + o] (swapped for g < 0; no clamp for g = 0, where the result
+// is the constant o) then clamped to [min, max], as apply() composes them. A curve is not linear.
+void fold_adjustment(const OutputAdjustment& a, const std::string& control,
+                     Eigen::VectorXd& weights, MapOutput& out) {
+  if (!a.is_linear()) {
+    throw InputError("output '" + control +
+                     "' has a response curve among its adjustments, not a linear map (remove it "
+                     "with apply --adjust or export before adding it)");
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  if (a.gain == 0.0) {
+    weights.setZero();
+    out.offset = a.offset;
+    out.lower = -inf;
+    out.upper = inf;
+  } else {
+    weights *= a.gain;
+    out.offset = a.gain * out.offset + a.offset;
+    double lo = a.gain * out.lower + a.offset;
+    double hi = a.gain * out.upper + a.offset;
+    if (a.gain < 0) std::swap(lo, hi);
+    out.lower = lo;
+    out.upper = hi;
+  }
+  // Then [min, max] (min <= max: bind_adjustments refuses the others).
+  if (out.upper < a.min) {
+    out.lower = out.upper = a.min;  // every earlier result lies below min
+  } else if (out.lower > a.max) {
+    out.lower = out.upper = a.max;
+  } else {
+    out.lower = std::max(out.lower, a.min);
+    out.upper = std::min(out.upper, a.max);
+  }
+}
+
+}  // namespace
+
 LinearMap model_linear_map(const Model& model) {
   const int D = model.input_dim();
   if (static_cast<int>(model.input_channels.size()) != D) {
@@ -135,9 +178,13 @@ LinearMap model_linear_map(const Model& model) {
     out.offset = m.bias;
     out.lower = m.lower;
     out.upper = m.upper;
+    Eigen::VectorXd weights = m.weights;
+    if (j < static_cast<int>(model.adjustments.size())) {
+      fold_adjustment(model.adjustments[static_cast<size_t>(j)], control, weights, out);
+    }
     for (int d = 0; d < D; ++d) {
-      if (m.weights(d) != 0.0) {
-        out.terms.push_back({model.input_channels[static_cast<size_t>(d)], m.weights(d), 0});
+      if (weights(d) != 0.0) {
+        out.terms.push_back({model.input_channels[static_cast<size_t>(d)], weights(d), 0});
       }
     }
     map.outputs.push_back(std::move(out));
