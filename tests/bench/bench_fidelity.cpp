@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_takes.h"
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
 #include "retarget/evaluation.h"
@@ -219,21 +220,7 @@ void set_rig_ranges(Case& c, const rig::Rig& rig) {
 }
 
 Case make_case(const std::string& name, uint64_t seed, retarget::Sequence src, int every) {
-  if (every > 1) {
-    retarget::Sequence s = src;
-    const int n = (src.num_frames() + every - 1) / every;
-    s.values.resize(n, src.num_channels());
-    s.frames.resize(static_cast<size_t>(n));
-    s.valid.assign(static_cast<size_t>(n), 1);
-    s.timecodes.clear();
-    for (int i = 0; i < n; ++i) {
-      s.values.row(i) = src.values.row(i * every);
-      s.frames[static_cast<size_t>(i)] = i;
-      s.valid[static_cast<size_t>(i)] = src.is_valid(i * every) ? 1 : 0;
-    }
-    s.fps = src.fps / every;
-    src = s;
-  }
+  src = bench::every_nth(src, every);
   if (src.valid.empty()) src.valid.assign(static_cast<size_t>(src.num_frames()), 1);
   Case c;
   c.name = name;

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_takes.h"
 #include "retarget/artist_rigs.h"
 #include "retarget/auto_method.h"
 #include "retarget/fit_track.h"
@@ -41,22 +42,6 @@ namespace {
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-retarget::Sequence every_nth(const retarget::Sequence& src, int every) {
-  retarget::Sequence s = src;
-  const int n = (src.num_frames() + every - 1) / every;
-  s.values.resize(n, src.num_channels());
-  s.frames.resize(static_cast<size_t>(n));
-  s.valid.assign(static_cast<size_t>(n), 1);
-  s.timecodes.clear();
-  for (int i = 0; i < n; ++i) {
-    s.values.row(i) = src.values.row(i * every);
-    s.frames[static_cast<size_t>(i)] = i;
-    s.valid[static_cast<size_t>(i)] = src.is_valid(i * every) ? 1 : 0;
-  }
-  s.fps = src.fps / every;
-  return s;
 }
 
 // The rig's true linear map over the take's channels.
@@ -190,7 +175,7 @@ int main(int argc, char** argv) {
       std::printf("skipping %s (missing)\n", path.c_str());
       continue;
     }
-    const retarget::Sequence src = every_nth(retarget::read_sequence(path), every);
+    const retarget::Sequence src = bench::every_nth(retarget::read_sequence(path), every);
     for (uint64_t seed = 1; seed <= 6; ++seed) {
       Case c;
       c.name = takes[t];
