@@ -33,7 +33,7 @@ struct FitSpec {
   // Method auto: a hand-made map the fit shrinks toward (--prior), for each output it names (the
   // others keep the name-matched prior); no outputs: none.
   LinearMap prior;
-  NeutralSpec neutral;       // set: the model records the source's neutral (neutral.h)
+  NeutralSpec neutral;  // set: the model records the source's neutral (neutral.h)
   // Saved in the model, applied after it (adjustments.h); bound to the outputs before the fit.
   AdjustmentSpec adjustments;
 };
