@@ -21,6 +21,9 @@ file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
 add_library(rigmap_render STATIC ${RENDER_SOURCES})
 # The occlusion bake's small vector helpers (dot, cross, kPi) stay out of unity batches.
 set_source_files_properties(src/occlusion.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# Timecodes (timeline.cpp) are the one piece of the renderer the light `rigmap` links (`rigmap
+# timeline`): in a batch they would pull the renderer, OpenImageIO and OSMesa into it.
+set_source_files_properties(src/timeline.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_library(rigmap::render ALIAS rigmap_render)
 target_include_directories(rigmap_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rigmap_render PUBLIC rigmap::base rigmap::rig

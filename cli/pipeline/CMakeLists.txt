@@ -10,3 +10,7 @@ target_link_libraries(rigmap_pipeline PUBLIC rigmap::base rigmap::retarget rigma
   rigmap::render nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(rigmap_pipeline PUBLIC RIGMAP_VERSION="${PROJECT_VERSION}")
 rigmap_warnings(rigmap_pipeline)
+# Never in unity batches: the light `rigmap` links a few of these sources (the source options,
+# the reporter) without the render stack, and a batch that held one of them with a stage would
+# pull the renderer, OpenImageIO and OSMesa into it (tests/cli_startup_test.cpp checks).
+set_target_properties(rigmap_pipeline PROPERTIES UNITY_BUILD OFF)
