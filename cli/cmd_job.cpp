@@ -81,7 +81,8 @@ RunOptions run_options(const GlobalOptions& global, const std::string& out,
 void add_job_commands(CLI::App& app, const GlobalOptions& global) {
   {
     struct DemoArgs {
-      std::string out = "rigmap-demo", data, gl = "osmesa", look = "flat";
+      std::string out = "rigmap-demo", data, gl = "osmesa",
+                  look = render::look_style_name(render::kDefaultLookStyle);
       int size = 0;
     };
     auto args = std::make_shared<DemoArgs>();
@@ -99,7 +100,9 @@ void add_job_commands(CLI::App& app, const GlobalOptions& global) {
                     "head, an ICT identity character, a Live Link Face take)");
     cmd->add_option("--size", args->size, "Panel size in pixels (square; default 256)");
     cmd->add_option("--gl", args->gl, "OpenGL back end: osmesa or egl")->capture_default_str();
-    cmd->add_option("--look", args->look, "studio (baked ambient occlusion) or flat")
+    cmd->add_option("--look", args->look,
+                    "studio (the lights with the rig's baked ambient occlusion, kept in "
+                    "RIGMAP_CACHE_DIR when set) or flat (the lights alone)")
         ->capture_default_str();
     cmd->callback([args, &global] {
       JobSpec job = demo_job(args->data);

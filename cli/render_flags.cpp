@@ -7,7 +7,9 @@ namespace cli {
 void add_view_flags(CLI::App* cmd, ViewOptions& view) {
   cmd->add_option("--size", view.size, "Panel size WxH")->capture_default_str();
   cmd->add_option("--view", view.view, "front, three-quarter or profile")->capture_default_str();
-  cmd->add_option("--look", view.look, "studio (baked ambient occlusion) or flat")
+  cmd->add_option("--look", view.look,
+                  "studio (the lights with the rig's baked ambient occlusion, kept in "
+                  "RIGMAP_CACHE_DIR when set) or flat (the lights alone)")
       ->capture_default_str();
   cmd->add_option("--gl", view.gl, "Offscreen GL: osmesa or egl")->capture_default_str();
   cmd->add_flag("--ortho", view.orthographic, "Orthographic camera");

@@ -92,8 +92,9 @@ Eigen::VectorXd parameter_argument(const rig::Rig& rig, const py::object& value)
 // Panel size (256 or (W, H)), view, camera and look as `rigmap render --size --view --ortho
 // --wireframe --look` set them, typed (pipeline::LookOptions; InputError naming the option when
 // bad).
-pipeline::LookOptions look_of(const py::object& size, const std::string& view, bool ortho,
-                              bool wireframe, const std::string& look = "flat");
+pipeline::LookOptions look_of(
+    const py::object& size, const std::string& view, bool ortho, bool wireframe,
+    const std::string& look = render::look_style_name(render::kDefaultLookStyle));
 
 // H x W x 3 uint8 from an RGBA image (a new array).
 py::array_t<uint8_t> rgb_array(int width, int height, const uint8_t* rgba);

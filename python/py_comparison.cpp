@@ -212,7 +212,7 @@ H x W x 3 uint8; write(out_dir, video=...) renders every frame to files, as
            py::arg("plot") = std::vector<std::string>{}, py::arg("frames") = py::none(),
            py::arg("every") = 1, py::arg("slate") = false, py::arg("burnins") = false,
            py::arg("shot") = "", py::arg("gl") = "osmesa", py::arg("data_root") = "",
-           py::arg("look") = "flat")
+           py::arg("look") = render::look_style_name(render::kDefaultLookStyle))
       .def_property_readonly("frames", &Comparison::frames, "The frame numbers of the clip.")
       .def_property_readonly("width", &Comparison::width)
       .def_property_readonly("height", &Comparison::height)

@@ -123,7 +123,8 @@ void bind_render(py::module_& m) {
   m.def("render", &render_one, py::arg("rig"), py::arg("params") = py::none(), py::kw_only(),
         py::arg("track") = py::none(), py::arg("frame") = py::none(), py::arg("size") = 512,
         py::arg("view") = "front", py::arg("ortho") = false, py::arg("wireframe") = false,
-        py::arg("gl") = "osmesa", py::arg("look") = "flat",
+        py::arg("gl") = "osmesa",
+        py::arg("look") = render::look_style_name(render::kDefaultLookStyle),
         R"(One frame of a rig, offscreen, as an H x W x 3 uint8 array: the pixels `rigmap render`
 writes for the same rig, parameters, size and view.
 

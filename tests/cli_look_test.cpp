@@ -1,6 +1,7 @@
-// --look studio|flat on the command line and render.look in a job: flat is the default's pixels
-// exactly, studio renders other ones (with the occlusion kept in the cache folder), a bad value
-// is exit 2 naming the flag or the key.
+// --look studio|flat on the command line and render.look in a job: studio is the default's pixels
+// exactly, whether the occlusion comes from the cache folder or is baked in memory; flat renders
+// other ones; a job that names no look writes the look it used into its job.json; a bad value is
+// exit 2 naming the flag or the key.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -25,7 +26,7 @@ std::string out_dir(const std::string& name) {
 
 }  // namespace
 
-TEST(Look, FlatIsTheDefaultsPixelsAndStudioDiffers) {
+TEST(Look, StudioIsTheDefaultsPixelsAndFlatDiffers) {
   const std::string d = out_dir("render");
   std::ofstream(d + "/params.csv") << "frame,mouth_open,smile\n0,0.6,0.4\n";
   const std::string args = "render --rig builtin:ict-character --params " + d +
@@ -39,8 +40,8 @@ TEST(Look, FlatIsTheDefaultsPixelsAndStudioDiffers) {
   const std::string frame = "/frame_00000.png";
   const std::string plain = slurp(d + "/default" + frame);
   ASSERT_FALSE(plain.empty());
-  EXPECT_EQ(slurp(d + "/flat" + frame), plain);
-  EXPECT_NE(slurp(d + "/studio" + frame), plain);
+  EXPECT_EQ(slurp(d + "/studio" + frame), plain);
+  EXPECT_NE(slurp(d + "/flat" + frame), plain);
   // The occlusion went beside the rig cache.
   int entries = 0;
   for (const auto& e : fs::directory_iterator(cache))
@@ -72,4 +73,36 @@ TEST(Look, ABadLookIsExit2NamingTheFlagOrTheKey) {
   EXPECT_EQ(run.status, 2) << run.output;
   EXPECT_NE(run.output.find("render.look"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("shiny"), std::string::npos) << run.output;
+}
+
+TEST(Look, AJobThatNamesNoLookRecordsStudioInItsManifest) {
+  const std::string d = out_dir("job");
+  nlohmann::json job = {{"version", 1},
+                        {"source", {{"sequence", "builtin:performance"}, {"rig", "builtin:actor"}}},
+                        {"character", "builtin:character"},
+                        {"examples", {{"suggest", 6}, {"artist", "builtin:artist"}}},
+                        {"methods", {"rls-none-linear"}},
+                        {"outputs", {{"video", ""}, {"sheet", ""}}},
+                        {"render", {{"size", {32, 32}}, {"frames", "0-1"}}}};
+  std::ofstream(d + "/job.json") << job.dump(2);
+  const auto run = rigmap("run " + d + "/job.json -q -o " + d + "/out");
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto manifest = nlohmann::json::parse(slurp(d + "/out/manifest.json"));
+  EXPECT_EQ(manifest["job"]["render"]["look"], "studio");
+  // Run again from the recorded job with the other look: other pixels, and that look recorded.
+  nlohmann::json flat = manifest["job"];
+  flat["render"]["look"] = "flat";
+  std::ofstream(d + "/flat.json") << flat.dump(2);
+  const auto again = rigmap("run " + d + "/flat.json -q -o " + d + "/flat");
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(nlohmann::json::parse(slurp(d + "/flat/manifest.json"))["job"]["render"]["look"],
+            "flat");
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(d + "/out/frames")) {
+    const std::string other = slurp(d + "/flat/frames/" + e.path().filename().string());
+    ASSERT_FALSE(other.empty()) << e.path();
+    EXPECT_NE(slurp(e.path().string()), other) << e.path();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2);
 }

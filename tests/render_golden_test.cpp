@@ -20,6 +20,7 @@
 #include "render/gl_context.h"
 #include "render/golden.h"
 #include "render/image_io.h"
+#include "render/occlusion.h"
 #include "render/renderer.h"
 #include "render/review.h"
 #include "render/timeline.h"
@@ -62,8 +63,10 @@ std::string describe(const std::string& rig_name, const Params& params, render::
   return s.str();
 }
 
+// The flat look (render::Look{}), or the studio look (the commands' default) with the neutral's
+// occlusion baked here.
 render::Image render_face(const std::string& rig_name, const Params& params,
-                          render::ViewPreset view, bool wireframe = false) {
+                          render::ViewPreset view, bool wireframe = false, bool studio = false) {
   const rig::Rig& rig = builtin(rig_name);
   rig::Evaluator evaluator(rig);
   Eigen::VectorXd p = rig.default_parameters();
@@ -76,9 +79,11 @@ render::Image render_face(const std::string& rig_name, const Params& params,
   camera_options.view = view;
   // Framed on the neutral (as for a clip), then posed.
   const render::Camera camera = render::frame_camera(rig.neutral(), 1.0f, camera_options);
-  render::Look look;
+  render::Look look = studio ? render::studio_look() : render::Look{};
   look.wireframe = wireframe;
   gl().renderer.set_topology(rig.neutral());
+  gl().renderer.set_occlusion(studio ? render::bake_occlusion(rig.neutral())
+                                     : std::vector<float>{});
   return gl().renderer.render(evaluator.evaluate(p), camera, look);
 }
 
@@ -101,6 +106,7 @@ struct FaceCase {
   Params params;
   render::ViewPreset view;
   bool wireframe = false;
+  bool studio = false;
 };
 // ctest lists each case by this (not a dump of the struct's bytes).
 void PrintTo(const FaceCase& c, std::ostream* os) { *os << c.golden; }
@@ -109,9 +115,10 @@ class RenderGoldenFace : public ::testing::TestWithParam<FaceCase> {};
 
 TEST_P(RenderGoldenFace, MatchesGolden) {
   const FaceCase& c = GetParam();
-  const render::Image image = render_face(c.rig, c.params, c.view, c.wireframe);
+  const render::Image image = render_face(c.rig, c.params, c.view, c.wireframe, c.studio);
   expect_golden(image, c.golden,
-                describe(c.rig, c.params, c.view) + (c.wireframe ? ", wireframe" : ""));
+                describe(c.rig, c.params, c.view) + (c.wireframe ? ", wireframe" : "") +
+                    (c.studio ? ", studio look (occlusion baked)" : ""));
 }
 
 using V = render::ViewPreset;
@@ -161,6 +168,26 @@ INSTANTIATE_TEST_SUITE_P(
                  "ict-character",
                  {{"blink_L", 1.0}, {"blink_R", 1.0}, {"mouth_side", 0.8}, {"sneer", 0.5}},
                  V::front},
+        // The studio look, the commands' default, on the default character and source face.
+        FaceCase{"ict_character_studio_neutral_front", "ict-character", {}, V::front, false, true},
+        FaceCase{"ict_character_studio_neutral_three_quarter",
+                 "ict-character",
+                 {},
+                 V::three_quarter,
+                 false,
+                 true},
+        FaceCase{"ict_character_studio_mouth_open_smile",
+                 "ict-character",
+                 {{"mouth_open", 0.8}, {"smile", 0.7}},
+                 V::front,
+                 false,
+                 true},
+        FaceCase{"ict_actor_studio_jaw_open_smile",
+                 "ict-actor",
+                 {{"jawOpen", 0.7}, {"mouthSmileLeft", 0.8}, {"mouthSmileRight", 0.8}},
+                 V::front,
+                 false,
+                 true},
         FaceCase{"character_neutral_front", "character", {}, V::front},
         FaceCase{"character_neutral_three_quarter", "character", {}, V::three_quarter},
         FaceCase{"character_neutral_profile", "character", {}, V::profile},

@@ -10,10 +10,6 @@ LookStyle parse_look_style(const std::string& name) {
   throw rigmap::InputError("unknown look '" + name + "': expected studio or flat");
 }
 
-const char* look_style_name(LookStyle style) {
-  return style == LookStyle::studio ? "studio" : "flat";
-}
-
 Look studio_look() {
   Look look;
   look.studio = true;

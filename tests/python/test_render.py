@@ -99,9 +99,9 @@ def test_the_studio_look_is_rigmap_render_look_studio(tmp_path, cli, track):
         "--size", "64x64", "--look", "studio", "-o", tmp_path / "cli")
     studio = rigmap.render("builtin:character", track=track, frame=30, size=64, look="studio")
     assert np.array_equal(studio, rigmap.read_image(tmp_path / "cli" / "frame_00030.png"))
+    assert np.array_equal(studio, rigmap.render("builtin:character", track=track, frame=30,
+                                                size=64))  # studio is the default
     flat = rigmap.render("builtin:character", track=track, frame=30, size=64, look="flat")
-    assert np.array_equal(flat, rigmap.render("builtin:character", track=track, frame=30,
-                                              size=64))
     assert not np.array_equal(studio, flat)
     comparison = rigmap.Comparison([("auto", "builtin:character", track)], size=64,
                                    frames=(30, 30), look="studio")

@@ -185,6 +185,7 @@ json JobSpec::to_json() const {
   if (!gltf_dir.empty()) j["outputs"]["gltf"] = gltf_dir;
   j["render"] = {{"size", {width, height}},
                  {"view", view},
+                 {"look", look},
                  {"plot", plot},
                  {"crf", crf},
                  {"preset", preset},
@@ -192,7 +193,6 @@ json JobSpec::to_json() const {
                  {"png_compression", png_compression},
                  {"gl", gl}};
   if (codec != "h264") j["render"]["codec"] = codec;
-  if (look != "flat") j["render"]["look"] = look;
   if (!frames.empty()) j["render"]["frames"] = frames;
   if (!truth.empty()) j["render"]["truth"] = truth;
   if (error_max_mm > 0.0) j["render"]["error_max_mm"] = error_max_mm;

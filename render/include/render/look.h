@@ -40,9 +40,14 @@ struct Look {
 
 // --look: flat (the three lights alone, rigmap's look before the studio one) or studio.
 enum class LookStyle { flat, studio };
+// The look of a command, a job or a Python call that names none. (Look{} itself stays flat: a
+// studio Look needs the mesh's occlusion, which the clip renderer bakes or reads from the cache.)
+inline constexpr LookStyle kDefaultLookStyle = LookStyle::studio;
 // "flat" or "studio"; throws rigmap::InputError naming the value otherwise.
 LookStyle parse_look_style(const std::string& name);
-const char* look_style_name(LookStyle style);
+constexpr const char* look_style_name(LookStyle style) {
+  return style == LookStyle::studio ? "studio" : "flat";
+}
 // The look of `style`: Look{} for flat; studio_look() for studio.
 Look look_of(LookStyle style);
 Look studio_look();

@@ -28,7 +28,7 @@ namespace pipeline {
 struct LookOptions {
   int width = 512, height = 512;  // one panel, 2..8192 pixels a side
   render::ViewPreset view = render::ViewPreset::front;
-  render::LookStyle style = render::LookStyle::flat;  // the shading (render/look.h)
+  render::LookStyle style = render::kDefaultLookStyle;  // the shading (render/look.h)
   bool orthographic = false;
   bool wireframe = false;
   bool balanced_columns = false;  // panels in rows of about equal length (a job's clip)

@@ -11,6 +11,7 @@
 
 #include "pipeline/review_options.h"
 #include "pipeline/sequence_options.h"
+#include "render/look.h"
 #include "retarget/method_options.h"
 #include "retarget/neutral.h"
 #include "sequence/sequence_io.h"
@@ -68,7 +69,7 @@ struct JobSpec {
   // Rendering.
   int width = 320, height = 320;  // one panel
   std::string view = "front";
-  std::string look = "flat";      // studio or flat (render::LookStyle)
+  std::string look = render::look_style_name(render::kDefaultLookStyle);  // studio or flat
   std::vector<std::string> plot;  // parameter curves in the strip
   std::string codec = "h264";     // h264, or prores (outputs.video must end in .mov)
   int crf = 20;

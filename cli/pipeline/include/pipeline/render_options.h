@@ -26,7 +26,7 @@ namespace pipeline {
 struct ViewOptions {
   std::string size = "512x512";
   std::string view = "front";
-  std::string look = "flat";  // --look: studio or flat (render::LookStyle)
+  std::string look = render::look_style_name(render::kDefaultLookStyle);  // --look: studio or flat
   std::string gl = "osmesa";
   bool orthographic = false;
   bool wireframe = false;
