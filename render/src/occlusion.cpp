@@ -57,8 +57,8 @@ Triangles triangles_of(const rig::Mesh& mesh) {
   return out;
 }
 
-// A bounding-volume hierarchy over the occluding triangles (median splits on the longest axis of
-// the centroids' box), answering "does this segment hit anything".
+// A bounding-volume hierarchy over the occluding triangles (binned surface-area-heuristic splits
+// of the centroids), answering "does this segment hit anything".
 class Bvh {
  public:
   Bvh(const std::vector<Vec3>& points, const Triangles& tris) {
@@ -89,28 +89,45 @@ class Bvh {
     if (nodes_.empty()) return false;
     Vec3 inv;
     for (int k = 0; k < 3; ++k) inv[k] = 1.0f / (dir[k] != 0.0f ? dir[k] : 1e-30f);
-    uint32_t stack[96];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& node = nodes_[stack[--top]];
+    // Whether the ray enters a node's box before t_max, and where.
+    const auto enters = [&](const Node& node, float& t_enter) {
       float t0 = 0.0f, t1 = t_max;
-      bool inside = true;
-      for (int k = 0; k < 3 && inside; ++k) {
+      for (int k = 0; k < 3; ++k) {
         float a = (node.lo[k] - origin[k]) * inv[k];
         float b = (node.hi[k] - origin[k]) * inv[k];
         if (a > b) std::swap(a, b);
         t0 = std::max(t0, a);
         t1 = std::min(t1, b);
-        inside = t0 <= t1;
+        if (t0 > t1) return false;
       }
-      if (!inside) continue;
+      t_enter = t0;
+      return true;
+    };
+    float t_root = 0.0f;
+    if (!enters(nodes_[0], t_root)) return false;
+    // Nearer child first: an occluder near the surface ends the search early. Which triangles
+    // are tested first does not change the answer (any hit), so the bits do not depend on it.
+    uint32_t stack[96];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = nodes_[stack[--top]];
       if (node.count > 0) {
         for (uint32_t i = node.first; i < node.first + node.count; ++i) {
           if (hit(tri_[i], origin, dir, t_max)) return true;
         }
-      } else if (top + 2 <= 96) {
+        continue;
+      }
+      float ta = 0.0f, tb = 0.0f;
+      const bool a = enters(nodes_[node.first], ta), b = enters(nodes_[node.first + 1], tb);
+      if (top + 2 > 96) continue;
+      if (a && b) {
+        const bool a_first = ta <= tb;
+        stack[top++] = a_first ? node.first + 1 : node.first;
+        stack[top++] = a_first ? node.first : node.first + 1;
+      } else if (a) {
         stack[top++] = node.first;
+      } else if (b) {
         stack[top++] = node.first + 1;
       }
     }
@@ -157,6 +174,78 @@ class Bvh {
     }
   }
 
+  // The surface area heuristic over 16 bins of the centroids on each axis: partitions
+  // order[begin, end) at the cheapest plane and returns where the right side starts (begin or end
+  // when no plane separates them).
+  uint32_t sah_split(std::vector<uint32_t>& order, uint32_t begin, uint32_t end, const Vec3& lo,
+                     const Vec3& hi) const {
+    constexpr int kBins = 16;
+    struct Bin {
+      Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+      uint32_t count = 0;
+    };
+    const auto grow = [](Vec3& a_lo, Vec3& a_hi, const Vec3& b_lo, const Vec3& b_hi) {
+      for (int k = 0; k < 3; ++k) {
+        a_lo[k] = std::min(a_lo[k], b_lo[k]);
+        a_hi[k] = std::max(a_hi[k], b_hi[k]);
+      }
+    };
+    const auto area = [](const Vec3& a_lo, const Vec3& a_hi) {
+      const float x = a_hi[0] - a_lo[0], y = a_hi[1] - a_lo[1], z = a_hi[2] - a_lo[2];
+      return x * y + y * z + z * x;
+    };
+    float best_cost = INFINITY;
+    int best_axis = -1, best_plane = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const float extent = hi[axis] - lo[axis];
+      if (!(extent > 0.0f)) continue;
+      Bin bins[kBins];
+      for (uint32_t i = begin; i < end; ++i) {
+        const Tri& t = tri_[order[i]];
+        int b = static_cast<int>(kBins * (centroid_[order[i]][axis] - lo[axis]) / extent);
+        b = std::min(kBins - 1, std::max(0, b));
+        Vec3 t_lo, t_hi;
+        for (int k = 0; k < 3; ++k) {
+          t_lo[k] = std::min({t.a[k], t.a[k] + t.e1[k], t.a[k] + t.e2[k]});
+          t_hi[k] = std::max({t.a[k], t.a[k] + t.e1[k], t.a[k] + t.e2[k]});
+        }
+        grow(bins[b].lo, bins[b].hi, t_lo, t_hi);
+        bins[b].count += 1;
+      }
+      // Right sides' areas and counts from the top, then each plane's cost from the bottom.
+      float right_area[kBins];
+      uint32_t right_count[kBins];
+      Bin right;
+      for (int b = kBins - 1; b > 0; --b) {
+        grow(right.lo, right.hi, bins[b].lo, bins[b].hi);
+        right.count += bins[b].count;
+        right_area[b] = right.count > 0 ? area(right.lo, right.hi) : 0.0f;
+        right_count[b] = right.count;
+      }
+      Bin left;
+      for (int plane = 1; plane < kBins; ++plane) {
+        grow(left.lo, left.hi, bins[plane - 1].lo, bins[plane - 1].hi);
+        left.count += bins[plane - 1].count;
+        if (left.count == 0 || right_count[plane] == 0) continue;
+        const float cost = area(left.lo, left.hi) * static_cast<float>(left.count) +
+                           right_area[plane] * static_cast<float>(right_count[plane]);
+        if (cost < best_cost) {
+          best_cost = cost;
+          best_axis = axis;
+          best_plane = plane;
+        }
+      }
+    }
+    if (best_axis < 0) return begin;
+    const float extent = hi[best_axis] - lo[best_axis];
+    const auto it = std::partition(order.begin() + begin, order.begin() + end, [&](uint32_t t) {
+      int b = static_cast<int>(kBins * (centroid_[t][best_axis] - lo[best_axis]) / extent);
+      b = std::min(kBins - 1, std::max(0, b));
+      return b < best_plane;
+    });
+    return static_cast<uint32_t>(it - order.begin());
+  }
+
   // Builds order[begin, end) into the node at `slot`; an inner node's two children sit side by
   // side at the end of nodes_.
   void build(std::vector<uint32_t>& order, uint32_t begin, uint32_t end, uint32_t slot) {
@@ -175,16 +264,20 @@ class Bvh {
         hi[k] = std::max(hi[k], centroid_[order[i]][k]);
       }
     }
-    int axis = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    uint32_t mid = sah_split(order, begin, end, lo, hi);
+    if (mid == begin || mid == end) {
+      // No useful plane (centroids piled up): the median on the longest axis.
+      int axis = 0;
+      for (int k = 1; k < 3; ++k) {
+        if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+      }
+      mid = begin + (end - begin) / 2;
+      std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
+                       [&](uint32_t x, uint32_t y) {
+                         const float cx = centroid_[x][axis], cy = centroid_[y][axis];
+                         return cx < cy || (cx == cy && x < y);
+                       });
     }
-    const uint32_t mid = begin + (end - begin) / 2;
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                     [&](uint32_t x, uint32_t y) {
-                       const float cx = centroid_[x][axis], cy = centroid_[y][axis];
-                       return cx < cy || (cx == cy && x < y);
-                     });
     const uint32_t left = static_cast<uint32_t>(nodes_.size());
     nodes_.emplace_back();
     nodes_.emplace_back();
