@@ -26,6 +26,52 @@ import time
 POSE = {"mouth_open": 0.35, "smile": 0.3}
 
 
+def paint_tints(mesh):
+    """Workbench shows a material colour or a colour attribute, not their product, and has no
+    per-vertex transparency: writes material colour x COLOR_0 (rigmap's painted regions: the
+    lips, the irises' pupils and rings) into a corner attribute Workbench shows, and deletes the
+    faces that are mostly clear (material alpha x COLOR_0's alpha under 0.5 at every corner: the
+    corneas over the irises, the lashes drawn at 0.3), which the occlusion bake lets through
+    too."""
+    import bmesh
+
+    tint = None
+    for attribute in mesh.color_attributes:
+        if attribute.name != "rigmap_display":
+            tint = attribute
+            break
+    n_loops = len(mesh.loops)
+    corner_tint = [(1.0, 1.0, 1.0, 1.0)] * n_loops
+    if tint is not None:
+        values = [tuple(d.color) for d in tint.data]
+        if tint.domain == "POINT":
+            corner_tint = [values[loop.vertex_index] for loop in mesh.loops]
+        else:
+            corner_tint = values
+    def alpha(p):
+        m = mesh.materials[p.material_index] if p.material_index < len(mesh.materials) else None
+        return m.diffuse_color[3] if m is not None else 1.0
+
+    clear = [p.index for p in mesh.polygons
+             if all(alpha(p) * corner_tint[i][3] < 0.5 for i in p.loop_indices)]
+    display = mesh.color_attributes.new("rigmap_display", "FLOAT_COLOR", "CORNER")
+    for p in mesh.polygons:
+        m = mesh.materials[p.material_index] if p.material_index < len(mesh.materials) else None
+        base = tuple(m.diffuse_color) if m is not None else (0.8, 0.8, 0.8, 1.0)
+        for i in p.loop_indices:
+            t = corner_tint[i]
+            display.data[i].color = (base[0] * t[0], base[1] * t[1], base[2] * t[2], 1.0)
+    mesh.color_attributes.active_color = display
+    if clear:
+        bm = bmesh.new()
+        bm.from_mesh(mesh)
+        bm.faces.ensure_lookup_table()
+        bmesh.ops.delete(bm, geom=[bm.faces[i] for i in clear], context="FACES_ONLY")
+        bm.to_mesh(mesh)
+        bm.free()
+    print(f"workbench: {mesh.name}: tint {tint.name if tint else None}, {len(clear)} clear faces")
+
+
 def blender_side(argv):
     """Runs inside Blender: argv = [glb, out_png, size, frames, stats_json]."""
     import math
@@ -63,6 +109,7 @@ def blender_side(argv):
         for m in o.data.materials:
             if m is not None and m.name in colors:
                 m.diffuse_color = colors[m.name]
+        paint_tints(o.data)
     center = (lo + hi) / 2
     # Blender's Z is glTF's (rigmap's) Y; glTF's +Z (the face's front) is Blender's -Y.
     ext_x, ext_y, ext_z = (hi.x - lo.x) / 2, (hi.z - lo.z) / 2, (hi.y - lo.y) / 2
@@ -84,7 +131,7 @@ def blender_side(argv):
     scene.display.render_aa = "8"
     shading = scene.display.shading
     shading.light = "STUDIO"
-    shading.color_type = "MATERIAL"
+    shading.color_type = "VERTEX"  # the material colour times the painted tint (paint_tints)
     shading.show_cavity = True
     shading.cavity_type = "BOTH"
     shading.show_specular_highlight = True
