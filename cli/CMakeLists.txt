@@ -12,7 +12,7 @@ file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The light commands (command_groups.h marks them) and what they use, for rigmap_cli_light.
 set(CLI_LIGHT_SOURCES adjust_flags.cpp app.cpp cmd_apply.cpp cmd_export.cpp cmd_export_map.cpp
   cmd_retarget.cpp cmd_rig.cpp cmd_sequence.cpp cmd_solve.cpp cmd_timeline.cpp executables.cpp
-  progress.cpp source_flags.cpp)
+  method_flags.cpp progress.cpp source_flags.cpp)
 list(TRANSFORM CLI_LIGHT_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM CLI_SOURCES ${CLI_LIGHT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/main_render.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render_part.cpp)

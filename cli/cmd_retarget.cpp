@@ -7,10 +7,10 @@
 
 #include "adjust_flags.h"
 #include "commands.h"
+#include "method_flags.h"
 #include "pipeline/sequence_options.h"
 #include "retarget/extrapolation.h"
 #include "retarget/fit_track.h"
-#include "retarget/labelled_frames.h"
 #include "retarget/method_options.h"
 #include "retarget/model_io.h"
 #include "retarget/model_map.h"
@@ -75,27 +75,6 @@ retarget::FitSpec fit_spec(RetargetOptions& o) {
   if (!o.mapping.empty()) settings.spec.mapping = retarget::read_linear_map(o.mapping);
   if (!o.prior.empty()) settings.spec.prior = retarget::read_linear_map(o.prior);
   return settings.spec;
-}
-
-// What a hand-made map left unbound (--mapping, --prior), on stderr.
-void warn_unbound(const retarget::LinearMap& map, const retarget::Sequence& source,
-                  const std::vector<std::string>& outputs) {
-  if (map.outputs.empty()) return;
-  const retarget::BoundMap b = retarget::bind_linear_map(map, source.channels, outputs);
-  auto list = [](const std::vector<std::string>& names) {
-    std::string s;
-    for (size_t i = 0; i < names.size() && i < 6; ++i) s += (i ? ", " : "") + names[i];
-    if (names.size() > 6) s += " and " + std::to_string(names.size() - 6) + " more";
-    return s;
-  };
-  if (!b.unmatched_sources.empty()) {
-    std::fprintf(stderr, "warning: %s: %zu curves are not channels of the source: %s\n",
-                 map.file.c_str(), b.unmatched_sources.size(), list(b.unmatched_sources).c_str());
-  }
-  if (!b.unmatched_controls.empty()) {
-    std::fprintf(stderr, "warning: %s: %zu controls are not outputs: %s\n", map.file.c_str(),
-                 b.unmatched_controls.size(), list(b.unmatched_controls).c_str());
-  }
 }
 
 void print_summary(const RetargetOptions& o, const retarget::Sequence& source,
@@ -182,46 +161,30 @@ void run_retarget(RetargetOptions o, const GlobalOptions& global) {
   any_order.any_frame_order = true;
   retarget::Sequence examples;
   if (!o.examples.empty()) examples = rig::load_sequence(o.examples, any_order);
-  retarget::check_solver_range(source, o.source);
-  if (!o.examples.empty()) retarget::check_solver_range(examples, o.examples);
-  if (source.num_channels() < 1 || source.num_frames() < 1) {
-    throw UsageError(o.source, 0, 0, "found no frames or no channels");
-  }
-  std::vector<int> rows;
-  if (!o.examples.empty()) {
-    rows = retarget::labelled_rows(source, examples, o.examples, o.source);
-  } else {
-    // Method mapping without examples: the outputs are the rig's parameters (--rig), else the
-    // map's controls.
-    if (!o.rig.empty()) {
-      rig::LoadOptions load;
-      load.data_root = data_root_or_default(o.data_root);
-      examples.channels = rig::load_rig(o.rig, load).parameter_names();
-    } else {
-      for (const retarget::MapOutput& out : spec.mapping.outputs) {
-        examples.channels.push_back(out.control);
-      }
-    }
-    examples.values.resize(0, static_cast<long>(examples.channels.size()));
-  }
-  if (spec.neutral.enabled()) retarget::take_neutral(source.values, source, spec.neutral, o.source);
+  // The rig: auto clamps each output to its control's range; method mapping without examples
+  // writes its parameters.
+  std::vector<std::string> rig_parameters;
   int rig_bound = -1;
-  if (!o.rig.empty() && spec.method == "auto") {  // auto clamps each output to its range
+  if (!o.rig.empty()) {
     rig::LoadOptions load;
     load.data_root = data_root_or_default(o.data_root);
-    const rig::ChannelRanges ranges =
-        rig::channel_ranges(rig::load_rig(o.rig, load), examples.channels);
-    spec.auto_options.rig_min = ranges.min;
-    spec.auto_options.rig_max = ranges.max;
-    rig_bound = ranges.bound;
+    const rig::Rig rig = rig::load_rig(o.rig, load);
+    if (o.examples.empty()) rig_parameters = rig.parameter_names();
+    if (spec.method == "auto" && !o.examples.empty()) {
+      const rig::ChannelRanges ranges = rig::channel_ranges(rig, examples.channels);
+      spec.auto_options.rig_min = ranges.min;
+      spec.auto_options.rig_max = ranges.max;
+      rig_bound = ranges.bound;
+    }
   }
-
-  const retarget::FittedMethod fitted =
-      retarget::fit_method(source, rows, examples.values, examples.channels, spec);
-  if (!global.quiet) {
-    warn_unbound(spec.mapping, source, examples.channels);
-    warn_unbound(spec.prior, source, examples.channels);
+  const retarget::TakeFit fit = retarget::fit_take(
+      source, o.source, o.examples.empty() ? nullptr : &examples, o.examples, rig_parameters, spec);
+  for (const std::string& line : fit.warnings) {
+    if (!global.quiet) std::fprintf(stderr, "warning: %s\n", line.c_str());
   }
+  const retarget::FittedMethod& fitted = fit.fitted;
+  const std::vector<int>& rows = fit.rows;
+  if (o.examples.empty()) examples.channels = fit.outputs;
   const double smooth = o.smooth >= 0 ? o.smooth : retarget::kDefaultSmoothSeconds;
   const Eigen::MatrixXd F = retarget::apply_to_track(fitted.model, source.values, source, smooth);
   // The distance to the labels (none without examples: every frame at 0).
@@ -281,33 +244,7 @@ void add_retarget_commands(CLI::App& app, const GlobalOptions& global) {
         ->check(CLI::IsMember({"linear", "rbf", "poly"}))
         ->each(contract)
         ->capture_default_str();
-    // The hyperparameters, each read by retarget's one option parser; the defaults shown are
-    // MethodOptions'.
-    const retarget::MethodOptions defaults;
-    auto number = [](double v) {
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%g", v);
-      return std::string(buffer);
-    };
-    const std::pair<const char*, std::pair<std::string, const char*>> flags[] = {
-        {"neighbors", {std::to_string(defaults.neighbors), "k of the neighbour graph"}},
-        {"alpha", {number(defaults.alpha), "Weight of |w|^2 (> 0)"}},
-        {"beta", {number(defaults.beta), "Weight of the graph term (times labels / frames)"}},
-        {"gamma", {"scale", "rbf/poly gamma, or \"scale\" = 1 / (D var(X))"}},
-        {"degree", {std::to_string(defaults.degree), "poly degree"}},
-        {"coef0", {number(defaults.coef0), "poly coef0"}},
-        {"C", {number(defaults.C), "svr box constraint"}},
-        {"epsilon", {number(defaults.epsilon), "svr tube width"}},
-        {"tol", {number(defaults.tol), "svr stopping tolerance on the KKT gap"}},
-        {"landmarks", {std::to_string(defaults.landmarks), "Nystroem landmarks for rbf/poly"}}};
-    for (const auto& [key, shown] : flags) {
-      const std::string name = key;
-      cmd->add_option_function<std::string>(
-             "--" + name,
-             [opt, name](const std::string& text) { opt->method_flags.emplace_back(name, text); },
-             shown.second)
-          ->default_str(shown.first);
-    }
+    add_method_flags(cmd, opt->method_flags);
     cmd->add_option("--select", opt->select,
                     "loo: choose alpha, beta, gamma (and C, epsilon for svr) by leave-one-out")
         ->check(CLI::IsMember({"loo"}));

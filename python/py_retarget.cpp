@@ -122,30 +122,25 @@ PyModel fit(const py::object& source_arg, const py::object& examples_arg, std::s
   const std::string mapping_path = mapping.is_none() ? "" : py::str(mapping).cast<std::string>();
   const std::string prior_path = prior.is_none() ? "" : py::str(prior).cast<std::string>();
   PyModel result;
+  std::vector<std::string> warnings;
   {
-    py::gil_scoped_release release;  // the steps of `rigmap retarget` (cli/cmd_retarget.cpp)
+    py::gil_scoped_release release;  // `rigmap retarget`'s fit (retarget::fit_take)
     if (!mapping_path.empty()) spec.mapping = retarget::read_linear_map(mapping_path);
     if (!prior_path.empty()) spec.prior = retarget::read_linear_map(prior_path);
     const retarget::Sequence& take = source->sequence;
-    retarget::Sequence no_labels;  // method mapping without examples: the map's controls
-    for (const retarget::MapOutput& o : spec.mapping.outputs)
-      no_labels.channels.push_back(o.control);
-    no_labels.values.resize(0, static_cast<long>(no_labels.channels.size()));
-    const retarget::Sequence& labels = examples ? examples->sequence : no_labels;
-    retarget::check_solver_range(take, source->name);
-    if (examples) retarget::check_solver_range(labels, examples->name);
-    if (take.num_channels() < 1 || take.num_frames() < 1) {
-      throw retarget::InputError(source->name, 0, 0, "found no frames or no channels");
-    }
-    const std::vector<int> rows =
-        examples ? retarget::labelled_rows(take, labels, examples->name, source->name)
-                 : std::vector<int>{};
-    retarget::FittedMethod fitted =
-        retarget::fit_method(take, rows, labels.values, labels.channels, spec);
-    result.model = std::move(fitted.model);
-    result.choices = std::move(fitted.choices);
-    result.selection = fitted.selection;
-    for (int row : rows) result.labelled_frames.push_back(take.frames[static_cast<size_t>(row)]);
+    retarget::TakeFit fit =
+        retarget::fit_take(take, source->name, examples ? &examples->sequence : nullptr,
+                           examples ? examples->name : std::string(), {}, spec);
+    result.model = std::move(fit.fitted.model);
+    result.choices = std::move(fit.fitted.choices);
+    result.selection = fit.fitted.selection;
+    for (int row : fit.rows)
+      result.labelled_frames.push_back(take.frames[static_cast<size_t>(row)]);
+    warnings = std::move(fit.warnings);
+  }
+  // What a hand-made map left unbound, as Python's warnings (the command line's stderr lines).
+  for (const std::string& line : warnings) {
+    if (PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 1) < 0) throw py::error_already_set();
   }
   result.smooth_seconds = settings.smooth_seconds;
   return result;

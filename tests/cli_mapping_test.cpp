@@ -238,9 +238,9 @@ TEST(CliMapping, EvalScoresTheMapBesideTheMethods) {
 
 TEST(CliMapping, JobMethodsTakeTheMapAndThePrior) {
   // The built-in take (ARKit curves) onto the built-in character.
-  write(
-      "job_map.txt",
-      "JawOpen\nmouth_open = 0.9\n\nMouthSmileLeft\nsmile = 0.5\n\nMouthSmileRight\nsmile = 0.5\n");
+  write("job_map.txt",
+        "JawOpen\nmouth_open = 0.9\nno_such_control = 1\n\nMouthSmileLeft\nsmile = 0.5\n\n"
+        "MouthSmileRight\nsmile = 0.5\n");
   write("job.json", R"({
     "source": {"sequence": "builtin:performance", "rig": "builtin:actor"},
     "character": "builtin:character",
@@ -252,6 +252,11 @@ TEST(CliMapping, JobMethodsTakeTheMapAndThePrior) {
   const cli_test::RunResult r =
       cli_test::rigmap("run " + p("job.json") + " -o " + p("run") + " --stage fit");
   ASSERT_EQ(r.status, 0) << r.output;
+  // The job's log warns of what the map leaves unbound, as `retarget` does, for both methods.
+  EXPECT_TRUE(contains(r.output, "fit: mapping: warning: " + p("job_map.txt") +
+                                     ": 1 controls are not outputs: no_such_control"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "fit: auto: warning: ")) << r.output;
   const retarget::Model model = retarget::load_model(p("run/models/mapping.json"));
   EXPECT_EQ(model.method(), "mapping");
   // The job's track is `retarget --method mapping`'s on the same take and outputs.
@@ -259,6 +264,9 @@ TEST(CliMapping, JobMethodsTakeTheMapAndThePrior) {
       cli_test::rigmap("retarget --source builtin:performance --method mapping --mapping " +
                        p("job_map.txt") + " --rig builtin:character -o " + p("cli.csv"));
   ASSERT_EQ(cli.status, 0) << cli.output;
+  EXPECT_TRUE(contains(
+      cli.output, "warning: " + p("job_map.txt") + ": 1 controls are not outputs: no_such_control"))
+      << cli.output;
   const retarget::Sequence job_track = retarget::read_sequence(p("run/tracks/mapping.csv"));
   const retarget::Sequence cli_track = retarget::read_sequence(p("cli.csv"));
   ASSERT_EQ(job_track.num_frames(), cli_track.num_frames());

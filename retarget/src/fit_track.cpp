@@ -4,6 +4,7 @@
 #include <limits>
 #include <utility>
 
+#include "retarget/labelled_frames.h"
 #include "retarget/select.h"
 #include "retarget/smoothing.h"
 #include "retarget/tracks.h"
@@ -52,6 +53,37 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
   }
   fitted.model.adjustments = std::move(adjustments);
   return fitted;
+}
+
+TakeFit fit_take(const Sequence& source, const std::string& source_name, const Sequence* examples,
+                 const std::string& examples_name, std::vector<std::string> outputs,
+                 const FitSpec& spec) {
+  check_solver_range(source, source_name);
+  if (examples) check_solver_range(*examples, examples_name);
+  if (source.num_channels() < 1 || source.num_frames() < 1) {
+    throw InputError(source_name, 0, 0, "found no frames or no channels");
+  }
+  TakeFit out;
+  Eigen::MatrixXd labels;
+  if (examples) {
+    out.rows = labelled_rows(source, *examples, examples_name, source_name);
+    out.outputs = examples->channels;
+    labels = examples->values;
+  } else {
+    if (outputs.empty()) {
+      for (const MapOutput& o : spec.mapping.outputs) outputs.push_back(o.control);
+    }
+    out.outputs = std::move(outputs);
+    labels.resize(0, static_cast<long>(out.outputs.size()));
+  }
+  // Refused here naming the take; fit_method records it.
+  if (spec.neutral.enabled()) take_neutral(source.values, source, spec.neutral, source_name);
+  out.fitted = fit_method(source, out.rows, labels, out.outputs, spec);
+  for (const LinearMap* map : {&spec.mapping, &spec.prior}) {
+    for (std::string& line : unbound_map_warnings(*map, source.channels, out.outputs))
+      out.warnings.push_back(std::move(line));
+  }
+  return out;
 }
 
 void set_map_prior(AutoOptions& options, const LinearMap& map,

@@ -453,4 +453,21 @@ BoundMap bind_linear_map(const LinearMap& map, const std::vector<std::string>& i
   return b;
 }
 
+std::vector<std::string> unbound_map_warnings(const LinearMap& map,
+                                              const std::vector<std::string>& input_channels,
+                                              const std::vector<std::string>& output_channels) {
+  std::vector<std::string> lines;
+  if (map.outputs.empty()) return lines;
+  const BoundMap b = bind_linear_map(map, input_channels, output_channels);
+  if (!b.unmatched_sources.empty()) {
+    lines.push_back(map.file + ": " + std::to_string(b.unmatched_sources.size()) +
+                    " curves are not channels of the source: " + joined(b.unmatched_sources, 6));
+  }
+  if (!b.unmatched_controls.empty()) {
+    lines.push_back(map.file + ": " + std::to_string(b.unmatched_controls.size()) +
+                    " controls are not outputs: " + joined(b.unmatched_controls, 6));
+  }
+  return lines;
+}
+
 }  // namespace retarget

@@ -47,6 +47,16 @@ def test_mapping_gives_the_bytes_of_the_cli(tmp_path, cli, take, examples_csv, m
     assert np.all(col["brows"] == 0)
 
 
+def test_what_a_map_leaves_unbound_is_a_warning(tmp_path, take, examples_csv):
+    bad = tmp_path / "extra.txt"
+    bad.write_text("JawOpen\nmouth_open = 0.9\nno_such_control = 1\n\nNoSuchCurve\nsmile = 1\n")
+    with pytest.warns(UserWarning) as caught:
+        rigmap.fit(take, examples_csv, method="mapping", mapping=str(bad))
+    messages = [str(w.message) for w in caught]
+    assert f"{bad}: 1 controls are not outputs: no_such_control" in messages
+    assert f"{bad}: 1 curves are not channels of the source: NoSuchCurve" in messages
+
+
 def test_mapping_needs_no_examples(take, map_txt):
     model = rigmap.fit(take, method="mapping", mapping=str(map_txt))
     track = model.apply(take)

@@ -122,6 +122,12 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     spec.neutral = job.neutral;
     const retarget::FittedMethod result =
         retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec);
+    for (const retarget::LinearMap* map : {&spec.mapping, &spec.prior}) {
+      for (const std::string& line :
+           retarget::unbound_map_warnings(*map, src.channels, examples.channels)) {
+        say(options, "fit: " + slugs[i] + ": warning: " + line);
+      }
+    }
     const retarget::Model& model = result.model;
     const Eigen::MatrixXd applied =
         retarget::apply_to_track(model, src.values, src, smooth_seconds);

@@ -64,6 +64,22 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const Eigen::MatrixXd& labels,
                         const std::vector<std::string>& output_channels, const FitSpec& spec);
 
+// A take's fit from its files, as `rigmap retarget` and Python's fit() run it: the take and the
+// examples checked (frames and channels present, values in the solvers' range), the labelled
+// rows found (labelled_frames.h), a bad neutral frame refused naming the take, the fit, and what a
+// hand-made map (spec.mapping, spec.prior) leaves unbound as warning lines. `examples` null:
+// method mapping without labels, whose outputs are `outputs` (a rig's parameters), or the map's
+// controls when `outputs` is empty. Throws InputError naming the file at fault.
+struct TakeFit {
+  FittedMethod fitted;
+  std::vector<int> rows;             // the labelled rows of the take
+  std::vector<std::string> outputs;  // the model's outputs
+  std::vector<std::string> warnings;
+};
+TakeFit fit_take(const Sequence& source, const std::string& source_name, const Sequence* examples,
+                 const std::string& examples_name, std::vector<std::string> outputs,
+                 const FitSpec& spec);
+
 // The notes saved beside a fitted model (save_model): what auto or the selection chose, the
 // smoothing applied, the caption.
 ModelFileNotes model_notes(const FittedMethod& fitted, double smooth_seconds,

@@ -71,6 +71,14 @@ struct BoundMap {
 BoundMap bind_linear_map(const LinearMap& map, const std::vector<std::string>& input_channels,
                          const std::vector<std::string>& output_channels);
 
+// What binding `map` leaves out, as warning lines ("FILE: 2 curves are not channels of the
+// source: a, b"; "FILE: 1 controls are not outputs: c"; none when everything binds or the map is
+// empty). Each front door shows them: the command line on stderr, a job's log, Python's
+// warnings.
+std::vector<std::string> unbound_map_warnings(const LinearMap& map,
+                                              const std::vector<std::string>& input_channels,
+                                              const std::vector<std::string>& output_channels);
+
 // Writes text or csv (format kText or kCsv) so that read_linear_map gives the same map back
 // (weights printed with 17 significant digits).
 std::string format_linear_map(const LinearMap& map, MapFormat format);
