@@ -47,10 +47,7 @@ void run_apply(const ApplyOptions& o, const GlobalOptions& global) {
   if (!o.neutral.empty()) neutral = retarget::parse_neutral(o.neutral, "--neutral");
   const retarget::AdjustmentSpec adjust = adjustment_spec(o.adjust);
   retarget::Model model = retarget::load_model(o.model);
-  std::vector<std::string> channels = model.output_channels;
-  if (channels.empty()) {
-    for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
-  }
+  const std::vector<std::string> channels = model.output_names();
   if (o.adjust.clear || !adjust.empty()) {
     model.adjustments = retarget::bind_adjustments(
         adjust, channels,

@@ -65,18 +65,7 @@ retarget::AdjustmentSpec adjustment_argument(const py::object& value) {
                                  py::repr(value).cast<std::string>());
 }
 
-namespace {
-
-// The model's outputs by name, or "p0", "p1", ... (as apply() names the track's channels).
-std::vector<std::string> output_names(const retarget::Model& model) {
-  std::vector<std::string> channels = model.output_channels;
-  if (channels.empty()) {
-    for (int j = 0; j < model.output_dim(); ++j) channels.push_back("p" + std::to_string(j));
-  }
-  return channels;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void bind_model(py::module_& m) {
   py::class_<PyModel> model(m, "Model",
@@ -90,7 +79,7 @@ writes (the same bytes for the same inputs); `rigmap apply --model` reads it.)")
       [](const PyModel& self, const py::object& source_arg, const py::object& smooth,
          const py::object& neutral_arg, const py::object& adjust) {
         const retarget::AdjustmentSpec spec = adjustment_argument(adjust);
-        const std::vector<std::string> channels = output_names(self.model);
+        const std::vector<std::string> channels = self.model.output_names();
         retarget::Model model = self.model;
         if (!spec.empty()) {
           model.adjustments = retarget::bind_adjustments(spec, channels, model.adjustments);
@@ -176,7 +165,7 @@ adjust: adjustments laid over the model's key by key, as `rigmap apply --adjust`
       "adjustments",
       [](const PyModel& self) {
         py::dict d;
-        const std::vector<std::string> names = output_names(self.model);
+        const std::vector<std::string> names = self.model.output_names();
         for (size_t j = 0; j < self.model.adjustments.size(); ++j) {
           const retarget::OutputAdjustment& a = self.model.adjustments[j];
           if (a.is_identity()) continue;

@@ -163,10 +163,9 @@ LinearMap model_linear_map(const Model& model) {
   }
   LinearMap map;
   map.pose = model.method();
+  const std::vector<std::string> controls = model.output_names();
   for (int j = 0; j < model.output_dim(); ++j) {
-    const std::string control = j < static_cast<int>(model.output_channels.size())
-                                    ? model.output_channels[static_cast<size_t>(j)]
-                                    : "p" + std::to_string(j);  // as `rigmap apply` names them
+    const std::string& control = controls[static_cast<size_t>(j)];
     const OutputMap m = output_map(model, j);
     if (!m.linear) {
       const bool vowel = m.kind.rfind("rbf", 0) == 0;

@@ -277,6 +277,16 @@ Eigen::MatrixXd Model::apply(const Eigen::MatrixXd& X) const {
   return F;
 }
 
+std::vector<std::string> Model::output_names() const {
+  if (output_channels.size() == static_cast<size_t>(output_dim())) return output_channels;
+  std::vector<std::string> names;
+  for (int j = 0; j < output_dim(); ++j) {
+    const size_t k = static_cast<size_t>(j);
+    names.push_back(k < output_channels.size() ? output_channels[k] : "p" + std::to_string(j));
+  }
+  return names;
+}
+
 std::string Model::method() const {
   if (hand_made_map) return "mapping";
   return is_auto() ? "auto" : method_name(options);

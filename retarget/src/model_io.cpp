@@ -9,6 +9,7 @@
 #include "adjustments_json.h"
 #include "base/atomic_file.h"
 #include "sequence/error.h"
+#include "sequence/json_place.h"
 
 namespace retarget {
 namespace {
@@ -162,16 +163,6 @@ void read_extensions(const Reader& r, const json& j, const std::string& file, Mo
   }
 }
 
-// The names adjustments are keyed by: the output channels, else "p0", "p1", ... (as apply names
-// the columns of a track).
-std::vector<std::string> adjustment_names(const Model& m) {
-  std::vector<std::string> names = m.output_channels;
-  if (names.empty()) {
-    for (int j = 0; j < m.output_dim(); ++j) names.push_back("p" + std::to_string(j));
-  }
-  return names;
-}
-
 // Version 3: the adjustments after the model (retarget/adjustments.h).
 void read_adjustments(const json& j, const std::string& file, Model& m) {
   if (!j.contains("adjustments")) return;
@@ -184,7 +175,7 @@ void read_adjustments(const json& j, const std::string& file, Model& m) {
         "key '" + detail::adjustment_key_path("adjustments", e.steps) + "': " + e.message);
   }
   for (AdjustmentEntry& e : spec.entries) e.where = file + ": key 'adjustments." + e.output + "'";
-  m.adjustments = bind_adjustments(spec, adjustment_names(m));
+  m.adjustments = bind_adjustments(spec, m.output_names());
 }
 
 json model_to_json(const Model& m) {
@@ -241,7 +232,7 @@ json model_to_json(const Model& m) {
   // Version 3: a reader of versions 1 and 2 refuses the file rather than drop the adjustments.
   if (!m.adjustments.empty()) {
     j["version"] = 3;
-    j["adjustments"] = detail::adjustments_to_json(m.adjustments, adjustment_names(m));
+    j["adjustments"] = detail::adjustments_to_json(m.adjustments, m.output_names());
   }
   if (m.hand_made_map) {
     j["method"] = "mapping";
@@ -365,18 +356,8 @@ Model model_from_json_text(const std::string& text, const std::string& file) {
   try {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
-    // Turn the byte offset into a line and column.
-    const size_t at = std::min(static_cast<size_t>(e.byte), text.size());
-    int line = 1, column = 1;
-    for (size_t i = 0; i + 1 < at; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    throw InputError(file, line, column,
+    const JsonPlace at = json_byte_place(text, e.byte);
+    throw InputError(file, at.line, at.column,
                      "not valid JSON (a rigmap model file was expected): " + std::string(e.what()));
   } catch (const json::exception& e) {  // e.g. out_of_range.406: a number too large for a double
     throw InputError(file, 0, 0,

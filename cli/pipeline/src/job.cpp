@@ -36,6 +36,35 @@ void get(const json& obj, const char* key, T& out, const std::string& where,
   }
 }
 
+// The keys of one object of a job, each named once: read() reads a key and knows it, also() knows
+// keys read elsewhere; done() reports the unknown keys, then the values of the wrong type.
+class Fields {
+ public:
+  Fields(const json& object, std::string where, std::vector<std::string>& problems)
+      : object_(object), where_(std::move(where)), problems_(problems) {}
+  template <typename T>
+  Fields& read(const char* key, T& out) {
+    known_.push_back(key);
+    get(object_, key, out, where_, found_);
+    return *this;
+  }
+  Fields& also(std::initializer_list<const char*> keys) {
+    known_.insert(known_.end(), keys);
+    return *this;
+  }
+  void done() {
+    check_known_keys(object_, where_, known_, problems_);
+    problems_.insert(problems_.end(), found_.begin(), found_.end());
+  }
+
+ private:
+  const json& object_;
+  std::string where_;
+  std::vector<std::string>& problems_;
+  std::vector<const char*> known_;
+  std::vector<std::string> found_;
+};
+
 // source.fps, .scale, .min_confidence, .face (docs/jobs.md).
 void read_source_options(const json& source, retarget::ReadOptions& read,
                          std::vector<std::string>& problems) {
@@ -251,10 +280,11 @@ JobSpec read_job(const std::string& path) {
     if (e.is_string()) {
       job.examples = e.get<std::string>();
     } else if (e.is_object()) {
-      check_known_keys(e, "examples.", {"file", "suggest", "artist"}, problems);
-      get(e, "file", job.examples, "examples.", problems);
-      get(e, "suggest", job.suggest_examples, "examples.", problems);
-      get(e, "artist", job.artist, "examples.", problems);
+      Fields(e, "examples.", problems)
+          .read("file", job.examples)
+          .read("suggest", job.suggest_examples)
+          .read("artist", job.artist)
+          .done();
     } else {
       problems.push_back("examples: expected a path or {\"suggest\": N, \"artist\": ...}");
     }
@@ -289,24 +319,35 @@ JobSpec read_job(const std::string& path) {
   if (j.contains("outputs")) {
     const json& o = j["outputs"];
     if (!o.is_object()) problems.push_back("outputs: expected an object, found " + o.dump());
-    check_known_keys(o, "outputs.",
-                     {"video", "frames", "sheet", "tracks", "models", "gltf", "figure"}, problems);
-    get(o, "video", job.video, "outputs.", problems);
-    get(o, "frames", job.frames_dir, "outputs.", problems);
-    get(o, "sheet", job.sheet, "outputs.", problems);
-    get(o, "tracks", job.tracks_dir, "outputs.", problems);
-    get(o, "models", job.models_dir, "outputs.", problems);
-    get(o, "gltf", job.gltf_dir, "outputs.", problems);
+    Fields(o, "outputs.", problems)
+        .read("video", job.video)
+        .read("frames", job.frames_dir)
+        .read("sheet", job.sheet)
+        .read("tracks", job.tracks_dir)
+        .read("models", job.models_dir)
+        .read("gltf", job.gltf_dir)
+        .also({"figure"})  // read_review_keys
+        .done();
   }
   read_review_keys(j.value("render", json()), j.value("outputs", json()), job, problems);
   if (j.contains("render")) {
     const json& r = j["render"];
     if (!r.is_object()) problems.push_back("render: expected an object, found " + r.dump());
-    check_known_keys(
-        r, "render.",
-        {"size", "view", "look", "plot", "codec", "crf", "preset", "sheet_frames",
-         "png_compression", "gl", "frames", "truth", "error_max_mm", "slate", "burnins"},
-        problems);
+    Fields(r, "render.", problems)
+        .read("view", job.view)
+        .read("look", job.look)
+        .read("plot", job.plot)
+        .read("codec", job.codec)
+        .read("crf", job.crf)
+        .read("preset", job.preset)
+        .read("sheet_frames", job.sheet_frames)
+        .read("png_compression", job.png_compression)
+        .read("gl", job.gl)
+        .read("frames", job.frames)
+        .read("truth", job.truth)
+        .read("error_max_mm", job.error_max_mm)
+        .also({"size", "slate", "burnins"})  // below; read_review_keys
+        .done();
     if (r.contains("size")) {
       const json& size = r["size"];
       if (size.is_array() && size.size() == 2 && size[0].is_number_integer() &&
@@ -317,18 +358,6 @@ JobSpec read_job(const std::string& path) {
         problems.push_back("render.size: expected [width, height], found " + size.dump());
       }
     }
-    get(r, "view", job.view, "render.", problems);
-    get(r, "look", job.look, "render.", problems);
-    get(r, "plot", job.plot, "render.", problems);
-    get(r, "codec", job.codec, "render.", problems);
-    get(r, "crf", job.crf, "render.", problems);
-    get(r, "preset", job.preset, "render.", problems);
-    get(r, "sheet_frames", job.sheet_frames, "render.", problems);
-    get(r, "png_compression", job.png_compression, "render.", problems);
-    get(r, "gl", job.gl, "render.", problems);
-    get(r, "frames", job.frames, "render.", problems);
-    get(r, "truth", job.truth, "render.", problems);
-    get(r, "error_max_mm", job.error_max_mm, "render.", problems);
   }
   if (j.contains("check")) job.check = j["check"];
   collect_job_problems(job, problems);  // every problem, structural or not, listed at once

@@ -61,6 +61,9 @@ struct Model {
 
   int input_dim() const { return static_cast<int>(input_mean.size()); }
   int output_dim() const { return static_cast<int>(bias.size()); }
+  // The outputs' names: output_channels, or "p0", "p1", ... where the model has none (the names
+  // of the columns `rigmap apply` writes, of adjustments' keys, of an exported map's controls).
+  std::vector<std::string> output_names() const;
   // X: N x D -> N x n.
   Eigen::MatrixXd apply(const Eigen::MatrixXd& X) const;
 
