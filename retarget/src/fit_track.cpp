@@ -14,9 +14,13 @@ namespace retarget {
 
 FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const Eigen::MatrixXd& labels,
-                        const std::vector<std::string>& output_channels, const FitSpec& spec) {
-  // The adjustments name outputs: refused before the fit when they name one the labels lack.
+                        const std::vector<std::string>& output_channels, const FitSpec& spec,
+                        const std::string& source_name) {
+  // The adjustments name outputs and the neutral a frame: refused before the fit.
   std::vector<OutputAdjustment> adjustments = bind_adjustments(spec.adjustments, output_channels);
+  const Eigen::RowVectorXd neutral =
+      spec.neutral.enabled() ? take_neutral(source.values, source, spec.neutral, source_name)
+                             : Eigen::RowVectorXd();
   const std::vector<uint8_t> valid = valid_flags(source);
   FittedMethod fitted;
   if (spec.method == "mapping") {
@@ -48,9 +52,7 @@ FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
   }
   fitted.model.input_channels = source.channels;
   fitted.model.output_channels = output_channels;
-  if (spec.neutral.enabled()) {
-    fitted.model.neutral = take_neutral(source.values, source, spec.neutral, "the source");
-  }
+  fitted.model.neutral = neutral;
   fitted.model.adjustments = std::move(adjustments);
   return fitted;
 }
@@ -76,9 +78,7 @@ TakeFit fit_take(const Sequence& source, const std::string& source_name, const S
     out.outputs = std::move(outputs);
     labels.resize(0, static_cast<long>(out.outputs.size()));
   }
-  // Refused here naming the take; fit_method records it.
-  if (spec.neutral.enabled()) take_neutral(source.values, source, spec.neutral, source_name);
-  out.fitted = fit_method(source, out.rows, labels, out.outputs, spec);
+  out.fitted = fit_method(source, out.rows, labels, out.outputs, spec, source_name);
   for (const LinearMap* map : {&spec.mapping, &spec.prior}) {
     for (std::string& line : unbound_map_warnings(*map, source.channels, out.outputs))
       out.warnings.push_back(std::move(line));

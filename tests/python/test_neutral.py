@@ -55,10 +55,14 @@ def test_bad_neutral_values_raise_input_error_naming_the_keyword(bad, shown):
         model.apply(b, neutral=bad)
 
 
-def test_a_frame_outside_the_take_or_a_model_without_neutral_is_refused():
+def test_a_frame_outside_the_take_or_a_model_without_neutral_is_refused(tmp_path):
     a, b = takes()
     with pytest.raises(rigmap.InputError, match="frame 500 is not a frame"):
         rigmap.fit(a, examples(), method="rls-none-linear", neutral=500)
+    # A take read from a file is named by it, as `rigmap retarget --neutral` names it.
+    a.write(tmp_path / "a.csv")
+    with pytest.raises(rigmap.InputError, match="frame 500 is not a frame of .*a\\.csv"):
+        rigmap.fit(str(tmp_path / "a.csv"), examples(), method="rls-none-linear", neutral=500)
     plain = rigmap.fit(a, examples(), method="rls-none-linear")
     with pytest.raises(rigmap.InputError, match="records no neutral"):
         plain.apply(b, neutral="auto")

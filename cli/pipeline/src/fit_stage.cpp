@@ -70,9 +70,6 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
                Manifest& manifest) {
   const auto start = std::chrono::steady_clock::now();
   const Examples examples = load_examples(job, src, options, manifest);
-  if (job.neutral.enabled()) {  // a frame of the source: refused before any fit
-    retarget::take_neutral(src.values, src, job.neutral, resolve(job, job.source));
-  }
   const auto slugs = method_slugs(job);
   fs::create_directories(fs::path(options.out_dir) / job.models_dir);
   fs::create_directories(fs::path(options.out_dir) / job.tracks_dir);
@@ -121,7 +118,8 @@ void fit_stage(const JobSpec& job, const RunOptions& options, const retarget::Se
     spec.auto_options.rig_max = ranges.max;
     spec.neutral = job.neutral;
     const retarget::FittedMethod result =
-        retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec);
+        retarget::fit_method(src, examples.rows, examples.values, examples.channels, spec,
+                             resolve(job, job.source));  // a bad neutral: before the first fit
     for (const retarget::LinearMap* map : {&spec.mapping, &spec.prior}) {
       for (const std::string& line :
            retarget::unbound_map_warnings(*map, src.channels, examples.channels)) {

@@ -59,14 +59,16 @@ struct FittedMethod {
 
 // `rows` are the labelled rows of `source` (labelled_frames.h), `labels` their values (rows x
 // outputs) named by `output_channels`. Throws InputError / std::invalid_argument as fit() does,
-// and InputError before any fit for spec.adjustments naming an output not in `output_channels`.
+// and InputError before any fit for spec.adjustments naming an output not in `output_channels`
+// or for spec.neutral naming a frame `source` lacks or lost (the message names `source_name`).
 FittedMethod fit_method(const Sequence& source, const std::vector<int>& rows,
                         const Eigen::MatrixXd& labels,
-                        const std::vector<std::string>& output_channels, const FitSpec& spec);
+                        const std::vector<std::string>& output_channels, const FitSpec& spec,
+                        const std::string& source_name = "the source");
 
 // A take's fit from its files, as `rigmap retarget` and Python's fit() run it: the take and the
 // examples checked (frames and channels present, values in the solvers' range), the labelled
-// rows found (labelled_frames.h), a bad neutral frame refused naming the take, the fit, and what a
+// rows found (labelled_frames.h), the fit (a bad neutral frame refused naming the take), and what a
 // hand-made map (spec.mapping, spec.prior) leaves unbound as warning lines. `examples` null:
 // method mapping without labels, whose outputs are `outputs` (a rig's parameters), or the map's
 // controls when `outputs` is empty. Throws InputError naming the file at fault.
