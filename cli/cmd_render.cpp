@@ -55,9 +55,11 @@ void run_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
               const render::ClipOutputOptions& files, bool with_slate, const char* what,
               const GlobalOptions& global) {
   Progress progress(what, static_cast<int64_t>(rows.size()), global.quiet);
-  pipeline::write_clip(clip, rows, files, with_slate,
-                       [&progress](int64_t done, int64_t) { progress.update(done); });
+  const render::ClipStats stats = pipeline::write_clip(
+      clip, rows, files, with_slate, [&progress](int64_t done, int64_t) { progress.update(done); });
   progress.finish();
+  for (const std::string& line : pipeline::occlusion_lines(stats, global.verbose))
+    say(global, line);
 }
 
 // What a command's slate and burn-ins name: its output folder (without --shot), its source.

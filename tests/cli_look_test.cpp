@@ -89,6 +89,7 @@ TEST(Look, AJobThatNamesNoLookRecordsStudioInItsManifest) {
   ASSERT_EQ(run.status, 0) << run.output;
   const auto manifest = nlohmann::json::parse(slurp(d + "/out/manifest.json"));
   EXPECT_EQ(manifest["job"]["render"]["look"], "studio");
+  EXPECT_GT(manifest["render"]["occlusion_seconds"].get<double>(), 0.0);
   // Run again from the recorded job with the other look: other pixels, and that look recorded.
   nlohmann::json flat = manifest["job"];
   flat["render"]["look"] = "flat";
@@ -105,4 +106,28 @@ TEST(Look, AJobThatNamesNoLookRecordsStudioInItsManifest) {
     ++compared;
   }
   EXPECT_EQ(compared, 2);
+}
+
+TEST(Look, VerboseSaysWhereTheOcclusionCameFrom) {
+  const std::string d = out_dir("verbose");
+  std::ofstream(d + "/params.csv") << "frame,mouth_open\n0,0.3\n";
+  const std::string render = "RIGMAP_CACHE_DIR='" + d + "/cache' '" + RIGMAP_EXE +
+                             "' render --rig builtin:ict-character --params " + d +
+                             "/params.csv --size 32x32 -v -o " + d + "/";
+  const auto first = cli_test::shell(render + "first");
+  ASSERT_EQ(first.status, 0) << first.output;
+  EXPECT_NE(first.output.find("render: occlusion of 1 rig: 1 baked, 0 from the cache or memory"),
+            std::string::npos)
+      << first.output;
+  const auto second = cli_test::shell(render + "second");
+  ASSERT_EQ(second.status, 0) << second.output;
+  EXPECT_NE(second.output.find("render: occlusion of 1 rig: 0 baked, 1 from the cache or memory"),
+            std::string::npos)
+      << second.output;
+  EXPECT_EQ(slurp(d + "/first/frame_00000.png"), slurp(d + "/second/frame_00000.png"));
+  // Flat bakes nothing and says nothing of it.
+  const auto flat = rigmap("render --rig builtin:ict-character --params " + d +
+                           "/params.csv --size 32x32 -v --look flat -o " + d + "/flat");
+  ASSERT_EQ(flat.status, 0) << flat.output;
+  EXPECT_EQ(flat.output.find("occlusion"), std::string::npos) << flat.output;
 }

@@ -72,6 +72,8 @@ struct ClipRenderer::Impl {
   double error_max_mm = 0.0;
   Look error_look;  // the clip's look on the error views' background
   double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
+  int occlusion_baked = 0, occlusion_reused = 0;
+  double occlusion_seconds = 0;
 
   Renderer& renderer_of(const GlContext& gl, const rig::Rig* rig) {
     for (auto& entry : renderers) {
@@ -82,8 +84,11 @@ struct ClipRenderer::Impl {
                                gl, RendererOptions{options.panel_width, options.panel_height, 4}));
     // The studio look darkens the light by the neutral's occlusion, baked once per rig.
     if (options.look.studio) {
-      renderers.back().second->set_occlusion(
-          neutral_occlusion(*rig, options.occlusion_cache_dir).values);
+      const auto start = Clock::now();
+      const NeutralOcclusion occlusion = neutral_occlusion(*rig, options.occlusion_cache_dir);
+      renderers.back().second->set_occlusion(occlusion.values);
+      occlusion_seconds += seconds_since(start);
+      (occlusion.from == NeutralOcclusion::From::baked ? occlusion_baked : occlusion_reused) += 1;
     }
     return *renderers.back().second;
   }
@@ -353,6 +358,9 @@ ClipStats ClipRenderer::run(const ClipRun& run) {
   Impl& clip = *impl_;
   clip.evaluate_seconds = clip.draw_seconds = clip.compose_seconds = 0;
   ClipStats stats;
+  stats.occlusion_baked = clip.occlusion_baked;
+  stats.occlusion_reused = clip.occlusion_reused;
+  stats.occlusion_seconds = clip.occlusion_seconds;
   Image kept_frame;
   const int64_t total = static_cast<int64_t>(run.rows.size());
   if (run.lead_in && !run.rows.empty()) {

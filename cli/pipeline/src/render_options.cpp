@@ -1,6 +1,7 @@
 #include "pipeline/render_options.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
@@ -109,6 +110,27 @@ render::ClipOutputOptions clip_files(const OutputOptions& output, const render::
   render::ClipOutputOptions files = clip_output_options(output, take.fps, every);
   add_clip_audio(files, output, take, rows, source_video);
   return files;
+}
+
+std::vector<std::string> occlusion_lines(const render::ClipStats& stats, bool verbose) {
+  const int rigs = stats.occlusion_baked + stats.occlusion_reused;
+  if (rigs == 0) return {};
+  char line[256];
+  if (verbose) {
+    std::snprintf(line, sizeof line,
+                  "render: occlusion of %d rig%s: %d baked, %d from the cache or memory, %.2f s",
+                  rigs, rigs == 1 ? "" : "s", stats.occlusion_baked, stats.occlusion_reused,
+                  stats.occlusion_seconds);
+    return {line};
+  }
+  if (stats.occlusion_baked == 0 || stats.occlusion_seconds < 1.0) return {};
+  const char* cache = std::getenv("RIGMAP_CACHE_DIR");
+  std::snprintf(line, sizeof line, "render: baking the occlusion took %.1f s%s",
+                stats.occlusion_seconds,
+                cache && *cache ? ""
+                                : " (set RIGMAP_CACHE_DIR to a folder to keep it for the next "
+                                  "run)");
+  return {line};
 }
 
 render::ClipStats write_clip(render::ClipRenderer& clip, const std::vector<int>& rows,

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "pipeline/comparison.h"
+#include "pipeline/render_options.h"
 #include "pipeline/report.h"
 #include "pipeline/review_sidecar.h"
 #include "pipeline/stages.h"
@@ -194,7 +195,9 @@ void render_stage(const JobSpec& job, const RunOptions& options, const retarget:
                           {"frames_dir", clip_info.frames_dir},
                           {"evaluate_seconds", stats.evaluate_seconds},
                           {"draw_seconds", stats.draw_seconds},
-                          {"compose_seconds", stats.compose_seconds}});
+                          {"compose_seconds", stats.compose_seconds},
+                          {"occlusion_seconds", stats.occlusion_seconds}});
+  for (const std::string& line : occlusion_lines(stats, options.global.verbose)) say(options, line);
   if (options.global.verbose) say(options, "renderer: " + gl.renderer_string());
   if (stats.kept > 0) {
     say(options, "render: " + std::to_string(stats.kept) +

@@ -123,6 +123,10 @@ struct ClipRun {
 struct ClipStats {
   int64_t rendered = 0, kept = 0;
   double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
+  // The studio look's occlusion, got when the renderer was made (render/occlusion.h): rigs baked,
+  // rigs read from the cache folder or from this process's memory, and the seconds both took.
+  int occlusion_baked = 0, occlusion_reused = 0;
+  double occlusion_seconds = 0;
 };
 
 class ClipRenderer {

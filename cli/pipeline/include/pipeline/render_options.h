@@ -74,6 +74,11 @@ render::ClipOutputOptions clip_files(const OutputOptions& output, const render::
                                      const std::string& source_video = "");
 // Renders `rows` of `clip` into `files`, headed by the slate when `slate` (the video's first
 // frame); progress(done, total) as frames complete.
+// What getting the studio look's occlusion cost (render::ClipStats): with `verbose` always
+// ("render: occlusion of 2 rigs: 1 baked, 1 from the cache or memory, 0.21 s"), else only a bake of
+// a second or more, with the hint to keep it in RIGMAP_CACHE_DIR when that is not set.
+std::vector<std::string> occlusion_lines(const render::ClipStats& stats, bool verbose);
+
 render::ClipStats write_clip(render::ClipRenderer& clip, const std::vector<int>& rows,
                              const render::ClipOutputOptions& files, bool slate,
                              const std::function<void(int64_t, int64_t)>& progress);
