@@ -74,6 +74,7 @@ struct ClipRenderer::Impl {
   double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
   int occlusion_baked = 0, occlusion_reused = 0;
   double occlusion_seconds = 0;
+  bool occlusion_cache_folder = false;
 
   Renderer& renderer_of(const GlContext& gl, const rig::Rig* rig) {
     for (auto& entry : renderers) {
@@ -89,6 +90,7 @@ struct ClipRenderer::Impl {
       renderers.back().second->set_occlusion(occlusion.values);
       occlusion_seconds += seconds_since(start);
       (occlusion.from == NeutralOcclusion::From::baked ? occlusion_baked : occlusion_reused) += 1;
+      occlusion_cache_folder = occlusion_cache_folder || !occlusion.cache_file.empty();
     }
     return *renderers.back().second;
   }
@@ -361,6 +363,7 @@ ClipStats ClipRenderer::run(const ClipRun& run) {
   stats.occlusion_baked = clip.occlusion_baked;
   stats.occlusion_reused = clip.occlusion_reused;
   stats.occlusion_seconds = clip.occlusion_seconds;
+  stats.occlusion_cache_folder = clip.occlusion_cache_folder;
   Image kept_frame;
   const int64_t total = static_cast<int64_t>(run.rows.size());
   if (run.lead_in && !run.rows.empty()) {

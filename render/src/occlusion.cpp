@@ -76,7 +76,7 @@ class Bvh {
     }
     if (!tri_.empty()) {
       nodes_.emplace_back();
-      build(order, 0, static_cast<uint32_t>(order.size()), 0);
+      build(order, 0, static_cast<uint32_t>(order.size()), 0, 0);
     }
     std::vector<Tri> sorted;
     sorted.reserve(tri_.size());
@@ -107,7 +107,7 @@ class Bvh {
     if (!enters(nodes_[0], t_root)) return false;
     // Nearer child first: an occluder near the surface ends the search early. Which triangles
     // are tested first does not change the answer (any hit), so the bits do not depend on it.
-    uint32_t stack[96];
+    uint32_t stack[kMaxDepth + 2];  // a walk holds at most one node per level, plus one
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
@@ -120,7 +120,6 @@ class Bvh {
       }
       float ta = 0.0f, tb = 0.0f;
       const bool a = enters(nodes_[node.first], ta), b = enters(nodes_[node.first + 1], tb);
-      if (top + 2 > 96) continue;
       if (a && b) {
         const bool a_first = ta <= tb;
         stack[top++] = a_first ? node.first + 1 : node.first;
@@ -135,6 +134,7 @@ class Bvh {
   }
 
  private:
+  static constexpr int kMaxDepth = 64;
   struct Tri {
     Vec3 a, e1, e2;
   };
@@ -248,10 +248,11 @@ class Bvh {
 
   // Builds order[begin, end) into the node at `slot`; an inner node's two children sit side by
   // side at the end of nodes_.
-  void build(std::vector<uint32_t>& order, uint32_t begin, uint32_t end, uint32_t slot) {
+  void build(std::vector<uint32_t>& order, uint32_t begin, uint32_t end, uint32_t slot, int depth) {
     Node node;
     bounds(order, begin, end, node);
-    if (end - begin <= 4) {
+    // Past kMaxDepth a node stays a leaf of all its triangles: slower, never a missed one.
+    if (end - begin <= 4 || depth >= kMaxDepth) {
       node.first = begin;
       node.count = end - begin;
       nodes_[slot] = node;
@@ -281,8 +282,8 @@ class Bvh {
     const uint32_t left = static_cast<uint32_t>(nodes_.size());
     nodes_.emplace_back();
     nodes_.emplace_back();
-    build(order, begin, mid, left);
-    build(order, mid, end, left + 1);
+    build(order, begin, mid, left, depth + 1);
+    build(order, mid, end, left + 1, depth + 1);
     node.first = left;
     node.count = 0;
     nodes_[slot] = node;

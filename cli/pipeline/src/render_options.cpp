@@ -1,7 +1,6 @@
 #include "pipeline/render_options.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
@@ -124,12 +123,11 @@ std::vector<std::string> occlusion_lines(const render::ClipStats& stats, bool ve
     return {line};
   }
   if (stats.occlusion_baked == 0 || stats.occlusion_seconds < 1.0) return {};
-  const char* cache = std::getenv("RIGMAP_CACHE_DIR");
   std::snprintf(line, sizeof line, "render: baking the occlusion took %.1f s%s",
                 stats.occlusion_seconds,
-                cache && *cache ? ""
-                                : " (set RIGMAP_CACHE_DIR to a folder to keep it for the next "
-                                  "run)");
+                stats.occlusion_cache_folder
+                    ? ""
+                    : " (set RIGMAP_CACHE_DIR to a folder to keep it for the next run)");
   return {line};
 }
 

@@ -124,9 +124,11 @@ struct ClipStats {
   int64_t rendered = 0, kept = 0;
   double evaluate_seconds = 0, draw_seconds = 0, compose_seconds = 0;
   // The studio look's occlusion, got when the renderer was made (render/occlusion.h): rigs baked,
-  // rigs read from the cache folder or from this process's memory, and the seconds both took.
+  // rigs read from the cache folder or from this process's memory, the seconds both took, and
+  // whether a cache folder kept them (ClipOptions::occlusion_cache_dir or RIGMAP_CACHE_DIR).
   int occlusion_baked = 0, occlusion_reused = 0;
   double occlusion_seconds = 0;
+  bool occlusion_cache_folder = false;
 };
 
 class ClipRenderer {
